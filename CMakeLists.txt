@@ -1,0 +1,36 @@
+# zopp: offboard zero-shot panoptic perception for driving logs (ZOPP, NeurIPS 2024).
+cmake_minimum_required(VERSION 3.22)
+project(zopp VERSION 0.1.0 LANGUAGES CXX)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+
+option(ZOPP_BUILD_TESTS "Build the unit and integration tests" ON)
+option(ZOPP_BUILD_BENCHMARKS "Build the Google Benchmark targets in bench/" OFF)
+option(ZOPP_WERROR "Treat warnings as errors on zopp's own targets" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  # A default only: never forced, a user's -DCMAKE_BUILD_TYPE wins.
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_program(ZOPP_CCACHE ccache)
+if(ZOPP_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${ZOPP_CCACHE}")
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(ZoppDependencies)
+include(ZoppTargets)
+
+add_subdirectory(src/zopp/core)
+add_subdirectory(src/zopp/io)
+add_subdirectory(src/zopp/pipeline)
+add_subdirectory(apps/zopp)
+
+if(ZOPP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ZOPP_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

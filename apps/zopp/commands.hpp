@@ -1,0 +1,17 @@
+// SPDX-License-Identifier: MIT
+// Each subcommand registers itself on the app and returns the function that runs it.
+#pragma once
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace zopp::cli {
+
+/// Runs a parsed subcommand; returns the process exit status.
+using CommandRunner = std::function<int()>;
+
+/// zopp info SEQUENCE: validate a sequence folder and summarise it.
+CommandRunner add_info_command(CLI::App& app);
+
+}  // namespace zopp::cli

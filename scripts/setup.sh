@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# zopp's one setup command: installs the Debian packages the build needs, then configures and
+# builds everything (library, CLI, tests, benchmarks) into build/.
+#
+#   bash scripts/setup.sh            # as root, or with sudo available
+#   ZOPP_SKIP_APT=1 bash scripts/setup.sh   # packages already there: configure and build only
+#   ZOPP_BUILD_DIR=out bash scripts/setup.sh
+#
+# Nothing is downloaded at build time: every dependency is a Debian package.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+# One line per need; only the OpenCV modules zopp uses (core, imgproc, imgcodecs).
+PACKAGES=(
+  cmake ninja-build g++ ccache pkg-config    # toolchain; ccache makes rebuilds cheap
+  libeigen3-dev                              # geometry
+  libtbb-dev                                 # parallel loops
+  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev  # images
+  zlib1g-dev                                 # npz (deflate, CRC-32)
+  nlohmann-json3-dev libyaml-cpp-dev         # JSON formats, YAML config
+  libcli11-dev libfmt-dev                    # command line, formatting
+  libgtest-dev libgmock-dev libbenchmark-dev # tests and benchmarks
+  python3-numpy                              # tests: numpy reads our .npz back
+)
+
+if [[ "${ZOPP_SKIP_APT:-0}" != 1 ]]; then
+  SUDO=""
+  if [[ "$(id -u)" -ne 0 ]]; then SUDO="sudo"; fi
+  echo "setup: installing ${#PACKAGES[@]} Debian packages" >&2
+  $SUDO apt-get update -q >/dev/null
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends \
+    "${PACKAGES[@]}" >/dev/null
+fi
+
+BUILD_DIR="${ZOPP_BUILD_DIR:-build}"
+echo "setup: configuring and building into ${BUILD_DIR}/" >&2
+cmake -S . -B "${BUILD_DIR}" -G Ninja -DZOPP_BUILD_TESTS=ON -DZOPP_BUILD_BENCHMARKS=ON >/dev/null
+cmake --build "${BUILD_DIR}" -j "$(nproc)"
+echo "setup: done; the CLI is ${BUILD_DIR}/bin/zopp (try: ${BUILD_DIR}/bin/zopp --help)" >&2

@@ -1,0 +1,25 @@
+// SPDX-License-Identifier: MIT
+// Whole-file reads and atomic writes. A write goes to a temporary file in the destination's
+// folder, is flushed to disk, then renamed over the destination: a reader (or a resumed run)
+// sees either the old file or the complete new one, never a truncated one.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace zopp::io {
+
+/// Writes bytes to path atomically, creating parent folders. Throws std::runtime_error (with the
+/// path and the system's reason) if the disk refuses.
+void write_file_atomic(const std::filesystem::path& path, std::span<const std::uint8_t> bytes);
+void write_text_atomic(const std::filesystem::path& path, std::string_view text);
+
+/// Reads a whole file. Throws InputError if it is missing or unreadable.
+[[nodiscard]] std::vector<std::uint8_t> read_file_bytes(const std::filesystem::path& path);
+[[nodiscard]] std::string read_file_text(const std::filesystem::path& path);
+
+}  // namespace zopp::io

@@ -1,0 +1,37 @@
+// SPDX-License-Identifier: MIT
+// Image files: 8-bit RGB or grey (camera images, semantic masks) and 16-bit grey (instance
+// masks: pixel = track id), through OpenCV's codecs.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "zopp/core/image.hpp"
+
+namespace zopp::io {
+
+/// A 16-bit single-channel image (pixel = track id, 0 = none).
+struct Image16 {
+    int width_px = 0;
+    int height_px = 0;
+    std::vector<std::uint16_t> pixels;
+};
+
+/// Reads a JPEG or PNG as 8-bit RGB (channels = 3) or, with grey = true, as one channel.
+/// Throws InputError if the file is missing or cannot be decoded.
+[[nodiscard]] core::Image8 read_image8(const std::filesystem::path& path, bool grey = false);
+
+/// Writes an 8-bit image as PNG (lossless) or JPEG (by the extension), atomically.
+void write_image8(const std::filesystem::path& path,
+                  const core::Image8& image,
+                  int jpeg_quality = 95);
+
+/// Encodes an 8-bit image to PNG bytes (deterministic for the same pixels).
+[[nodiscard]] std::vector<std::uint8_t> encode_png8(const core::Image8& image);
+
+/// Reads a 16-bit single-channel PNG. Throws InputError if the file is not one.
+[[nodiscard]] Image16 read_png16(const std::filesystem::path& path);
+void write_png16(const std::filesystem::path& path, const Image16& image);
+
+}  // namespace zopp::io

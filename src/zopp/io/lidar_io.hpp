@@ -1,0 +1,18 @@
+// SPDX-License-Identifier: MIT
+// LiDAR files of a sequence: float32 x, y, z, intensity per point, little-endian, vehicle frame.
+#pragma once
+
+#include <filesystem>
+
+#include "zopp/core/point_cloud.hpp"
+
+namespace zopp::io {
+
+/// Reads a LiDAR file. Throws InputError if its size is not a whole number of 16-byte records,
+/// if it holds no points, or if a point is not finite.
+[[nodiscard]] core::PointCloud read_lidar_file(const std::filesystem::path& path);
+
+/// Writes a LiDAR file atomically.
+void write_lidar_file(const std::filesystem::path& path, const core::PointCloud& cloud);
+
+}  // namespace zopp::io

@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: MIT
+// run.json (DESIGN.md section 4): the config used, versions, and per stage its status,
+// fingerprint, timing and counts. Rewritten atomically after every stage, so a killed run leaves
+// a record of exactly the stages that finished.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include <nlohmann/json.hpp>
+
+namespace zopp::pipeline {
+
+inline constexpr std::string_view kRunFormat = "zopp-run/1";
+
+struct StageRecord {
+    std::string fingerprint;  ///< of the sequence, the stage's config sections and its inputs
+    double seconds = 0.0;     ///< wall time of the stage's last real run
+    std::map<std::string, double> counts;
+};
+
+struct RunRecord {
+    std::string zopp_version;
+    std::string sequence_path;
+    std::string sequence_name;
+    std::string sequence_fingerprint;
+    nlohmann::json config;
+    int threads = 0;
+    std::map<std::string, StageRecord> stages;  ///< finished stages only
+};
+
+/// The record in run_dir, if run.json exists. Throws io::InputError if it exists but is invalid.
+[[nodiscard]] std::optional<RunRecord> read_run_record(const std::filesystem::path& run_dir);
+void write_run_record(const std::filesystem::path& run_dir, const RunRecord& record);
+
+}  // namespace zopp::pipeline

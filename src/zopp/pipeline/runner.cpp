@@ -1,0 +1,137 @@
+// SPDX-License-Identifier: MIT
+#include "zopp/pipeline/runner.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+#include "zopp/io/error.hpp"
+#include "zopp/pipeline/fingerprint.hpp"
+#include "zopp/pipeline/run_record.hpp"
+#include "zopp/version.hpp"
+
+namespace zopp::pipeline {
+namespace {
+
+std::size_t stage_index(std::span<const Stage* const> stages,
+                        const std::string& name,
+                        const char* flag) {
+    std::string names;
+    for (std::size_t i = 0; i < stages.size(); ++i) {
+        if (stages[i]->name() == name) return i;
+        names += (i ? ", " : "") + std::string(stages[i]->name());
+    }
+    throw std::invalid_argument(std::string(flag) + ": unknown stage '" + name +
+                                "' (stages: " + names + ")");
+}
+
+// Each stage's fingerprint chains the previous one, so a change upstream invalidates all below.
+std::vector<std::string> chain_fingerprints(std::span<const Stage* const> stages,
+                                            const nlohmann::json& config,
+                                            const std::string& sequence_fingerprint) {
+    std::vector<std::string> fingerprints;
+    std::string upstream = sequence_fingerprint;
+    for (const Stage* stage : stages) {
+        std::uint64_t hash = fnv1a64(upstream);
+        hash = fnv1a64(stage->name(), hash);
+        for (const std::string& section : stage->config_sections()) {
+            hash = fnv1a64(section, hash);
+            hash = fnv1a64(config.contains(section) ? config[section].dump() : "null", hash);
+        }
+        upstream = hex64(hash);
+        fingerprints.push_back(upstream);
+    }
+    return fingerprints;
+}
+
+bool outputs_exist(const Stage& stage,
+                   const core::SequenceInfo& info,
+                   const std::filesystem::path& run_dir) {
+    for (const std::filesystem::path& output : stage.outputs(info)) {
+        if (!std::filesystem::exists(run_dir / output)) return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+RunReport run_pipeline(std::span<const Stage* const> stages,
+                       const RunOptions& options,
+                       const std::function<void(const StageOutcome&)>& on_stage) {
+    const auto run_start = std::chrono::steady_clock::now();
+    if (stages.empty()) throw std::invalid_argument("no stages to run");
+    const std::size_t first_forced =
+        options.from ? stage_index(stages, *options.from, "--from") : stages.size();
+    const std::size_t last =
+        options.until ? stage_index(stages, *options.until, "--until") : stages.size() - 1;
+    if (options.from && first_forced > last) {
+        throw std::invalid_argument("--from " + *options.from + " comes after --until " +
+                                    *options.until);
+    }
+
+    const io::SequenceReader sequence(options.sequence);
+    RunRecord record;
+    record.zopp_version = kVersion;
+    record.sequence_path = std::filesystem::absolute(options.sequence).lexically_normal().string();
+    record.sequence_name = sequence.info().name;
+    record.sequence_fingerprint = sequence_fingerprint(options.sequence);
+    record.config = options.config;
+    record.threads = options.threads;
+
+    const std::optional<RunRecord> previous = read_run_record(options.out);
+    if (previous && previous->sequence_fingerprint != record.sequence_fingerprint) {
+        throw io::InputError(options.out / "run.json",
+                             "this run folder belongs to another sequence ('" +
+                                 previous->sequence_name + "' at " + previous->sequence_path +
+                                 "): choose a new --out");
+    }
+    const std::vector<std::string> fingerprints =
+        chain_fingerprints(stages, options.config, record.sequence_fingerprint);
+    // Keep the records (and so the outputs) of every stage whose inputs are unchanged.
+    if (previous) {
+        for (std::size_t i = 0; i < stages.size(); ++i) {
+            const auto it = previous->stages.find(std::string(stages[i]->name()));
+            if (it != previous->stages.end() && it->second.fingerprint == fingerprints[i]) {
+                record.stages.insert(*it);
+            }
+        }
+    }
+
+    RunReport report;
+    for (std::size_t i = 0; i <= last; ++i) {
+        const Stage& stage = *stages[i];
+        const std::string name(stage.name());
+        StageOutcome outcome;
+        outcome.name = name;
+        const auto done = record.stages.find(name);
+        const bool reusable =
+            done != record.stages.end() && outputs_exist(stage, sequence.info(), options.out);
+        if (i < first_forced && reusable) {
+            outcome.reused = true;
+            outcome.counts = done->second.counts;
+        } else {
+            if (i < first_forced && options.from) {
+                throw io::InputError(options.out, "stage '" + name + "' before --from " +
+                                                      *options.from +
+                                                      " has no valid outputs: run without --from");
+            }
+            record.stages.erase(name);
+            write_run_record(options.out, record);  // the stage is not done until it says so
+            StageContext context{sequence, options.out, options.config, options.show_progress, {}};
+            const auto start = std::chrono::steady_clock::now();
+            stage.run(context);
+            outcome.seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            outcome.counts = context.counts;
+            record.stages[name] = {fingerprints[i], outcome.seconds, outcome.counts};
+            write_run_record(options.out, record);
+        }
+        if (on_stage) on_stage(outcome);
+        report.stages.push_back(std::move(outcome));
+    }
+    write_run_record(options.out, record);
+    report.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count();
+    return report;
+}
+
+}  // namespace zopp::pipeline

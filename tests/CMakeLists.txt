@@ -1,0 +1,40 @@
+include(GoogleTest)
+
+# Tests read the real samples from ../shared/data beside the checkout, when it is there.
+get_filename_component(ZOPP_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+
+add_library(zopp_test_support STATIC support/test_sequence.cpp support/temp_dir.cpp)
+target_link_libraries(zopp_test_support PUBLIC zopp::io GTest::gtest)
+target_include_directories(zopp_test_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+zopp_target_options(zopp_test_support)
+
+# zopp_add_test(NAME SOURCES... DEPS...): one gtest binary, its tests discovered when ctest runs.
+function(zopp_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} zopp_test_support GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE ZOPP_SHARED_DATA="${ZOPP_SHARED_DATA}"
+                                             ZOPP_EXE="$<TARGET_FILE:zopp>")
+  zopp_target_options(${name})
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit)
+endfunction()
+
+zopp_add_test(core_tests
+  SOURCES core/se3_test.cpp core/camera_test.cpp core/box_test.cpp core/taxonomy_test.cpp
+          core/occupancy_grid_test.cpp core/point_cloud_test.cpp
+  DEPS zopp::core)
+zopp_add_test(io_tests
+  SOURCES io/sequence_io_test.cpp io/npz_test.cpp io/labels_io_test.cpp io/image_io_test.cpp
+          io/json_fields_test.cpp
+  DEPS zopp::io)
+zopp_add_test(pipeline_tests
+  SOURCES pipeline/config_test.cpp pipeline/runner_test.cpp pipeline/progress_test.cpp
+  DEPS zopp::pipeline)
+zopp_add_test(cli_tests
+  SOURCES apps/cli_test.cpp
+  DEPS zopp::io)
+add_dependencies(cli_tests zopp)
+
+add_test(NAME layers_are_one_way COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.sh"
+                                          "${PROJECT_SOURCE_DIR}")
+set_tests_properties(layers_are_one_way PROPERTIES LABELS unit)

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# The layering rules of DESIGN.md section 2, checked on every test run:
+#  - core is pure: no I/O, logging or format libraries;
+#  - dependencies point downward: core includes no other zopp layer, io no pipeline.
+set -u
+root="$1"
+status=0
+check() {  # check DIR REGEX MESSAGE
+  local hits
+  hits=$(grep -rnE "$2" "$root/src/zopp/$1" --include='*.hpp' --include='*.cpp' || true)
+  if [[ -n "$hits" ]]; then
+    echo "layer violation in src/zopp/$1: $3"
+    echo "$hits"
+    status=1
+  fi
+}
+check core '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|opencv2|yaml-cpp|tbb)' \
+  "core must not do I/O, logging or parsing"
+check core '#include "zopp/(io|pipeline|synth|vision|associate|lift|boxes|completion|occupancy|eval|render)/' \
+  "core must not depend on higher layers"
+check io '#include "zopp/(pipeline)/' "io must not depend on the pipeline"
+if [[ $status -eq 0 ]]; then echo "layers ok"; fi
+exit $status

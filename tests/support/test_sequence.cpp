@@ -1,0 +1,77 @@
+// SPDX-License-Identifier: MIT
+#include "support/test_sequence.hpp"
+
+#include <cmath>
+
+#include "zopp/io/sequence_io.hpp"
+
+namespace zopp::test {
+
+core::SequenceInfo test_sequence_info(std::size_t frame_count) {
+    core::SequenceInfo info;
+    info.name = "test_drive";
+    info.frame_count = frame_count;
+    info.frame_rate_hz = 10.0;
+    info.lidars.push_back({"TOP", core::SE3(Eigen::Matrix3d::Identity(), {1.5, 0.0, 2.1})});
+    // Vehicle (x fwd, y left, z up) -> camera (x right, y down, z fwd).
+    Eigen::Matrix3d R_vehicle_camera;
+    R_vehicle_camera << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+    const core::Distortion radtan{
+        core::DistortionModel::kRadialTangential, -0.05, 0.01, 0.001, -0.0005, 0.0};
+    info.cameras.push_back({"FRONT", core::PinholeCamera(64, 48, {50.0, 50.0, 32.0, 24.0}),
+                            core::SE3(R_vehicle_camera, {1.6, 0.0, 1.6})});
+    info.cameras.push_back({"FRONT_LEFT",
+                            core::PinholeCamera(64, 48, {52.5, 51.25, 31.5, 23.75}, radtan),
+                            core::SE3::from_yaw(0.7, {1.5, 0.2, 1.6}) *
+                                core::SE3(R_vehicle_camera, Eigen::Vector3d::Zero())});
+    return info;
+}
+
+std::vector<core::FramePose> test_poses(std::size_t frame_count) {
+    std::vector<core::FramePose> poses;
+    for (std::size_t i = 0; i < frame_count; ++i) {
+        const double t = 0.1 * static_cast<double>(i);
+        poses.push_back({i, 1000.0 + t, core::SE3::from_yaw(0.01 * t, {8.0 * t, 0.1 * t, 0.0})});
+    }
+    return poses;
+}
+
+core::Frame test_frame(const core::SequenceInfo& info, std::size_t index) {
+    core::Frame frame;
+    frame.pose = test_poses(index + 1).back();
+    for (std::size_t l = 0; l < info.lidars.size(); ++l) {
+        core::PointCloud cloud;
+        for (int i = 0; i < 100 + static_cast<int>(index); ++i) {
+            const float angle = 0.0628F * static_cast<float>(i);
+            cloud.points.push_back({10.0F * std::cos(angle), 10.0F * std::sin(angle),
+                                    -1.5F + 0.01F * static_cast<float>(i),
+                                    static_cast<float>(i % 7)});
+        }
+        frame.lidar.push_back(std::move(cloud));
+    }
+    for (const core::CameraSensor& camera : info.cameras) {
+        core::Image8 image;
+        image.width_px = camera.model.width_px();
+        image.height_px = camera.model.height_px();
+        image.channels = 3;
+        for (int v = 0; v < image.height_px; ++v) {
+            for (int u = 0; u < image.width_px; ++u) {
+                image.pixels.push_back(static_cast<std::uint8_t>(u * 4));
+                image.pixels.push_back(static_cast<std::uint8_t>(v * 5));
+                image.pixels.push_back(static_cast<std::uint8_t>(index * 40 + 10));
+            }
+        }
+        frame.images.push_back(std::move(image));
+    }
+    return frame;
+}
+
+void write_test_sequence(const std::filesystem::path& folder, std::size_t frame_count) {
+    const core::SequenceInfo info = test_sequence_info(frame_count);
+    io::write_sequence_info(folder, info);
+    io::write_poses(folder, test_poses(frame_count));
+    for (std::size_t i = 0; i < frame_count; ++i)
+        io::write_frame(folder, info, test_frame(info, i));
+}
+
+}  // namespace zopp::test
