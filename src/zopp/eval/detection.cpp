@@ -1,0 +1,141 @@
+// SPDX-License-Identifier: MIT
+#include "zopp/eval/detection.hpp"
+
+#include "zopp/eval/average_precision.hpp"
+#include "zopp/eval/iou.hpp"
+#include "zopp/eval/overlap_graph.hpp"
+
+namespace zopp::eval {
+namespace {
+
+// Counts at one score cut-off, for one shard (or all shards).
+struct Counts {
+    double tp = 0.0;
+    double fp = 0.0;
+    double heading_sum = 0.0;  // sum of heading accuracies of the true positives
+    double matched_l1 = 0.0;   // true positives whose ground truth is L1
+    double num_gt_l1 = 0.0;
+    double num_gt_l2 = 0.0;
+};
+
+// All shards: index 0 = every box, 1..3 = range shards.
+using ShardCounts = std::array<Counts, 4>;
+
+LevelMetrics finish(const std::vector<Counts>& by_cutoff, int level, double recall_delta) {
+    std::vector<double> precisions;
+    std::vector<double> heading_precisions;
+    std::vector<double> recalls;
+    for (const Counts& c : by_cutoff) {
+        // L1 counts every matched prediction as a true positive but only L1 misses as misses.
+        const double fn = level == 0 ? c.num_gt_l1 - c.matched_l1 : c.num_gt_l2 - c.tp;
+        const double recall = c.tp + fn > 0.0 ? c.tp / (c.tp + fn) : 0.0;
+        double precision = c.tp + c.fp > 0.0 ? c.tp / (c.tp + c.fp) : 0.0;
+        double heading_precision = c.tp + c.fp > 0.0 ? c.heading_sum / (c.tp + c.fp) : 0.0;
+        if (recall == 0.0) precision = heading_precision = 1.0;  // Waymo's convention
+        precisions.push_back(precision);
+        heading_precisions.push_back(heading_precision);
+        recalls.push_back(recall);
+    }
+    LevelMetrics metrics;
+    metrics.num_gt = static_cast<std::size_t>(level == 0 ? by_cutoff.front().num_gt_l1
+                                                         : by_cutoff.front().num_gt_l2);
+    if (metrics.num_gt == 0) return metrics;
+    metrics.ap = waymo_average_precision(precisions, recalls, recall_delta);
+    metrics.aph = waymo_average_precision(heading_precisions, recalls, recall_delta);
+    metrics.recall = recalls.front();
+    return metrics;
+}
+
+}  // namespace
+
+std::size_t range_shard(const Eigen::Vector3d& center) {
+    const double range_m = center.norm();  // Waymo: 3D distance, not BEV
+    return range_m < kRangeShardStarts_m[1] ? 0 : range_m < kRangeShardStarts_m[2] ? 1 : 2;
+}
+
+DetectionMetrics evaluate_detection(const std::vector<FrameBoxes>& frames,
+                                    const DetectionConfig& config) {
+    const auto num_cutoffs = static_cast<std::size_t>(config.num_score_cutoffs);
+    std::vector<ShardCounts> counts(num_cutoffs);
+    auto cutoff = [&](std::size_t i) {
+        return num_cutoffs == 1 ? 0.0
+                                : static_cast<double>(i) / static_cast<double>(num_cutoffs - 1);
+    };
+    for (const FrameBoxes& frame : frames) {
+        const OverlapGraph graph = build_overlap_graph(frame, config.iou_threshold, iou_3d);
+        std::vector<std::size_t> gt_shard(frame.gt.size());
+        for (std::size_t g = 0; g < frame.gt.size(); ++g) {
+            gt_shard[g] = 1 + range_shard(frame.gt[g].box.center);
+            for (const std::size_t s : {std::size_t{0}, gt_shard[g]}) {
+                for (ShardCounts& c : counts) {
+                    c[s].num_gt_l2 += 1.0;
+                    if (frame.gt[g].difficulty <= 1) c[s].num_gt_l1 += 1.0;
+                }
+            }
+        }
+        // Every prediction at or above a cut-off starts as a false positive in its own shard;
+        // a match turns it into a true positive in its ground truth's shard.
+        for (const EvalBox& pred : frame.pred) {
+            const std::size_t shard = 1 + range_shard(pred.box.center);
+            for (std::size_t i = 0; i < num_cutoffs && pred.score >= cutoff(i); ++i) {
+                counts[i][0].fp += 1.0;
+                counts[i][shard].fp += 1.0;
+            }
+        }
+        // Within a component, the predictions at a cut-off are its k best by score; match each
+        // distinct k once and credit every cut-off that selects it.
+        for (const OverlapComponent& component : graph.components) {
+            const std::vector<char> all_gt(component.gts.size(), 1);
+            std::vector<char> include(component.preds.size(), 0);
+            for (std::size_t k = 1; k <= component.preds.size(); ++k) {
+                include[k - 1] = 1;
+                const double score_k = frame.pred[component.preds[k - 1]].score;
+                const double score_next =
+                    k < component.preds.size() ? frame.pred[component.preds[k]].score : -1.0;
+                if (score_next == score_k) continue;  // ties enter together
+                // The cut-offs c with score_next < c <= score_k select exactly these k.
+                std::size_t first = 0;
+                while (first < num_cutoffs && !(cutoff(first) > score_next))
+                    ++first;
+                std::size_t last = first;
+                while (last < num_cutoffs && cutoff(last) <= score_k)
+                    ++last;
+                if (first == last) continue;
+                const std::vector<Match> matches = match_component(component, include, all_gt);
+                for (std::size_t i = first; i < last; ++i) {
+                    for (const Match& m : matches) {
+                        const EvalBox& pred = frame.pred[m.pred];
+                        const EvalBox& gt = frame.gt[m.gt];
+                        const double ha =
+                            heading_accuracy(pred.box.heading_rad, gt.box.heading_rad);
+                        const std::size_t pred_shard = 1 + range_shard(pred.box.center);
+                        counts[i][0].fp -= 1.0;
+                        counts[i][pred_shard].fp -= 1.0;
+                        for (const std::size_t s : {std::size_t{0}, gt_shard[m.gt]}) {
+                            counts[i][s].tp += 1.0;
+                            counts[i][s].heading_sum += ha;
+                            if (gt.difficulty <= 1) counts[i][s].matched_l1 += 1.0;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    DetectionMetrics metrics;
+    for (std::size_t s = 0; s < 4; ++s) {
+        std::vector<Counts> by_cutoff(num_cutoffs);
+        for (std::size_t i = 0; i < num_cutoffs; ++i)
+            by_cutoff[i] = counts[i][s];
+        for (int level = 0; level < 2; ++level) {
+            const LevelMetrics m = finish(by_cutoff, level, config.recall_delta);
+            if (s == 0) {
+                metrics.level[static_cast<std::size_t>(level)] = m;
+            } else {
+                metrics.range[s - 1][static_cast<std::size_t>(level)] = m;
+            }
+        }
+    }
+    return metrics;
+}
+
+}  // namespace zopp::eval

@@ -1,0 +1,60 @@
+// SPDX-License-Identifier: MIT
+// Waymo-style 3D detection metrics for one detection group (waymo-open-dataset
+// metrics/detection_metrics.cc): Hungarian matching on 3D IoU at the group's threshold, redone
+// at 101 score cut-offs, AP and APH with Waymo's interpolation, for difficulty levels L1 and L2
+// and for the range shards [0, 30), [30, 50), [50, inf) m (3D centre distance).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "zopp/core/box.hpp"
+
+namespace zopp::eval {
+
+/// A box to evaluate, in its frame's vehicle frame.
+struct EvalBox {
+    core::Box3 box;
+    double score = 1.0;           ///< predictions; ground truth is 1
+    std::uint8_t difficulty = 1;  ///< ground truth: 1 (L1) or 2 (L2)
+    std::uint32_t track_id = 0;   ///< for tracking metrics
+};
+
+/// The ground truth and predictions of one group in one frame. Ground truth with no LiDAR point
+/// is left out by the caller (Waymo drops it).
+struct FrameBoxes {
+    std::vector<EvalBox> gt;
+    std::vector<EvalBox> pred;
+};
+
+struct DetectionConfig {
+    double iou_threshold = 0.7;   ///< vehicle 0.7, others 0.5 (Waymo's official values)
+    int num_score_cutoffs = 101;  ///< 0.00, 0.01, ..., 1.00
+    double recall_delta = 0.05;   ///< Waymo's desired_recall_delta
+};
+
+struct LevelMetrics {
+    double ap = 0.0;
+    double aph = 0.0;
+    double recall = 0.0;  ///< at the lowest score cut-off (all predictions)
+    std::size_t num_gt = 0;
+};
+
+inline constexpr std::array<double, 3> kRangeShardStarts_m{0.0, 30.0, 50.0};
+
+struct DetectionMetrics {
+    std::array<LevelMetrics, 2> level;                 ///< [L1, L2]
+    std::array<std::array<LevelMetrics, 2>, 3> range;  ///< [shard][level]
+};
+
+/// Per frame the IoU matrix is computed once; matching is split into the connected components
+/// of the overlap graph (pairs at or above the threshold), and each component is matched once
+/// per distinct prediction subset instead of once per cut-off: same result, far less work.
+[[nodiscard]] DetectionMetrics evaluate_detection(const std::vector<FrameBoxes>& frames,
+                                                  const DetectionConfig& config);
+
+/// The range shard of a box centre (0, 1 or 2).
+[[nodiscard]] std::size_t range_shard(const Eigen::Vector3d& center);
+
+}  // namespace zopp::eval
