@@ -31,7 +31,7 @@ zopp_add_test(pipeline_tests
   SOURCES pipeline/config_test.cpp pipeline/runner_test.cpp pipeline/progress_test.cpp
   DEPS zopp::pipeline)
 zopp_add_test(cli_tests
-  SOURCES apps/cli_test.cpp
+  SOURCES apps/cli_test.cpp apps/eval_cli_test.cpp
   DEPS zopp::io)
 add_dependencies(cli_tests zopp)
 

@@ -14,4 +14,7 @@ using CommandRunner = std::function<int()>;
 /// zopp info SEQUENCE: validate a sequence folder and summarise it.
 CommandRunner add_info_command(CLI::App& app);
 
+/// zopp eval --gt SEQUENCE --pred RUN: the paper's metrics.
+CommandRunner add_eval_command(CLI::App& app);
+
 }  // namespace zopp::cli

@@ -75,3 +75,57 @@ void write_test_sequence(const std::filesystem::path& folder, std::size_t frame_
 }
 
 }  // namespace zopp::test
+
+#include "zopp/io/boxes_io.hpp"
+#include "zopp/io/occupancy_io.hpp"
+#include "zopp/io/points_io.hpp"
+
+namespace zopp::test {
+
+void write_test_ground_truth(const std::filesystem::path& folder, std::size_t frame_count) {
+    const core::SequenceInfo info = test_sequence_info(frame_count);
+    core::Track car{1, core::ClassId::kCar, core::MotionState::kDynamic, {}};
+    core::Track person{2, core::ClassId::kPedestrian, core::MotionState::kStatic, {}};
+    for (std::size_t f = 0; f < frame_count; ++f) {
+        const double x = 12.0 + 0.8 * static_cast<double>(f);
+        car.boxes.push_back({f, {{x, -2.0, 0.8}, {4.5, 1.9, 1.6}, 0.05}, 1.0, 120, 0});
+        person.boxes.push_back({f, {{6.0, 5.0, 0.9}, {0.7, 0.7, 1.8}, 1.2}, 1.0, 30, 0});
+    }
+    io::write_boxes(folder / "gt" / "boxes.json", {car, person});
+    for (std::size_t f = 0; f < frame_count; ++f) {
+        const core::Frame frame = test_frame(info, f);
+        std::vector<core::PointLabel> labels;
+        for (const core::PointCloud& cloud : frame.lidar) {
+            for (const core::PointXYZI& p : cloud.points) {
+                if (p.x > 0.0F && p.y < 0.0F) {
+                    labels.push_back({static_cast<std::uint16_t>(core::ClassId::kCar), 0, 1});
+                } else if (p.z < -1.0F) {
+                    labels.push_back({static_cast<std::uint16_t>(core::ClassId::kRoad), 0, 0});
+                } else {
+                    labels.push_back({static_cast<std::uint16_t>(core::ClassId::kBuilding), 0, 0});
+                }
+            }
+        }
+        io::write_point_labels(folder / "gt" / "points" / (io::frame_stem(f) + ".bin"), labels);
+        core::OccupancyGrid grid = core::OccupancyGrid::empty(core::GridSpec{});
+        for (std::size_t ix = 100; ix < 130; ++ix) {
+            for (std::size_t iy = 90; iy < 110; ++iy) {
+                for (std::size_t iz = 0; iz < grid.dims[2]; ++iz)
+                    grid.mask_camera[grid.index(ix, iy, iz)] = 1;
+                grid.semantics[grid.index(ix, iy, 2)] =
+                    static_cast<std::uint8_t>(core::ClassId::kRoad);
+            }
+        }
+        for (std::size_t ix = 130 + f; ix < 140 + f; ++ix) {
+            for (std::size_t iz = 3; iz < 7; ++iz) {
+                const std::size_t i = grid.index(ix, 95, iz);
+                grid.semantics[i] = static_cast<std::uint8_t>(core::ClassId::kCar);
+                grid.mask_camera[i] = 1;
+                grid.flow[2 * i] = 8.0F;
+            }
+        }
+        io::write_occupancy(folder / "gt" / "occupancy" / (io::frame_stem(f) + ".npz"), grid);
+    }
+}
+
+}  // namespace zopp::test

@@ -44,7 +44,7 @@ double waymo_average_precision(const std::vector<double>& precisions,
     for (std::size_t i = 1; i < curve.size(); ++i) {
         ap += 0.5 * (curve[i - 1].second + curve[i].second) * (curve[i - 1].first - curve[i].first);
     }
-    return ap;
+    return std::clamp(ap, 0.0, 1.0);  // the sum of many trapezoids can overshoot 1 by an ulp
 }
 
 double interp_right_zero(double x, const std::vector<double>& xp, const std::vector<double>& fp) {
@@ -75,7 +75,7 @@ double nuscenes_average_precision(const std::vector<double>& precision,
         sum += std::max(0.0, p - min_precision);
         ++count;
     }
-    return count == 0 ? 0.0 : sum / count / (1.0 - min_precision);
+    return count == 0 ? 0.0 : std::clamp(sum / count / (1.0 - min_precision), 0.0, 1.0);
 }
 
 }  // namespace zopp::eval

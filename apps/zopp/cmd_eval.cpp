@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: MIT
+// zopp eval: the paper's metrics of a run against a sequence's ground truth.
+#include <set>
+#include <sstream>
+
+#include <fmt/core.h>
+
+#include "cli_errors.hpp"
+#include "commands.hpp"
+#include "zopp/io/json_fields.hpp"
+#include "zopp/pipeline/evaluate.hpp"
+#include "zopp/pipeline/progress.hpp"
+
+namespace zopp::cli {
+namespace {
+
+struct EvalArguments {
+    std::filesystem::path gt;
+    std::filesystem::path pred;
+    std::string tasks;
+    std::filesystem::path json;
+};
+
+std::set<std::string> split_tasks(const std::string& text) {
+    std::set<std::string> tasks;
+    std::stringstream stream(text);
+    std::string task;
+    while (std::getline(stream, task, ',')) {
+        if (!task.empty()) tasks.insert(task);
+    }
+    return tasks;
+}
+
+int run_eval(const EvalArguments& args) {
+    pipeline::EvalOptions options;
+    options.gt_sequence = args.gt;
+    options.pred_run = args.pred;
+    options.tasks = split_tasks(args.tasks);
+    options.show_progress = pipeline::ProgressBar::stderr_is_terminal();
+    const nlohmann::json metrics = pipeline::evaluate_run(options);
+    fmt::print("{}", pipeline::format_metrics_tables(metrics));
+    if (!args.json.empty()) {
+        io::write_json_atomic(args.json, metrics);
+        fmt::print("metrics written to {}\n", args.json.string());
+    }
+    return kExitOk;
+}
+
+}  // namespace
+
+CommandRunner add_eval_command(CLI::App& app) {
+    CLI::App* command = app.add_subcommand("eval", "Score a run against a sequence's ground truth");
+    command->footer(
+        "Tasks (default: every task whose ground truth exists in SEQUENCE/gt):\n"
+        "  det    3D detection per group (vehicle, pedestrian, cyclist, sign, ...).\n"
+        "         iou: Waymo's definition: 3D IoU of upright boxes, Hungarian matching at\n"
+        "         0.7 (vehicle) / 0.5 (others), 101 score cut-offs, AP and APH (heading-weighted,\n"
+        "         1 - |dheading|/pi) with Waymo's interpolation, L1 (> 5 points) and L2 (all with\n"
+        "         points), recall with all predictions; range: the same per 3D distance shard\n"
+        "         0-30, 30-50, 50+ m. distance: nuScenes' definition: greedy by score, BEV centre\n"
+        "         distance below 0.5, 1, 2, 4 m, calc_ap (101 recall points, min recall and\n"
+        "         precision 0.1), recall, and their mean.\n"
+        "  track  MOTA (Waymo matching, best score cut-off), MOTP (mean IoU of matches, 1 is\n"
+        "         perfect), id switches, HOTA (on 3D IoU, mean over alpha 0.05..0.95).\n"
+        "  seg    per-point IoU per class and mIoU (classes present); seg_camera: only points\n"
+        "         that some camera sees (the paper's dagger setting).\n"
+        "  occ    Occ3D mIoU over the camera mask (one confusion matrix over all frames, free\n"
+        "         not averaged), per-class IoU, flow end-point error (m/s) on moving voxels.\n"
+        "Definitions and references: docs/metrics.md. Every number goes to --json as\n"
+        "zopp-metrics/1 (fractions in [0, 1], counts, errors in m/s).\n\n"
+        "Example: zopp eval --gt data/drive --pred runs/drive --json runs/drive/metrics.json");
+    auto args = std::make_shared<EvalArguments>();
+    command->add_option("--gt", args->gt, "the sequence folder whose gt/ is the truth")->required();
+    command
+        ->add_option("--pred", args->pred,
+                     "the run folder to score (SEQUENCE/gt scores the truth itself)")
+        ->required();
+    command->add_option("--tasks", args->tasks, "comma-separated subset of det,track,seg,occ");
+    command->add_option("--json", args->json, "write every number here (zopp-metrics/1)");
+    return [args] { return run_eval(*args); };
+}
+
+}  // namespace zopp::cli

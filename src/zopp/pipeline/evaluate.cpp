@@ -1,0 +1,401 @@
+// SPDX-License-Identifier: MIT
+#include "zopp/pipeline/evaluate.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <optional>
+
+#include <tbb/parallel_for.h>
+
+#include "zopp/core/taxonomy.hpp"
+#include "zopp/eval/distance_detection.hpp"
+#include "zopp/eval/occupancy_metrics.hpp"
+#include "zopp/eval/segmentation.hpp"
+#include "zopp/eval/tracking.hpp"
+#include "zopp/io/boxes_io.hpp"
+#include "zopp/io/error.hpp"
+#include "zopp/io/json_fields.hpp"
+#include "zopp/io/lidar_io.hpp"
+#include "zopp/io/occupancy_io.hpp"
+#include "zopp/io/points_io.hpp"
+#include "zopp/io/sequence_io.hpp"
+#include "zopp/pipeline/fingerprint.hpp"
+#include "zopp/pipeline/progress.hpp"
+#include "zopp/pipeline/run_record.hpp"
+
+namespace zopp::pipeline {
+namespace {
+
+using Json = nlohmann::json;
+constexpr std::uint32_t kLevel2MaxPoints = 5;  // Waymo kDetectionLevel2NumPointsThreshold
+
+// Waymo's official IoU thresholds: vehicle 0.7, every other group 0.5.
+double group_iou_threshold(const std::string& group) {
+    return group == "vehicle" ? 0.7 : 0.5;
+}
+
+// Boxes of each detection group, per frame. Ground truth without LiDAR points is dropped and
+// gets its Waymo difficulty where none is given.
+using GroupFrames = std::map<std::string, std::vector<eval::FrameBoxes>>;
+
+void add_tracks(const std::vector<core::Track>& tracks,
+                std::size_t frame_count,
+                bool is_gt,
+                GroupFrames& groups) {
+    for (const core::Track& track : tracks) {
+        const std::string group(core::detection_group(track.class_id));
+        auto [it, inserted] = groups.try_emplace(group);
+        if (inserted) it->second.resize(frame_count);
+        for (const core::TrackBox& box : track.boxes) {
+            eval::EvalBox e{box.box, box.score, box.difficulty, track.id};
+            if (is_gt) {
+                if (box.num_points == 0) continue;
+                if (e.difficulty == 0) e.difficulty = box.num_points <= kLevel2MaxPoints ? 2 : 1;
+                e.score = 1.0;
+                it->second[box.frame].gt.push_back(e);
+            } else {
+                it->second[box.frame].pred.push_back(e);
+            }
+        }
+    }
+}
+
+// Undefined values (no ground truth at that level or in that shard) are null, not 0.
+Json level_json(const eval::LevelMetrics& m, bool with_recall) {
+    const auto value = [&](double v) { return m.num_gt == 0 ? Json(nullptr) : Json(v); };
+    Json j = {{"ap", value(m.ap)}, {"aph", value(m.aph)}};
+    if (with_recall) j["recall"] = value(m.recall);
+    return j;
+}
+
+Json evaluate_boxes(const std::filesystem::path& gt_file,
+                    const std::filesystem::path& pred_file,
+                    std::size_t frame_count,
+                    bool det,
+                    bool track) {
+    GroupFrames groups;
+    add_tracks(io::read_boxes(gt_file, frame_count), frame_count, true, groups);
+    // Predictions of a group without ground truth are not scored (its AP is undefined).
+    GroupFrames pred_groups;
+    add_tracks(io::read_boxes(pred_file, frame_count), frame_count, false, pred_groups);
+    std::vector<std::string> names;
+    for (auto& [group, frames] : groups) {
+        std::size_t num_gt = 0;
+        for (const auto& f : frames)
+            num_gt += f.gt.size();
+        if (num_gt == 0) continue;
+        names.push_back(group);
+        const auto pred = pred_groups.find(group);
+        if (pred == pred_groups.end()) continue;
+        for (std::size_t i = 0; i < frame_count; ++i)
+            frames[i].pred = pred->second[i].pred;
+    }
+    std::vector<Json> det_json(names.size());
+    std::vector<Json> track_json(names.size());
+    tbb::parallel_for(std::size_t{0}, names.size(), [&](std::size_t g) {
+        const std::vector<eval::FrameBoxes>& frames = groups.at(names[g]);
+        const double threshold = group_iou_threshold(names[g]);
+        if (det) {
+            const eval::DetectionMetrics m =
+                eval::evaluate_detection(frames, {threshold, 101, 0.05});
+            const eval::DistanceMetrics d = eval::evaluate_distance_detection(frames, {});
+            Json distance = Json::object();
+            for (std::size_t i = 0; i < d.thresholds_m.size(); ++i) {
+                distance[io::number_text(d.thresholds_m[i])] = {{"ap", d.ap[i]},
+                                                                {"recall", d.recall[i]}};
+            }
+            distance["mean"] = {{"ap", d.mean_ap}, {"recall", d.mean_recall}};
+            Json range = Json::object();
+            const char* shard_names[3] = {"0-30", "30-50", "50+"};
+            for (std::size_t s = 0; s < 3; ++s) {
+                range[shard_names[s]] = {{"l1", level_json(m.range[s][0], false)},
+                                         {"l2", level_json(m.range[s][1], false)},
+                                         {"num_gt", m.range[s][1].num_gt}};
+            }
+            det_json[g] = {
+                {"iou",
+                 {{"l1", level_json(m.level[0], true)}, {"l2", level_json(m.level[1], true)}}},
+                {"distance", distance},
+                {"range", range},
+                {"num_gt", {{"l1", m.level[0].num_gt}, {"l2", m.level[1].num_gt}}},
+                {"iou_threshold", threshold}};
+        }
+        if (track) {
+            const eval::TrackingMetrics t = eval::evaluate_tracking(frames, {threshold, 101});
+            track_json[g] = {{"mota", t.mota},
+                             {"motp", t.motp},
+                             {"id_switches", t.id_switches},
+                             {"hota", t.hota},
+                             {"deta", t.deta},
+                             {"assa", t.assa},
+                             {"misses", t.misses},
+                             {"false_positives", t.false_positives},
+                             {"num_gt", t.num_gt},
+                             {"score_cutoff", t.score_cutoff}};
+        }
+    });
+    Json out = Json::object();
+    for (std::size_t g = 0; g < names.size(); ++g) {
+        if (det) out["det"][names[g]] = det_json[g];
+        if (track) out["track"][names[g]] = track_json[g];
+    }
+    if (det && !out.contains("det")) out["det"] = Json::object();
+    if (track && !out.contains("track")) out["track"] = Json::object();
+    return out;
+}
+
+Json class_iou_json(const std::array<eval::ClassIoU, core::kNumClasses>& per_class,
+                    bool skip_free) {
+    Json iou = Json::object();
+    for (std::size_t c = skip_free ? 1 : 0; c < core::kNumClasses; ++c) {
+        if (!per_class[c].present) continue;
+        const std::string name =
+            c == 0 ? "free" : std::string(core::class_name(static_cast<core::ClassId>(c)));
+        iou[name] = per_class[c].iou;
+    }
+    return iou;
+}
+
+// Which points of a frame some camera sees (the paper's dagger setting).
+std::vector<std::uint8_t> points_in_view(const io::SequenceReader& sequence, std::size_t frame) {
+    std::vector<std::uint8_t> in_view;
+    const core::SequenceInfo& info = sequence.info();
+    std::vector<core::SE3> T_camera_vehicle;
+    for (const core::CameraSensor& camera : info.cameras)
+        T_camera_vehicle.push_back(camera.T_vehicle_camera.inverse());
+    for (std::size_t l = 0; l < info.lidars.size(); ++l) {
+        const core::PointCloud cloud = sequence.read_lidar(frame, l);
+        for (std::size_t i = 0; i < cloud.size(); ++i) {
+            const Eigen::Vector3f p = cloud.xyz(i);
+            std::uint8_t seen = 0;
+            for (std::size_t c = 0; c < info.cameras.size() && !seen; ++c) {
+                const auto pixel = info.cameras[c].model.project(T_camera_vehicle[c] * p);
+                seen = pixel && info.cameras[c].model.in_image(*pixel) ? 1 : 0;
+            }
+            in_view.push_back(seen);
+        }
+    }
+    return in_view;
+}
+
+Json evaluate_points(const io::SequenceReader& sequence,
+                     const std::filesystem::path& gt_dir,
+                     const std::filesystem::path& pred_dir,
+                     bool show_progress) {
+    const std::size_t n = sequence.frame_count();
+    std::vector<eval::ConfusionMatrix> all(n);
+    std::vector<eval::ConfusionMatrix> in_view(n);
+    std::vector<std::optional<io::InputError>> errors(n);
+    ProgressBar progress("eval seg", n, show_progress);
+    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t f) {
+        try {
+            std::size_t num_points = 0;
+            for (const core::LidarSensor& lidar : sequence.info().lidars) {
+                num_points +=
+                    std::filesystem::file_size(io::lidar_file(sequence.path(), f, lidar.name)) /
+                    sizeof(core::PointXYZI);
+            }
+            const std::string name = io::frame_stem(f) + ".bin";
+            const auto gt = io::read_point_labels(gt_dir / "points" / name, num_points);
+            const auto pred = io::read_point_labels(pred_dir / "points" / name, num_points);
+            eval::accumulate_segmentation(gt, pred, {}, all[f]);
+            if (!sequence.info().cameras.empty()) {
+                eval::accumulate_segmentation(gt, pred, points_in_view(sequence, f), in_view[f]);
+            }
+        } catch (const io::InputError& error) {
+            errors[f] = error;
+        } catch (const std::filesystem::filesystem_error& error) {
+            errors[f] = io::InputError(error.path1(), "cannot read: " + error.code().message());
+        }
+        progress.advance();
+    });
+    progress.finish();
+    eval::ConfusionMatrix total;
+    eval::ConfusionMatrix total_in_view;
+    for (std::size_t f = 0; f < n; ++f) {
+        if (errors[f]) throw *errors[f];  // the first bad frame, whatever the thread count
+        total.merge(all[f]);
+        total_in_view.merge(in_view[f]);
+    }
+    const eval::SegmentationMetrics m = eval::segmentation_metrics(total);
+    Json out = {{"seg",
+                 {{"miou", m.miou},
+                  {"iou", class_iou_json(m.per_class, true)},
+                  {"num_points", m.num_points}}}};
+    if (!sequence.info().cameras.empty()) {
+        const eval::SegmentationMetrics v = eval::segmentation_metrics(total_in_view);
+        out["seg_camera"] = {{"miou", v.miou},
+                             {"iou", class_iou_json(v.per_class, true)},
+                             {"num_points", v.num_points}};
+    }
+    return out;
+}
+
+Json evaluate_occupancy(std::size_t n,
+                        const std::filesystem::path& gt_dir,
+                        const std::filesystem::path& pred_dir,
+                        bool show_progress) {
+    std::vector<eval::OccupancyAccumulator> per_frame(n);
+    std::vector<std::optional<io::InputError>> errors(n);
+    ProgressBar progress("eval occ", n, show_progress);
+    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t f) {
+        try {
+            const std::string name = io::frame_stem(f) + ".npz";
+            const core::OccupancyGrid gt = io::read_occupancy(gt_dir / "occupancy" / name);
+            const core::OccupancyGrid pred = io::read_occupancy(pred_dir / "occupancy" / name);
+            if (gt.dims != pred.dims) {
+                throw io::InputError(
+                    pred_dir / "occupancy" / name,
+                    "grid is " + std::to_string(pred.dims[0]) + "x" + std::to_string(pred.dims[1]) +
+                        "x" + std::to_string(pred.dims[2]) + ", the ground truth's is " +
+                        std::to_string(gt.dims[0]) + "x" + std::to_string(gt.dims[1]) + "x" +
+                        std::to_string(gt.dims[2]));
+            }
+            eval::accumulate_occupancy(gt, pred, per_frame[f]);
+        } catch (const io::InputError& error) {
+            errors[f] = error;
+        }
+        progress.advance();
+    });
+    progress.finish();
+    eval::OccupancyAccumulator total;
+    for (std::size_t f = 0; f < n; ++f) {
+        if (errors[f]) throw *errors[f];
+        total.confusion.merge(per_frame[f].confusion);
+        for (std::size_t c = 0; c < core::kNumClasses; ++c)
+            total.unknown_misses[c] += per_frame[f].unknown_misses[c];
+        total.flow_error_sum += per_frame[f].flow_error_sum;  // frame order: reproducible sum
+        total.flow_voxels += per_frame[f].flow_voxels;
+    }
+    const eval::OccupancyMetrics m = eval::occupancy_metrics(total);
+    return {{"occ",
+             {{"miou", m.miou},
+              {"iou", class_iou_json(m.per_class, false)},
+              {"flow_epe", m.flow_epe},
+              {"flow_voxels", m.flow_voxels}}}};
+}
+
+}  // namespace
+
+Json evaluate_run(const EvalOptions& options) {
+    for (const std::string& task : options.tasks) {
+        if (!kEvalTasks.contains(task)) {
+            throw std::invalid_argument("--tasks: unknown task '" + task +
+                                        "' (tasks: det, track, seg, occ)");
+        }
+    }
+    const io::SequenceReader sequence(options.gt_sequence);
+    const std::filesystem::path gt_dir = options.gt_sequence / "gt";
+    if (!std::filesystem::is_directory(gt_dir)) {
+        throw io::InputError(gt_dir, "no ground truth: the sequence has no gt/ folder");
+    }
+    if (!std::filesystem::is_directory(options.pred_run)) {
+        throw io::InputError(options.pred_run, "not a folder (expected a run folder)");
+    }
+    // A run made from another sequence would be scored against the wrong truth.
+    if (const auto record = read_run_record(options.pred_run)) {
+        if (record->sequence_fingerprint != sequence_fingerprint(options.gt_sequence)) {
+            throw io::InputError(options.pred_run / "run.json",
+                                 "this run was made from another sequence ('" +
+                                     record->sequence_name + "' at " + record->sequence_path + ")");
+        }
+    }
+    std::set<std::string> tasks = options.tasks;
+    if (tasks.empty()) {
+        if (std::filesystem::exists(gt_dir / "boxes.json")) tasks.insert({"det", "track"});
+        if (std::filesystem::exists(gt_dir / "points")) tasks.insert("seg");
+        if (std::filesystem::exists(gt_dir / "occupancy")) tasks.insert("occ");
+        if (tasks.empty())
+            throw io::InputError(
+                gt_dir, "no ground truth to evaluate (no boxes.json, points/, occupancy/)");
+    }
+    Json metrics = {
+        {"format", kMetricsFormat},
+        {"frames", sequence.frame_count()},
+        {"conventions",
+         {{"det.iou",
+           "Waymo: Hungarian on 3D IoU (vehicle 0.7, others 0.5), 101 score cut-offs, "
+           "AP/APH with Waymo's interpolation (recall delta 0.05); L2 = all boxes with "
+           "points, L1 = boxes with more than 5 points"},
+          {"det.distance",
+           "nuScenes: greedy by score, BEV centre distance < threshold, calc_ap "
+           "(101 recall points, min_recall 0.1, min_precision 0.1), all boxes with points"},
+          {"det.range", "3D centre distance in the vehicle frame"},
+          {"track",
+           "CLEAR MOT with Waymo's matching (continuity + Hungarian on 3D IoU) at the "
+           "best-MOTA score cut-off; motp = mean IoU of matches; HOTA on 3D IoU"},
+          {"seg", "per-point IoU over classes present; seg_camera: points some camera sees"},
+          {"occ",
+           "Occ3D: camera-mask voxels, one confusion matrix, mean over occupied classes "
+           "present; flow_epe over moving occupied voxels (m/s)"}}}};
+    const std::size_t n = sequence.frame_count();
+    if (tasks.contains("det") || tasks.contains("track")) {
+        metrics.update(evaluate_boxes(gt_dir / "boxes.json", options.pred_run / "boxes.json", n,
+                                      tasks.contains("det"), tasks.contains("track")));
+    }
+    if (tasks.contains("seg"))
+        metrics.update(evaluate_points(sequence, gt_dir, options.pred_run, options.show_progress));
+    if (tasks.contains("occ"))
+        metrics.update(evaluate_occupancy(n, gt_dir, options.pred_run, options.show_progress));
+    return metrics;
+}
+
+std::string format_metrics_tables(const Json& metrics) {
+    std::string out;
+    char line[256];
+    // Undefined values (null) print as NaN, which printf shows as "nan".
+    auto pct = [](const Json& v) { return v.is_number() ? 100.0 * v.get<double>() : std::nan(""); };
+    if (metrics.contains("det")) {
+        out += "Detection (AP/APH in %, Waymo IoU criterion; distance AP nuScenes-style)\n";
+        std::snprintf(line, sizeof(line),
+                      "  %-14s %7s %7s %7s %7s %7s | %6s %6s %6s %6s %6s | %7s\n", "group", "L1 AP",
+                      "L1 APH", "L2 AP", "L2 APH", "recall", "d0.5", "d1", "d2", "d4", "mean",
+                      "n_gt");
+        out += line;
+        for (const auto& [group, m] : metrics["det"].items()) {
+            const Json& d = m["distance"];
+            std::snprintf(
+                line, sizeof(line),
+                "  %-14s %7.1f %7.1f %7.1f %7.1f %7.1f | %6.1f %6.1f %6.1f %6.1f %6.1f | %7s\n",
+                group.c_str(), pct(m["iou"]["l1"]["ap"]), pct(m["iou"]["l1"]["aph"]),
+                pct(m["iou"]["l2"]["ap"]), pct(m["iou"]["l2"]["aph"]),
+                pct(m["iou"]["l2"]["recall"]), pct(d["0.5"]["ap"]), pct(d["1"]["ap"]),
+                pct(d["2"]["ap"]), pct(d["4"]["ap"]), pct(d["mean"]["ap"]),
+                m["num_gt"]["l2"].dump().c_str());
+            out += line;
+        }
+    }
+    if (metrics.contains("track")) {
+        out += "Tracking (%)\n";
+        std::snprintf(line, sizeof(line), "  %-14s %7s %7s %7s %7s\n", "group", "MOTA", "MOTP",
+                      "HOTA", "IDsw");
+        out += line;
+        for (const auto& [group, m] : metrics["track"].items()) {
+            std::snprintf(line, sizeof(line), "  %-14s %7.1f %7.1f %7.1f %7s\n", group.c_str(),
+                          pct(m["mota"]), pct(m["motp"]), pct(m["hota"]),
+                          m["id_switches"].dump().c_str());
+            out += line;
+        }
+    }
+    for (const char* task : {"seg", "seg_camera", "occ"}) {
+        if (!metrics.contains(task)) continue;
+        const Json& m = metrics[task];
+        std::snprintf(line, sizeof(line), "%s: mIoU %.1f%%", task, pct(m["miou"]));
+        out += line;
+        if (m.contains("flow_epe")) {
+            std::snprintf(line, sizeof(line), ", flow EPE %.3f m/s over %s voxels",
+                          m["flow_epe"].get<double>(), m["flow_voxels"].dump().c_str());
+            out += line;
+        }
+        out += "\n ";
+        for (const auto& [name, value] : m["iou"].items()) {
+            std::snprintf(line, sizeof(line), " %s %.1f", name.c_str(), pct(value));
+            out += line;
+        }
+        out += "\n";
+    }
+    return out;
+}
+
+}  // namespace zopp::pipeline

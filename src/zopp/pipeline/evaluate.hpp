@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: MIT
+// zopp eval: loads a sequence's ground truth and a run's predictions, runs the metrics of
+// zopp::eval, and returns the zopp-metrics/1 document of DESIGN.md section 4.
+#pragma once
+
+#include <filesystem>
+#include <set>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace zopp::pipeline {
+
+inline constexpr std::string_view kMetricsFormat = "zopp-metrics/1";
+
+/// The tasks zopp eval knows, in report order.
+inline const std::set<std::string> kEvalTasks{"det", "track", "seg", "occ"};
+
+struct EvalOptions {
+    std::filesystem::path gt_sequence;  ///< a zopp-sequence/1 folder with gt/
+    std::filesystem::path pred_run;     ///< a run folder (or SEQUENCE/gt itself)
+    /// Empty: every task whose ground truth exists. Otherwise exactly these (each needs its
+    /// ground truth and predictions, or it is an error).
+    std::set<std::string> tasks;
+    bool show_progress = false;
+};
+
+/// Throws io::InputError naming the file for bad or missing input, std::invalid_argument for an
+/// unknown task name.
+[[nodiscard]] nlohmann::json evaluate_run(const EvalOptions& options);
+
+/// Readable tables of a metrics document, for the terminal.
+[[nodiscard]] std::string format_metrics_tables(const nlohmann::json& metrics);
+
+}  // namespace zopp::pipeline

@@ -1,0 +1,144 @@
+// SPDX-License-Identifier: MIT
+// zopp eval end to end: the truth scored against itself, an empty prediction, bad input.
+#include <sys/wait.h>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "support/temp_dir.hpp"
+#include "support/test_sequence.hpp"
+#include "zopp/io/atomic_file.hpp"
+#include "zopp/io/boxes_io.hpp"
+#include "zopp/io/json_fields.hpp"
+#include "zopp/io/occupancy_io.hpp"
+#include "zopp/io/points_io.hpp"
+#include "zopp/io/sequence_io.hpp"
+
+namespace {
+
+using ::testing::HasSubstr;
+using zopp::io::Json;
+
+struct Result {
+    int status = -1;
+    std::string out, err;
+};
+
+Result zopp_eval(const zopp::test::TempDir& dir, const std::string& arguments) {
+    const std::string command = std::string(ZOPP_EXE) + " eval " + arguments + " >" +
+                                (dir / "out.txt").string() + " 2>" + (dir / "err.txt").string() +
+                                " </dev/null";
+    const int status = std::system(command.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, zopp::io::read_file_text(dir / "out.txt"),
+            zopp::io::read_file_text(dir / "err.txt")};
+}
+
+class EvalCli : public ::testing::Test {
+  protected:
+    EvalCli() {
+        zopp::test::write_test_sequence(seq_, 3);
+        zopp::test::write_test_ground_truth(seq_, 3);
+    }
+    // A prediction folder that starts as a copy of the truth.
+    std::filesystem::path copy_truth() {
+        std::filesystem::copy(seq_ / "gt", run_, std::filesystem::copy_options::recursive);
+        return run_;
+    }
+    zopp::test::TempDir dir_;
+    std::filesystem::path seq_ = dir_ / "seq";
+    std::filesystem::path run_ = dir_ / "run";
+};
+
+// Every fraction of the document (recursively) except counts and errors.
+void expect_all_fractions(const Json& node, double expected, const std::string& where) {
+    if (node.is_object()) {
+        for (const auto& [key, value] : node.items()) {
+            if (key == "num_gt" || key == "num_points" || key == "id_switches" || key == "misses" ||
+                key == "false_positives" || key == "flow_voxels" || key == "flow_epe" ||
+                key == "score_cutoff" || key == "iou_threshold" || key == "deta" || key == "assa") {
+                continue;
+            }
+            expect_all_fractions(value, expected, where + "." + key);
+        }
+    } else if (node.is_number()) {
+        EXPECT_NEAR(node.get<double>(), expected, 1e-9) << where;
+    }
+}
+
+TEST_F(EvalCli, TruthAgainstItselfScoresOne) {
+    const Result r = zopp_eval(dir_, "--gt " + seq_.string() + " --pred " + (seq_ / "gt").string() +
+                                         " --json " + (dir_ / "m.json").string());
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_THAT(r.out, HasSubstr("vehicle"));
+    const Json m = zopp::io::load_json_file(dir_ / "m.json", "zopp-metrics/1");
+    for (const char* task : {"det", "track", "seg", "seg_camera", "occ"}) {
+        ASSERT_TRUE(m.contains(task)) << task;
+        expect_all_fractions(m[task], 1.0, task);
+    }
+    EXPECT_EQ(m["det"]["vehicle"]["range"]["50+"]["l2"]["ap"], nullptr);  // no ground truth there
+    EXPECT_EQ(m["track"]["vehicle"]["id_switches"], 0);
+    EXPECT_EQ(m["occ"]["flow_epe"], 0.0);
+    EXPECT_GT(m["occ"]["flow_voxels"].get<int>(), 0);
+}
+
+TEST_F(EvalCli, EmptyPredictionScoresZero) {
+    std::filesystem::create_directories(run_ / "points");
+    zopp::io::write_boxes(run_ / "boxes.json", {});
+    for (std::size_t f = 0; f < 3; ++f) {
+        const auto gt = zopp::io::read_point_labels(seq_ / "gt" / "points" /
+                                                    (zopp::io::frame_stem(f) + ".bin"));
+        zopp::io::write_point_labels(run_ / "points" / (zopp::io::frame_stem(f) + ".bin"),
+                                     std::vector<zopp::core::PointLabel>(gt.size()));
+        zopp::io::write_occupancy(run_ / "occupancy" / (zopp::io::frame_stem(f) + ".npz"),
+                                  zopp::core::OccupancyGrid::empty(zopp::core::GridSpec{}));
+    }
+    const Result r = zopp_eval(dir_, "--gt " + seq_.string() + " --pred " + run_.string() +
+                                         " --json " + (dir_ / "m.json").string());
+    ASSERT_EQ(r.status, 0) << r.err;
+    const Json m = zopp::io::load_json_file(dir_ / "m.json", "zopp-metrics/1");
+    EXPECT_EQ(m["det"]["vehicle"]["iou"]["l2"]["ap"], 0.0);
+    EXPECT_EQ(m["det"]["vehicle"]["distance"]["mean"]["ap"], 0.0);
+    EXPECT_EQ(m["track"]["vehicle"]["hota"], 0.0);
+    EXPECT_EQ(m["seg"]["miou"], 0.0);
+    EXPECT_EQ(m["occ"]["iou"]["car"], 0.0);
+}
+
+void expect_bad(const Result& r, const std::string& message) {
+    EXPECT_EQ(r.status, 1);
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_THAT(r.err, HasSubstr(message));
+}
+
+TEST_F(EvalCli, BadInput) {
+    const std::string args = "--gt " + seq_.string() + " --pred " + copy_truth().string();
+    std::filesystem::remove(run_ / "points" / "000001.bin");
+    expect_bad(zopp_eval(dir_, args + " --tasks seg"), "run/points/000001.bin: file not found");
+
+    zopp::io::write_point_labels(run_ / "points" / "000001.bin", {{1, 0, 0}});
+    expect_bad(zopp_eval(dir_, args + " --tasks seg"),
+               "run/points/000001.bin: has labels for 1 points, the frame has 101");
+
+    Json boxes = zopp::io::load_json_file(run_ / "boxes.json", "zopp-boxes/1");
+    boxes["tracks"][0]["boxes"][1]["size"] = {4.5, -1.0, 1.6};
+    zopp::io::write_json_atomic(run_ / "boxes.json", boxes);
+    expect_bad(zopp_eval(dir_, args + " --tasks det"),
+               "run/boxes.json: tracks[0].boxes[1].size: length, width, height must be > 0");
+
+    boxes["tracks"][0]["boxes"][1]["size"] = {4.5, 1.9, 1.6};
+    boxes["tracks"][1]["class"] = "spaceship";
+    zopp::io::write_json_atomic(run_ / "boxes.json", boxes);
+    expect_bad(zopp_eval(dir_, args + " --tasks det"), "\"spaceship\" is not a thing class");
+
+    std::string text = zopp::io::read_file_text(seq_ / "gt" / "boxes.json");
+    text.replace(text.find("\"center\": ["), 11, "\"center\": [NaN, ");
+    zopp::io::write_text_atomic(run_ / "boxes.json", text);
+    expect_bad(zopp_eval(dir_, args + " --tasks det"), "run/boxes.json: not valid JSON");
+
+    std::filesystem::remove(run_ / "occupancy" / "000002.npz");
+    expect_bad(zopp_eval(dir_, args + " --tasks occ"), "run/occupancy/000002.npz: file not found");
+
+    EXPECT_EQ(zopp_eval(dir_, args + " --tasks det,speed").status, 2);
+    EXPECT_EQ(zopp_eval(dir_, "--gt " + seq_.string()).status, 2);
+}
+
+}  // namespace
