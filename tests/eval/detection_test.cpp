@@ -124,3 +124,22 @@ TEST(RangeShard, UsesThreeDimensionalDistance) {
 
 }  // namespace
 }  // namespace zopp::eval
+
+namespace zopp::eval {
+namespace {
+
+TEST(Detection, RangeShardsMatchWithinTheShard) {
+    // Ground truth at 29.8 m, its prediction at 30.3 m (IoU 0.8): a match overall, but in
+    // Waymo's RANGE breakdown they fall in different shards: a miss in 0-30, an FP in 30-50.
+    std::vector<FrameBoxes> frames(1);
+    frames[0].gt = {{{{29.8, 0, 0}, {4.5, 1.9, 1.6}, 0.0}, 1.0, 1, 0}};
+    frames[0].pred = {{{{30.3, 0, 0}, {4.5, 1.9, 1.6}, 0.0}, 0.9, 1, 0}};
+    const DetectionMetrics m = evaluate_detection(frames, DetectionConfig{});
+    EXPECT_NEAR(m.level[1].ap, 1.0, 1e-12);
+    EXPECT_EQ(m.range[0][1].ap, 0.0);
+    EXPECT_EQ(m.range[0][1].num_gt, 1U);
+    EXPECT_EQ(m.range[1][1].num_gt, 0U);
+}
+
+}  // namespace
+}  // namespace zopp::eval

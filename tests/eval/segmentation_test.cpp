@@ -65,3 +65,51 @@ TEST(Occupancy, CameraMaskFreeExcludedAndFlow) {
 
 }  // namespace
 }  // namespace zopp::eval
+
+namespace zopp::eval {
+namespace {
+
+// waymo-open-dataset metrics/segmentation_metrics_test.cc (classes car and pedestrian).
+double waymo_case(const std::vector<core::ClassId>& gt_classes,
+                  const std::vector<core::ClassId>& pred_classes,
+                  double* car_iou,
+                  double* pedestrian_iou) {
+    std::vector<core::PointLabel> gt;
+    std::vector<core::PointLabel> pred;
+    for (const core::ClassId c : gt_classes)
+        gt.push_back(label(c));
+    for (const core::ClassId c : pred_classes)
+        pred.push_back(label(c));
+    ConfusionMatrix confusion;
+    accumulate_segmentation(gt, pred, {}, confusion);
+    const SegmentationMetrics m = segmentation_metrics(confusion);
+    *car_iou = m.per_class[1].present ? m.per_class[1].iou : -1.0;
+    *pedestrian_iou = m.per_class[7].present ? m.per_class[7].iou : -1.0;
+    return m.miou;
+}
+
+TEST(Segmentation, WaymoVectors) {
+    using core::ClassId;
+    constexpr ClassId car = ClassId::kCar, ped = ClassId::kPedestrian, undef = ClassId::kUnlabeled;
+    double car_iou = 0.0;
+    double ped_iou = 0.0;
+    EXPECT_NEAR(waymo_case({car, car, car, ped}, {car, car, car, ped}, &car_iou, &ped_iou), 1.0,
+                1e-4);
+    EXPECT_NEAR(waymo_case({car, car, car, ped}, {car, ped, car, ped}, &car_iou, &ped_iou), 0.5833,
+                1e-4);
+    EXPECT_NEAR(car_iou, 0.6666, 1e-4);
+    EXPECT_NEAR(ped_iou, 0.5, 1e-4);
+    // Ground truth outside the evaluated classes is ignored: Waymo scores the absent pedestrian
+    // class 1.0, zopp leaves it out; the mean is 1.0 either way.
+    EXPECT_NEAR(waymo_case({car, car, car, undef}, {car, car, car, ped}, &car_iou, &ped_iou), 1.0,
+                1e-4);
+    EXPECT_NEAR(car_iou, 1.0, 1e-4);
+    EXPECT_EQ(ped_iou, -1.0);
+    // A labeled point predicted as an unevaluated class is a miss.
+    EXPECT_NEAR(waymo_case({car, car, car, ped}, {car, car, car, undef}, &car_iou, &ped_iou), 0.5,
+                1e-4);
+    EXPECT_NEAR(ped_iou, 0.0, 1e-4);
+}
+
+}  // namespace
+}  // namespace zopp::eval

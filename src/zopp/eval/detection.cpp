@@ -8,7 +8,7 @@
 namespace zopp::eval {
 namespace {
 
-// Counts at one score cut-off, for one shard (or all shards).
+// Counts at one score cut-off.
 struct Counts {
     double tp = 0.0;
     double fp = 0.0;
@@ -17,9 +17,6 @@ struct Counts {
     double num_gt_l1 = 0.0;
     double num_gt_l2 = 0.0;
 };
-
-// All shards: index 0 = every box, 1..3 = range shards.
-using ShardCounts = std::array<Counts, 4>;
 
 LevelMetrics finish(const std::vector<Counts>& by_cutoff, int level, double recall_delta) {
     std::vector<double> precisions;
@@ -46,44 +43,30 @@ LevelMetrics finish(const std::vector<Counts>& by_cutoff, int level, double reca
     return metrics;
 }
 
-}  // namespace
-
-std::size_t range_shard(const Eigen::Vector3d& center) {
-    const double range_m = center.norm();  // Waymo: 3D distance, not BEV
-    return range_m < kRangeShardStarts_m[1] ? 0 : range_m < kRangeShardStarts_m[2] ? 1 : 2;
-}
-
-DetectionMetrics evaluate_detection(const std::vector<FrameBoxes>& frames,
-                                    const DetectionConfig& config) {
+std::array<LevelMetrics, 2> evaluate_levels(const std::vector<FrameBoxes>& frames,
+                                            const DetectionConfig& config) {
     const auto num_cutoffs = static_cast<std::size_t>(config.num_score_cutoffs);
-    std::vector<ShardCounts> counts(num_cutoffs);
+    std::vector<Counts> counts(num_cutoffs);
     auto cutoff = [&](std::size_t i) {
         return num_cutoffs == 1 ? 0.0
                                 : static_cast<double>(i) / static_cast<double>(num_cutoffs - 1);
     };
     for (const FrameBoxes& frame : frames) {
-        const OverlapGraph graph = build_overlap_graph(frame, config.iou_threshold, iou_3d);
-        std::vector<std::size_t> gt_shard(frame.gt.size());
-        for (std::size_t g = 0; g < frame.gt.size(); ++g) {
-            gt_shard[g] = 1 + range_shard(frame.gt[g].box.center);
-            for (const std::size_t s : {std::size_t{0}, gt_shard[g]}) {
-                for (ShardCounts& c : counts) {
-                    c[s].num_gt_l2 += 1.0;
-                    if (frame.gt[g].difficulty <= 1) c[s].num_gt_l1 += 1.0;
-                }
+        for (const EvalBox& gt : frame.gt) {
+            for (Counts& c : counts) {
+                c.num_gt_l2 += 1.0;
+                if (gt.difficulty <= 1) c.num_gt_l1 += 1.0;
             }
         }
-        // Every prediction at or above a cut-off starts as a false positive in its own shard;
-        // a match turns it into a true positive in its ground truth's shard.
+        // Every prediction at or above a cut-off is a false positive unless matched there.
         for (const EvalBox& pred : frame.pred) {
-            const std::size_t shard = 1 + range_shard(pred.box.center);
             for (std::size_t i = 0; i < num_cutoffs && pred.score >= cutoff(i); ++i) {
-                counts[i][0].fp += 1.0;
-                counts[i][shard].fp += 1.0;
+                counts[i].fp += 1.0;
             }
         }
-        // Within a component, the predictions at a cut-off are its k best by score; match each
+        // Within a component the predictions at a cut-off are its k best by score: match each
         // distinct k once and credit every cut-off that selects it.
+        const OverlapGraph graph = build_overlap_graph(frame, config.iou_threshold, iou_3d);
         for (const OverlapComponent& component : graph.components) {
             const std::vector<char> all_gt(component.gts.size(), 1);
             std::vector<char> include(component.preds.size(), 0);
@@ -104,36 +87,44 @@ DetectionMetrics evaluate_detection(const std::vector<FrameBoxes>& frames,
                 const std::vector<Match> matches = match_component(component, include, all_gt);
                 for (std::size_t i = first; i < last; ++i) {
                     for (const Match& m : matches) {
-                        const EvalBox& pred = frame.pred[m.pred];
                         const EvalBox& gt = frame.gt[m.gt];
-                        const double ha =
-                            heading_accuracy(pred.box.heading_rad, gt.box.heading_rad);
-                        const std::size_t pred_shard = 1 + range_shard(pred.box.center);
-                        counts[i][0].fp -= 1.0;
-                        counts[i][pred_shard].fp -= 1.0;
-                        for (const std::size_t s : {std::size_t{0}, gt_shard[m.gt]}) {
-                            counts[i][s].tp += 1.0;
-                            counts[i][s].heading_sum += ha;
-                            if (gt.difficulty <= 1) counts[i][s].matched_l1 += 1.0;
-                        }
+                        counts[i].fp -= 1.0;
+                        counts[i].tp += 1.0;
+                        counts[i].heading_sum += heading_accuracy(
+                            frame.pred[m.pred].box.heading_rad, gt.box.heading_rad);
+                        if (gt.difficulty <= 1) counts[i].matched_l1 += 1.0;
                     }
                 }
             }
         }
     }
+    return {finish(counts, 0, config.recall_delta), finish(counts, 1, config.recall_delta)};
+}
+
+}  // namespace
+
+std::size_t range_shard(const Eigen::Vector3d& center) {
+    const double range_m = center.norm();  // Waymo: 3D distance, not BEV
+    return range_m < kRangeShardStarts_m[1] ? 0 : range_m < kRangeShardStarts_m[2] ? 1 : 2;
+}
+
+DetectionMetrics evaluate_detection(const std::vector<FrameBoxes>& frames,
+                                    const DetectionConfig& config) {
     DetectionMetrics metrics;
-    for (std::size_t s = 0; s < 4; ++s) {
-        std::vector<Counts> by_cutoff(num_cutoffs);
-        for (std::size_t i = 0; i < num_cutoffs; ++i)
-            by_cutoff[i] = counts[i][s];
-        for (int level = 0; level < 2; ++level) {
-            const LevelMetrics m = finish(by_cutoff, level, config.recall_delta);
-            if (s == 0) {
-                metrics.level[static_cast<std::size_t>(level)] = m;
-            } else {
-                metrics.range[s - 1][static_cast<std::size_t>(level)] = m;
+    metrics.level = evaluate_levels(frames, config);
+    // Waymo's RANGE breakdown is not ground-truth-only (breakdown_generator.h): predictions
+    // and ground truth are each sharded by their own range and matched within the shard.
+    for (std::size_t shard = 0; shard < 3; ++shard) {
+        std::vector<FrameBoxes> in_shard(frames.size());
+        for (std::size_t f = 0; f < frames.size(); ++f) {
+            for (const EvalBox& b : frames[f].gt) {
+                if (range_shard(b.box.center) == shard) in_shard[f].gt.push_back(b);
+            }
+            for (const EvalBox& b : frames[f].pred) {
+                if (range_shard(b.box.center) == shard) in_shard[f].pred.push_back(b);
             }
         }
+        metrics.range[shard] = evaluate_levels(in_shard, config);
     }
     return metrics;
 }

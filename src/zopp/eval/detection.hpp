@@ -2,7 +2,9 @@
 // Waymo-style 3D detection metrics for one detection group (waymo-open-dataset
 // metrics/detection_metrics.cc): Hungarian matching on 3D IoU at the group's threshold, redone
 // at 101 score cut-offs, AP and APH with Waymo's interpolation, for difficulty levels L1 and L2
-// and for the range shards [0, 30), [30, 50), [50, inf) m (3D centre distance).
+// and for the range shards [0, 30), [30, 50), [50, inf) m (3D centre distance; as in Waymo's
+// RANGE breakdown, predictions and ground truth are sharded by their own centres and matched
+// within the shard).
 #pragma once
 
 #include <array>

@@ -12,26 +12,18 @@
 namespace zopp::eval {
 namespace {
 
-struct ClearCounts {
-    std::size_t misses = 0;
-    std::size_t false_positives = 0;
-    std::size_t switches = 0;
-    std::size_t matches = 0;
-    double iou_sum = 0.0;
-};
-
-// One CLEAR MOT pass over the sequence with the predictions scoring at least cutoff.
+// One CLEAR MOT pass over the sequence with the predictions scoring at least cutoff, following
+// Waymo's MOT::Eval: M is a one-to-one object -> track mapping carried over frames.
 ClearCounts clear_pass(const std::vector<FrameBoxes>& frames,
-                       const std::vector<OverlapGraph>& graphs,
-                       double cutoff) {
+                       const std::vector<OverlapGraph>& graphs, double cutoff) {
     ClearCounts counts;
-    std::unordered_map<std::uint32_t, std::uint32_t> last_match;  // gt track -> pred track
+    std::unordered_map<std::uint32_t, std::uint32_t> gt_to_pred;  // M_{t-1}
+    std::unordered_map<std::uint32_t, std::uint32_t> pred_to_gt;  // its inverse
     for (std::size_t f = 0; f < frames.size(); ++f) {
         const FrameBoxes& frame = frames[f];
         std::size_t num_pred = 0;
-        for (const EvalBox& pred : frame.pred)
-            num_pred += pred.score >= cutoff ? 1U : 0U;
-        std::size_t frame_matches = 0;
+        for (const EvalBox& pred : frame.pred) num_pred += pred.score >= cutoff ? 1U : 0U;
+        std::unordered_map<std::uint32_t, std::uint32_t> new_matches;  // gt id -> pred id
         for (const OverlapComponent& component : graphs[f].components) {
             std::vector<char> include_pred(component.preds.size());
             for (std::size_t p = 0; p < component.preds.size(); ++p) {
@@ -39,10 +31,10 @@ ClearCounts clear_pass(const std::vector<FrameBoxes>& frames,
             }
             std::vector<char> include_gt(component.gts.size(), 1);
             std::vector<Match> matches;
-            // Keep last frame's pairs that still overlap enough (Waymo's continuity rule).
+            // A pair of M whose object and track are both here and still overlap enough is kept.
             for (std::size_t g = 0; g < component.gts.size(); ++g) {
-                const auto last = last_match.find(frame.gt[component.gts[g]].track_id);
-                if (last == last_match.end()) continue;
+                const auto last = gt_to_pred.find(frame.gt[component.gts[g]].track_id);
+                if (last == gt_to_pred.end()) continue;
                 for (std::size_t p = 0; p < component.preds.size(); ++p) {
                     const double iou = component.iou[p * component.gts.size() + g];
                     if (include_pred[p] && iou > 0.0 &&
@@ -54,22 +46,43 @@ ClearCounts clear_pass(const std::vector<FrameBoxes>& frames,
                     }
                 }
             }
+            // The rest by Hungarian.
             for (const Match& m : match_component(component, include_pred, include_gt)) {
                 matches.push_back(m);
             }
             for (const Match& m : matches) {
-                const std::uint32_t gt_id = frame.gt[m.gt].track_id;
-                const std::uint32_t pred_id = frame.pred[m.pred].track_id;
-                const auto last = last_match.find(gt_id);
-                if (last != last_match.end() && last->second != pred_id) ++counts.switches;
-                last_match[gt_id] = pred_id;
+                new_matches[frame.gt[m.gt].track_id] = frame.pred[m.pred].track_id;
                 counts.iou_sum += m.iou;
             }
-            frame_matches += matches.size();
+            counts.matches += matches.size();
         }
-        counts.matches += frame_matches;
-        counts.misses += frame.gt.size() - frame_matches;
-        counts.false_positives += num_pred - frame_matches;
+        std::unordered_map<std::uint32_t, char> gt_here;
+        for (const EvalBox& gt : frame.gt) gt_here[gt.track_id] = 1;
+        // Mismatches (Waymo's ComputeNumMismatches): an object matched to another track than in
+        // M; and a track taken from an object of M that is absent from this frame (eviction).
+        for (const auto& [gt_id, pred_id] : new_matches) {
+            const auto previous = gt_to_pred.find(gt_id);
+            if (previous != gt_to_pred.end() && previous->second != pred_id) ++counts.switches;
+            const auto owner = pred_to_gt.find(pred_id);
+            if (owner != pred_to_gt.end() && !gt_here.contains(owner->second) &&
+                !new_matches.contains(owner->second)) {
+                ++counts.switches;
+            }
+        }
+        // Update M, keeping it one-to-one: an object whose track was taken is evicted.
+        std::vector<std::uint32_t> evicted;
+        for (const auto& [gt_id, pred_id] : new_matches) {
+            gt_to_pred[gt_id] = pred_id;
+            const auto owner = pred_to_gt.find(pred_id);
+            if (owner != pred_to_gt.end() && !new_matches.contains(owner->second)) {
+                evicted.push_back(owner->second);
+            }
+        }
+        for (const std::uint32_t gt_id : evicted) gt_to_pred.erase(gt_id);
+        pred_to_gt.clear();
+        for (const auto& [gt_id, pred_id] : gt_to_pred) pred_to_gt[pred_id] = gt_id;
+        counts.misses += frame.gt.size() - new_matches.size();
+        counts.false_positives += num_pred - new_matches.size();
     }
     return counts;
 }
@@ -192,6 +205,16 @@ HotaResult hota(const std::vector<FrameBoxes>& frames, double cutoff) {
 }
 
 }  // namespace
+
+ClearCounts clear_mot(const std::vector<FrameBoxes>& frames, double iou_threshold,
+                      double score_cutoff) {
+    std::vector<OverlapGraph> graphs;
+    graphs.reserve(frames.size());
+    for (const FrameBoxes& frame : frames) {
+        graphs.push_back(build_overlap_graph(frame, iou_threshold, iou_3d));
+    }
+    return clear_pass(frames, graphs, score_cutoff);
+}
 
 TrackingMetrics evaluate_tracking(const std::vector<FrameBoxes>& frames,
                                   const TrackingConfig& config) {

@@ -37,6 +37,19 @@ struct TrackingMetrics {
     double score_cutoff = 0.0;  ///< where MOTA is best
 };
 
+/// CLEAR MOT counts of one pass at one score cut-off.
+struct ClearCounts {
+    std::size_t misses = 0;
+    std::size_t false_positives = 0;
+    std::size_t switches = 0;
+    std::size_t matches = 0;
+    double iou_sum = 0.0;
+};
+
+/// The CLEAR MOT pass at one score cut-off (what evaluate_tracking does at each of its cut-offs).
+[[nodiscard]] ClearCounts clear_mot(const std::vector<FrameBoxes>& frames, double iou_threshold,
+                                    double score_cutoff);
+
 /// frames in time order; EvalBox::track_id identifies ground-truth objects and predicted tracks.
 [[nodiscard]] TrackingMetrics evaluate_tracking(const std::vector<FrameBoxes>& frames,
                                                 const TrackingConfig& config);
