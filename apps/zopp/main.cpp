@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // zopp: offboard, zero-shot panoptic perception for driving logs (ZOPP, NeurIPS 2024).
 #include <cstdio>
+#include <malloc.h>
 #include <map>
 #include <optional>
 #include <string>
@@ -13,6 +14,12 @@
 #include "zopp/version.hpp"
 
 int main(int argc, char** argv) {
+    // zopp streams frames of many megabytes (inflated grids, label arrays). glibc serves such
+    // blocks with mmap and returns them on free, so every frame page-faults its memory afresh,
+    // which costs half the time of `zopp eval --tasks occ` on this VM (measured: 0.61 s ->
+    // 0.33 s on 5 frames). Keep freed memory in the heap for reuse instead.
+    mallopt(M_MMAP_THRESHOLD, 256 << 20);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
     CLI::App app{
         "zopp: offboard zero-shot panoptic perception for driving logs.\n"
         "Turns a logged drive (LiDAR, cameras, calibration, poses) and text prompts into 2D "

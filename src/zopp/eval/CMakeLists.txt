@@ -3,4 +3,4 @@ zopp_add_library(eval
   SOURCES iou.cpp hungarian.cpp average_precision.cpp overlap_graph.cpp detection.cpp
           distance_detection.cpp
           tracking.cpp segmentation.cpp occupancy_metrics.cpp
-  DEPS zopp::core)
+  DEPS zopp::core TBB::tbb)

@@ -11,27 +11,31 @@ void accumulate_occupancy(const core::OccupancyGrid& gt,
                           OccupancyAccumulator& accumulator) {
     if (gt.dims != pred.dims) throw std::invalid_argument("occupancy grids differ in size");
     const std::size_t n = gt.num_voxels();
+    const std::uint8_t* mask = gt.mask_camera.data();
+    const std::uint8_t* g_sem = gt.semantics.data();
+    const std::uint8_t* p_sem = pred.semantics.data();
+    const float* g_flow = gt.flow.data();
+    const float* p_flow = pred.flow.data();
+    // A local table indexed [gt][pred] with pred 255 folded into an extra column; merged once.
+    std::array<std::array<std::uint64_t, core::kNumClasses + 1>, 256> table{};
     for (std::size_t i = 0; i < n; ++i) {
-        if (!gt.mask_camera[i]) continue;
-        const std::uint8_t g = gt.semantics[i];
-        if (g == core::kOccUnknownClass) continue;
-        const std::uint8_t p = pred.semantics[i];
-        if (p == core::kOccUnknownClass) {
-            // Occupied but unnamed: not free and not any class, so a miss for the true class.
-            ++accumulator.unknown_misses[g];
-        } else {
-            accumulator.confusion.add(g, p);
+        if (!mask[i]) continue;
+        const std::uint8_t g = g_sem[i];
+        const std::uint8_t p = p_sem[i];
+        ++table[g][p >= core::kNumClasses ? core::kNumClasses : p];  // 255 (or invalid): unnamed
+        if (g != core::kOccFree && g != core::kOccUnknownClass &&
+            (g_flow[2 * i] != 0.0F || g_flow[2 * i + 1] != 0.0F)) {
+            accumulator.flow_error_sum +=
+                std::hypot(static_cast<double>(p_flow[2 * i] - g_flow[2 * i]),
+                           static_cast<double>(p_flow[2 * i + 1] - g_flow[2 * i + 1]));
+            ++accumulator.flow_voxels;
         }
-        if (g != core::kOccFree) {
-            const float gx = gt.flow[2 * i];
-            const float gy = gt.flow[2 * i + 1];
-            if (gx != 0.0F || gy != 0.0F) {
-                accumulator.flow_error_sum +=
-                    std::hypot(static_cast<double>(pred.flow[2 * i] - gx),
-                               static_cast<double>(pred.flow[2 * i + 1] - gy));
-                ++accumulator.flow_voxels;
-            }
-        }
+    }
+    for (std::size_t g = 0; g < core::kNumClasses; ++g) {  // ground truth 255 is not scored
+        for (std::size_t p = 0; p < core::kNumClasses; ++p)
+            accumulator.confusion.counts[g][p] += table[g][p];
+        // Occupied but unnamed: not free and not any class, so a miss for the true class.
+        if (g != core::kOccFree) accumulator.unknown_misses[g] += table[g][core::kNumClasses];
     }
 }
 

@@ -6,40 +6,83 @@
 #include <map>
 #include <unordered_map>
 
+#include <tbb/parallel_for.h>
+
 #include "zopp/eval/iou.hpp"
 #include "zopp/eval/overlap_graph.hpp"
 
 namespace zopp::eval {
 namespace {
 
+// Track ids mapped to dense indices once, so the 101 passes index vectors instead of hashing.
+struct DenseIds {
+    std::vector<std::vector<std::uint32_t>> gt;    // [frame][box] -> dense object index
+    std::vector<std::vector<std::uint32_t>> pred;  // [frame][box] -> dense track index
+    std::size_t num_gt = 0;
+    std::size_t num_pred = 0;
+};
+
+DenseIds dense_ids(const std::vector<FrameBoxes>& frames) {
+    DenseIds ids;
+    std::unordered_map<std::uint32_t, std::uint32_t> gt_index;
+    std::unordered_map<std::uint32_t, std::uint32_t> pred_index;
+    for (const FrameBoxes& frame : frames) {
+        auto& gt = ids.gt.emplace_back();
+        for (const EvalBox& b : frame.gt) {
+            gt.push_back(
+                gt_index.try_emplace(b.track_id, static_cast<std::uint32_t>(gt_index.size()))
+                    .first->second);
+        }
+        auto& pred = ids.pred.emplace_back();
+        for (const EvalBox& b : frame.pred) {
+            pred.push_back(
+                pred_index.try_emplace(b.track_id, static_cast<std::uint32_t>(pred_index.size()))
+                    .first->second);
+        }
+    }
+    ids.num_gt = gt_index.size();
+    ids.num_pred = pred_index.size();
+    return ids;
+}
+
+constexpr std::uint32_t kNone = UINT32_MAX;
+
 // One CLEAR MOT pass over the sequence with the predictions scoring at least cutoff, following
 // Waymo's MOT::Eval: M is a one-to-one object -> track mapping carried over frames.
 ClearCounts clear_pass(const std::vector<FrameBoxes>& frames,
-                       const std::vector<OverlapGraph>& graphs, double cutoff) {
+                       const std::vector<OverlapGraph>& graphs,
+                       const DenseIds& ids,
+                       double cutoff) {
     ClearCounts counts;
-    std::unordered_map<std::uint32_t, std::uint32_t> gt_to_pred;  // M_{t-1}
-    std::unordered_map<std::uint32_t, std::uint32_t> pred_to_gt;  // its inverse
+    std::vector<std::uint32_t> gt_to_pred(ids.num_gt, kNone);  // M_{t-1}
+    std::vector<std::uint32_t> pred_to_gt(ids.num_pred, kNone);
+    std::vector<std::uint32_t> new_match(ids.num_gt, kNone);  // this frame, cleared after use
+    std::vector<char> gt_here(ids.num_gt, 0);
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> matched;  // (object, track) this frame
+    std::vector<char> include_pred;
+    std::vector<char> include_gt;
     for (std::size_t f = 0; f < frames.size(); ++f) {
         const FrameBoxes& frame = frames[f];
         std::size_t num_pred = 0;
-        for (const EvalBox& pred : frame.pred) num_pred += pred.score >= cutoff ? 1U : 0U;
-        std::unordered_map<std::uint32_t, std::uint32_t> new_matches;  // gt id -> pred id
+        for (const EvalBox& pred : frame.pred)
+            num_pred += pred.score >= cutoff ? 1U : 0U;
+        matched.clear();
         for (const OverlapComponent& component : graphs[f].components) {
-            std::vector<char> include_pred(component.preds.size());
+            include_pred.assign(component.preds.size(), 0);
             for (std::size_t p = 0; p < component.preds.size(); ++p) {
                 include_pred[p] = frame.pred[component.preds[p]].score >= cutoff ? 1 : 0;
             }
-            std::vector<char> include_gt(component.gts.size(), 1);
-            std::vector<Match> matches;
+            include_gt.assign(component.gts.size(), 1);
             // A pair of M whose object and track are both here and still overlap enough is kept.
             for (std::size_t g = 0; g < component.gts.size(); ++g) {
-                const auto last = gt_to_pred.find(frame.gt[component.gts[g]].track_id);
-                if (last == gt_to_pred.end()) continue;
+                const std::uint32_t object = ids.gt[f][component.gts[g]];
+                if (gt_to_pred[object] == kNone) continue;
                 for (std::size_t p = 0; p < component.preds.size(); ++p) {
                     const double iou = component.iou[p * component.gts.size() + g];
                     if (include_pred[p] && iou > 0.0 &&
-                        frame.pred[component.preds[p]].track_id == last->second) {
-                        matches.push_back({component.preds[p], component.gts[g], iou});
+                        ids.pred[f][component.preds[p]] == gt_to_pred[object]) {
+                        matched.emplace_back(object, gt_to_pred[object]);
+                        counts.iou_sum += iou;
                         include_pred[p] = 0;
                         include_gt[g] = 0;
                         break;
@@ -48,41 +91,45 @@ ClearCounts clear_pass(const std::vector<FrameBoxes>& frames,
             }
             // The rest by Hungarian.
             for (const Match& m : match_component(component, include_pred, include_gt)) {
-                matches.push_back(m);
-            }
-            for (const Match& m : matches) {
-                new_matches[frame.gt[m.gt].track_id] = frame.pred[m.pred].track_id;
+                matched.emplace_back(ids.gt[f][m.gt], ids.pred[f][m.pred]);
                 counts.iou_sum += m.iou;
             }
-            counts.matches += matches.size();
         }
-        std::unordered_map<std::uint32_t, char> gt_here;
-        for (const EvalBox& gt : frame.gt) gt_here[gt.track_id] = 1;
+        counts.matches += matched.size();
+        for (const std::uint32_t object : ids.gt[f])
+            gt_here[object] = 1;
+        for (const auto& [object, track] : matched)
+            new_match[object] = track;
         // Mismatches (Waymo's ComputeNumMismatches): an object matched to another track than in
         // M; and a track taken from an object of M that is absent from this frame (eviction).
-        for (const auto& [gt_id, pred_id] : new_matches) {
-            const auto previous = gt_to_pred.find(gt_id);
-            if (previous != gt_to_pred.end() && previous->second != pred_id) ++counts.switches;
-            const auto owner = pred_to_gt.find(pred_id);
-            if (owner != pred_to_gt.end() && !gt_here.contains(owner->second) &&
-                !new_matches.contains(owner->second)) {
-                ++counts.switches;
-            }
+        for (const auto& [object, track] : matched) {
+            if (gt_to_pred[object] != kNone && gt_to_pred[object] != track) ++counts.switches;
+            const std::uint32_t owner = pred_to_gt[track];
+            if (owner != kNone && !gt_here[owner] && new_match[owner] == kNone) ++counts.switches;
         }
         // Update M, keeping it one-to-one: an object whose track was taken is evicted.
-        std::vector<std::uint32_t> evicted;
-        for (const auto& [gt_id, pred_id] : new_matches) {
-            gt_to_pred[gt_id] = pred_id;
-            const auto owner = pred_to_gt.find(pred_id);
-            if (owner != pred_to_gt.end() && !new_matches.contains(owner->second)) {
-                evicted.push_back(owner->second);
+        for (const auto& [object, track] : matched) {
+            const std::uint32_t owner = pred_to_gt[track];
+            if (owner != kNone && owner != object && new_match[owner] == kNone) {
+                pred_to_gt[gt_to_pred[owner]] = kNone;
+                gt_to_pred[owner] = kNone;
             }
         }
-        for (const std::uint32_t gt_id : evicted) gt_to_pred.erase(gt_id);
-        pred_to_gt.clear();
-        for (const auto& [gt_id, pred_id] : gt_to_pred) pred_to_gt[pred_id] = gt_id;
-        counts.misses += frame.gt.size() - new_matches.size();
-        counts.false_positives += num_pred - new_matches.size();
+        for (const auto& [object, track] : matched) {
+            if (gt_to_pred[object] != kNone && pred_to_gt[gt_to_pred[object]] == object) {
+                pred_to_gt[gt_to_pred[object]] = kNone;
+            }
+        }
+        for (const auto& [object, track] : matched) {
+            gt_to_pred[object] = track;
+            pred_to_gt[track] = object;
+        }
+        for (const std::uint32_t object : ids.gt[f])
+            gt_here[object] = 0;
+        for (const auto& [object, track] : matched)
+            new_match[object] = kNone;
+        counts.misses += frame.gt.size() - matched.size();
+        counts.false_positives += num_pred - matched.size();
     }
     return counts;
 }
@@ -206,14 +253,15 @@ HotaResult hota(const std::vector<FrameBoxes>& frames, double cutoff) {
 
 }  // namespace
 
-ClearCounts clear_mot(const std::vector<FrameBoxes>& frames, double iou_threshold,
+ClearCounts clear_mot(const std::vector<FrameBoxes>& frames,
+                      double iou_threshold,
                       double score_cutoff) {
     std::vector<OverlapGraph> graphs;
     graphs.reserve(frames.size());
     for (const FrameBoxes& frame : frames) {
         graphs.push_back(build_overlap_graph(frame, iou_threshold, iou_3d));
     }
-    return clear_pass(frames, graphs, score_cutoff);
+    return clear_pass(frames, graphs, dense_ids(frames), score_cutoff);
 }
 
 TrackingMetrics evaluate_tracking(const std::vector<FrameBoxes>& frames,
@@ -227,19 +275,27 @@ TrackingMetrics evaluate_tracking(const std::vector<FrameBoxes>& frames,
     }
     if (metrics.num_gt == 0) return metrics;
     const auto num_cutoffs = static_cast<std::size_t>(config.num_score_cutoffs);
+    const DenseIds ids = dense_ids(frames);
+    // The passes are independent: run them in parallel, pick the best in cut-off order.
+    std::vector<ClearCounts> passes(num_cutoffs);
+    auto cutoff_at = [&](std::size_t i) {
+        return num_cutoffs == 1 ? 0.0
+                                : static_cast<double>(i) / static_cast<double>(num_cutoffs - 1);
+    };
+    tbb::parallel_for(std::size_t{0}, num_cutoffs, [&](std::size_t i) {
+        passes[i] = clear_pass(frames, graphs, ids, cutoff_at(i));
+    });
     double best_mota = -std::numeric_limits<double>::infinity();
     ClearCounts best;
     for (std::size_t i = 0; i < num_cutoffs; ++i) {
-        const double cutoff =
-            num_cutoffs == 1 ? 0.0 : static_cast<double>(i) / static_cast<double>(num_cutoffs - 1);
-        const ClearCounts counts = clear_pass(frames, graphs, cutoff);
+        const ClearCounts& counts = passes[i];
         const double mota =
             1.0 - static_cast<double>(counts.misses + counts.switches + counts.false_positives) /
                       static_cast<double>(metrics.num_gt);
         if (mota > best_mota) {  // strictly better: ties stay at the lower cut-off
             best_mota = mota;
             best = counts;
-            metrics.score_cutoff = cutoff;
+            metrics.score_cutoff = cutoff_at(i);
         }
     }
     metrics.mota = best_mota;

@@ -106,6 +106,36 @@ std::vector<std::uint8_t> read_file_bytes(const std::filesystem::path& path) {
     return bytes;
 }
 
+std::size_t file_size_bytes(const std::filesystem::path& path) {
+    struct stat info {};
+    if (::stat(path.c_str(), &info) != 0) {
+        throw InputError(path,
+                         errno == ENOENT ? "file not found" : "cannot stat: " + system_reason());
+    }
+    if (S_ISDIR(info.st_mode)) throw InputError(path, "is a folder, expected a file");
+    return static_cast<std::size_t>(info.st_size);
+}
+
+void read_file_into(const std::filesystem::path& path,
+                    std::size_t size_bytes,
+                    std::uint8_t* destination) {
+    FileDescriptor fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
+    if (fd.get() < 0) {
+        throw InputError(path,
+                         errno == ENOENT ? "file not found" : "cannot open: " + system_reason());
+    }
+    std::size_t filled = 0;
+    while (filled < size_bytes) {
+        const ssize_t n = ::read(fd.get(), destination + filled, size_bytes - filled);
+        if (n < 0) {
+            if (errno == EINTR) continue;
+            throw InputError(path, "cannot read: " + system_reason());
+        }
+        if (n == 0) throw InputError(path, "file shrank while being read");
+        filled += static_cast<std::size_t>(n);
+    }
+}
+
 std::string read_file_text(const std::filesystem::path& path) {
     const std::vector<std::uint8_t> bytes = read_file_bytes(path);
     return {bytes.begin(), bytes.end()};

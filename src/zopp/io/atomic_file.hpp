@@ -18,6 +18,16 @@ namespace zopp::io {
 void write_file_atomic(const std::filesystem::path& path, std::span<const std::uint8_t> bytes);
 void write_text_atomic(const std::filesystem::path& path, std::string_view text);
 
+/// The size of a file in bytes. Throws InputError if it is missing or not a regular file.
+[[nodiscard]] std::size_t file_size_bytes(const std::filesystem::path& path);
+
+/// Reads a whole file of size_bytes bytes into destination (no intermediate buffer: large
+/// record files go straight into their typed vector). Throws InputError if the file is missing,
+/// unreadable, or not of that size.
+void read_file_into(const std::filesystem::path& path,
+                    std::size_t size_bytes,
+                    std::uint8_t* destination);
+
 /// Reads a whole file. Throws InputError if it is missing or unreadable.
 [[nodiscard]] std::vector<std::uint8_t> read_file_bytes(const std::filesystem::path& path);
 [[nodiscard]] std::string read_file_text(const std::filesystem::path& path);

@@ -14,17 +14,17 @@ static_assert(std::endian::native == std::endian::little,
               "zopp's binary formats are little-endian; a big-endian port needs byte swaps here");
 
 core::PointCloud read_lidar_file(const std::filesystem::path& path) {
-    const std::vector<std::uint8_t> bytes = read_file_bytes(path);
+    const std::size_t size = file_size_bytes(path);
     constexpr std::size_t kRecord = sizeof(core::PointXYZI);
-    if (bytes.size() % kRecord != 0) {
-        throw InputError(path, "size " + std::to_string(bytes.size()) +
+    if (size % kRecord != 0) {
+        throw InputError(path, "size " + std::to_string(size) +
                                    " bytes is not a multiple of the 16-byte point record "
                                    "(float32 x, y, z, intensity): truncated?");
     }
-    if (bytes.empty()) throw InputError(path, "empty point cloud (0 points)");
+    if (size == 0) throw InputError(path, "empty point cloud (0 points)");
     core::PointCloud cloud;
-    cloud.points.resize(bytes.size() / kRecord);
-    std::memcpy(cloud.points.data(), bytes.data(), bytes.size());
+    cloud.points.resize(size / kRecord);
+    read_file_into(path, size, reinterpret_cast<std::uint8_t*>(cloud.points.data()));
     const std::size_t bad = core::first_non_finite(cloud.points);
     if (bad != cloud.size()) {
         throw InputError(path, "point " + std::to_string(bad) + " is not finite (NaN or inf)");

@@ -3,6 +3,7 @@
 
 #include <charconv>
 #include <string_view>
+#include <utility>
 
 namespace zopp::io {
 namespace {
@@ -104,7 +105,10 @@ std::vector<std::uint8_t> encode_npy(const NpyArray& array) {
     return bytes;
 }
 
-NpyArray decode_npy(std::span<const std::uint8_t> bytes) {
+namespace {
+
+// Parses the preamble; returns the array without data and the offset where the data starts.
+std::pair<NpyArray, std::size_t> parse_npy(std::span<const std::uint8_t> bytes) {
     if (bytes.size() < 10 ||
         std::string_view(reinterpret_cast<const char*>(bytes.data()), kMagic.size()) != kMagic) {
         throw std::invalid_argument("not a .npy array (bad magic)");
@@ -145,8 +149,21 @@ NpyArray decode_npy(std::span<const std::uint8_t> bytes) {
         throw std::invalid_argument("npy data is " + std::to_string(available) +
                                     " bytes, its shape and dtype need " + std::to_string(expected));
     }
-    array.data.assign(bytes.begin() + static_cast<std::ptrdiff_t>(header_start + header_length),
-                      bytes.end());
+    return {std::move(array), header_start + header_length};
+}
+
+}  // namespace
+
+NpyArray decode_npy(std::span<const std::uint8_t> bytes) {
+    auto [array, data_start] = parse_npy(bytes);
+    array.data.assign(bytes.begin() + static_cast<std::ptrdiff_t>(data_start), bytes.end());
+    return array;
+}
+
+NpyArray decode_npy(std::vector<std::uint8_t>&& bytes) {
+    auto [array, data_start] = parse_npy(bytes);
+    bytes.erase(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(data_start));
+    array.data = std::move(bytes);
     return array;
 }
 

@@ -89,4 +89,7 @@ struct NpyArray {
 /// a data size that does not match the shape); callers add the file name.
 [[nodiscard]] NpyArray decode_npy(std::span<const std::uint8_t> bytes);
 
+/// The same, taking ownership of the bytes: the data is moved, not copied.
+[[nodiscard]] NpyArray decode_npy(std::vector<std::uint8_t>&& bytes);
+
 }  // namespace zopp::io

@@ -278,7 +278,7 @@ std::map<std::string, NpyArray> decode_npz(std::span<const std::uint8_t> bytes) 
         std::string key = member.name;
         if (key.ends_with(".npy")) key.resize(key.size() - 4);
         try {
-            arrays[key] = decode_npy(raw);
+            arrays[key] = decode_npy(std::move(raw));
         } catch (const std::invalid_argument& error) {
             throw std::invalid_argument("member " + member.name + ": " + error.what());
         }

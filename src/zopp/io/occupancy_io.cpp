@@ -2,6 +2,7 @@
 #include "zopp/io/occupancy_io.hpp"
 
 #include <string>
+#include <type_traits>
 
 #include "zopp/core/taxonomy.hpp"
 #include "zopp/io/error.hpp"
@@ -19,7 +20,7 @@ std::string shape_text(const std::vector<std::size_t>& shape) {
 
 template <typename T>
 std::vector<T> take(const std::filesystem::path& path,
-                    const std::map<std::string, NpyArray>& arrays,
+                    std::map<std::string, NpyArray>& arrays,
                     const std::string& key,
                     const std::vector<std::size_t>& shape) {
     const auto it = arrays.find(key);
@@ -32,7 +33,11 @@ std::vector<T> take(const std::filesystem::path& path,
         throw InputError(path, "array '" + key + "' has shape " + shape_text(it->second.shape) +
                                    ", expected " + shape_text(shape));
     }
-    return it->second.as<T>();
+    if constexpr (std::is_same_v<T, std::uint8_t>) {
+        return std::move(it->second.data);  // the bytes are the elements: no copy
+    } else {
+        return it->second.as<T>();
+    }
 }
 
 }  // namespace
@@ -57,7 +62,7 @@ void write_occupancy(const std::filesystem::path& path,
 }
 
 core::OccupancyGrid read_occupancy(const std::filesystem::path& path) {
-    const std::map<std::string, NpyArray> arrays = read_npz(path);
+    std::map<std::string, NpyArray> arrays = read_npz(path);
     core::GridSpec spec;
     if (arrays.contains("grid_min_m")) {
         const auto min_m = take<double>(path, arrays, "grid_min_m", {3});

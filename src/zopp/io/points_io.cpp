@@ -12,15 +12,15 @@ namespace zopp::io {
 
 std::vector<core::PointLabel> read_point_labels(const std::filesystem::path& path,
                                                 std::optional<std::size_t> expected_points) {
-    const std::vector<std::uint8_t> bytes = read_file_bytes(path);
+    const std::size_t size = file_size_bytes(path);
     constexpr std::size_t kRecord = sizeof(core::PointLabel);
-    if (bytes.size() % kRecord != 0) {
-        throw InputError(path, "size " + std::to_string(bytes.size()) +
+    if (size % kRecord != 0) {
+        throw InputError(path, "size " + std::to_string(size) +
                                    " bytes is not a multiple of the 8-byte label record "
                                    "(uint16 class, uint16 reserved, uint32 instance): truncated?");
     }
-    std::vector<core::PointLabel> labels(bytes.size() / kRecord);
-    std::memcpy(labels.data(), bytes.data(), bytes.size());
+    std::vector<core::PointLabel> labels(size / kRecord);
+    read_file_into(path, size, reinterpret_cast<std::uint8_t*>(labels.data()));
     if (expected_points && labels.size() != *expected_points) {
         throw InputError(path, "has labels for " + std::to_string(labels.size()) +
                                    " points, the frame has " + std::to_string(*expected_points));
