@@ -25,6 +25,7 @@ include(ZoppTargets)
 add_subdirectory(src/zopp/core)
 add_subdirectory(src/zopp/io)
 add_subdirectory(src/zopp/eval)
+add_subdirectory(src/zopp/render)
 add_subdirectory(src/zopp/pipeline)
 add_subdirectory(apps/zopp)
 

@@ -82,3 +82,30 @@ BENCHMARK(BM_ReadOccupancyNpz)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace zopp
+
+#include "zopp/io/boxes_io.hpp"
+
+namespace zopp {
+namespace {
+
+// boxes.json at the evaluator's scale: 100 tracks x 200 frames = 20,000 boxes.
+void BM_ReadBoxesJson(benchmark::State& state) {
+    std::vector<core::Track> tracks;
+    for (std::uint32_t t = 0; t < 100; ++t) {
+        core::Track track{t + 1, core::ClassId::kCar, core::MotionState::kDynamic, {}};
+        for (std::size_t f = 0; f < 200; ++f) {
+            const double x = 0.37 * static_cast<double>(t) + 0.1 * static_cast<double>(f);
+            track.boxes.push_back({f, {{x, -0.5 * x, 0.8}, {4.5, 1.9, 1.6}, 0.01 * x}, 0.9, 40, 1});
+        }
+        tracks.push_back(std::move(track));
+    }
+    const auto path = scratch("boxes.json");
+    io::write_boxes(path, tracks);
+    for (auto _ : state) benchmark::DoNotOptimize(io::read_boxes(path, 200));
+    state.counters["file_MB"] = static_cast<double>(std::filesystem::file_size(path)) / 1e6;
+    std::filesystem::remove(path);
+}
+BENCHMARK(BM_ReadBoxesJson)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace zopp

@@ -43,3 +43,5 @@ zopp_add_test(eval_tests
   SOURCES eval/iou_test.cpp eval/average_precision_test.cpp eval/detection_test.cpp
           eval/tracking_test.cpp eval/waymo_mot_test.cpp eval/segmentation_test.cpp
   DEPS zopp::eval)
+
+zopp_add_test(render_tests SOURCES render/render_test.cpp DEPS zopp::render)

@@ -17,4 +17,7 @@ CommandRunner add_info_command(CLI::App& app);
 /// zopp eval --gt SEQUENCE --pred RUN: the paper's metrics.
 CommandRunner add_eval_command(CLI::App& app);
 
+/// zopp render SEQUENCE [RUN] --out DIR: pictures and an HTML report.
+CommandRunner add_render_command(CLI::App& app);
+
 }  // namespace zopp::cli

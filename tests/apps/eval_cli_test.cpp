@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 // zopp eval end to end: the truth scored against itself, an empty prediction, bad input.
+#include <set>
 #include <sys/wait.h>
 
 #include <gmock/gmock.h>
@@ -9,6 +10,7 @@
 #include "support/test_sequence.hpp"
 #include "zopp/io/atomic_file.hpp"
 #include "zopp/io/boxes_io.hpp"
+#include "zopp/io/image_io.hpp"
 #include "zopp/io/json_fields.hpp"
 #include "zopp/io/occupancy_io.hpp"
 #include "zopp/io/points_io.hpp"
@@ -139,6 +141,72 @@ TEST_F(EvalCli, BadInput) {
 
     EXPECT_EQ(zopp_eval(dir_, args + " --tasks det,speed").status, 2);
     EXPECT_EQ(zopp_eval(dir_, "--gt " + seq_.string()).status, 2);
+}
+
+}  // namespace
+
+namespace {
+
+Result zopp_cmd(const zopp::test::TempDir& dir, const std::string& arguments) {
+    const std::string command = std::string(ZOPP_EXE) + " " + arguments + " >" +
+                                (dir / "out.txt").string() + " 2>" + (dir / "err.txt").string() +
+                                " </dev/null";
+    const int status = std::system(command.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, zopp::io::read_file_text(dir / "out.txt"),
+            zopp::io::read_file_text(dir / "err.txt")};
+}
+
+TEST_F(EvalCli, RenderDrawsTruthAndRun) {
+    const auto run = copy_truth();
+    const Result r = zopp_cmd(dir_, "render " + seq_.string() + " " + run.string() + " --out " +
+                                        (dir_ / "pics").string() + " --frames 0,2");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_TRUE(std::filesystem::exists(dir_ / "pics" / "index.html"));
+    EXPECT_FALSE(std::filesystem::exists(dir_ / "pics" / "000001"));  // not asked for
+    for (const char* name : {"FRONT.png", "FRONT_LEFT.png", "bev.png", "occupancy.png"}) {
+        const auto image = zopp::io::read_image8(dir_ / "pics" / "000002" / name);
+        // Not blank: several colours, and at least 1% of the pixels differ from the first.
+        const std::set<std::uint8_t> levels(image.pixels.begin(), image.pixels.end());
+        EXPECT_GE(levels.size(), 3U) << name;
+        std::size_t differing = 0;
+        for (std::size_t i = 0; i < image.pixels.size(); i += 3) {
+            differing +=
+                image.pixels[i] != image.pixels[0] || image.pixels[i + 1] != image.pixels[1] ? 1U
+                                                                                             : 0U;
+        }
+        EXPECT_GT(differing * 100, image.pixels.size() / 3) << name;
+    }
+    // The camera picture stacks truth over run: twice the image height, plus a 4 px gap.
+    EXPECT_EQ(zopp::io::read_image8(dir_ / "pics" / "000000" / "FRONT.png").height_px,
+              2 * (48 + 4));
+}
+
+TEST_F(EvalCli, RenderRefusesBadInput) {
+    const auto run = copy_truth();
+    EXPECT_EQ(zopp_cmd(dir_, "render " + seq_.string() + " --out " + (dir_ / "p").string() +
+                                 " --frames 7")
+                  .status,
+              2);
+    EXPECT_EQ(zopp_cmd(dir_, "render " + seq_.string() + " --out " + (dir_ / "p").string() +
+                                 " --frames 2-1")
+                  .status,
+              2);
+    // A run made from another sequence.
+    const std::string run_json =
+        "{\"format\": \"zopp-run/1\", \"zopp_version\": \"0.1.0\", \"sequence\": {\"path\": "
+        "\"/elsewhere\", "
+        "\"name\": \"other\", \"fingerprint\": \"0000000000000000\"}, \"config\": {}, \"threads\": "
+        "0, \"stages\": {}}";
+    zopp::io::write_text_atomic(run / "run.json", run_json);
+    const Result r = zopp_cmd(
+        dir_, "render " + seq_.string() + " " + run.string() + " --out " + (dir_ / "p").string());
+    EXPECT_EQ(r.status, 1);
+    EXPECT_THAT(
+        r.err,
+        HasSubstr("run/run.json: this run was made from another sequence ('other' at /elsewhere)"));
+    const Result e = zopp_eval(dir_, "--gt " + seq_.string() + " --pred " + run.string());
+    EXPECT_EQ(e.status, 1);
+    EXPECT_THAT(e.err, HasSubstr("this run was made from another sequence"));
 }
 
 }  // namespace

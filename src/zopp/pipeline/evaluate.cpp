@@ -294,13 +294,7 @@ Json evaluate_run(const EvalOptions& options) {
         throw io::InputError(options.pred_run, "not a folder (expected a run folder)");
     }
     // A run made from another sequence would be scored against the wrong truth.
-    if (const auto record = read_run_record(options.pred_run)) {
-        if (record->sequence_fingerprint != sequence_fingerprint(options.gt_sequence)) {
-            throw io::InputError(options.pred_run / "run.json",
-                                 "this run was made from another sequence ('" +
-                                     record->sequence_name + "' at " + record->sequence_path + ")");
-        }
-    }
+    check_run_matches_sequence(options.pred_run, options.gt_sequence);
     std::set<std::string> tasks = options.tasks;
     if (tasks.empty()) {
         if (std::filesystem::exists(gt_dir / "boxes.json")) tasks.insert({"det", "track"});

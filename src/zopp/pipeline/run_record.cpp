@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "zopp/pipeline/run_record.hpp"
 
+#include "zopp/io/error.hpp"
 #include "zopp/io/json_fields.hpp"
+#include "zopp/pipeline/fingerprint.hpp"
 
 namespace zopp::pipeline {
 
@@ -51,6 +53,14 @@ void write_run_record(const std::filesystem::path& run_dir, const RunRecord& rec
                                                  {"config", record.config},
                                                  {"threads", record.threads},
                                                  {"stages", stages}});
+}
+
+void check_run_matches_sequence(const std::filesystem::path& run_dir, const std::filesystem::path& sequence) {
+    const auto record = read_run_record(run_dir);
+    if (record && record->sequence_fingerprint != sequence_fingerprint(sequence)) {
+        throw io::InputError(run_dir / "run.json", "this run was made from another sequence ('" +
+                                                       record->sequence_name + "' at " + record->sequence_path + ")");
+    }
 }
 
 }  // namespace zopp::pipeline

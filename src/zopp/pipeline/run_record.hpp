@@ -36,4 +36,9 @@ struct RunRecord {
 [[nodiscard]] std::optional<RunRecord> read_run_record(const std::filesystem::path& run_dir);
 void write_run_record(const std::filesystem::path& run_dir, const RunRecord& record);
 
+/// Throws io::InputError naming run_dir/run.json if that run was made from another sequence
+/// than the one at sequence (compared by fingerprint). A folder without run.json (a sequence's
+/// gt/, outputs of another tool) passes.
+void check_run_matches_sequence(const std::filesystem::path& run_dir, const std::filesystem::path& sequence);
+
 }  // namespace zopp::pipeline

@@ -1,0 +1,297 @@
+// SPDX-License-Identifier: MIT
+#include "zopp/pipeline/render_run.hpp"
+
+#include <charconv>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include <tbb/parallel_for.h>
+
+#include "zopp/io/atomic_file.hpp"
+#include "zopp/io/boxes_io.hpp"
+#include "zopp/io/error.hpp"
+#include "zopp/io/image_io.hpp"
+#include "zopp/io/json_fields.hpp"
+#include "zopp/io/occupancy_io.hpp"
+#include "zopp/io/points_io.hpp"
+#include "zopp/io/sequence_io.hpp"
+#include "zopp/pipeline/evaluate.hpp"
+#include "zopp/pipeline/progress.hpp"
+#include "zopp/pipeline/run_record.hpp"
+#include "zopp/render/bev_view.hpp"
+#include "zopp/render/camera_view.hpp"
+#include "zopp/render/image_convert.hpp"
+#include "zopp/render/occupancy_view.hpp"
+
+namespace zopp::pipeline {
+namespace {
+
+constexpr std::size_t kTrailFrames = 20;
+
+// What one source (the ground truth, or a run) holds; each part is optional.
+struct Source {
+    std::string name;  // "truth" or "run"
+    std::filesystem::path dir;
+    std::optional<std::vector<core::Track>> tracks;
+};
+
+Source load_source(const std::string& name,
+                   const std::filesystem::path& dir,
+                   std::size_t frame_count) {
+    Source source{name, dir, std::nullopt};
+    if (std::filesystem::exists(dir / "boxes.json"))
+        source.tracks = io::read_boxes(dir / "boxes.json", frame_count);
+    return source;
+}
+
+std::optional<std::vector<core::PointLabel>> labels_of(const Source& source,
+                                                       std::size_t frame,
+                                                       std::size_t num_points) {
+    const auto path = source.dir / "points" / (io::frame_stem(frame) + ".bin");
+    if (!std::filesystem::exists(path)) return std::nullopt;
+    return io::read_point_labels(path, num_points);
+}
+
+std::optional<render::IdMask> mask_of(const Source& source,
+                                      const std::string& camera,
+                                      std::size_t frame) {
+    const auto path = source.dir / "masks" / camera / (io::frame_stem(frame) + ".png");
+    if (!std::filesystem::exists(path)) return std::nullopt;
+    const io::Image16 image = io::read_png16(path);
+    return render::IdMask{image.width_px, image.height_px, image.pixels};
+}
+
+std::vector<render::ColoredPoint> colored_points(
+    const core::Frame& frame, const std::optional<std::vector<core::PointLabel>>& labels) {
+    std::vector<render::ColoredPoint> points;
+    std::size_t i = 0;
+    for (const core::PointCloud& cloud : frame.lidar) {
+        for (std::size_t k = 0; k < cloud.size(); ++k, ++i) {
+            const Eigen::Vector3f p = cloud.xyz(k);
+            render::Rgb color =
+                labels ? render::class_color(static_cast<core::ClassId>((*labels)[i].class_id))
+                       : render::depth_color(p.norm(), 60.0);
+            points.push_back({p, color});
+        }
+    }
+    return points;
+}
+
+std::vector<render::LabeledBox> boxes_at(const Source& source, std::size_t frame) {
+    std::vector<render::LabeledBox> boxes;
+    if (!source.tracks) return boxes;
+    for (const core::Track& track : *source.tracks) {
+        for (const core::TrackBox& box : track.boxes) {
+            if (box.frame != frame) continue;
+            boxes.push_back(
+                {box.box, render::instance_color(track.id),
+                 std::string(core::class_name(track.class_id)) + " " + std::to_string(track.id)});
+        }
+    }
+    return boxes;
+}
+
+// Past centres of every track present in this frame, in this frame's vehicle frame.
+std::vector<render::Trail> trails_at(const Source& source,
+                                     const std::vector<core::FramePose>& poses,
+                                     std::size_t frame) {
+    std::vector<render::Trail> trails;
+    if (!source.tracks) return trails;
+    const core::SE3 T_vehicle_world = poses[frame].T_world_vehicle.inverse();
+    for (const core::Track& track : *source.tracks) {
+        render::Trail trail{{}, render::instance_color(track.id)};
+        bool present = false;
+        for (const core::TrackBox& box : track.boxes) {
+            if (box.frame > frame || box.frame + kTrailFrames < frame) continue;
+            present = present || box.frame == frame;
+            const Eigen::Vector3d c =
+                T_vehicle_world * (poses[box.frame].T_world_vehicle * box.box.center);
+            trail.xy_vehicle.push_back(c.head<2>());
+        }
+        if (present && trail.xy_vehicle.size() > 1) trails.push_back(std::move(trail));
+    }
+    return trails;
+}
+
+std::string html_escape(const std::string& text) {
+    std::string out;
+    for (const char c : text) {
+        if (c == '<')
+            out += "&lt;";
+        else if (c == '>')
+            out += "&gt;";
+        else if (c == '&')
+            out += "&amp;";
+        else
+            out += c;
+    }
+    return out;
+}
+
+std::string timings_table(const std::filesystem::path& run_dir) {
+    const auto record = read_run_record(run_dir);
+    if (!record || record->stages.empty()) return "";
+    std::string html =
+        "<h2>Stages</h2><table><tr><th>stage</th><th>seconds</th><th>counts</th></tr>";
+    for (const auto& [name, stage] : record->stages) {
+        std::string counts;
+        for (const auto& [key, value] : stage.counts)
+            counts += key + " " + io::number_text(value) + "; ";
+        html += "<tr><td>" + html_escape(name) + "</td><td>" + io::number_text(stage.seconds) +
+                "</td><td>" + html_escape(counts) + "</td></tr>";
+    }
+    return html + "</table>";
+}
+
+}  // namespace
+
+std::vector<std::size_t> parse_frame_list(const std::string& text, std::size_t frame_count) {
+    std::set<std::size_t> frames;
+    std::stringstream stream(text);
+    std::string part;
+    auto number = [&](const std::string& s) {
+        std::size_t value = 0;
+        const auto [end, error] = std::from_chars(s.data(), s.data() + s.size(), value);
+        if (s.empty() || error != std::errc() || end != s.data() + s.size()) {
+            throw std::invalid_argument("--frames: '" + s +
+                                        "' is not a frame index (use a list like 0,5,10-20)");
+        }
+        if (value >= frame_count) {
+            throw std::invalid_argument("--frames: frame " + s + " is beyond the sequence's " +
+                                        std::to_string(frame_count) + " frames");
+        }
+        return value;
+    };
+    while (std::getline(stream, part, ',')) {
+        const std::size_t dash = part.find('-');
+        if (dash == std::string::npos) {
+            frames.insert(number(part));
+        } else {
+            const std::size_t first = number(part.substr(0, dash));
+            const std::size_t last = number(part.substr(dash + 1));
+            if (last < first)
+                throw std::invalid_argument("--frames: range '" + part + "' runs backwards");
+            for (std::size_t f = first; f <= last; ++f)
+                frames.insert(f);
+        }
+    }
+    if (frames.empty()) throw std::invalid_argument("--frames: no frame given");
+    return {frames.begin(), frames.end()};
+}
+
+RenderReport render_run(const RenderOptions& options) {
+    const io::SequenceReader sequence(options.sequence);
+    const core::SequenceInfo& info = sequence.info();
+    if (options.run) {
+        if (!std::filesystem::is_directory(*options.run)) {
+            throw io::InputError(*options.run, "not a folder (expected a run folder)");
+        }
+        check_run_matches_sequence(*options.run, options.sequence);
+    }
+    std::vector<Source> sources;
+    if (std::filesystem::is_directory(options.sequence / "gt")) {
+        sources.push_back(load_source("truth", options.sequence / "gt", info.frame_count));
+    }
+    if (options.run) sources.push_back(load_source("run", *options.run, info.frame_count));
+    std::vector<std::size_t> frames = options.frames;
+    if (frames.empty()) {
+        for (std::size_t f = 0; f < info.frame_count; ++f)
+            frames.push_back(f);
+    }
+
+    std::vector<std::optional<io::InputError>> errors(frames.size());
+    ProgressBar progress("render", frames.size(), options.show_progress);
+    tbb::parallel_for(std::size_t{0}, frames.size(), [&](std::size_t k) {
+        const std::size_t f = frames[k];
+        try {
+            const core::Frame frame = sequence.read_frame(f);
+            const std::filesystem::path dir = options.out / io::frame_stem(f);
+            std::vector<std::optional<std::vector<core::PointLabel>>> labels;
+            for (const Source& source : sources)
+                labels.push_back(labels_of(source, f, frame.num_points()));
+            // Cameras: one panel per source, stacked (the raw image alone if there is none).
+            for (std::size_t c = 0; c < info.cameras.size(); ++c) {
+                std::vector<core::Image8> panels;
+                for (std::size_t s = 0; s < sources.size(); ++s) {
+                    const std::optional<render::IdMask> mask =
+                        mask_of(sources[s], info.cameras[c].name, f);
+                    render::CameraOverlay overlay{colored_points(frame, labels[s]),
+                                                  boxes_at(sources[s], f), mask ? &*mask : nullptr,
+                                                  1};
+                    panels.push_back(
+                        render::draw_camera_view(frame.images[c], info.cameras[c], overlay));
+                }
+                if (panels.empty()) panels.push_back(frame.images[c]);
+                io::write_image8(dir / (info.cameras[c].name + ".png"), render::stacked(panels));
+            }
+            // Bird's-eye views side by side.
+            std::vector<core::Image8> bev;
+            for (std::size_t s = 0; s < sources.size(); ++s) {
+                render::BevOverlay overlay{colored_points(frame, labels[s]),
+                                           boxes_at(sources[s], f),
+                                           trails_at(sources[s], sequence.poses(), f),
+                                           sources[s].name + "  frame " + std::to_string(f)};
+                bev.push_back(render::draw_bev(overlay));
+            }
+            if (bev.empty())
+                bev.push_back(
+                    render::draw_bev({colored_points(frame, std::nullopt), {}, {}, "lidar"}));
+            io::write_image8(dir / "bev.png", render::side_by_side(bev));
+            // Occupancy slices where a source has them.
+            std::vector<core::Image8> occupancy;
+            for (const Source& source : sources) {
+                const auto path = source.dir / "occupancy" / (io::frame_stem(f) + ".npz");
+                if (std::filesystem::exists(path)) {
+                    occupancy.push_back(render::draw_occupancy_top_down(io::read_occupancy(path)));
+                }
+            }
+            if (!occupancy.empty())
+                io::write_image8(dir / "occupancy.png", render::side_by_side(occupancy));
+        } catch (const io::InputError& error) {
+            errors[k] = error;
+        }
+        progress.advance();
+    });
+    progress.finish();
+    for (const auto& error : errors) {
+        if (error) throw *error;  // the first bad frame in the list
+    }
+
+    // The report: metrics (RUN/metrics.json, as zopp demo writes it), stage timings, pictures.
+    std::string html =
+        "<!doctype html><html><head><meta charset=\"utf-8\"><title>zopp: " +
+        html_escape(info.name) +
+        "</title><style>body{font-family:sans-serif;background:#111;color:#ddd;margin:2em}"
+        "img{max-width:100%;margin:4px 0}table{border-collapse:collapse}td,th{border:1px solid "
+        "#444;"
+        "padding:2px 8px}pre{background:#1b1b1b;padding:1em}</style></head><body>";
+    html += "<h1>" + html_escape(info.name) + "</h1><p>" + std::to_string(info.frame_count) +
+            " frames, " + std::to_string(info.cameras.size()) + " cameras, " +
+            std::to_string(info.lidars.size()) + " LiDAR(s). Camera panels: " +
+            (sources.empty() ? "images only" : sources.front().name) +
+            (sources.size() > 1 ? " above, run below" : "") + ".</p>";
+    if (options.run && std::filesystem::exists(*options.run / "metrics.json")) {
+        const io::Json metrics = io::load_json_file(*options.run / "metrics.json", kMetricsFormat);
+        html += "<h2>Metrics</h2><pre>" + html_escape(format_metrics_tables(metrics)) + "</pre>";
+    }
+    if (options.run) html += timings_table(*options.run);
+    for (const std::size_t f : frames) {
+        const std::string stem = io::frame_stem(f);
+        html += "<h2>Frame " + std::to_string(f) + "</h2><img src=\"" + stem + "/bev.png\">";
+        if (std::filesystem::exists(options.out / stem / "occupancy.png")) {
+            html += "<img src=\"" + stem + "/occupancy.png\">";
+        }
+        for (const core::CameraSensor& camera : info.cameras) {
+            html += "<div>" + html_escape(camera.name) + "</div><img src=\"" + stem + "/" +
+                    camera.name + ".png\">";
+        }
+    }
+    html += "</body></html>\n";
+    io::write_text_atomic(options.out / "index.html", html);
+    return {frames.size() * (info.cameras.size() + 1), options.out / "index.html"};
+}
+
+}  // namespace zopp::pipeline
