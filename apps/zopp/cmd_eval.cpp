@@ -19,6 +19,7 @@ struct EvalArguments {
     std::filesystem::path pred;
     std::string tasks;
     std::filesystem::path json;
+    bool waymo_strict = false;
 };
 
 std::set<std::string> split_tasks(const std::string& text) {
@@ -37,6 +38,7 @@ int run_eval(const EvalArguments& args) {
     options.pred_run = args.pred;
     options.tasks = split_tasks(args.tasks);
     options.show_progress = pipeline::ProgressBar::stderr_is_terminal();
+    options.waymo_strict = args.waymo_strict;
     const nlohmann::json metrics = pipeline::evaluate_run(options);
     fmt::print("{}", pipeline::format_metrics_tables(metrics));
     if (!args.json.empty()) {
@@ -77,6 +79,10 @@ CommandRunner add_eval_command(CLI::App& app) {
         ->required();
     command->add_option("--tasks", args->tasks, "comma-separated subset of det,track,seg,occ");
     command->add_option("--json", args->json, "write every number here (zopp-metrics/1)");
+    command->add_flag(
+        "--waymo-strict", args->waymo_strict,
+        "count predictions on ground truth without LiDAR points as false positives, as Waymo\n"
+        "does (default: such ground truth is don't-care)");
     return [args] { return run_eval(*args); };
 }
 

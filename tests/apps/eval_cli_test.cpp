@@ -78,9 +78,23 @@ TEST_F(EvalCli, TruthAgainstItselfScoresOne) {
         expect_all_fractions(m[task], 1.0, task);
     }
     EXPECT_EQ(m["det"]["vehicle"]["range"]["50+"]["l2"]["ap"], nullptr);  // no ground truth there
+    EXPECT_EQ(m["det"]["vehicle"]["num_gt"]["l2"], 3);  // the point-less car is don't-care
     EXPECT_EQ(m["track"]["vehicle"]["id_switches"], 0);
     EXPECT_EQ(m["occ"]["flow_epe"], 0.0);
     EXPECT_GT(m["occ"]["flow_voxels"].get<int>(), 0);
+}
+
+TEST_F(EvalCli, WaymoStrictCountsPredictionsOnPointlessTruth) {
+    const Result r = zopp_eval(dir_, "--gt " + seq_.string() + " --pred " + (seq_ / "gt").string() +
+                                         " --tasks det,track --waymo-strict --json " +
+                                         (dir_ / "m.json").string());
+    ASSERT_EQ(r.status, 0) << r.err;
+    const Json m = zopp::io::load_json_file(dir_ / "m.json", "zopp-metrics/1");
+    // The hidden car's 3 boxes are dropped from the truth but stay in the prediction: 3 FPs
+    // among 6 predictions, at every cut-off.
+    EXPECT_NEAR(m["det"]["vehicle"]["iou"]["l2"]["ap"].get<double>(), 0.5, 1e-12);
+    EXPECT_EQ(m["track"]["vehicle"]["false_positives"], 3);
+    EXPECT_NEAR(m["track"]["vehicle"]["mota"].get<double>(), 0.0, 1e-12);
 }
 
 TEST_F(EvalCli, EmptyPredictionScoresZero) {

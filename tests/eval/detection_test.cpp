@@ -143,3 +143,23 @@ TEST(Detection, RangeShardsMatchWithinTheShard) {
 
 }  // namespace
 }  // namespace zopp::eval
+
+namespace zopp::eval {
+namespace {
+
+TEST(Detection, DontCareGroundTruthAbsorbsItsPredictions) {
+    std::vector<FrameBoxes> frames(1);
+    frames[0].gt = {vehicle(10, 0, 0)};
+    frames[0].pred = {vehicle(10, 0, 0, 0.9), vehicle(30, 5, 0, 0.95)};
+    // Without don't-care boxes the second prediction is a false positive above the true one.
+    EXPECT_NEAR(evaluate_detection(frames, DetectionConfig{}).level[1].ap, 0.5, 1e-12);
+    frames[0].ignore = {vehicle(30, 5, 0)};
+    EXPECT_NEAR(evaluate_detection(frames, DetectionConfig{}).level[1].ap, 1.0, 1e-12);
+    EXPECT_EQ(ignorable_predictions(frames[0], 0.7), (std::vector<char>{0, 1}));
+    // A prediction overlapping real ground truth is never ignorable.
+    frames[0].ignore.push_back(vehicle(10, 0, 0));
+    EXPECT_EQ(ignorable_predictions(frames[0], 0.7), (std::vector<char>{0, 1}));
+}
+
+}  // namespace
+}  // namespace zopp::eval

@@ -91,7 +91,12 @@ void write_test_ground_truth(const std::filesystem::path& folder, std::size_t fr
         car.boxes.push_back({f, {{x, -2.0, 0.8}, {4.5, 1.9, 1.6}, 0.05}, 1.0, 120, 0});
         person.boxes.push_back({f, {{6.0, 5.0, 0.9}, {0.7, 0.7, 1.8}, 1.2}, 1.0, 30, 0});
     }
-    io::write_boxes(folder / "gt" / "boxes.json", {car, person});
+    // A car no LiDAR point sees (fully occluded): don't-care ground truth for the evaluator.
+    core::Track hidden{3, core::ClassId::kCar, core::MotionState::kStatic, {}};
+    for (std::size_t f = 0; f < frame_count; ++f) {
+        hidden.boxes.push_back({f, {{30.0, 8.0, 0.8}, {4.4, 1.8, 1.5}, 0.0}, 1.0, 0, 0});
+    }
+    io::write_boxes(folder / "gt" / "boxes.json", {car, person, hidden});
     for (std::size_t f = 0; f < frame_count; ++f) {
         const core::Frame frame = test_frame(info, f);
         std::vector<core::PointLabel> labels;

@@ -22,7 +22,8 @@ void write_test_sequence(const std::filesystem::path& folder, std::size_t frame_
 namespace zopp::test {
 
 /// Adds gt/ to a test sequence: boxes.json (a moving car with many points, a static
-/// pedestrian), points/ (per-point labels) and occupancy/ (a small labelled grid with flow).
+/// pedestrian, a car without LiDAR points), points/ (per-point labels) and occupancy/ (a small
+/// labelled grid with flow).
 void write_test_ground_truth(const std::filesystem::path& folder, std::size_t frame_count = 3);
 
 }  // namespace zopp::test

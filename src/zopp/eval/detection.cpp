@@ -58,9 +58,12 @@ std::array<LevelMetrics, 2> evaluate_levels(const std::vector<FrameBoxes>& frame
                 if (gt.difficulty <= 1) c.num_gt_l1 += 1.0;
             }
         }
-        // Every prediction at or above a cut-off is a false positive unless matched there.
-        for (const EvalBox& pred : frame.pred) {
-            for (std::size_t i = 0; i < num_cutoffs && pred.score >= cutoff(i); ++i) {
+        // Every prediction at or above a cut-off is a false positive unless matched there (or on
+        // don't-care ground truth only, which never matches).
+        const std::vector<char> ignorable = ignorable_predictions(frame, config.iou_threshold);
+        for (std::size_t p = 0; p < frame.pred.size(); ++p) {
+            if (ignorable[p]) continue;
+            for (std::size_t i = 0; i < num_cutoffs && frame.pred[p].score >= cutoff(i); ++i) {
                 counts[i].fp += 1.0;
             }
         }
@@ -103,6 +106,22 @@ std::array<LevelMetrics, 2> evaluate_levels(const std::vector<FrameBoxes>& frame
 
 }  // namespace
 
+std::vector<char> ignorable_predictions(const FrameBoxes& frame, double threshold) {
+    std::vector<char> ignorable(frame.pred.size(), 0);
+    if (frame.ignore.empty()) return ignorable;
+    for (std::size_t p = 0; p < frame.pred.size(); ++p) {
+        bool on_ignore = false;
+        for (const EvalBox& g : frame.ignore)
+            on_ignore = on_ignore || iou_3d(g.box, frame.pred[p].box) >= threshold;
+        if (!on_ignore) continue;
+        bool on_real = false;
+        for (const EvalBox& g : frame.gt)
+            on_real = on_real || iou_3d(g.box, frame.pred[p].box) >= threshold;
+        ignorable[p] = on_real ? 0 : 1;
+    }
+    return ignorable;
+}
+
 std::size_t range_shard(const Eigen::Vector3d& center) {
     const double range_m = center.norm();  // Waymo: 3D distance, not BEV
     return range_m < kRangeShardStarts_m[1] ? 0 : range_m < kRangeShardStarts_m[2] ? 1 : 2;
@@ -122,6 +141,9 @@ DetectionMetrics evaluate_detection(const std::vector<FrameBoxes>& frames,
             }
             for (const EvalBox& b : frames[f].pred) {
                 if (range_shard(b.box.center) == shard) in_shard[f].pred.push_back(b);
+            }
+            for (const EvalBox& b : frames[f].ignore) {
+                if (range_shard(b.box.center) == shard) in_shard[f].ignore.push_back(b);
             }
         }
         metrics.range[shard] = evaluate_levels(in_shard, config);

@@ -23,12 +23,20 @@ struct EvalBox {
     std::uint32_t track_id = 0;   ///< for tracking metrics
 };
 
-/// The ground truth and predictions of one group in one frame. Ground truth with no LiDAR point
-/// is left out by the caller (Waymo drops it).
+/// The ground truth and predictions of one group in one frame.
 struct FrameBoxes {
     std::vector<EvalBox> gt;
     std::vector<EvalBox> pred;
+    /// Don't-care ground truth: objects no LiDAR point sees. Waymo drops them and so counts a
+    /// prediction on them as a false positive; zopp by default treats them as KITTI treats
+    /// DontCare: a prediction that overlaps one (and no real ground truth) is neither a true
+    /// nor a false positive. Leave empty for Waymo's exact rule.
+    std::vector<EvalBox> ignore{};
 };
+
+/// Per prediction: does it overlap a don't-care box at the threshold while overlapping no real
+/// ground truth at it? similarity is IoU (higher is closer).
+[[nodiscard]] std::vector<char> ignorable_predictions(const FrameBoxes& frame, double threshold);
 
 struct DetectionConfig {
     double iou_threshold = 0.7;   ///< vehicle 0.7, others 0.5 (Waymo's official values)

@@ -54,6 +54,11 @@ DistanceMetrics evaluate_distance_detection(const std::vector<FrameBoxes>& frame
                 taken[ref.frame][best] = 1;
                 tp += 1.0;
             } else {
+                bool on_ignore = false;
+                for (const EvalBox& g : frame.ignore) {
+                    on_ignore = on_ignore || (g.box.center.head<2>() - center).norm() < threshold_m;
+                }
+                if (on_ignore) continue;  // don't-care: neither TP nor FP
                 fp += 1.0;
             }
             precision.push_back(tp / (tp + fp));

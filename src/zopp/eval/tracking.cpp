@@ -52,6 +52,7 @@ constexpr std::uint32_t kNone = UINT32_MAX;
 ClearCounts clear_pass(const std::vector<FrameBoxes>& frames,
                        const std::vector<OverlapGraph>& graphs,
                        const DenseIds& ids,
+                       const std::vector<std::vector<char>>& ignorable,
                        double cutoff) {
     ClearCounts counts;
     std::vector<std::uint32_t> gt_to_pred(ids.num_gt, kNone);  // M_{t-1}
@@ -63,9 +64,11 @@ ClearCounts clear_pass(const std::vector<FrameBoxes>& frames,
     std::vector<char> include_gt;
     for (std::size_t f = 0; f < frames.size(); ++f) {
         const FrameBoxes& frame = frames[f];
+        // Predictions on don't-care ground truth only are not counted (they never match).
         std::size_t num_pred = 0;
-        for (const EvalBox& pred : frame.pred)
-            num_pred += pred.score >= cutoff ? 1U : 0U;
+        for (std::size_t p = 0; p < frame.pred.size(); ++p) {
+            num_pred += frame.pred[p].score >= cutoff && !ignorable[f][p] ? 1U : 0U;
+        }
         matched.clear();
         for (const OverlapComponent& component : graphs[f].components) {
             include_pred.assign(component.preds.size(), 0);
@@ -138,15 +141,19 @@ struct HotaResult {
     double hota = 0.0, deta = 0.0, assa = 0.0;
 };
 
-HotaResult hota(const std::vector<FrameBoxes>& frames, double cutoff) {
+HotaResult hota(const std::vector<FrameBoxes>& frames,
+                const std::vector<std::vector<char>>& ignorable,
+                double cutoff) {
     // Dense ids for the ground-truth objects and predicted tracks.
     std::map<std::uint32_t, std::size_t> gt_index;
     std::map<std::uint32_t, std::size_t> pred_index;
     std::vector<FrameBoxes> kept(frames.size());
     for (std::size_t f = 0; f < frames.size(); ++f) {
         kept[f].gt = frames[f].gt;
-        for (const EvalBox& pred : frames[f].pred) {
-            if (pred.score >= cutoff) kept[f].pred.push_back(pred);
+        for (std::size_t p = 0; p < frames[f].pred.size(); ++p) {
+            // As TrackEval's preprocessing drops tracker boxes on distractor ground truth.
+            if (frames[f].pred[p].score >= cutoff && !ignorable[f][p])
+                kept[f].pred.push_back(frames[f].pred[p]);
         }
         for (const EvalBox& g : kept[f].gt)
             gt_index.emplace(g.track_id, gt_index.size());
@@ -261,7 +268,10 @@ ClearCounts clear_mot(const std::vector<FrameBoxes>& frames,
     for (const FrameBoxes& frame : frames) {
         graphs.push_back(build_overlap_graph(frame, iou_threshold, iou_3d));
     }
-    return clear_pass(frames, graphs, dense_ids(frames), score_cutoff);
+    std::vector<std::vector<char>> ignorable;
+    for (const FrameBoxes& frame : frames)
+        ignorable.push_back(ignorable_predictions(frame, iou_threshold));
+    return clear_pass(frames, graphs, dense_ids(frames), ignorable, score_cutoff);
 }
 
 TrackingMetrics evaluate_tracking(const std::vector<FrameBoxes>& frames,
@@ -276,6 +286,9 @@ TrackingMetrics evaluate_tracking(const std::vector<FrameBoxes>& frames,
     if (metrics.num_gt == 0) return metrics;
     const auto num_cutoffs = static_cast<std::size_t>(config.num_score_cutoffs);
     const DenseIds ids = dense_ids(frames);
+    std::vector<std::vector<char>> ignorable;
+    for (const FrameBoxes& frame : frames)
+        ignorable.push_back(ignorable_predictions(frame, config.iou_threshold));
     // The passes are independent: run them in parallel, pick the best in cut-off order.
     std::vector<ClearCounts> passes(num_cutoffs);
     auto cutoff_at = [&](std::size_t i) {
@@ -283,7 +296,7 @@ TrackingMetrics evaluate_tracking(const std::vector<FrameBoxes>& frames,
                                 : static_cast<double>(i) / static_cast<double>(num_cutoffs - 1);
     };
     tbb::parallel_for(std::size_t{0}, num_cutoffs, [&](std::size_t i) {
-        passes[i] = clear_pass(frames, graphs, ids, cutoff_at(i));
+        passes[i] = clear_pass(frames, graphs, ids, ignorable, cutoff_at(i));
     });
     double best_mota = -std::numeric_limits<double>::infinity();
     ClearCounts best;
@@ -304,7 +317,7 @@ TrackingMetrics evaluate_tracking(const std::vector<FrameBoxes>& frames,
     metrics.misses = best.misses;
     metrics.false_positives = best.false_positives;
     metrics.matches = best.matches;
-    const HotaResult h = hota(frames, metrics.score_cutoff);
+    const HotaResult h = hota(frames, ignorable, metrics.score_cutoff);
     metrics.hota = h.hota;
     metrics.deta = h.deta;
     metrics.assa = h.assa;

@@ -47,7 +47,8 @@ struct ClearCounts {
 };
 
 /// The CLEAR MOT pass at one score cut-off (what evaluate_tracking does at each of its cut-offs).
-[[nodiscard]] ClearCounts clear_mot(const std::vector<FrameBoxes>& frames, double iou_threshold,
+[[nodiscard]] ClearCounts clear_mot(const std::vector<FrameBoxes>& frames,
+                                    double iou_threshold,
                                     double score_cutoff);
 
 /// frames in time order; EvalBox::track_id identifies ground-truth objects and predicted tracks.

@@ -42,6 +42,7 @@ using GroupFrames = std::map<std::string, std::vector<eval::FrameBoxes>>;
 void add_tracks(const std::vector<core::Track>& tracks,
                 std::size_t frame_count,
                 bool is_gt,
+                bool waymo_strict,
                 GroupFrames& groups) {
     for (const core::Track& track : tracks) {
         const std::string group(core::detection_group(track.class_id));
@@ -50,7 +51,10 @@ void add_tracks(const std::vector<core::Track>& tracks,
         for (const core::TrackBox& box : track.boxes) {
             eval::EvalBox e{box.box, box.score, box.difficulty, track.id};
             if (is_gt) {
-                if (box.num_points == 0) continue;
+                if (box.num_points == 0) {  // Waymo drops it; zopp keeps it as don't-care
+                    if (!waymo_strict) it->second[box.frame].ignore.push_back(e);
+                    continue;
+                }
                 if (e.difficulty == 0) e.difficulty = box.num_points <= kLevel2MaxPoints ? 2 : 1;
                 e.score = 1.0;
                 it->second[box.frame].gt.push_back(e);
@@ -73,12 +77,14 @@ Json evaluate_boxes(const std::filesystem::path& gt_file,
                     const std::filesystem::path& pred_file,
                     std::size_t frame_count,
                     bool det,
-                    bool track) {
+                    bool track,
+                    bool waymo_strict) {
     GroupFrames groups;
-    add_tracks(io::read_boxes(gt_file, frame_count), frame_count, true, groups);
+    add_tracks(io::read_boxes(gt_file, frame_count), frame_count, true, waymo_strict, groups);
     // Predictions of a group without ground truth are not scored (its AP is undefined).
     GroupFrames pred_groups;
-    add_tracks(io::read_boxes(pred_file, frame_count), frame_count, false, pred_groups);
+    add_tracks(io::read_boxes(pred_file, frame_count), frame_count, false, waymo_strict,
+               pred_groups);
     std::vector<std::string> names;
     for (auto& [group, frames] : groups) {
         std::size_t num_gt = 0;
@@ -326,7 +332,8 @@ Json evaluate_run(const EvalOptions& options) {
     const std::size_t n = sequence.frame_count();
     if (tasks.contains("det") || tasks.contains("track")) {
         metrics.update(evaluate_boxes(gt_dir / "boxes.json", options.pred_run / "boxes.json", n,
-                                      tasks.contains("det"), tasks.contains("track")));
+                                      tasks.contains("det"), tasks.contains("track"),
+                                      options.waymo_strict));
     }
     if (tasks.contains("seg"))
         metrics.update(evaluate_points(sequence, gt_dir, options.pred_run, options.show_progress));

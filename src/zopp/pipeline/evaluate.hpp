@@ -23,6 +23,9 @@ struct EvalOptions {
     /// ground truth and predictions, or it is an error).
     std::set<std::string> tasks;
     bool show_progress = false;
+    /// Waymo's exact rule for ground truth without LiDAR points (dropped, so predictions on it
+    /// are false positives) instead of zopp's don't-care default.
+    bool waymo_strict = false;
 };
 
 /// Throws io::InputError naming the file for bad or missing input, std::invalid_argument for an
