@@ -5,7 +5,9 @@
 
 #include <cmath>
 #include <numbers>
+#include <utility>
 
+#include "zopp/core/occupancy_grid.hpp"
 #include "zopp/core/point_cloud.hpp"
 
 namespace zopp::bench {
@@ -28,6 +30,21 @@ inline core::PointCloud waymo_scale_cloud() {
         }
     }
     return cloud;
+}
+
+/// An Occ3D-size ground-truth grid (a fifth of the voxels occupied over all classes, two thirds
+/// camera-visible, cars moving) and a prediction that relabels every 11th voxel as road.
+inline std::pair<core::OccupancyGrid, core::OccupancyGrid> eval_grids() {
+    core::OccupancyGrid gt = core::OccupancyGrid::empty(core::GridSpec{});
+    for (std::size_t i = 0; i < gt.num_voxels(); ++i) {
+        gt.semantics[i] = static_cast<std::uint8_t>(i % 97 < 20 ? i % 23 : 0);
+        gt.mask_camera[i] = i % 3 != 0;
+        if (gt.semantics[i] == 1) gt.flow[2 * i] = 5.0F;
+    }
+    core::OccupancyGrid pred = gt;
+    for (std::size_t i = 0; i < pred.num_voxels(); i += 11)
+        pred.semantics[i] = 18;
+    return {std::move(gt), std::move(pred)};
 }
 
 }  // namespace zopp::bench

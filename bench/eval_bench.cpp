@@ -90,15 +90,7 @@ void BM_Segmentation(benchmark::State& state) {
 BENCHMARK(BM_Segmentation)->Unit(benchmark::kMillisecond);
 
 void BM_Occupancy(benchmark::State& state) {
-    core::OccupancyGrid gt = core::OccupancyGrid::empty(core::GridSpec{});
-    for (std::size_t i = 0; i < gt.num_voxels(); ++i) {
-        gt.semantics[i] = static_cast<std::uint8_t>(i % 97 < 20 ? i % 23 : 0);
-        gt.mask_camera[i] = i % 3 != 0;
-        if (gt.semantics[i] == 1) gt.flow[2 * i] = 5.0F;
-    }
-    core::OccupancyGrid pred = gt;
-    for (std::size_t i = 0; i < pred.num_voxels(); i += 11)
-        pred.semantics[i] = 18;
+    const auto [gt, pred] = bench::eval_grids();
     for (auto _ : state) {
         eval::OccupancyAccumulator accumulator;
         for (std::size_t f = 0; f < kFrames; ++f)

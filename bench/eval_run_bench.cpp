@@ -56,15 +56,7 @@ std::filesystem::path fixture(std::size_t frames) {
         gt_labels[i].class_id = static_cast<std::uint16_t>(1 + i % 22);
         pred_labels[i].class_id = static_cast<std::uint16_t>(i % 9 == 0 ? 18 : 1 + i % 22);
     }
-    core::OccupancyGrid gt_grid = core::OccupancyGrid::empty(core::GridSpec{});
-    for (std::size_t i = 0; i < gt_grid.num_voxels(); ++i) {
-        gt_grid.semantics[i] = static_cast<std::uint8_t>(i % 97 < 20 ? i % 23 : 0);
-        gt_grid.mask_camera[i] = i % 3 != 0;
-        if (gt_grid.semantics[i] == 1) gt_grid.flow[2 * i] = 5.0F;
-    }
-    core::OccupancyGrid pred_grid = gt_grid;
-    for (std::size_t i = 0; i < pred_grid.num_voxels(); i += 11)
-        pred_grid.semantics[i] = 18;
+    const auto [gt_grid, pred_grid] = bench::eval_grids();
     std::vector<core::Track> gt_tracks;
     std::vector<core::Track> pred_tracks;
     for (std::uint32_t t = 0; t < 100; ++t) {

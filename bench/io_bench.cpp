@@ -101,7 +101,8 @@ void BM_ReadBoxesJson(benchmark::State& state) {
     }
     const auto path = scratch("boxes.json");
     io::write_boxes(path, tracks);
-    for (auto _ : state) benchmark::DoNotOptimize(io::read_boxes(path, 200));
+    for (auto _ : state)
+        benchmark::DoNotOptimize(io::read_boxes(path, 200));
     state.counters["file_MB"] = static_cast<double>(std::filesystem::file_size(path)) / 1e6;
     std::filesystem::remove(path);
 }

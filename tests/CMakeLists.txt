@@ -3,8 +3,9 @@ include(GoogleTest)
 # Tests read the real samples from ../shared/data beside the checkout, when it is there.
 get_filename_component(ZOPP_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
 
-add_library(zopp_test_support STATIC support/test_sequence.cpp support/temp_dir.cpp)
+add_library(zopp_test_support STATIC support/test_sequence.cpp support/temp_dir.cpp support/run_zopp.cpp)
 target_link_libraries(zopp_test_support PUBLIC zopp::io GTest::gtest)
+target_compile_definitions(zopp_test_support PRIVATE ZOPP_EXE="$<TARGET_FILE:zopp>")
 target_include_directories(zopp_test_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 zopp_target_options(zopp_test_support)
 

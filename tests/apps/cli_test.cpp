@@ -3,11 +3,11 @@
 // file) / 2 (usage), tested on the real binary.
 #include <cstdlib>
 #include <string>
-#include <sys/wait.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "support/run_zopp.hpp"
 #include "support/temp_dir.hpp"
 #include "support/test_sequence.hpp"
 #include "zopp/io/atomic_file.hpp"
@@ -18,24 +18,8 @@ namespace {
 
 using ::testing::HasSubstr;
 
-struct Result {
-    int status = -1;
-    std::string out;
-    std::string err;
-};
-
-Result run_zopp(const zopp::test::TempDir& dir, const std::string& arguments) {
-    const auto out = dir / "stdout.txt";
-    const auto err = dir / "stderr.txt";
-    const std::string command = std::string(ZOPP_EXE) + " " + arguments + " >" + out.string() +
-                                " 2>" + err.string() + " </dev/null";
-    const int status = std::system(command.c_str());
-    Result result;
-    result.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    result.out = zopp::io::read_file_text(out);
-    result.err = zopp::io::read_file_text(err);
-    return result;
-}
+using Result = zopp::test::CliResult;
+using zopp::test::run_zopp;
 
 int count_lines(const std::string& text) {
     return static_cast<int>(std::count(text.begin(), text.end(), '\n'));

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
 // zopp eval end to end: the truth scored against itself, an empty prediction, bad input.
 #include <set>
-#include <sys/wait.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "support/run_zopp.hpp"
 #include "support/temp_dir.hpp"
 #include "support/test_sequence.hpp"
 #include "zopp/io/atomic_file.hpp"
@@ -21,18 +21,10 @@ namespace {
 using ::testing::HasSubstr;
 using zopp::io::Json;
 
-struct Result {
-    int status = -1;
-    std::string out, err;
-};
+using Result = zopp::test::CliResult;
 
 Result zopp_eval(const zopp::test::TempDir& dir, const std::string& arguments) {
-    const std::string command = std::string(ZOPP_EXE) + " eval " + arguments + " >" +
-                                (dir / "out.txt").string() + " 2>" + (dir / "err.txt").string() +
-                                " </dev/null";
-    const int status = std::system(command.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, zopp::io::read_file_text(dir / "out.txt"),
-            zopp::io::read_file_text(dir / "err.txt")};
+    return zopp::test::run_zopp(dir, "eval " + arguments);
 }
 
 class EvalCli : public ::testing::Test {
@@ -162,12 +154,7 @@ TEST_F(EvalCli, BadInput) {
 namespace {
 
 Result zopp_cmd(const zopp::test::TempDir& dir, const std::string& arguments) {
-    const std::string command = std::string(ZOPP_EXE) + " " + arguments + " >" +
-                                (dir / "out.txt").string() + " 2>" + (dir / "err.txt").string() +
-                                " </dev/null";
-    const int status = std::system(command.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, zopp::io::read_file_text(dir / "out.txt"),
-            zopp::io::read_file_text(dir / "err.txt")};
+    return zopp::test::run_zopp(dir, arguments);
 }
 
 TEST_F(EvalCli, RenderDrawsTruthAndRun) {
