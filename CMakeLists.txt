@@ -21,9 +21,11 @@ endif()
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(ZoppDependencies)
 include(ZoppTargets)
+include(ZoppEmbed)
 
 add_subdirectory(src/zopp/core)
 add_subdirectory(src/zopp/io)
+add_subdirectory(src/zopp/synth)
 add_subdirectory(src/zopp/pipeline)
 add_subdirectory(apps/zopp)
 

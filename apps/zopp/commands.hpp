@@ -14,4 +14,7 @@ using CommandRunner = std::function<int()>;
 /// zopp info SEQUENCE: validate a sequence folder and summarise it.
 CommandRunner add_info_command(CLI::App& app);
 
+/// zopp synth --out DIR [--frames N] [--seed S] [--scenario NAME|FILE]: a synthetic sequence.
+CommandRunner add_synth_command(CLI::App& app);
+
 }  // namespace zopp::cli

@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
         runners[app.get_subcommands({}).back()] = std::move(runner);
     };
     add(zopp::cli::add_info_command(app));
+    add(zopp::cli::add_synth_command(app));
 
     try {
         app.parse(argc, argv);

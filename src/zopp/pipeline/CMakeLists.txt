@@ -1,6 +1,13 @@
 # zopp::pipeline: stage orchestration, configuration, resume, progress, timings (run.json).
 configure_file(version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/zopp/version.hpp" @ONLY)
+# The built-in synth scenarios (scenarios/*.yaml), compiled in so zopp synth works anywhere.
+zopp_embed_text_files(
+  OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/generated/zopp/pipeline/builtin_scenarios.hpp"
+  NAME kBuiltinScenarios
+  FILES "${PROJECT_SOURCE_DIR}/scenarios/default.yaml" "${PROJECT_SOURCE_DIR}/scenarios/dense.yaml"
+        "${PROJECT_SOURCE_DIR}/scenarios/sparse-far.yaml")
 zopp_add_library(pipeline
-  SOURCES config.cpp progress.cpp run_record.cpp runner.cpp fingerprint.cpp
-  DEPS zopp::io zopp::core yaml-cpp TBB::tbb)
+  SOURCES config.cpp progress.cpp run_record.cpp runner.cpp fingerprint.cpp synth_scenario.cpp
+          synth_writer.cpp
+  DEPS zopp::io zopp::synth zopp::core yaml-cpp TBB::tbb)
 target_include_directories(zopp_pipeline PUBLIC "${CMAKE_CURRENT_BINARY_DIR}/generated")

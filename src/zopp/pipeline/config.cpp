@@ -168,7 +168,19 @@ Override parse_override(const std::string& text) {
 }
 
 Json load_config_file(const std::filesystem::path& path) {
-    const std::string text = io::read_file_text(path);
+    return parse_config_text(io::read_file_text(path), path);
+}
+
+Json overlay_config(const Json& defaults,
+                    const Json& overlay,
+                    const std::filesystem::path& source) {
+    Json config = defaults;
+    std::vector<std::string> path;
+    merge(config, overlay, path, source);
+    return config;
+}
+
+Json parse_config_text(const std::string& text, const std::filesystem::path& path) {
     YAML::Node node;
     try {
         node = YAML::Load(text);

@@ -28,6 +28,16 @@ struct Override {
 /// io::InputError naming the file and the line on a syntax error.
 [[nodiscard]] Json load_config_file(const std::filesystem::path& path);
 
+/// Parses YAML or JSON text as load_config_file does; source names it in errors (an embedded
+/// file, such as a built-in scenario).
+[[nodiscard]] Json parse_config_text(const std::string& text, const std::filesystem::path& source);
+
+/// Lays overlay over defaults with the rules of resolve_config (unknown keys and type
+/// mismatches throw io::InputError naming source and the key).
+[[nodiscard]] Json overlay_config(const Json& defaults,
+                                  const Json& overlay,
+                                  const std::filesystem::path& source);
+
 /// Lays file (if any) and overrides over defaults. Throws io::InputError naming the file (or
 /// "--set") and the key for unknown keys and type mismatches.
 [[nodiscard]] Json resolve_config(const Json& defaults,

@@ -1,0 +1,6 @@
+# zopp::synth: the procedural driving world with complete ground truth. Pure: no file I/O (the
+# pipeline's synth_writer writes the sequence folder). Eigen through zopp::core, TBB for loops.
+zopp_add_library(synth
+  SOURCES scenario.cpp primitive.cpp bvh.cpp street.cpp objects.cpp trajectory.cpp world.cpp
+          scene.cpp lidar.cpp camera_render.cpp occupancy_truth.cpp frame.cpp
+  DEPS zopp::core TBB::tbb)

@@ -1,0 +1,160 @@
+// SPDX-License-Identifier: MIT
+#include "zopp/synth/occupancy_truth.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace zopp::synth {
+namespace {
+
+constexpr double kSkyTraceM = 200.0;  // sky rays are traced to the grid's edge
+
+// The voxel index range [lo, hi] along one axis that a vehicle-frame interval touches.
+bool axis_range(const core::GridSpec& spec,
+                std::size_t n,
+                int axis,
+                double lo_m,
+                double hi_m,
+                std::size_t& lo,
+                std::size_t& hi) {
+    const double a = std::floor((lo_m - spec.min_m[axis]) / spec.voxel_m);
+    const double b = std::floor((hi_m - spec.min_m[axis]) / spec.voxel_m);
+    if (b < 0.0 || a >= static_cast<double>(n)) return false;
+    lo = static_cast<std::size_t>(std::max(a, 0.0));
+    hi = static_cast<std::size_t>(std::min(b, static_cast<double>(n) - 1.0));
+    return lo <= hi;
+}
+
+}  // namespace
+
+core::GridSpec grid_spec(const OccupancyConfig& config) {
+    core::GridSpec spec;
+    spec.min_m = {config.min_x_m, config.min_y_m, config.min_z_m};
+    spec.max_m = {config.max_x_m, config.max_y_m, config.max_z_m};
+    spec.voxel_m = config.voxel_m;
+    return spec;
+}
+
+core::OccupancyGrid occupancy_truth(const Scene& scene,
+                                    const LidarSweep& sweep,
+                                    const std::vector<CameraView>& views,
+                                    const std::vector<std::vector<Eigen::Vector3f>>& rays) {
+    const World& world = scene.world();
+    const std::size_t frame = scene.frame();
+    const core::GridSpec spec = grid_spec(world.scenario.occupancy);
+    core::OccupancyGrid grid = core::OccupancyGrid::empty(spec);
+    const auto& dims = grid.dims;
+    const core::SE3& T_world_vehicle = world.ego_poses[frame].T_world_vehicle;
+    const core::SE3 T_vehicle_world = T_world_vehicle.inverse();
+
+    // Ground: every voxel whose bottom lies below the surface, with the surface's class.
+    for (std::size_t ix = 0; ix < dims[0]; ++ix) {
+        for (std::size_t iy = 0; iy < dims[1]; ++iy) {
+            const Eigen::Vector3d c = T_world_vehicle * spec.voxel_center(ix, iy, 0);
+            const double height = world.street.height_m(c.x(), c.y());
+            const auto cls = static_cast<std::uint8_t>(world.street.ground_class(c.x(), c.y()));
+            for (std::size_t iz = 0; iz < dims[2]; ++iz) {
+                const double bottom = spec.min_m.z() + static_cast<double>(iz) * spec.voxel_m;
+                if (bottom >= height - T_world_vehicle.translation().z()) break;
+                grid.semantics[grid.index(ix, iy, iz)] = cls;
+            }
+        }
+    }
+
+    // Solids: stuff first, then things (which win where they share a voxel).
+    std::vector<const Primitive*> order;
+    order.reserve(scene.primitives().size());
+    for (const Primitive& p : scene.primitives())
+        if (p.instance == 0) order.push_back(&p);
+    for (const Primitive& p : scene.primitives())
+        if (p.instance != 0) order.push_back(&p);
+    for (const Primitive* p : order) {
+        const Aabb world_box = p->bounds();
+        Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300);
+        Eigen::Vector3d hi = Eigen::Vector3d::Constant(-1e300);
+        for (int corner = 0; corner < 8; ++corner) {
+            const Eigen::Vector3d w((corner & 1) ? world_box.max.x() : world_box.min.x(),
+                                    (corner & 2) ? world_box.max.y() : world_box.min.y(),
+                                    (corner & 4) ? world_box.max.z() : world_box.min.z());
+            const Eigen::Vector3d v = T_vehicle_world * w;
+            lo = lo.cwiseMin(v);
+            hi = hi.cwiseMax(v);
+        }
+        std::array<std::size_t, 3> a{};
+        std::array<std::size_t, 3> b{};
+        bool inside = true;
+        for (int axis = 0; axis < 3 && inside; ++axis) {
+            const auto i = static_cast<std::size_t>(axis);
+            inside = axis_range(spec, dims[i], axis, lo[axis], hi[axis], a[i], b[i]);
+        }
+        if (!inside) continue;
+        const bool thin = p->min_extent_m() < spec.voxel_m;
+        const int samples = thin ? 3 : 1;
+        Eigen::Vector2d velocity = Eigen::Vector2d::Zero();
+        if (p->instance != 0) {
+            const Agent& agent = world.agents[p->instance - 1];
+            if (agent.motion == core::MotionState::kDynamic) {
+                const Eigen::Vector2d v_world = world.velocity_world(agent, frame);
+                velocity =
+                    (T_vehicle_world.rotation() * Eigen::Vector3d(v_world.x(), v_world.y(), 0.0))
+                        .head<2>();
+            }
+        }
+        const auto cls = static_cast<std::uint8_t>(p->class_id);
+        for (std::size_t ix = a[0]; ix <= b[0]; ++ix) {
+            for (std::size_t iy = a[1]; iy <= b[1]; ++iy) {
+                for (std::size_t iz = a[2]; iz <= b[2]; ++iz) {
+                    const Eigen::Vector3d center = spec.voxel_center(ix, iy, iz);
+                    bool hit = false;
+                    for (int s = 0; s < samples * samples * samples && !hit; ++s) {
+                        Eigen::Vector3d q = center;
+                        if (thin) {
+                            const std::array<int, 3> k{s % 3, (s / 3) % 3, s / 9};
+                            for (std::size_t axis = 0; axis < 3; ++axis) {
+                                q[static_cast<int>(axis)] +=
+                                    (static_cast<double>(k[axis]) - 1.0) * spec.voxel_m / 3.0;
+                            }
+                        }
+                        hit = p->contains(T_world_vehicle * q);
+                    }
+                    if (!hit) continue;
+                    const std::size_t index = grid.index(ix, iy, iz);
+                    grid.semantics[index] = cls;
+                    grid.flow[2 * index] = static_cast<float>(velocity.x());
+                    grid.flow[2 * index + 1] = static_cast<float>(velocity.y());
+                }
+            }
+        }
+    }
+
+    // Visibility: voxels crossed by LiDAR rays up to their returns.
+    const Eigen::Vector3d lidar = world.sensors.lidars.front().T_vehicle_lidar.translation();
+    for (const core::PointXYZI& point : sweep.cloud.points) {
+        trace_segment(spec, dims, lidar, Eigen::Vector3d(point.x, point.y, point.z),
+                      [&](std::size_t index) { grid.mask_lidar[index] = 1; });
+    }
+    // ... and by camera rays up to the first surface (every stride-th pixel).
+    const auto stride = static_cast<std::size_t>(world.scenario.occupancy.camera_ray_stride_px);
+    for (std::size_t c = 0; c < views.size(); ++c) {
+        const core::CameraSensor& sensor = world.sensors.cameras[c];
+        const Eigen::Vector3d origin = sensor.T_vehicle_camera.translation();
+        const Eigen::Matrix3d& R = sensor.T_vehicle_camera.rotation();
+        const auto w = static_cast<std::size_t>(sensor.model.width_px());
+        const auto h = static_cast<std::size_t>(sensor.model.height_px());
+        for (std::size_t v = stride / 2; v < h; v += stride) {
+            for (std::size_t u = stride / 2; u < w; u += stride) {
+                const std::size_t i = v * w + u;
+                const float range = views[c].range_m[i];
+                const double length =
+                    std::isfinite(range) ? static_cast<double>(range) : kSkyTraceM;
+                const Eigen::Vector3d end = origin + R * (length * rays[c][i].cast<double>());
+                trace_segment(spec, dims, origin, end,
+                              [&](std::size_t index) { grid.mask_camera[index] = 1; });
+            }
+        }
+    }
+    return grid;
+}
+
+}  // namespace zopp::synth
