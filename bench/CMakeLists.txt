@@ -13,3 +13,4 @@ endfunction()
 
 zopp_add_benchmark(core_bench SOURCES core_bench.cpp DEPS zopp::core)
 zopp_add_benchmark(io_bench SOURCES io_bench.cpp DEPS zopp::io)
+zopp_add_benchmark(synth_bench SOURCES synth_bench.cpp DEPS zopp::synth)

@@ -30,8 +30,14 @@ zopp_add_test(io_tests
 zopp_add_test(pipeline_tests
   SOURCES pipeline/config_test.cpp pipeline/runner_test.cpp pipeline/progress_test.cpp
   DEPS zopp::pipeline)
+zopp_add_test(synth_tests
+  SOURCES synth/synth_geometry_test.cpp
+  DEPS zopp::synth)
+zopp_add_test(synth_scenario_tests
+  SOURCES synth/scenario_test.cpp
+  DEPS zopp::pipeline)
 zopp_add_test(cli_tests
-  SOURCES apps/cli_test.cpp
+  SOURCES apps/cli_test.cpp apps/synth_cli_test.cpp
   DEPS zopp::io)
 add_dependencies(cli_tests zopp)
 

@@ -16,18 +16,23 @@ std::vector<std::vector<Eigen::Vector3f>> camera_ray_tables(const World& world) 
     return tables;
 }
 
-ParallaxStats count_parallax(const World& world,
+ParallaxStats count_parallax(const Scene& scene,
                              const core::PointCloud& cloud,
                              const std::vector<core::PointLabel>& labels,
                              const std::vector<CameraView>& views,
                              double margin_m) {
+    const World& world = scene.world();
+    const core::SE3& T_world_vehicle = world.ego_poses[scene.frame()].T_world_vehicle;
     ParallaxStats stats;
     for (std::size_t c = 0; c < views.size(); ++c) {
         const core::CameraSensor& sensor = world.sensors.cameras[c];
         const core::SE3 T_camera_vehicle = sensor.T_vehicle_camera.inverse();
+        const Eigen::Vector3d camera_world =
+            T_world_vehicle * sensor.T_vehicle_camera.translation();
         const auto w = static_cast<std::size_t>(sensor.model.width_px());
         for (std::size_t i = 0; i < cloud.size(); ++i) {
-            const Eigen::Vector3d p_camera = T_camera_vehicle * Eigen::Vector3f(cloud.xyz(i));
+            const Eigen::Vector3f p_vehicle = cloud.xyz(i);
+            const Eigen::Vector3d p_camera = T_camera_vehicle * p_vehicle;
             const auto pixel = sensor.model.project(p_camera);
             if (!pixel || !sensor.model.in_image(*pixel)) continue;
             const auto u = static_cast<std::size_t>(std::lround(pixel->x()));
@@ -35,7 +40,12 @@ ParallaxStats count_parallax(const World& world,
             const std::size_t k = v * w + u;
             const std::uint16_t mask = views[c].instance[k];
             if (mask == 0 || mask == labels[i].instance_id) continue;
-            if (p_camera.norm() <= static_cast<double>(views[c].range_m[k]) + margin_m) continue;
+            const double distance = p_camera.norm();
+            if (distance <= static_cast<double>(views[c].range_m[k]) + margin_m) continue;
+            const Eigen::Vector3d to_point = T_world_vehicle * p_vehicle - camera_world;
+            const Ray ray{camera_world, to_point / distance};
+            const auto blocker = scene.cast(ray, distance - margin_m);
+            if (!blocker || blocker->instance != mask) continue;
             ++stats.points;
             ++stats.per_camera[c];
             if (labels[i].instance_id != 0) ++stats.thing_points;
@@ -82,7 +92,7 @@ SynthFrame generate_frame(const World& world,
 
     out.stats.lidar_rays = sweep.rays;
     out.stats.lidar_points = sweep.cloud.size();
-    out.stats.parallax = count_parallax(world, sweep.cloud, sweep.labels, out.views,
+    out.stats.parallax = count_parallax(scene, sweep.cloud, sweep.labels, out.views,
                                         world.scenario.truth.parallax_margin_m);
     for (const CameraView& view : out.views)
         out.frame.images.push_back(view.rgb);

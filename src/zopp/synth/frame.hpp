@@ -12,6 +12,7 @@
 #include "zopp/core/occupancy_grid.hpp"
 #include "zopp/core/sequence.hpp"
 #include "zopp/synth/camera_render.hpp"
+#include "zopp/synth/scene.hpp"
 #include "zopp/synth/world.hpp"
 
 namespace zopp::synth {
@@ -58,8 +59,11 @@ struct SynthFrame {
                                         std::size_t index,
                                         const std::vector<std::vector<Eigen::Vector3f>>& rays);
 
-/// Parallax-occluded LiDAR points of a frame (exposed for tests).
-[[nodiscard]] ParallaxStats count_parallax(const World& world,
+/// Parallax-occluded LiDAR points of a frame: a point counts for a camera if it projects onto a
+/// mask pixel of another object that is nearer than the point by margin_m, and the exact
+/// segment from the camera to the point is blocked by that object (so mask edges, where the
+/// pixel centre's ray and the point's ray part, do not count).
+[[nodiscard]] ParallaxStats count_parallax(const Scene& scene,
                                            const core::PointCloud& cloud,
                                            const std::vector<core::PointLabel>& labels,
                                            const std::vector<CameraView>& views,

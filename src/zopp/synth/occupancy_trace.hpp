@@ -36,12 +36,17 @@ void trace_segment(const core::GridSpec& spec,
         if (t0 > t1) return;
     }
     const Eigen::Vector3d start = a + t0 * d;
-    std::array<std::int64_t, 3> cell{};
-    std::array<std::int64_t, 3> end_cell{};
+    const Eigen::Vector3d end = a + t1 * d;
+    // Amanatides-Woo with a step budget: the walk from the start cell to the end cell takes
+    // exactly the Manhattan distance between them, one axis at a time (the one whose boundary
+    // comes first among those with steps left), so round-off cannot overrun or stop short.
+    const std::array<std::int64_t, 3> stride{static_cast<std::int64_t>(dims[1] * dims[2]),
+                                             static_cast<std::int64_t>(dims[2]), 1};
+    std::array<std::int64_t, 3> remaining{};
     std::array<std::int64_t, 3> step{};
     std::array<double, 3> t_next{};
     std::array<double, 3> t_delta{};
-    const Eigen::Vector3d end = a + t1 * d;
+    std::int64_t linear = 0;
     for (std::size_t axis = 0; axis < 3; ++axis) {
         const auto i = static_cast<int>(axis);
         const auto n = static_cast<std::int64_t>(dims[axis]);
@@ -50,38 +55,31 @@ void trace_segment(const core::GridSpec& spec,
                 static_cast<std::int64_t>(std::floor((x - spec.min_m[i]) / spec.voxel_m));
             return std::clamp<std::int64_t>(c, 0, n - 1);
         };
-        cell[axis] = index(start[i]);
-        end_cell[axis] = index(end[i]);
-        if (d[i] > 0.0) {
-            step[axis] = 1;
+        const std::int64_t cell = index(start[i]);
+        const std::int64_t last = index(end[i]);
+        linear += cell * stride[axis];
+        remaining[axis] = last > cell ? last - cell : cell - last;
+        step[axis] = last >= cell ? stride[axis] : -stride[axis];
+        if (d[i] != 0.0) {
             const double boundary =
-                spec.min_m[i] + static_cast<double>(cell[axis] + 1) * spec.voxel_m;
+                spec.min_m[i] + static_cast<double>(cell + (d[i] > 0.0 ? 1 : 0)) * spec.voxel_m;
             t_next[axis] = t0 + (boundary - start[i]) / d[i];
-            t_delta[axis] = spec.voxel_m / d[i];
-        } else if (d[i] < 0.0) {
-            step[axis] = -1;
-            const double boundary = spec.min_m[i] + static_cast<double>(cell[axis]) * spec.voxel_m;
-            t_next[axis] = t0 + (boundary - start[i]) / d[i];
-            t_delta[axis] = -spec.voxel_m / d[i];
+            t_delta[axis] = spec.voxel_m / std::abs(d[i]);
         } else {
-            step[axis] = 0;
             t_next[axis] = 1e300;
-            t_delta[axis] = 1e300;
+            t_delta[axis] = 0.0;
         }
     }
-    const std::size_t max_steps = dims[0] + dims[1] + dims[2] + 3;
-    for (std::size_t k = 0; k < max_steps; ++k) {
-        visit((static_cast<std::size_t>(cell[0]) * dims[1] + static_cast<std::size_t>(cell[1])) *
-                  dims[2] +
-              static_cast<std::size_t>(cell[2]));
-        if (cell == end_cell) return;
-        std::size_t axis = 0;
-        if (t_next[1] < t_next[axis]) axis = 1;
-        if (t_next[2] < t_next[axis]) axis = 2;
-        if (t_next[axis] > t1) return;
-        cell[axis] += step[axis];
-        if (cell[axis] < 0 || cell[axis] >= static_cast<std::int64_t>(dims[axis])) return;
+    visit(static_cast<std::size_t>(linear));
+    for (std::int64_t left = remaining[0] + remaining[1] + remaining[2]; left > 0; --left) {
+        std::size_t axis = 3;
+        for (std::size_t k = 0; k < 3; ++k) {
+            if (remaining[k] > 0 && (axis == 3 || t_next[k] < t_next[axis])) axis = k;
+        }
+        linear += step[axis];
         t_next[axis] += t_delta[axis];
+        --remaining[axis];
+        visit(static_cast<std::size_t>(linear));
     }
 }
 

@@ -5,6 +5,8 @@
 #include <array>
 #include <cmath>
 
+#include <tbb/parallel_for.h>
+
 namespace zopp::synth {
 namespace {
 
@@ -128,13 +130,19 @@ core::OccupancyGrid occupancy_truth(const Scene& scene,
         }
     }
 
-    // Visibility: voxels crossed by LiDAR rays up to their returns.
+    // Visibility: voxels crossed by LiDAR rays up to their returns, and by camera rays (every
+    // stride-th pixel) up to the first surface. Traced in parallel chunks, each into its own
+    // mask, then OR-ed: the result does not depend on the scheduling.
+    struct Segment {
+        Eigen::Vector3d from;
+        Eigen::Vector3d to;
+    };
+    std::vector<Segment> lidar_rays;
+    lidar_rays.reserve(sweep.cloud.size());
     const Eigen::Vector3d lidar = world.sensors.lidars.front().T_vehicle_lidar.translation();
-    for (const core::PointXYZI& point : sweep.cloud.points) {
-        trace_segment(spec, dims, lidar, Eigen::Vector3d(point.x, point.y, point.z),
-                      [&](std::size_t index) { grid.mask_lidar[index] = 1; });
-    }
-    // ... and by camera rays up to the first surface (every stride-th pixel).
+    for (const core::PointXYZI& point : sweep.cloud.points)
+        lidar_rays.push_back({lidar, Eigen::Vector3d(point.x, point.y, point.z)});
+    std::vector<Segment> camera_rays;
     const auto stride = static_cast<std::size_t>(world.scenario.occupancy.camera_ray_stride_px);
     for (std::size_t c = 0; c < views.size(); ++c) {
         const core::CameraSensor& sensor = world.sensors.cameras[c];
@@ -148,12 +156,30 @@ core::OccupancyGrid occupancy_truth(const Scene& scene,
                 const float range = views[c].range_m[i];
                 const double length =
                     std::isfinite(range) ? static_cast<double>(range) : kSkyTraceM;
-                const Eigen::Vector3d end = origin + R * (length * rays[c][i].cast<double>());
-                trace_segment(spec, dims, origin, end,
-                              [&](std::size_t index) { grid.mask_camera[index] = 1; });
+                camera_rays.push_back({origin, origin + R * (length * rays[c][i].cast<double>())});
             }
         }
     }
+    auto trace_all = [&](const std::vector<Segment>& segments, std::vector<std::uint8_t>& mask) {
+        constexpr std::size_t kChunks = 8;
+        std::vector<std::vector<std::uint8_t>> partial(kChunks);
+        tbb::parallel_for(std::size_t{0}, kChunks, [&](std::size_t chunk) {
+            std::vector<std::uint8_t>& out = partial[chunk];
+            out.assign(mask.size(), 0);
+            const std::size_t begin = segments.size() * chunk / kChunks;
+            const std::size_t end = segments.size() * (chunk + 1) / kChunks;
+            for (std::size_t i = begin; i < end; ++i) {
+                trace_segment(spec, dims, segments[i].from, segments[i].to,
+                              [&](std::size_t index) { out[index] = 1; });
+            }
+        });
+        for (const std::vector<std::uint8_t>& out : partial) {
+            for (std::size_t i = 0; i < mask.size(); ++i)
+                mask[i] |= out[i];
+        }
+    };
+    trace_all(lidar_rays, grid.mask_lidar);
+    trace_all(camera_rays, grid.mask_camera);
     return grid;
 }
 

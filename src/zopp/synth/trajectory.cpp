@@ -48,6 +48,8 @@ Pose2 Path::at(double s_m) const {
 }
 
 double SpeedProfile::speed_at(double t_s) const {
+    if (start_at_s > 0.0)
+        return t_s <= start_at_s ? 0.0 : std::min(speed_mps, accel_mps2 * (t_s - start_at_s));
     if (!stops || t_s <= stop_at_s) return speed_mps;
     const double brake_s = speed_mps / brake_mps2;
     double t = t_s - stop_at_s;

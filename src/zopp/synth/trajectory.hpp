@@ -37,14 +37,16 @@ class Path {
 };
 
 /// Cruise at speed_mps; optionally brake at stop_at_s (deceleration brake_mps2) to a standstill,
-/// wait stop_duration_s, then accelerate (accel_mps2) back to the cruise speed.
+/// wait stop_duration_s, then accelerate (accel_mps2) back to the cruise speed. Or, with
+/// start_at_s > 0, stand still until then and accelerate away (a start from a queue).
 struct SpeedProfile {
     double speed_mps = 0.0;
+    double start_at_s = 0.0;
     bool stops = false;
     double stop_at_s = 0.0;
     double stop_duration_s = 0.0;
-    double brake_mps2 = 2.5;
-    double accel_mps2 = 1.8;
+    double brake_mps2 = 3.5;
+    double accel_mps2 = 2.0;
 
     [[nodiscard]] double speed_at(double t_s) const;
 };

@@ -218,6 +218,18 @@ class Generator {
     }
 
     double random_x() { return rng_.uniform(x_lo_, x_hi_); }
+
+    // Half of the stopping agents brake to a standstill, wait and drive on; the other half wait
+    // at the start (in a queue, at a light) and then pull away. Both happen within the sequence.
+    void stop_or_start(SpeedProfile& profile) {
+        if (rng_.chance(0.5)) {
+            profile.start_at_s = rng_.uniform(0.1, 0.6) * duration_s_ + 1e-3;
+        } else {
+            profile.stops = true;
+            profile.stop_at_s = rng_.uniform(0.0, 0.35) * duration_s_;
+            profile.stop_duration_s = rng_.uniform(0.5, 2.0);
+        }
+    }
     // A sidewalk position keeps clear of the cross streets and their corners.
     bool near_cross(double x, double margin) const {
         return street().in_cross_band(x, margin + s_.street.sidewalk_width_m);
@@ -446,11 +458,7 @@ class Generator {
                 profile.brake_mps2 = 1.5;
                 profile.accel_mps2 = 1.0;
                 const bool crossing = rng_.chance(p.crossing_fraction);
-                if (!crossing && rng_.chance(p.stopping_fraction)) {
-                    profile.stops = true;
-                    profile.stop_at_s = rng_.uniform(0.1, 0.6) * duration_s_;
-                    profile.stop_duration_s = rng_.uniform(1.0, 3.0);
-                }
+                if (!crossing && rng_.chance(p.stopping_fraction)) stop_or_start(profile);
                 const double y = sidewalk_y(side);
                 Pose2 start{random_x(), y, d > 0.0 ? 0.0 : kPi};
                 Path path(start);
@@ -532,11 +540,7 @@ class Generator {
         const bool turning = !bicycle && u < p.turning_fraction && street().cross_half_m() > 2.0;
         const bool changing =
             !bicycle && !turning && u < p.turning_fraction + p.lane_change_fraction && lanes >= 2;
-        if (!turning && rng_.chance(p.stopping_fraction)) {
-            profile.stops = true;
-            profile.stop_at_s = rng_.uniform(0.05, 0.6) * duration_s_;
-            profile.stop_duration_s = rng_.uniform(1.0, 3.0);
-        }
+        if (!turning && rng_.chance(p.stopping_fraction)) stop_or_start(profile);
         Path path(Pose2{random_x(), y, yaw0});
         if (turning) {
             const auto radius = turn_radius(y, d, 0.5 * model.size.y());
