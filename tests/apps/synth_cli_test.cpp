@@ -16,6 +16,8 @@
 #include "support/temp_dir.hpp"
 #include "zopp/io/atomic_file.hpp"
 #include "zopp/io/boxes_io.hpp"
+#include "zopp/io/image_io.hpp"
+#include "zopp/io/occupancy_io.hpp"
 #include "zopp/io/points_io.hpp"
 #include "zopp/io/sequence_io.hpp"
 
@@ -112,8 +114,13 @@ TEST(SynthCli, WritesAValidSequenceWithFullTruth) {
             EXPECT_TRUE(fs::exists(masks / (zopp::io::frame_stem(f) + ".png")));
             EXPECT_TRUE(fs::exists(masks / (zopp::io::frame_stem(f) + "_semantic.png")));
         }
-        EXPECT_TRUE(
-            fs::exists(fs::path(out) / "gt/occupancy" / (zopp::io::frame_stem(f) + ".npz")));
+        const auto grid = zopp::io::read_occupancy(fs::path(out) / "gt/occupancy" /
+                                                   (zopp::io::frame_stem(f) + ".npz"));
+        EXPECT_EQ(grid.dims, (std::array<std::size_t, 3>{100, 100, 8}));  // voxel_m 0.8
+        EXPECT_GT(std::count(grid.mask_camera.begin(), grid.mask_camera.end(), 1), 100);
+        const auto mask = zopp::io::read_png16(fs::path(out) / "gt/masks/FRONT" /
+                                               (zopp::io::frame_stem(f) + ".png"));
+        EXPECT_EQ(mask.width_px, 64);
     }
     const auto mask_tracks =
         nlohmann::json::parse(zopp::io::read_file_text(fs::path(out) / "gt/masks/tracks.json"));
@@ -193,6 +200,19 @@ TEST(SynthCli, RefusesAnExistingFolderAndAnUnwritablePlace) {
                                            " --out " + (dir / "empty").string());
     EXPECT_EQ(empty.status, 0) << empty.err;
     EXPECT_TRUE(fs::exists(dir / "empty" / "sequence.json"));
+}
+
+TEST(SynthCli, InterruptLeavesNothingBehind) {
+    zopp::test::TempDir dir;
+    fs::create_directories(dir / "work");
+    // 50 default frames take far longer than the 1.5 s before the interrupt.
+    const std::string command = "cd " + (dir / "work").string() + " && (" + ZOPP_EXE +
+                                " synth --out seq >/dev/null 2>../err.txt & pid=$!; sleep 1.5; "
+                                "kill -INT $pid; wait $pid; echo $? >../status.txt)";
+    ASSERT_EQ(std::system(command.c_str()), 0);
+    EXPECT_EQ(zopp::io::read_file_text(dir / "status.txt"), "130\n");
+    EXPECT_THAT(zopp::io::read_file_text(dir / "err.txt"), HasSubstr("interrupted"));
+    EXPECT_FALSE(leftovers(dir / "work", "seq"));
 }
 
 TEST(SynthCli, HelpTeaches) {

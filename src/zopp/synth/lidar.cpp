@@ -5,8 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include <tbb/parallel_for.h>
-
+#include "zopp/synth/parallel.hpp"
 #include "zopp/synth/rng.hpp"
 
 namespace zopp::synth {
@@ -24,7 +23,7 @@ LidarSweep simulate_lidar(const Scene& scene) {
     constexpr double kDeg = std::numbers::pi / 180.0;
 
     std::vector<LidarSweep> per_beam(beams);
-    tbb::parallel_for(std::size_t{0}, beams, [&](std::size_t b) {
+    parallel_for_all(beams, [&](std::size_t b) {
         const double elevation =
             beams == 1 ? config.max_elevation_deg * kDeg
                        : (config.max_elevation_deg -

@@ -5,7 +5,7 @@
 #include <array>
 #include <cmath>
 
-#include <tbb/parallel_for.h>
+#include "zopp/synth/parallel.hpp"
 
 namespace zopp::synth {
 namespace {
@@ -163,7 +163,7 @@ core::OccupancyGrid occupancy_truth(const Scene& scene,
     auto trace_all = [&](const std::vector<Segment>& segments, std::vector<std::uint8_t>& mask) {
         constexpr std::size_t kChunks = 8;
         std::vector<std::vector<std::uint8_t>> partial(kChunks);
-        tbb::parallel_for(std::size_t{0}, kChunks, [&](std::size_t chunk) {
+        parallel_for_all(kChunks, [&](std::size_t chunk) {
             std::vector<std::uint8_t>& out = partial[chunk];
             out.assign(mask.size(), 0);
             const std::size_t begin = segments.size() * chunk / kChunks;
