@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The layering rules of DESIGN.md section 2, checked on every test run:
 #  - core is pure: no I/O, logging or format libraries;
-#  - dependencies point downward: core includes no other zopp layer, io no pipeline.
+#  - dependencies point downward: core includes no other zopp layer, io no pipeline;
+#  - synth (a stage-like library) is pure too: core only, no I/O.
 set -u
 root="$1"
 status=0
@@ -19,5 +20,8 @@ check core '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|op
 check core '#include "zopp/(io|pipeline|synth|vision|associate|lift|boxes|completion|occupancy|eval|render)/' \
   "core must not depend on higher layers"
 check io '#include "zopp/(pipeline)/' "io must not depend on the pipeline"
+check synth '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|opencv2|yaml-cpp)' \
+  "synth must stay pure: the pipeline's synth_writer does its I/O"
+check synth '#include "zopp/(io|pipeline)/' "synth depends on core only"
 if [[ $status -eq 0 ]]; then echo "layers ok"; fi
 exit $status

@@ -161,7 +161,7 @@ core::OccupancyGrid occupancy_truth(const Scene& scene,
         }
     }
     auto trace_all = [&](const std::vector<Segment>& segments, std::vector<std::uint8_t>& mask) {
-        constexpr std::size_t kChunks = 8;
+        constexpr std::size_t kChunks = 4;
         std::vector<std::vector<std::uint8_t>> partial(kChunks);
         parallel_for_all(kChunks, [&](std::size_t chunk) {
             std::vector<std::uint8_t>& out = partial[chunk];
