@@ -65,9 +65,10 @@ TEST_F(SynthGeometry, WorldHasEveryThingClass) {
         EXPECT_EQ(agent.id, static_cast<std::uint32_t>(&agent - world_->agents.data()) + 1);
         classes.insert(agent.model.class_id);
     }
-    for (const ClassId c : {ClassId::kCar, ClassId::kPedestrian, ClassId::kBicyclist,
-                            ClassId::kMotorcyclist, ClassId::kSign, ClassId::kTrafficLight,
-                            ClassId::kPole, ClassId::kConstructionCone, ClassId::kBicycle}) {
+    for (const ClassId c :
+         {ClassId::kCar, ClassId::kTruck, ClassId::kBus, ClassId::kOtherVehicle,
+          ClassId::kPedestrian, ClassId::kBicyclist, ClassId::kMotorcyclist, ClassId::kSign,
+          ClassId::kTrafficLight, ClassId::kPole, ClassId::kConstructionCone, ClassId::kBicycle}) {
         EXPECT_TRUE(classes.count(c)) << zopp::core::class_name(c);
     }
     EXPECT_GT(world_->agents.size(), 30U);

@@ -499,10 +499,20 @@ class Generator {
     }
 
     void make_moving_vehicles() {
-        const int n = count(s_.population.moving_vehicles);
+        const PopulationConfig& p = s_.population;
+        const int n = count(p.moving_vehicles);
+        // With enough traffic, the first three are a truck, a bus and an other_vehicle (where
+        // their fractions allow them), so every vehicle class appears; the rest are drawn.
+        std::vector<ObjectModel (*)(Rng&)> first;
+        if (n >= 6) {
+            if (p.truck_fraction > 0.0) first.push_back(&make_truck);
+            if (p.bus_fraction > 0.0) first.push_back(&make_bus);
+            if (p.other_vehicle_fraction > 0.0) first.push_back(&make_other_vehicle);
+        }
         for (int i = 0; i < n; ++i) {
             for (int attempt = 0; attempt < 30; ++attempt) {
-                ObjectModel model = random_vehicle(false);
+                const auto k = static_cast<std::size_t>(i);
+                ObjectModel model = k < first.size() ? first[k](rng_) : random_vehicle(false);
                 if (try_drive(std::move(model), 0.5, false)) break;
             }
         }
