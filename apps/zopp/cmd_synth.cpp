@@ -58,6 +58,10 @@ int run_synth(const SynthOptions& options) {
                                  "must lie in 1..100000, got " + std::to_string(*options.frames));
         }
         scenario.frames = static_cast<int>(*options.frames);
+        if (std::string problem = synth::validate_scenario(scenario); !problem.empty()) {
+            if (problem.rfind("frames: ", 0) == 0) problem.erase(0, 8);
+            throw io::InputError("--frames", problem);
+        }
     }
     pipeline::SynthRequest request;
     request.out = options.out;

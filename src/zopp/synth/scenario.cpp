@@ -108,6 +108,15 @@ std::string validate_scenario(const Scenario& s) {
     check(p.distance_scale >= 1.0 && p.distance_scale <= 5.0, "population.distance_scale",
           "must lie in [1, 5]");
 
+    // The populated stretch and what it holds: generation is quadratic in the object count.
+    const double stretch_m =
+        p.view_behind_m + p.view_ahead_m + s.ego.speed_mps * (s.frames - 1) / s.frame_rate_hz;
+    const double per_100m = p.parked_vehicles + p.moving_vehicles + p.pedestrians + p.cyclists +
+                            p.motorcyclists + p.parked_bicycles + p.trees + p.bushes +
+                            2.0 * p.poles + 2.0 * p.signs + p.cones;
+    check(per_100m * stretch_m / 100.0 <= 20000.0, "frames",
+          "the drive would hold more than 20000 objects: use fewer frames or lower densities");
+
     const LidarConfig& l = s.lidar;
     check(!l.name.empty(), "lidar.name", "must not be empty");
     positive(l.height_m, "lidar.height_m");

@@ -77,11 +77,13 @@ bool StreetLayout::is_marker(double x, double y, bool& yellow) const {
         return std::abs(dx) < 0.5 * w && wrap(y, 9.0) < 3.0;
     }
     // Crosswalk stripes just outside the intersection, stop lines before them.
-    const double out = std::abs(dx) - cross_half_m_;
-    if (out > 1.0 && out < 4.0 && ay < road_half_m_ - 0.3) return wrap(ay, 1.0) < 0.5;
-    const bool approaching = (dx < 0.0 && y < 0.0) || (dx > 0.0 && y > 0.0);
     const double lanes_half = config_.lanes_per_direction * lw;
-    if (approaching && out > 4.5 && out < 4.5 + 0.4 && ay < lanes_half) return true;
+    if (cross_half_m_ > 0.0) {
+        const double out = std::abs(dx) - cross_half_m_;
+        if (out > 1.0 && out < 4.0 && ay < road_half_m_ - 0.3) return wrap(ay, 1.0) < 0.5;
+        const bool approaching = (dx < 0.0 && y < 0.0) || (dx > 0.0 && y > 0.0);
+        if (approaching && out > 4.5 && out < 4.5 + 0.4 && ay < lanes_half) return true;
+    }
     // Double yellow centre line.
     if (ay > 0.05 && ay < 0.05 + w) {
         yellow = true;

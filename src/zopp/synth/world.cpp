@@ -21,19 +21,23 @@ struct Rect {
     double half_width;
     double c;
     double s;
+    double radius;  ///< of the circumscribed circle, for a cheap first test
 };
 
 Rect make_rect(const Pose2& pose, double half_length, double half_width) {
-    return {
-        {pose.x, pose.y}, half_length, half_width, std::cos(pose.yaw_rad), std::sin(pose.yaw_rad)};
+    return {{pose.x, pose.y},
+            half_length,
+            half_width,
+            std::cos(pose.yaw_rad),
+            std::sin(pose.yaw_rad),
+            std::hypot(half_length, half_width)};
 }
 
 // Separating axis test on the four edge normals.
 bool overlap(const Rect& a, const Rect& b) {
     const Eigen::Vector2d d = b.center - a.center;
-    if (d.norm() >
-        std::hypot(a.half_length, a.half_width) + std::hypot(b.half_length, b.half_width))
-        return false;
+    const double reach = a.radius + b.radius;
+    if (d.squaredNorm() > reach * reach) return false;
     const Eigen::Vector2d axes[4] = {{a.c, a.s}, {-a.s, a.c}, {b.c, b.s}, {-b.s, b.c}};
     for (const Eigen::Vector2d& axis : axes) {
         const double ra = a.half_length * std::abs(axis.dot(Eigen::Vector2d(a.c, a.s))) +
@@ -48,10 +52,40 @@ bool overlap(const Rect& a, const Rect& b) {
 /// The rectangles an object covers: one if it is static, one per frame if it moves.
 using Footprint = std::vector<Rect>;
 
-bool overlap(const Footprint& a, const Footprint& b) {
+/// A footprint with the bounding rectangle of all its frames, to skip far pairs cheaply (the
+/// generation stays fast for long sequences with thousands of objects).
+struct Taken {
+    Footprint rects;
+    Eigen::Vector2d lo;
+    Eigen::Vector2d hi;
+};
+
+Taken with_bounds(Footprint rects) {
+    Taken t{std::move(rects), Eigen::Vector2d::Constant(1e300), Eigen::Vector2d::Constant(-1e300)};
+    for (const Rect& r : t.rects) {
+        const double reach = r.half_length + r.half_width;
+        t.lo = t.lo.cwiseMin(r.center - Eigen::Vector2d::Constant(reach));
+        t.hi = t.hi.cwiseMax(r.center + Eigen::Vector2d::Constant(reach));
+    }
+    return t;
+}
+
+// Whether two footprints overlap in any frame. max_closing_m bounds how much the gap between
+// two objects can shrink from one frame to the next, so frames where they are far apart are
+// skipped in strides (long sequences stay fast).
+bool overlap(const Footprint& a, const Footprint& b, double max_closing_m) {
     const std::size_t n = std::max(a.size(), b.size());
-    for (std::size_t i = 0; i < n; ++i) {
-        if (overlap(a[std::min(i, a.size() - 1)], b[std::min(i, b.size() - 1)])) return true;
+    std::size_t i = 0;
+    while (i < n) {
+        const Rect& ra = a[std::min(i, a.size() - 1)];
+        const Rect& rb = b[std::min(i, b.size() - 1)];
+        const double gap = (rb.center - ra.center).norm() - ra.radius - rb.radius;
+        if (gap <= 0.0) {
+            if (overlap(ra, rb)) return true;
+            ++i;
+        } else {
+            i += 1 + static_cast<std::size_t>(gap / max_closing_m);
+        }
     }
     return false;
 }
@@ -70,6 +104,10 @@ class Generator {
         ego_end_x_ = scenario.ego.speed_mps * duration_s_;
         x_lo_ = -scenario.population.view_behind_m;
         x_hi_ = ego_end_x_ + scenario.population.view_ahead_m;
+        // Nothing moves faster than the fastest vehicle, a cyclist (7 m/s) or the ego.
+        const double fastest = std::max(
+            {scenario.population.vehicle_speed_max_mps + 1.0, 7.0, scenario.ego.speed_mps + 1.0});
+        max_closing_m_ = 2.0 * fastest / scenario.frame_rate_hz + 1e-6;
     }
 
     void run() {
@@ -97,7 +135,8 @@ class Generator {
     double ego_end_x_ = 0.0;
     double x_lo_ = 0.0;
     double x_hi_ = 0.0;
-    std::vector<Footprint> taken_;
+    double max_closing_m_ = 1.0;
+    std::vector<Taken> taken_;
     std::vector<Pose2> ego_;
 
     const StreetLayout& street() const { return w_.street; }
@@ -135,7 +174,7 @@ class Generator {
             r.center += 1.4 * Eigen::Vector2d(r.c, r.s);
             ego.push_back(r);
         }
-        taken_.push_back(ego);
+        taken_.push_back(with_bounds(std::move(ego)));
     }
 
     // ---- bookkeeping ----
@@ -150,8 +189,12 @@ class Generator {
     }
 
     bool is_free(const Footprint& fp) const {
-        return std::none_of(taken_.begin(), taken_.end(),
-                            [&](const Footprint& other) { return overlap(fp, other); });
+        const Taken candidate = with_bounds(fp);
+        return std::none_of(taken_.begin(), taken_.end(), [&](const Taken& other) {
+            const bool near = (candidate.lo.array() <= other.hi.array()).all() &&
+                              (other.lo.array() <= candidate.hi.array()).all();
+            return near && overlap(candidate.rects, other.rects, max_closing_m_);
+        });
     }
 
     // sparse-far: things keep a distance from the ego's path.
@@ -173,7 +216,7 @@ class Generator {
                    bool check = true) {
         Footprint fp = footprint(model, states, margin);
         if (check && (!is_free(fp) || !far_enough(states))) return false;
-        taken_.push_back(std::move(fp));
+        taken_.push_back(with_bounds(std::move(fp)));
         Agent agent;
         agent.id = static_cast<std::uint32_t>(w_.agents.size() + 1);
         agent.model = std::move(model);
@@ -275,7 +318,7 @@ class Generator {
                 const Pose2 pose{x, y, rng_.uniform(-kPi, kPi)};
                 Footprint fp{make_rect(pose, 0.35 + 1.5, 0.35 + 0.3)};
                 if (!is_free(fp)) continue;
-                taken_.push_back(fp);
+                taken_.push_back(with_bounds(fp));
                 add_stuff(make_tree(rng_), pose);
                 w_.street.add_tree_pit(x, y);
                 break;
