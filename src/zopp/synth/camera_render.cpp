@@ -25,11 +25,12 @@ double value_noise(const Eigen::Vector3d& p, double cell_m) {
     const auto ix = static_cast<std::int64_t>(std::floor(q.x()));
     const auto iy = static_cast<std::int64_t>(std::floor(q.y()));
     const auto iz = static_cast<std::int64_t>(std::floor(q.z()));
+    // One mix of the three lattice coordinates per corner (a spatial hash, then SplitMix64).
     auto corner = [&](std::int64_t dx, std::int64_t dy, std::int64_t dz) {
-        return 2.0 * hash_uniform(hash_key(static_cast<std::uint64_t>(ix + dx),
-                                           static_cast<std::uint64_t>(iy + dy),
-                                           static_cast<std::uint64_t>(iz + dz))) -
-               1.0;
+        const std::uint64_t key = static_cast<std::uint64_t>(ix + dx) * 0x9E3779B97F4A7C15ULL ^
+                                  static_cast<std::uint64_t>(iy + dy) * 0xC2B2AE3D27D4EB4FULL ^
+                                  static_cast<std::uint64_t>(iz + dz) * 0x165667B19E3779F9ULL;
+        return 2.0 * hash_uniform(key) - 1.0;
     };
     const Eigen::Vector3d s =
         f.cwiseProduct(f).cwiseProduct(Eigen::Vector3d::Constant(3.0) - 2.0 * f);
@@ -162,7 +163,7 @@ CameraView render_camera(const Scene& scene,
             const std::uint64_t key = hash_key(world.seed, frame, camera + 1000, i);
             for (int c = 0; c < 3; ++c) {
                 const double noise =
-                    config.pixel_noise * hash_normal(key ^ static_cast<std::uint64_t>(c));
+                    config.pixel_noise * hash_normal_fast(key ^ static_cast<std::uint64_t>(c));
                 view.rgb.pixels[3 * i + static_cast<std::size_t>(c)] = to_byte(color[c], noise);
             }
         }

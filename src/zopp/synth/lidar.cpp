@@ -22,6 +22,20 @@ LidarSweep simulate_lidar(const Scene& scene) {
     const auto steps = static_cast<std::size_t>(config.azimuth_steps);
     constexpr double kDeg = std::numbers::pi / 180.0;
 
+    // Azimuth from +x counter-clockwise; odd beams are offset by half a step, as the firing
+    // times of real beams are staggered. Tabulated once per sweep.
+    std::vector<double> cos_azimuth(2 * steps);
+    std::vector<double> sin_azimuth(2 * steps);
+    for (std::size_t parity = 0; parity < 2; ++parity) {
+        for (std::size_t a = 0; a < steps; ++a) {
+            const double azimuth = 2.0 * std::numbers::pi *
+                                   (static_cast<double>(a) + 0.5 * static_cast<double>(parity)) /
+                                   static_cast<double>(steps);
+            cos_azimuth[parity * steps + a] = std::cos(azimuth);
+            sin_azimuth[parity * steps + a] = std::sin(azimuth);
+        }
+    }
+
     std::vector<LidarSweep> per_beam(beams);
     parallel_for_all(beams, [&](std::size_t b) {
         const double elevation =
@@ -30,20 +44,17 @@ LidarSweep simulate_lidar(const Scene& scene) {
                           (config.max_elevation_deg - config.min_elevation_deg) *
                               static_cast<double>(b) / static_cast<double>(beams - 1)) *
                              kDeg;
+        const double cos_elevation = std::cos(elevation);
+        const double sin_elevation = std::sin(elevation);
         LidarSweep& out = per_beam[b];
         out.cloud.points.reserve(steps);
         out.labels.reserve(steps);
         for (std::size_t a = 0; a < steps; ++a) {
             const std::uint64_t ray_index = b * steps + a;
             const std::uint64_t key = hash_key(world.seed, frame, ray_index);
-            // Azimuth from +x counter-clockwise, with a fixed sub-step jitter per beam, as the
-            // firing times of real beams are staggered.
-            const double azimuth = 2.0 * std::numbers::pi *
-                                   (static_cast<double>(a) + 0.5 * static_cast<double>(b % 2)) /
-                                   static_cast<double>(steps);
-            const Eigen::Vector3d d_lidar(std::cos(elevation) * std::cos(azimuth),
-                                          std::cos(elevation) * std::sin(azimuth),
-                                          std::sin(elevation));
+            const std::size_t slot = (b % 2) * steps + a;
+            const Eigen::Vector3d d_lidar(cos_elevation * cos_azimuth[slot],
+                                          cos_elevation * sin_azimuth[slot], sin_elevation);
             const Ray ray{T_world_lidar.translation(), T_world_lidar.rotation() * d_lidar};
             const auto hit = scene.cast(ray, config.max_range_m);
             if (!hit || hit->t < config.min_range_m) continue;
@@ -55,13 +66,13 @@ LidarSweep simulate_lidar(const Scene& scene) {
             const double p_drop = config.dropout + 0.8 * weak + 0.5 * far;
             if (hash_uniform(key ^ 0xD40F) < p_drop) continue;
             const double noise =
-                std::clamp(hash_normal(key ^ 0x4A63), -3.0, 3.0) * config.range_noise_m;
+                std::clamp(hash_normal_fast(key ^ 0x4A63), -3.0, 3.0) * config.range_noise_m;
             const double range = hit->t + noise;
             const Eigen::Vector3d p_vehicle =
                 T_vehicle_lidar.translation() + R_vehicle_lidar * (range * d_lidar);
             const double intensity =
                 std::clamp(reflectance * (0.35 + 0.65 * cos_incidence) +
-                               config.intensity_noise * hash_normal(key ^ 0x1A7E),
+                               config.intensity_noise * hash_normal_fast(key ^ 0x1A7E),
                            0.0, 1.0);
             out.cloud.points.push_back(
                 {static_cast<float>(p_vehicle.x()), static_cast<float>(p_vehicle.y()),

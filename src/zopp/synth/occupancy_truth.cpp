@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 
 #include "zopp/synth/parallel.hpp"
@@ -160,23 +161,19 @@ core::OccupancyGrid occupancy_truth(const Scene& scene,
             }
         }
     }
+    // Several threads may mark the same voxel: the stores are atomic (relaxed: every writer
+    // writes 1), so the result is the same whatever the scheduling.
     auto trace_all = [&](const std::vector<Segment>& segments, std::vector<std::uint8_t>& mask) {
-        constexpr std::size_t kChunks = 4;
-        std::vector<std::vector<std::uint8_t>> partial(kChunks);
+        constexpr std::size_t kChunks = 16;
         parallel_for_all(kChunks, [&](std::size_t chunk) {
-            std::vector<std::uint8_t>& out = partial[chunk];
-            out.assign(mask.size(), 0);
             const std::size_t begin = segments.size() * chunk / kChunks;
             const std::size_t end = segments.size() * (chunk + 1) / kChunks;
             for (std::size_t i = begin; i < end; ++i) {
-                trace_segment(spec, dims, segments[i].from, segments[i].to,
-                              [&](std::size_t index) { out[index] = 1; });
+                trace_segment(spec, dims, segments[i].from, segments[i].to, [&](std::size_t index) {
+                    std::atomic_ref<std::uint8_t>(mask[index]).store(1, std::memory_order_relaxed);
+                });
             }
         });
-        for (const std::vector<std::uint8_t>& out : partial) {
-            for (std::size_t i = 0; i < mask.size(); ++i)
-                mask[i] |= out[i];
-        }
     };
     trace_all(lidar_rays, grid.mask_lidar);
     trace_all(camera_rays, grid.mask_camera);

@@ -47,6 +47,21 @@ namespace zopp::synth {
     return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
 }
 
+/// A cheap near-normal for a key: the Irwin-Hall sum of four uniforms, scaled to unit variance.
+/// Bounded to +-3.46 (no transcendental functions: it is drawn for every ray and pixel).
+[[nodiscard]] constexpr double hash_normal_fast(std::uint64_t key) {
+    const std::uint64_t a = mix64(key);
+    const std::uint64_t b = mix64(a);
+    // Four 16-bit uniforms from each of two words.
+    double sum = 0.0;
+    for (const std::uint64_t w : {a, b}) {
+        for (unsigned shift = 0; shift < 64; shift += 32) {
+            sum += static_cast<double>((w >> shift) & 0xFFFFU) * 0x1.0p-16;
+        }
+    }
+    return (sum - 2.0) * 1.7320508075688772;  // sqrt(12 / 4)
+}
+
 /// xoshiro256** (Blackman and Vigna), seeded through SplitMix64 as its authors recommend.
 class Rng {
   public:
