@@ -136,6 +136,7 @@ class Generator {
     double x_lo_ = 0.0;
     double x_hi_ = 0.0;
     double max_closing_m_ = 1.0;
+    bool near_ego_ = false;  ///< random_x() draws along the ego's drive only
     std::vector<Taken> taken_;
     std::vector<Pose2> ego_;
 
@@ -260,7 +261,10 @@ class Generator {
         return states;
     }
 
-    double random_x() { return rng_.uniform(x_lo_, x_hi_); }
+    double random_x() {
+        if (near_ego_) return rng_.uniform(-20.0, ego_end_x_ + 30.0);
+        return rng_.uniform(x_lo_, x_hi_);
+    }
 
     // Half of the stopping agents brake to a standstill, wait and drive on; the other half wait
     // at the start (in a queue, at a light) and then pull away. Both happen within the sequence.
@@ -555,8 +559,12 @@ class Generator {
         for (int i = 0; i < n; ++i) {
             for (int attempt = 0; attempt < 30; ++attempt) {
                 const auto k = static_cast<std::size_t>(i);
-                ObjectModel model = k < first.size() ? first[k](rng_) : random_vehicle(false);
-                if (try_drive(std::move(model), 0.5, false)) break;
+                // The guaranteed ones start near the ego's drive, so that they are seen.
+                near_ego_ = k < first.size();
+                ObjectModel model = near_ego_ ? first[k](rng_) : random_vehicle(false);
+                const bool placed = try_drive(std::move(model), 0.5, false);
+                near_ego_ = false;
+                if (placed) break;
             }
         }
     }
@@ -566,7 +574,10 @@ class Generator {
         for (int i = 0; i < n; ++i) {
             for (int attempt = 0; attempt < 30; ++attempt) {
                 ObjectModel model = motor ? make_motorcyclist(rng_) : make_cyclist(rng_);
-                if (try_drive(std::move(model), 0.4, !motor)) break;
+                near_ego_ = i == 0;  // the first one is seen, so every class appears
+                const bool placed = try_drive(std::move(model), 0.4, !motor);
+                near_ego_ = false;
+                if (placed) break;
             }
         }
     }
