@@ -179,13 +179,36 @@ class Generator {
     }
 
     // ---- bookkeeping ----
-    Footprint footprint(const ObjectModel& model,
-                        const std::vector<AgentState>& states,
-                        double margin) const {
+    // What an object occupies on the ground: the extent of its parts that start below 2 m. An
+    // arm or a traffic light over the road leaves the lanes free for traffic; a light hanging at
+    // 4.7 m has no footprint at all (an empty one).
+    static Footprint footprint(const ObjectModel& model,
+                               const std::vector<AgentState>& states,
+                               double margin) {
+        constexpr double kHeadroomM = 2.0;
+        Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e300);
+        Eigen::Vector2d hi = Eigen::Vector2d::Constant(-1e300);
+        for (const Part& part : model.parts) {
+            const bool frustum = part.shape == Shape::kFrustum;
+            const double bottom = frustum ? part.center.z() : part.center.z() - part.half.z();
+            if (bottom >= kHeadroomM) continue;
+            const Eigen::Vector2d reach =
+                frustum ? Eigen::Vector2d::Constant(std::max(part.half.x(), part.half.y()))
+                        : Eigen::Vector2d(part.half.x() + part.swing_m, part.half.y());
+            lo = lo.cwiseMin(part.center.head<2>() - reach);
+            hi = hi.cwiseMax(part.center.head<2>() + reach);
+        }
         Footprint fp;
-        for (const AgentState& st : states)
-            fp.push_back(
-                make_rect(st.pose, 0.5 * model.size.x() + margin, 0.5 * model.size.y() + margin));
+        if (lo.x() > hi.x()) return fp;
+        const Eigen::Vector2d offset = 0.5 * (lo + hi);
+        const Eigen::Vector2d half = 0.5 * (hi - lo) + Eigen::Vector2d::Constant(margin);
+        for (const AgentState& st : states) {
+            const double c = std::cos(st.pose.yaw_rad);
+            const double sn = std::sin(st.pose.yaw_rad);
+            const Pose2 center{st.pose.x + c * offset.x() - sn * offset.y(),
+                               st.pose.y + sn * offset.x() + c * offset.y(), st.pose.yaw_rad};
+            fp.push_back(make_rect(center, half.x(), half.y()));
+        }
         return fp;
     }
 
@@ -216,8 +239,8 @@ class Generator {
                    double margin,
                    bool check = true) {
         Footprint fp = footprint(model, states, margin);
-        if (check && (!is_free(fp) || !far_enough(states))) return false;
-        taken_.push_back(with_bounds(std::move(fp)));
+        if (check && ((!fp.empty() && !is_free(fp)) || !far_enough(states))) return false;
+        if (!fp.empty()) taken_.push_back(with_bounds(std::move(fp)));
         Agent agent;
         agent.id = static_cast<std::uint32_t>(w_.agents.size() + 1);
         agent.model = std::move(model);
@@ -534,14 +557,13 @@ class Generator {
     }
 
     // The smallest right-turn radius into cross street xk that clears the inside curb corner.
-    std::optional<double> turn_radius(double lane_y, double d, double half_width) const {
+    std::optional<double> turn_radius(double lane_y, double half_width) const {
         const double ch = street().cross_half_m();
         const double e = road_half() - std::abs(lane_y);  // lane centre to curb
         for (double r = 4.0; r <= 25.0; r += 0.5) {
             const Eigen::Vector2d delta(r - 0.5 * ch, r - e);
             if (delta.norm() < r - half_width - 0.4) return r;
         }
-        (void)d;
         return std::nullopt;
     }
 
@@ -607,9 +629,10 @@ class Generator {
         if (!turning && rng_.chance(p.stopping_fraction)) stop_or_start(profile);
         Path path(Pose2{random_x(), y, yaw0});
         if (turning) {
-            const auto radius = turn_radius(y, d, 0.5 * model.size.y());
+            const auto radius = turn_radius(y, 0.5 * model.size.y());
             if (!radius) return false;
-            const double xk = street().nearest_cross_x(random_x());
+            // At the cross street nearest to (a random point of) the ego's drive, to be seen.
+            const double xk = street().nearest_cross_x(rng_.uniform(-20.0, ego_end_x_ + 40.0));
             const double x_arc = xk - d * 0.5 * street().cross_half_m() - d * *radius;
             const double before = profile.speed_mps * rng_.uniform(0.15, 0.85) * duration_s_;
             path = Path(Pose2{x_arc - d * before, y, yaw0});
