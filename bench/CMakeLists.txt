@@ -21,3 +21,4 @@ zopp_add_benchmark(io_bench SOURCES io_bench.cpp DEPS zopp::io)
 zopp_add_benchmark(eval_bench SOURCES eval_bench.cpp DEPS zopp::eval)
 zopp_add_benchmark(eval_run_bench SOURCES eval_run_bench.cpp DEPS zopp::pipeline
                    SMOKE_FILTER "BM_EvaluateRun/5/")
+zopp_add_benchmark(synth_bench SOURCES synth_bench.cpp DEPS zopp::synth)

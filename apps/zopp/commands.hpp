@@ -14,6 +14,9 @@ using CommandRunner = std::function<int()>;
 /// zopp info SEQUENCE: validate a sequence folder and summarise it.
 CommandRunner add_info_command(CLI::App& app);
 
+/// zopp synth --out DIR [--frames N] [--seed S] [--scenario NAME|FILE]: a synthetic sequence.
+CommandRunner add_synth_command(CLI::App& app);
+
 /// zopp eval --gt SEQUENCE --pred RUN: the paper's metrics.
 CommandRunner add_eval_command(CLI::App& app);
 
