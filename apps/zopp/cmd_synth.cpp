@@ -10,7 +10,6 @@
 
 #include <fmt/core.h>
 #ifdef __GLIBC__
-#include <malloc.h>
 #endif
 
 #include "cli_errors.hpp"
@@ -38,19 +37,7 @@ struct SynthOptions {
     std::string scenario = "default";
 };
 
-// Every frame allocates and frees some 30 MB of large buffers (grids, images, encodings). By
-// default glibc serves each from fresh mmap'ed pages and returns them at free, so every frame
-// pays thousands of page faults: a fifth of the CPU time, measured. Keeping them in the heap
-// for reuse is a process-wide choice, so the command makes it, not the library.
-void keep_large_buffers_for_reuse() {
-#ifdef __GLIBC__
-    mallopt(M_MMAP_THRESHOLD, 256 << 20);
-    mallopt(M_TRIM_THRESHOLD, 1 << 30);
-#endif
-}
-
 int run_synth(const SynthOptions& options) {
-    keep_large_buffers_for_reuse();
     synth::Scenario scenario = pipeline::load_scenario(options.scenario);
     if (options.frames) {
         if (*options.frames < 1 || *options.frames > 100000) {

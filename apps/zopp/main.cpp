@@ -14,12 +14,15 @@
 #include "zopp/version.hpp"
 
 int main(int argc, char** argv) {
-    // zopp streams frames of many megabytes (inflated grids, label arrays). glibc serves such
-    // blocks with mmap and returns them on free, so every frame page-faults its memory afresh,
-    // which costs half the time of `zopp eval --tasks occ` on this VM (measured: 0.61 s ->
-    // 0.33 s on 5 frames). Keep freed memory in the heap for reuse instead.
+    // zopp streams frames of many megabytes (inflated grids, label arrays, images). glibc serves
+    // such blocks with mmap and returns them on free, so every frame page-faults its memory
+    // afresh: half the time of `zopp eval --tasks occ` on this VM (0.61 s -> 0.33 s on 5
+    // frames) and a fifth of zopp synth's CPU time, measured. Keeping freed memory in the heap
+    // for reuse is a process-wide choice, so main makes it, not a library.
+#ifdef __GLIBC__
     mallopt(M_MMAP_THRESHOLD, 256 << 20);
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
     CLI::App app{
         "zopp: offboard zero-shot panoptic perception for driving logs.\n"
         "Turns a logged drive (LiDAR, cameras, calibration, poses) and text prompts into 2D "
