@@ -52,3 +52,4 @@ zopp_add_test(eval_tests
   DEPS zopp::eval)
 
 zopp_add_test(render_tests SOURCES render/render_test.cpp DEPS zopp::render)
+zopp_add_test(render_synth_tests SOURCES render/render_synth_test.cpp DEPS zopp::render zopp::synth)

@@ -350,7 +350,7 @@ std::string format_metrics_tables(const Json& metrics) {
     if (metrics.contains("det")) {
         out += "Detection (AP/APH in %, Waymo IoU criterion; distance AP nuScenes-style)\n";
         std::snprintf(line, sizeof(line),
-                      "  %-14s %7s %7s %7s %7s %7s | %6s %6s %6s %6s %6s | %7s\n", "group", "L1 AP",
+                      "  %-18s %7s %7s %7s %7s %7s | %6s %6s %6s %6s %6s | %7s\n", "group", "L1 AP",
                       "L1 APH", "L2 AP", "L2 APH", "recall", "d0.5", "d1", "d2", "d4", "mean",
                       "n_gt");
         out += line;
@@ -358,7 +358,7 @@ std::string format_metrics_tables(const Json& metrics) {
             const Json& d = m["distance"];
             std::snprintf(
                 line, sizeof(line),
-                "  %-14s %7.1f %7.1f %7.1f %7.1f %7.1f | %6.1f %6.1f %6.1f %6.1f %6.1f | %7s\n",
+                "  %-18s %7.1f %7.1f %7.1f %7.1f %7.1f | %6.1f %6.1f %6.1f %6.1f %6.1f | %7s\n",
                 group.c_str(), pct(m["iou"]["l1"]["ap"]), pct(m["iou"]["l1"]["aph"]),
                 pct(m["iou"]["l2"]["ap"]), pct(m["iou"]["l2"]["aph"]),
                 pct(m["iou"]["l2"]["recall"]), pct(d["0.5"]["ap"]), pct(d["1"]["ap"]),
@@ -369,11 +369,11 @@ std::string format_metrics_tables(const Json& metrics) {
     }
     if (metrics.contains("track")) {
         out += "Tracking (%)\n";
-        std::snprintf(line, sizeof(line), "  %-14s %7s %7s %7s %7s\n", "group", "MOTA", "MOTP",
+        std::snprintf(line, sizeof(line), "  %-18s %7s %7s %7s %7s\n", "group", "MOTA", "MOTP",
                       "HOTA", "IDsw");
         out += line;
         for (const auto& [group, m] : metrics["track"].items()) {
-            std::snprintf(line, sizeof(line), "  %-14s %7.1f %7.1f %7.1f %7s\n", group.c_str(),
+            std::snprintf(line, sizeof(line), "  %-18s %7.1f %7.1f %7.1f %7s\n", group.c_str(),
                           pct(m["mota"]), pct(m["motp"]), pct(m["hota"]),
                           m["id_switches"].dump().c_str());
             out += line;
