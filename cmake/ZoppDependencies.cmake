@@ -8,6 +8,7 @@ find_package(spdlog REQUIRED)
 find_package(fmt REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(Protobuf 3.12 REQUIRED)  # the Waymo reader (protoc at build time, libprotobuf)
 
 # OpenCV: Debian's OpenCVConfig.cmake ships only with the libopencv-dev meta package, which pulls
 # every module (video, dnn, highgui, ...). zopp uses three, so it finds them one by one.

@@ -16,7 +16,8 @@ PACKAGES=(
   libeigen3-dev                              # geometry
   libtbb-dev                                 # parallel loops
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev  # images
-  zlib1g-dev                                 # npz (deflate, CRC-32)
+  zlib1g-dev                                 # npz (deflate, CRC-32), Waymo range images
+  protobuf-compiler libprotobuf-dev          # Waymo Frame records (protoc at build time)
   nlohmann-json3-dev libyaml-cpp-dev         # JSON formats, YAML config
   libcli11-dev libfmt-dev                    # command line, formatting
   libgtest-dev libgmock-dev libbenchmark-dev # tests and benchmarks

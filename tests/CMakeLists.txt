@@ -43,3 +43,8 @@ zopp_add_test(eval_tests
   SOURCES eval/iou_test.cpp eval/average_precision_test.cpp eval/detection_test.cpp
           eval/tracking_test.cpp eval/waymo_mot_test.cpp eval/segmentation_test.cpp
   DEPS zopp::eval)
+
+zopp_add_test(convert_tests
+  SOURCES io/convert/waymo_convert_test.cpp io/convert/nuscenes_convert_test.cpp
+  DEPS zopp::io ZLIB::ZLIB)
+add_dependencies(convert_tests zopp)

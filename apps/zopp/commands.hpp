@@ -17,4 +17,7 @@ CommandRunner add_info_command(CLI::App& app);
 /// zopp eval --gt SEQUENCE --pred RUN: the paper's metrics.
 CommandRunner add_eval_command(CLI::App& app);
 
+/// zopp convert --from DATASET INPUT --out DIR: a dataset's files to a sequence folder.
+CommandRunner add_convert_command(CLI::App& app);
+
 }  // namespace zopp::cli

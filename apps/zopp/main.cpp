@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
     };
     add(zopp::cli::add_info_command(app));
     add(zopp::cli::add_eval_command(app));
+    add(zopp::cli::add_convert_command(app));
 
     try {
         app.parse(argc, argv);

@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: MIT
+// zopp convert: a dataset sample or log to a zopp-sequence/1 folder.
+#include <memory>
+#include <string>
+
+#include <fmt/core.h>
+
+#include "cli_errors.hpp"
+#include "commands.hpp"
+#include "zopp/io/convert/convert.hpp"
+
+namespace zopp::cli {
+
+CommandRunner add_convert_command(CLI::App& app) {
+    CLI::App* command =
+        app.add_subcommand("convert", "Convert a dataset's files to a zopp sequence folder");
+    command->footer(
+        "Reads INPUT in the format of a public dataset and writes DIR as a zopp-sequence/1\n"
+        "folder (sequence.json, poses.json, frames/) with gt/ where the dataset has labels.\n"
+        "Calibrations are converted to zopp's conventions (vehicle frame x forward, y left,\n"
+        "z up; camera frames in OpenCV axes; boxes centred, heading CCW from +x).\n\n"
+        "  waymo     INPUT is a segment .tfrecord (Frame records; both CRCs are checked):\n"
+        "            images (JPEG bytes kept), calibrations, LiDAR range images (first and\n"
+        "            second returns), poses, laser_labels -> gt/boxes.json, camera panoptic\n"
+        "            labels -> gt/masks/\n"
+        "  nuscenes  INPUT is a sample folder with derived/info.json (mmdetection3d info:\n"
+        "            cameras, LIDAR_TOP, boxes) or derived/frames.json (keyframes with\n"
+        "            lidarseg labels -> gt/points/ and instance tokens -> track ids)\n\n"
+        "DIR must not exist or be empty; it is written as a whole (a temporary sibling folder\n"
+        "renamed at the end), so a failed conversion leaves nothing. See docs/convert.md.\n\n"
+        "Example: zopp convert --from waymo segment-1024.tfrecord --out data/seg1024");
+    auto from = std::make_shared<std::string>();
+    auto input = std::make_shared<std::filesystem::path>();
+    auto out = std::make_shared<std::filesystem::path>();
+    command->add_option("--from", *from, "the dataset: waymo or nuscenes")
+        ->required()
+        ->check(CLI::IsMember(io::convertible_datasets()));
+    command->add_option("INPUT", *input, "the dataset file or folder")->required();
+    command->add_option("--out", *out, "the sequence folder to write")->required();
+    return [from, input, out] {
+        io::convert_dataset(*from, *input, *out);
+        fmt::print(stderr, "convert: wrote {}\n", out->string());
+        return kExitOk;
+    };
+}
+
+}  // namespace zopp::cli

@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: MIT
+#include "zopp/io/convert/convert.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <system_error>
+#include <unistd.h>
+
+#include "zopp/io/error.hpp"
+#include "zopp/io/nuscenes/nuscenes_convert.hpp"
+#include "zopp/io/waymo/waymo_convert.hpp"
+
+namespace zopp::io {
+namespace {
+
+// A temporary folder beside out (same file system, so the final rename is atomic); removed on
+// destruction unless released.
+class StagingFolder {
+  public:
+    explicit StagingFolder(const std::filesystem::path& out) {
+        static std::atomic<unsigned> counter{0};
+        const std::filesystem::path parent =
+            out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
+        std::filesystem::create_directories(parent);
+        path_ = parent / ("." + out.filename().string() + ".converting-" +
+                          std::to_string(::getpid()) + "-" + std::to_string(counter++));
+        std::filesystem::remove_all(path_);
+        std::filesystem::create_directory(path_);
+    }
+    StagingFolder(const StagingFolder&) = delete;
+    StagingFolder& operator=(const StagingFolder&) = delete;
+    ~StagingFolder() {
+        if (!path_.empty()) {
+            std::error_code ignored;
+            std::filesystem::remove_all(path_, ignored);
+        }
+    }
+    [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+    void commit_to(const std::filesystem::path& out) {
+        std::error_code ignored;
+        std::filesystem::remove(out, ignored);  // an empty folder only (checked before)
+        std::filesystem::rename(path_, out);
+        path_.clear();
+    }
+
+  private:
+    std::filesystem::path path_;
+};
+
+}  // namespace
+
+const std::vector<std::string>& convertible_datasets() {
+    static const std::vector<std::string> names = {"waymo", "nuscenes"};
+    return names;
+}
+
+void convert_dataset(std::string_view from,
+                     const std::filesystem::path& input,
+                     const std::filesystem::path& out) {
+    if (std::filesystem::exists(out) &&
+        !(std::filesystem::is_directory(out) && std::filesystem::is_empty(out))) {
+        throw InputError(out, "exists and is not an empty folder; refusing to overwrite it");
+    }
+    if (!std::filesystem::exists(input)) throw InputError(input, "no such file or folder");
+    StagingFolder staging(out);
+    if (from == "waymo") {
+        waymo::convert_waymo(input, staging.path());
+    } else if (from == "nuscenes") {
+        nuscenes::convert_nuscenes(input, staging.path());
+    } else {
+        throw InputError(input, "unknown dataset \"" + std::string(from) + "\"");
+    }
+    staging.commit_to(out);
+}
+
+}  // namespace zopp::io
