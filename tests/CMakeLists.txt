@@ -46,5 +46,6 @@ zopp_add_test(eval_tests
 
 zopp_add_test(convert_tests
   SOURCES io/convert/waymo_convert_test.cpp io/convert/nuscenes_convert_test.cpp
+          io/convert/av2_convert_test.cpp io/convert/kitti_convert_test.cpp
   DEPS zopp::io ZLIB::ZLIB)
 add_dependencies(convert_tests zopp)

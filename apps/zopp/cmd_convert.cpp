@@ -25,14 +25,18 @@ CommandRunner add_convert_command(CLI::App& app) {
         "            labels -> gt/masks/\n"
         "  nuscenes  INPUT is a sample folder with derived/info.json (mmdetection3d info:\n"
         "            cameras, LIDAR_TOP, boxes) or derived/frames.json (keyframes with\n"
-        "            lidarseg labels -> gt/points/ and instance tokens -> track ids)\n\n"
+        "            lidarseg labels -> gt/points/ and instance tokens -> track ids)\n"
+        "  av2       INPUT is a sensor log folder with derived/ CSV and .bin tables: sweeps\n"
+        "            (up_lidar, down_lidar), cuboids -> gt/boxes.json and gt/points/, poses\n"
+        "  kitti     INPUT is a KITTI 3D object folder (training/ or testing/: calib/,\n"
+        "            velodyne/, image_2/, label_2/): one sequence per frame, DIR/<frame id>/\n\n"
         "DIR must not exist or be empty; it is written as a whole (a temporary sibling folder\n"
         "renamed at the end), so a failed conversion leaves nothing. See docs/convert.md.\n\n"
         "Example: zopp convert --from waymo segment-1024.tfrecord --out data/seg1024");
     auto from = std::make_shared<std::string>();
     auto input = std::make_shared<std::filesystem::path>();
     auto out = std::make_shared<std::filesystem::path>();
-    command->add_option("--from", *from, "the dataset: waymo or nuscenes")
+    command->add_option("--from", *from, "the dataset: waymo, nuscenes, av2 or kitti")
         ->required()
         ->check(CLI::IsMember(io::convertible_datasets()));
     command->add_option("INPUT", *input, "the dataset file or folder")->required();

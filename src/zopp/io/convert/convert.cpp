@@ -6,7 +6,9 @@
 #include <system_error>
 #include <unistd.h>
 
+#include "zopp/io/av2/av2_convert.hpp"
 #include "zopp/io/error.hpp"
+#include "zopp/io/kitti/kitti_convert.hpp"
 #include "zopp/io/nuscenes/nuscenes_convert.hpp"
 #include "zopp/io/waymo/waymo_convert.hpp"
 
@@ -50,7 +52,7 @@ class StagingFolder {
 }  // namespace
 
 const std::vector<std::string>& convertible_datasets() {
-    static const std::vector<std::string> names = {"waymo", "nuscenes"};
+    static const std::vector<std::string> names = {"waymo", "nuscenes", "av2", "kitti"};
     return names;
 }
 
@@ -67,6 +69,10 @@ void convert_dataset(std::string_view from,
         waymo::convert_waymo(input, staging.path());
     } else if (from == "nuscenes") {
         nuscenes::convert_nuscenes(input, staging.path());
+    } else if (from == "av2") {
+        av2::convert_av2(input, staging.path());
+    } else if (from == "kitti") {
+        kitti::convert_kitti(input, staging.path());
     } else {
         throw InputError(input, "unknown dataset \"" + std::string(from) + "\"");
     }

@@ -9,7 +9,7 @@
 
 namespace zopp::io {
 
-/// The dataset names convert_dataset() accepts ("waymo", "nuscenes").
+/// The dataset names convert_dataset() accepts ("waymo", "nuscenes", "av2", "kitti").
 [[nodiscard]] const std::vector<std::string>& convertible_datasets();
 
 /// Converts input (a file or folder of dataset `from`) into the folder out. The output is built

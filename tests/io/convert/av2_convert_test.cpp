@@ -1,0 +1,141 @@
+// SPDX-License-Identifier: MIT
+// The Argoverse 2 reader on the public sensor log sample: sweep and cuboid counts, the
+// point-in-cuboid counts of num_interior_pts, and the cuboid-derived point classes against the
+// sample's flow_labels classes.
+#include "zopp/io/av2/av2_convert.hpp"
+
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "support/temp_dir.hpp"
+#include "zopp/core/box.hpp"
+#include "zopp/io/atomic_file.hpp"
+#include "zopp/io/boxes_io.hpp"
+#include "zopp/io/convert/convert.hpp"
+#include "zopp/io/points_io.hpp"
+#include "zopp/io/sequence_io.hpp"
+
+namespace zopp {
+namespace {
+
+const std::filesystem::path kLog =
+    std::filesystem::path(ZOPP_SHARED_DATA) / "argoverse2" / "sensor_val_7fab2350";
+
+// AnnotationCategories in enum order from 1 (flow_labels "classes"; 0 = NONE).
+const std::vector<std::string> kCategories = {"NONE",
+                                              "ANIMAL",
+                                              "ARTICULATED_BUS",
+                                              "BICYCLE",
+                                              "BICYCLIST",
+                                              "BOLLARD",
+                                              "BOX_TRUCK",
+                                              "BUS",
+                                              "CONSTRUCTION_BARREL",
+                                              "CONSTRUCTION_CONE",
+                                              "DOG",
+                                              "LARGE_VEHICLE",
+                                              "MESSAGE_BOARD_TRAILER",
+                                              "MOBILE_PEDESTRIAN_CROSSING_SIGN",
+                                              "MOTORCYCLE",
+                                              "MOTORCYCLIST",
+                                              "OFFICIAL_SIGNALER",
+                                              "PEDESTRIAN",
+                                              "RAILED_VEHICLE",
+                                              "REGULAR_VEHICLE",
+                                              "SCHOOL_BUS",
+                                              "SIGN",
+                                              "STOP_SIGN",
+                                              "STROLLER",
+                                              "TRAFFIC_LIGHT_TRAILER",
+                                              "TRUCK",
+                                              "TRUCK_CAB",
+                                              "VEHICULAR_TRAILER",
+                                              "WHEELCHAIR",
+                                              "WHEELED_DEVICE",
+                                              "WHEELED_RIDER"};
+
+TEST(Av2Sample, SweepsCuboidsAndPointLabels) {
+    if (!std::filesystem::exists(kLog)) {
+        GTEST_SKIP() << "the Argoverse 2 sample is absent (" << kLog.string()
+                     << "): see ../shared/data/SOURCES.md";
+    }
+    test::TempDir dir;
+    io::convert_dataset("av2", kLog, dir / "seq");
+    const io::SequenceReader sequence(dir / "seq");
+    ASSERT_EQ(sequence.frame_count(), 2U);
+    ASSERT_EQ(sequence.info().lidars.size(), 2U);
+    EXPECT_NEAR(sequence.poses()[1].timestamp_s - sequence.poses()[0].timestamp_s, 0.100196, 1e-6);
+    const std::vector<std::size_t> expected_points = {99229, 99466};
+    const std::vector<core::Track> tracks = io::read_boxes(dir / "seq" / "gt" / "boxes.json", 2);
+    for (std::size_t f = 0; f < 2; ++f) {
+        core::PointCloud all;
+        for (std::size_t l = 0; l < 2; ++l) {
+            const core::PointCloud cloud = sequence.read_lidar(f, l);
+            all.points.insert(all.points.end(), cloud.points.begin(), cloud.points.end());
+        }
+        EXPECT_EQ(all.size(), expected_points[f]);
+        std::size_t boxes = 0;
+        std::size_t exact = 0;
+        for (const core::Track& track : tracks) {
+            for (const core::TrackBox& box : track.boxes) {
+                if (box.frame != f) continue;
+                ++boxes;
+                const core::PointInBox inside(box.box);
+                std::uint32_t n = 0;
+                for (std::size_t p = 0; p < all.size(); ++p) {
+                    n += inside(all.xyz(p).cast<double>()) ? 1U : 0U;
+                }
+                exact += n == box.num_points ? 1U : 0U;
+            }
+        }
+        std::printf(
+            "[ measure  ] av2 frame %zu: %zu points, %zu cuboids, %zu with exactly "
+            "num_interior_pts points\n",
+            f, all.size(), boxes, exact);
+        // 81 cuboids per sweep, minus categories without a zopp class (strollers).
+        EXPECT_GE(boxes, 75U);
+        EXPECT_LE(boxes, 81U);
+        EXPECT_GE(static_cast<double>(exact), 0.95 * static_cast<double>(boxes));
+    }
+
+    // Frame 0's labels against flow_labels.bin (16-byte records, class at byte 12), which the
+    // sample derived from the same cuboids; the order of points is up_lidar then down_lidar in
+    // zopp and the sweep's order in flow_labels, so compare class histograms per zopp class.
+    const std::vector<std::uint8_t> flow =
+        io::read_file_bytes(kLog / "derived" / "flow_labels.bin");
+    const std::vector<core::PointLabel> labels =
+        io::read_point_labels(dir / "seq" / "gt" / "points" / "000000.bin", expected_points[0]);
+    std::vector<std::size_t> ours(core::kNumClasses, 0);
+    std::vector<std::size_t> theirs(core::kNumClasses, 0);
+    for (const core::PointLabel& label : labels)
+        ++ours[label.class_id];
+    ASSERT_EQ(flow.size(), expected_points[0] * 16);
+    for (std::size_t p = 0; p < expected_points[0]; ++p) {
+        const std::uint8_t c = flow[p * 16 + 12];
+        ASSERT_LT(c, kCategories.size());
+        const auto class_id = io::av2::class_of_category(kCategories[c]);
+        ++theirs[static_cast<std::size_t>(class_id.value_or(core::ClassId::kUnlabeled))];
+    }
+    // flow_labels were made by av2's scene-flow tooling, whose point-in-cuboid test is not
+    // exactly ours (measured: within 4% for vehicles, 15% for small classes): a loose bound.
+    for (std::size_t c = 1; c < core::kNumClasses; ++c) {
+        if (theirs[c] + ours[c] > 0) {
+            std::printf("[ measure  ] av2 frame 0 %-18s %6zu points (flow_labels: %zu)\n",
+                        std::string(core::class_name(static_cast<core::ClassId>(c))).c_str(),
+                        ours[c], theirs[c]);
+        }
+        const double tolerance = 0.2 * static_cast<double>(theirs[c]) + 25.0;
+        EXPECT_NEAR(static_cast<double>(ours[c]), static_cast<double>(theirs[c]), tolerance)
+            << core::class_name(static_cast<core::ClassId>(c));
+    }
+    const std::string status = std::to_string(std::system(
+        (std::string(ZOPP_EXE) + " info " + (dir / "seq").string() + " >/dev/null").c_str()));
+    EXPECT_EQ(status, "0");
+}
+
+}  // namespace
+}  // namespace zopp
