@@ -96,9 +96,8 @@ TEST(Av2Sample, SweepsCuboidsAndPointLabels) {
             "[ measure  ] av2 frame %zu: %zu points, %zu cuboids, %zu with exactly "
             "num_interior_pts points\n",
             f, all.size(), boxes, exact);
-        // 81 cuboids per sweep, minus categories without a zopp class (strollers).
-        EXPECT_GE(boxes, 75U);
-        EXPECT_LE(boxes, 81U);
+        // 81 cuboids per sweep, minus the one stroller (no zopp class).
+        EXPECT_EQ(boxes, 80U);
         EXPECT_GE(static_cast<double>(exact), 0.95 * static_cast<double>(boxes));
     }
 

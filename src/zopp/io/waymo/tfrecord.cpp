@@ -63,6 +63,51 @@ std::vector<std::span<const std::uint8_t>> split_tfrecords(const std::filesystem
     return records;
 }
 
+TfRecordReader::TfRecordReader(std::filesystem::path path) : path_(std::move(path)) {
+    if (!std::filesystem::is_regular_file(path_)) throw InputError(path_, "no such file");
+    size_ = std::filesystem::file_size(path_);
+    stream_.open(path_, std::ios::binary);
+    if (!stream_) throw InputError(path_, "cannot open");
+}
+
+bool TfRecordReader::next(std::vector<std::uint8_t>& data) {
+    if (offset_ == size_) return false;
+    const std::string where =
+        "record " + std::to_string(records_) + " (at byte " + std::to_string(offset_) + ")";
+    const std::uint64_t left = size_ - offset_;
+    if (left < kHeaderBytes) {
+        throw InputError(path_, where + ": truncated: " + std::to_string(left) +
+                                    " bytes left, a record header needs 12");
+    }
+    std::uint8_t header[kHeaderBytes];
+    if (!stream_.read(reinterpret_cast<char*>(header), kHeaderBytes)) {
+        throw InputError(path_, where + ": read failed");
+    }
+    if (load_le<std::uint32_t>(header + 8) != masked_crc32c({header, 8})) {
+        throw InputError(path_, where + ": length CRC mismatch (corrupted file)");
+    }
+    const auto length = load_le<std::uint64_t>(header);
+    const std::uint64_t body = left - kHeaderBytes;
+    if (length > body || body - length < kFooterBytes) {
+        throw InputError(path_, where + ": truncated: the record declares " +
+                                    std::to_string(length) + " data bytes, " +
+                                    std::to_string(body) + " bytes are left");
+    }
+    data.resize(static_cast<std::size_t>(length) + kFooterBytes);
+    if (!stream_.read(reinterpret_cast<char*>(data.data()),
+                      static_cast<std::streamsize>(data.size()))) {
+        throw InputError(path_, where + ": read failed");
+    }
+    const std::uint32_t stored = load_le<std::uint32_t>(data.data() + length);
+    data.resize(static_cast<std::size_t>(length));
+    if (stored != masked_crc32c(data)) {
+        throw InputError(path_, where + ": data CRC mismatch (corrupted file)");
+    }
+    offset_ += kHeaderBytes + length + kFooterBytes;
+    ++records_;
+    return true;
+}
+
 void append_tfrecord(std::vector<std::uint8_t>& out, std::span<const std::uint8_t> data) {
     const std::size_t start = out.size();
     store_le<std::uint64_t>(out, data.size());

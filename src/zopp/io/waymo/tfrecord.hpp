@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <span>
 #include <vector>
 
@@ -16,6 +17,25 @@ namespace zopp::io::waymo {
 /// (naming path and the 0-based record index) on truncation or a CRC mismatch.
 [[nodiscard]] std::vector<std::span<const std::uint8_t>> split_tfrecords(
     const std::filesystem::path& path, std::span<const std::uint8_t> bytes);
+
+/// Reads a TFRecord file one record at a time (a Waymo segment is about 1 GB: it is never held
+/// in memory whole). The same checks and messages as split_tfrecords().
+class TfRecordReader {
+  public:
+    /// Throws InputError if the file cannot be opened.
+    explicit TfRecordReader(std::filesystem::path path);
+    /// Reads the next record into data; false at the end of the file.
+    [[nodiscard]] bool next(std::vector<std::uint8_t>& data);
+    /// The number of records read so far.
+    [[nodiscard]] std::size_t records_read() const { return records_; }
+
+  private:
+    std::filesystem::path path_;
+    std::ifstream stream_;
+    std::uint64_t offset_ = 0;
+    std::uint64_t size_ = 0;
+    std::size_t records_ = 0;
+};
 
 /// Appends one framed record to out (for writers and tests).
 void append_tfrecord(std::vector<std::uint8_t>& out, std::span<const std::uint8_t> data);

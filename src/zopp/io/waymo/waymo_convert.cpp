@@ -364,6 +364,21 @@ void write_mask_tracks(
                       {{"format", "zopp-mask-tracks/1"}, {"cameras", std::move(cameras)}});
 }
 
+// A segment file, or a folder that holds exactly one (*.tfrecord).
+std::filesystem::path find_segment_file(const std::filesystem::path& input) {
+    if (!std::filesystem::is_directory(input)) return input;
+    std::vector<std::filesystem::path> found;
+    for (const auto& entry : std::filesystem::directory_iterator(input)) {
+        if (entry.path().extension() == ".tfrecord") found.push_back(entry.path());
+    }
+    if (found.size() != 1) {
+        throw InputError(input, "expected one .tfrecord segment file in the folder, found " +
+                                    std::to_string(found.size()) +
+                                    " (convert each segment to its own sequence)");
+    }
+    return found[0];
+}
+
 }  // namespace
 
 std::optional<core::ClassId> class_of_label_type(int type) {
@@ -419,10 +434,10 @@ core::ClassId class_of_camera_segmentation(int type) {
     return table[static_cast<std::size_t>(type)];
 }
 
-void convert_waymo(const std::filesystem::path& tfrecord, const std::filesystem::path& out) {
-    const std::vector<std::uint8_t> bytes = read_file_bytes(tfrecord);
-    const std::vector<std::span<const std::uint8_t>> records = split_tfrecords(tfrecord, bytes);
-    if (records.empty()) throw InputError(tfrecord, "holds no records");
+void convert_waymo(const std::filesystem::path& input, const std::filesystem::path& out) {
+    const std::filesystem::path tfrecord = find_segment_file(input);
+    TfRecordReader reader(tfrecord);
+    std::vector<std::uint8_t> record;
 
     core::SequenceInfo info;
     Calibration calibration;
@@ -431,9 +446,9 @@ void convert_waymo(const std::filesystem::path& tfrecord, const std::filesystem:
     TrackBuilder tracks;
     std::map<std::string, std::map<std::uint32_t, core::ClassId>> mask_tracks;
     wire::Frame frame;
-    for (std::size_t index = 0; index < records.size(); ++index) {
+    while (reader.next(record)) {
+        const std::size_t index = reader.records_read() - 1;
         const RecordContext where(tfrecord, index);
-        const std::span<const std::uint8_t> record = records[index];
         if (!frame.ParseFromArray(record.data(), static_cast<int>(record.size()))) {
             where.fail("not a Waymo Frame message");
         }
@@ -520,7 +535,8 @@ void convert_waymo(const std::filesystem::path& tfrecord, const std::filesystem:
                                       ? core::MotionState::kDynamic
                                       : core::MotionState::kStatic;
     }
-    info.frame_count = records.size();
+    if (reader.records_read() == 0) throw InputError(tfrecord, "holds no records");
+    info.frame_count = reader.records_read();
     info.frame_rate_hz = 10.0;  // Waymo's LiDAR rate
     write_sequence_info(out, info);
     write_poses(out, poses);

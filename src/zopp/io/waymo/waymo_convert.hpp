@@ -9,11 +9,11 @@
 
 namespace zopp::io::waymo {
 
-/// Converts one segment file into the (empty, existing) folder out: sequence.json, poses.json,
-/// frames/NNNNNN/lidar_<LASER>.bin (first and second returns, vehicle frame), <CAMERA>.jpg
-/// (bytes unchanged), gt/boxes.json from laser_labels, gt/masks/ from camera panoptic labels.
-/// Throws InputError naming the file (and record) on bad input.
-void convert_waymo(const std::filesystem::path& tfrecord, const std::filesystem::path& out);
+/// Converts one segment file (or a folder holding exactly one) into the (empty, existing) folder
+/// out: sequence.json, poses.json, frames/NNNNNN/lidar_<LASER>.bin (first and second returns,
+/// vehicle frame), <CAMERA>.jpg (bytes unchanged), gt/boxes.json from laser_labels, gt/masks/ from
+/// camera panoptic labels. Throws InputError naming the file (and record) on bad input.
+void convert_waymo(const std::filesystem::path& input, const std::filesystem::path& out);
 
 /// The zopp class of a Waymo laser label type (1 vehicle, 2 pedestrian, 3 sign, 4 cyclist);
 /// empty for TYPE_UNKNOWN and unknown values.
