@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 // zopp convert: a dataset sample or log to a zopp-sequence/1 folder.
+#include <algorithm>
 #include <memory>
 #include <string>
 
@@ -8,6 +9,7 @@
 #include "cli_errors.hpp"
 #include "commands.hpp"
 #include "zopp/io/convert/convert.hpp"
+#include "zopp/pipeline/progress.hpp"
 
 namespace zopp::cli {
 
@@ -42,7 +44,13 @@ CommandRunner add_convert_command(CLI::App& app) {
     command->add_option("INPUT", *input, "the dataset file or folder")->required();
     command->add_option("--out", *out, "the sequence folder to write")->required();
     return [from, input, out] {
-        io::convert_dataset(*from, *input, *out);
+        // Readers report the fraction done; the bar counts it in thousandths.
+        pipeline::ProgressBar bar("convert", 1000);
+        io::convert_dataset(*from, *input, *out, [&bar](double fraction) {
+            const auto target = static_cast<std::size_t>(std::clamp(fraction, 0.0, 1.0) * 1000.0);
+            if (target > bar.done()) bar.advance(target - bar.done());
+        });
+        bar.finish();
         fmt::print(stderr, "convert: wrote {}\n", out->string());
         return kExitOk;
     };

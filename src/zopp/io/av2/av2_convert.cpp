@@ -136,7 +136,9 @@ std::optional<core::ClassId> class_of_category(std::string_view c) {
     return std::nullopt;  // ANIMAL, DOG, STROLLER, WHEELCHAIR, WHEELED_DEVICE
 }
 
-void convert_av2(const std::filesystem::path& input, const std::filesystem::path& out) {
+void convert_av2(const std::filesystem::path& input,
+                 const std::filesystem::path& out,
+                 const ConvertProgress& progress) {
     const std::filesystem::path derived = input / "derived";
     const std::filesystem::path sweeps_folder = derived / "sensors" / "lidar";
     if (!std::filesystem::is_directory(sweeps_folder)) {
@@ -303,6 +305,7 @@ void convert_av2(const std::filesystem::path& input, const std::filesystem::path
             }
         }
         write_point_labels(out / "gt" / "points" / (frame_stem(f) + ".bin"), labels);
+        report(progress, static_cast<double>(f + 1) / static_cast<double>(sweeps.size()));
     }
     write_sequence_info(out, info);
     write_poses(out, poses);

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "zopp/core/taxonomy.hpp"
+#include "zopp/io/convert/progress.hpp"
 
 namespace zopp::io::av2 {
 
@@ -15,7 +16,9 @@ namespace zopp::io::av2 {
 /// derived/calibration/egovehicle_SE3_sensor.csv into out: one frame per sweep, the two LiDARs
 /// (up_lidar = laser_number 0..31, down_lidar = 32..63), cuboids at the sweep timestamps as
 /// gt/boxes.json, and per-point labels from the cuboids as gt/points/.
-void convert_av2(const std::filesystem::path& input, const std::filesystem::path& out);
+void convert_av2(const std::filesystem::path& input,
+                 const std::filesystem::path& out,
+                 const ConvertProgress& progress = {});
 
 /// The zopp class of an AV2 annotation category name; empty where zopp has no thing class.
 [[nodiscard]] std::optional<core::ClassId> class_of_category(std::string_view category);

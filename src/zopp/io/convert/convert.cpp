@@ -58,7 +58,8 @@ const std::vector<std::string>& convertible_datasets() {
 
 void convert_dataset(std::string_view from,
                      const std::filesystem::path& input,
-                     const std::filesystem::path& out) {
+                     const std::filesystem::path& out,
+                     const ConvertProgress& progress) {
     if (std::filesystem::exists(out) &&
         !(std::filesystem::is_directory(out) && std::filesystem::is_empty(out))) {
         throw InputError(out, "exists and is not an empty folder; refusing to overwrite it");
@@ -66,13 +67,13 @@ void convert_dataset(std::string_view from,
     if (!std::filesystem::exists(input)) throw InputError(input, "no such file or folder");
     StagingFolder staging(out);
     if (from == "waymo") {
-        waymo::convert_waymo(input, staging.path());
+        waymo::convert_waymo(input, staging.path(), progress);
     } else if (from == "nuscenes") {
-        nuscenes::convert_nuscenes(input, staging.path());
+        nuscenes::convert_nuscenes(input, staging.path(), progress);
     } else if (from == "av2") {
-        av2::convert_av2(input, staging.path());
+        av2::convert_av2(input, staging.path(), progress);
     } else if (from == "kitti") {
-        kitti::convert_kitti(input, staging.path());
+        kitti::convert_kitti(input, staging.path(), progress);
     } else {
         throw InputError(input, "unknown dataset \"" + std::string(from) + "\"");
     }

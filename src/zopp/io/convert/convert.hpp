@@ -7,6 +7,8 @@
 #include <string_view>
 #include <vector>
 
+#include "zopp/io/convert/progress.hpp"
+
 namespace zopp::io {
 
 /// The dataset names convert_dataset() accepts ("waymo", "nuscenes", "av2", "kitti").
@@ -18,6 +20,7 @@ namespace zopp::io {
 /// bad input (naming the file).
 void convert_dataset(std::string_view from,
                      const std::filesystem::path& input,
-                     const std::filesystem::path& out);
+                     const std::filesystem::path& out,
+                     const ConvertProgress& progress = {});
 
 }  // namespace zopp::io

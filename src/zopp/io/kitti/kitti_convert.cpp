@@ -204,7 +204,9 @@ std::optional<core::ClassId> class_of_type(std::string_view type) {
     return std::nullopt;
 }
 
-void convert_kitti(const std::filesystem::path& input, const std::filesystem::path& out) {
+void convert_kitti(const std::filesystem::path& input,
+                   const std::filesystem::path& out,
+                   const ConvertProgress& progress) {
     const std::filesystem::path velodyne = input / "velodyne";
     if (!std::filesystem::is_directory(velodyne) ||
         !std::filesystem::is_directory(input / "calib")) {
@@ -218,7 +220,9 @@ void convert_kitti(const std::filesystem::path& input, const std::filesystem::pa
     std::sort(ids.begin(), ids.end());
     const core::SE3 T_vehicle_velo(Eigen::Matrix3d::Identity(),
                                    Eigen::Vector3d(0.0, 0.0, kVelodyneHeightM));
-    for (const std::string& id : ids) {
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+        const std::string& id = ids[i];
+        report(progress, static_cast<double>(i) / static_cast<double>(ids.size()));
         const FrameCalibration calib = read_frame_calibration(input / "calib" / (id + ".txt"));
         const std::filesystem::path sequence = out / id;
         core::SequenceInfo info;

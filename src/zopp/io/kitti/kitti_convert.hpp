@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "zopp/core/taxonomy.hpp"
+#include "zopp/io/convert/progress.hpp"
 
 namespace zopp::io::kitti {
 
@@ -18,7 +19,9 @@ inline constexpr double kVelodyneHeightM = 1.73;
 
 /// Converts the folder input (holding calib/ and velodyne/, optionally image_2/ and label_2/)
 /// into out/<frame id>/ for every velodyne/<frame id>.bin.
-void convert_kitti(const std::filesystem::path& input, const std::filesystem::path& out);
+void convert_kitti(const std::filesystem::path& input,
+                   const std::filesystem::path& out,
+                   const ConvertProgress& progress = {});
 
 /// The zopp class of a KITTI object type; empty for Misc, DontCare and unknown types.
 [[nodiscard]] std::optional<core::ClassId> class_of_type(std::string_view type);

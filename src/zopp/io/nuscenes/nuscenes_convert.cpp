@@ -92,7 +92,9 @@ NpyArray read_npy(const std::filesystem::path& file) {
 
 // ---- mmdetection3d info layout (scene-0061 keyframe) ----------------------------------------
 
-void convert_mmdet3d(const std::filesystem::path& input, const std::filesystem::path& out) {
+void convert_mmdet3d(const std::filesystem::path& input,
+                     const std::filesystem::path& out,
+                     const ConvertProgress& progress) {
     const std::filesystem::path info_path = input / "derived" / "info.json";
     const Json document = load_json_file(info_path, "");
     const JsonField root = root_field(info_path, document);
@@ -199,6 +201,7 @@ void convert_mmdet3d(const std::filesystem::path& input, const std::filesystem::
             track.boxes.push_back(box);
             tracks.push_back(track);
         }
+        report(progress, static_cast<double>(index + 1) / static_cast<double>(info.frame_count));
     }
     write_sequence_info(out, info);
     write_poses(out, poses);
@@ -207,7 +210,9 @@ void convert_mmdet3d(const std::filesystem::path& input, const std::filesystem::
 
 // ---- SurroundOcc keyframe layout (seq11) -----------------------------------------------------
 
-void convert_keyframes(const std::filesystem::path& input, const std::filesystem::path& out) {
+void convert_keyframes(const std::filesystem::path& input,
+                       const std::filesystem::path& out,
+                       const ConvertProgress& progress) {
     const std::filesystem::path frames_path = input / "derived" / "frames.json";
     const Json document = load_json_file(frames_path, "");
     const JsonField frames = root_field(frames_path, document)["frames"];
@@ -335,6 +340,7 @@ void convert_keyframes(const std::filesystem::path& input, const std::filesystem
             }
         }
         write_point_labels(out / "gt" / "points" / (frame_stem(index) + ".bin"), labels);
+        report(progress, static_cast<double>(index + 1) / static_cast<double>(info.frame_count));
     }
     for (std::size_t i = 0; i < tracks.size(); ++i) {
         tracks[i].motion = max_displacement_speed[i] > kDynamicSpeedMps
@@ -386,11 +392,13 @@ core::ClassId class_of_lidarseg16(unsigned id) {
     return id < table.size() ? table[id] : ClassId::kUnlabeled;
 }
 
-void convert_nuscenes(const std::filesystem::path& input, const std::filesystem::path& out) {
+void convert_nuscenes(const std::filesystem::path& input,
+                      const std::filesystem::path& out,
+                      const ConvertProgress& progress) {
     if (std::filesystem::is_regular_file(input / "derived" / "info.json")) {
-        convert_mmdet3d(input, out);
+        convert_mmdet3d(input, out, progress);
     } else if (std::filesystem::is_regular_file(input / "derived" / "frames.json")) {
-        convert_keyframes(input, out);
+        convert_keyframes(input, out, progress);
     } else {
         throw InputError(input,
                          "not a nuScenes sample folder: expected derived/info.json "

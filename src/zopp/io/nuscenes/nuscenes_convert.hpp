@@ -11,11 +11,14 @@
 #include <string_view>
 
 #include "zopp/core/taxonomy.hpp"
+#include "zopp/io/convert/progress.hpp"
 
 namespace zopp::io::nuscenes {
 
 /// Converts the folder input (either layout, detected by its derived/ file) into out.
-void convert_nuscenes(const std::filesystem::path& input, const std::filesystem::path& out);
+void convert_nuscenes(const std::filesystem::path& input,
+                      const std::filesystem::path& out,
+                      const ConvertProgress& progress = {});
 
 /// zopp class of a nuScenes detection class name (mmdet3d's 10 classes); empty for classes zopp
 /// has no thing class for (barrier).

@@ -28,6 +28,10 @@ class TfRecordReader {
     [[nodiscard]] bool next(std::vector<std::uint8_t>& data);
     /// The number of records read so far.
     [[nodiscard]] std::size_t records_read() const { return records_; }
+    /// The fraction of the file's bytes read so far.
+    [[nodiscard]] double fraction_read() const {
+        return size_ == 0 ? 1.0 : static_cast<double>(offset_) / static_cast<double>(size_);
+    }
 
   private:
     std::filesystem::path path_;

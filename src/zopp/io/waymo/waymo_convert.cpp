@@ -434,7 +434,9 @@ core::ClassId class_of_camera_segmentation(int type) {
     return table[static_cast<std::size_t>(type)];
 }
 
-void convert_waymo(const std::filesystem::path& input, const std::filesystem::path& out) {
+void convert_waymo(const std::filesystem::path& input,
+                   const std::filesystem::path& out,
+                   const ConvertProgress& progress) {
     const std::filesystem::path tfrecord = find_segment_file(input);
     TfRecordReader reader(tfrecord);
     std::vector<std::uint8_t> record;
@@ -529,6 +531,7 @@ void convert_waymo(const std::filesystem::path& input, const std::filesystem::pa
             }
         }
         add_laser_labels(where, frame, index, tracks);
+        report(progress, reader.fraction_read());
     }
     for (std::size_t i = 0; i < tracks.tracks.size(); ++i) {
         tracks.tracks[i].motion = tracks.max_speed_mps[i] > kDynamicSpeedMps

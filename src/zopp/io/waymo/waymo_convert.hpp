@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "zopp/core/taxonomy.hpp"
+#include "zopp/io/convert/progress.hpp"
 
 namespace zopp::io::waymo {
 
@@ -13,7 +14,9 @@ namespace zopp::io::waymo {
 /// out: sequence.json, poses.json, frames/NNNNNN/lidar_<LASER>.bin (first and second returns,
 /// vehicle frame), <CAMERA>.jpg (bytes unchanged), gt/boxes.json from laser_labels, gt/masks/ from
 /// camera panoptic labels. Throws InputError naming the file (and record) on bad input.
-void convert_waymo(const std::filesystem::path& input, const std::filesystem::path& out);
+void convert_waymo(const std::filesystem::path& input,
+                   const std::filesystem::path& out,
+                   const ConvertProgress& progress = {});
 
 /// The zopp class of a Waymo laser label type (1 vehicle, 2 pedestrian, 3 sign, 4 cyclist);
 /// empty for TYPE_UNKNOWN and unknown values.
