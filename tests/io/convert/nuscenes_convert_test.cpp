@@ -17,6 +17,7 @@
 #include "zopp/core/box.hpp"
 #include "zopp/io/boxes_io.hpp"
 #include "zopp/io/convert/convert.hpp"
+#include "zopp/io/error.hpp"
 #include "zopp/io/json_fields.hpp"
 #include "zopp/io/points_io.hpp"
 #include "zopp/io/sequence_io.hpp"
@@ -211,6 +212,26 @@ TEST(NuscenesSeq11, TracksPointLabelsAndPoses) {
     }
     EXPECT_GT(moving, 0U);
     EXPECT_EQ(aligned, moving);
+}
+
+TEST(NuscenesKeyframe, ATruncatedLidarFileIsNamed) {
+    SKIP_IF_ABSENT(kKeyframe);
+    test::TempDir dir;
+    std::filesystem::copy(kKeyframe, dir / "in", std::filesystem::copy_options::recursive);
+    std::filesystem::permissions(dir / "in", std::filesystem::perms::owner_all,
+                                 std::filesystem::perm_options::add);
+    const std::string name = "n015-2018-07-24-11-22-45+0800__LIDAR_TOP__1532402927647951.pcd.bin";
+    const std::filesystem::path lidar = dir / "in" / name;
+    std::filesystem::permissions(lidar, std::filesystem::perms::owner_write,
+                                 std::filesystem::perm_options::add);
+    std::filesystem::resize_file(lidar, std::filesystem::file_size(lidar) - 8);
+    try {
+        io::convert_dataset("nuscenes", dir / "in", dir / "out");
+        FAIL();
+    } catch (const io::InputError& error) {
+        EXPECT_NE(std::string(error.what()).find(name), std::string::npos) << error.what();
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir / "out"));
 }
 
 TEST(NuscenesConvert, ClassTables) {

@@ -218,6 +218,70 @@ TEST(WaymoConvert, PerPixelPosesCorrectTheSweepMotion) {
     EXPECT_NEAR(top.points[3].x, 1.5 + 20.0 * cell_direction(3, 4, -0.1).x(), 1e-4);
 }
 
+// Per-cell poses with a rotation: the cell pose and the frame pose compose as
+// T_world_frame^-1 * T_world_cell, so equal poses change nothing, and a cell pose turned by 90
+// degrees about z (frame pose identity) turns the point by 90 degrees.
+TEST(WaymoConvert, PerPixelPoseRotationsCompose) {
+    auto with_pose = [](double yaw, double x, bool frame_too) {
+        wire::Frame frame = synthetic_frame(false);
+        std::vector<float> pose(4 * 4 * 6, 0.0F);
+        for (std::size_t i = 0; i < 16; ++i) {
+            pose[i * 6 + 2] = static_cast<float>(yaw);
+            pose[i * 6 + 3] = static_cast<float>(x);
+        }
+        frame.mutable_lasers(0)->mutable_ri_return1()->set_range_image_pose_compressed(
+            test::compressed_tensor(4, 4, 6, pose));
+        if (frame_too) {
+            const double c = std::cos(static_cast<float>(yaw));
+            const double s = std::sin(static_cast<float>(yaw));
+            const double m[16] = {c, -s, 0, static_cast<float>(x), s, c, 0, 0, 0, 0, 1, 0, 0,
+                                  0, 0,  1};
+            test::set_matrix(frame.mutable_pose(), m);
+        }
+        return frame;
+    };
+    test::TempDir dir;
+    write_records(dir / "a.tfrecord", {with_pose(std::numbers::pi / 2, 0.0, false)});
+    io::convert_dataset("waymo", dir / "a.tfrecord", dir / "a");
+    const core::PointCloud a = io::read_lidar_file(io::lidar_file(dir / "a", 0, "TOP"));
+    expect_point(a.points[1], {-1.0, 2.0, 2.0}, 0.25F);  // Rz(90) * (2, 1, 2)
+    write_records(dir / "b.tfrecord", {with_pose(0.7, 12.0, true)});
+    io::convert_dataset("waymo", dir / "b.tfrecord", dir / "b");
+    const core::PointCloud b = io::read_lidar_file(io::lidar_file(dir / "b", 0, "TOP"));
+    expect_point(b.points[1], {2.0, 1.0, 2.0}, 0.25F);
+}
+
+TEST(WaymoConvert, ARecordThatIsNotAFrameIsNamed) {
+    test::TempDir dir;
+    std::vector<std::uint8_t> file;
+    const std::string frame = synthetic_frame(false).SerializeAsString();
+    append_tfrecord(file, as_bytes(frame));
+    append_tfrecord(file, as_bytes(std::string("\xff\xff\xff\xff garbage", 12)));
+    io::write_file_atomic(dir / "bad.tfrecord", file);
+    try {
+        io::convert_dataset("waymo", dir / "bad.tfrecord", dir / "out");
+        FAIL();
+    } catch (const io::InputError& error) {
+        EXPECT_NE(std::string(error.what()).find("record 1: not a Waymo Frame"), std::string::npos)
+            << error.what();
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+}
+
+TEST(WaymoConvert, ReportsProgressToTheEnd) {
+    test::TempDir dir;
+    wire::Frame second = synthetic_frame(false);
+    second.set_timestamp_micros(1'100'000);
+    write_records(dir / "seg.tfrecord", {synthetic_frame(false), second});
+    std::vector<double> reported;
+    io::convert_dataset("waymo", dir / "seg.tfrecord", dir / "out",
+                        [&](double fraction) { reported.push_back(fraction); });
+    ASSERT_EQ(reported.size(), 2U);
+    EXPECT_GT(reported[0], 0.0);
+    EXPECT_LT(reported[0], 1.0);
+    EXPECT_DOUBLE_EQ(reported[1], 1.0);
+}
+
 TEST(WaymoConvert, CorruptRecordsFailWithTheRecordIndexAndLeaveNothing) {
     test::TempDir dir;
     wire::Frame second = synthetic_frame(false);
