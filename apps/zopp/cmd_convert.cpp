@@ -33,7 +33,7 @@ CommandRunner add_convert_command(CLI::App& app) {
         "  kitti     INPUT is a KITTI 3D object folder (training/ or testing/: calib/,\n"
         "            velodyne/, image_2/, label_2/): one sequence per frame, DIR/<frame id>/\n\n"
         "DIR must not exist or be empty; it is written as a whole (a temporary sibling folder\n"
-        "renamed at the end), so a failed conversion leaves nothing. See docs/convert.md.\n\n"
+        "renamed at the end), so a failed conversion leaves nothing. See docs/datasets.md.\n\n"
         "Example: zopp convert --from waymo segment-1024.tfrecord --out data/seg1024");
     auto from = std::make_shared<std::string>();
     auto input = std::make_shared<std::filesystem::path>();
