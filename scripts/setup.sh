@@ -34,6 +34,10 @@ if [[ "${ZOPP_SKIP_APT:-0}" != 1 ]]; then
 fi
 
 BUILD_DIR="${ZOPP_BUILD_DIR:-build}"
+# ccache hits across clones in other folders (CI builds a fresh clone each time): paths are
+# rewritten relative to the checkout, and the working directory kept out of the hash.
+export CCACHE_BASEDIR="${PWD}"
+export CCACHE_NOHASHDIR=1
 echo "setup: configuring and building into ${BUILD_DIR}/" >&2
 cmake -S . -B "${BUILD_DIR}" -G Ninja -DZOPP_BUILD_TESTS=ON -DZOPP_BUILD_BENCHMARKS=ON >/dev/null
 cmake --build "${BUILD_DIR}" -j "$(nproc)"
