@@ -6,13 +6,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
-#include <sys/wait.h>
 #include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "support/run_zopp.hpp"
 #include "support/temp_dir.hpp"
 #include "zopp/io/atomic_file.hpp"
 #include "zopp/io/boxes_io.hpp"
@@ -26,24 +26,8 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-struct Result {
-    int status = -1;
-    std::string out;
-    std::string err;
-};
-
-Result run_zopp(const zopp::test::TempDir& dir, const std::string& arguments) {
-    const auto out = dir / "stdout.txt";
-    const auto err = dir / "stderr.txt";
-    const std::string command = std::string(ZOPP_EXE) + " " + arguments + " >" + out.string() +
-                                " 2>" + err.string() + " </dev/null";
-    const int status = std::system(command.c_str());
-    Result result;
-    result.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    result.out = zopp::io::read_file_text(out);
-    result.err = zopp::io::read_file_text(err);
-    return result;
-}
+using Result = zopp::test::CliResult;
+using zopp::test::run_zopp;
 
 // A small world, so the tests stay fast: fewer rays and pixels, coarser occupancy.
 std::string tiny_scenario(const zopp::test::TempDir& dir) {

@@ -212,26 +212,31 @@ RenderReport render_run(const RenderOptions& options) {
             std::vector<std::optional<std::vector<core::PointLabel>>> labels;
             for (const Source& source : sources)
                 labels.push_back(labels_of(source, f, frame.num_points()));
+            // Each source's points and boxes, built once for all its cameras and its BEV.
+            std::vector<render::CameraOverlay> overlays(sources.size());
+            for (std::size_t s = 0; s < sources.size(); ++s) {
+                overlays[s].points = colored_points(frame, labels[s]);
+                overlays[s].boxes = boxes_at(sources[s], f);
+            }
             // Cameras: one panel per source, stacked (the raw image alone if there is none).
             for (std::size_t c = 0; c < info.cameras.size(); ++c) {
                 std::vector<core::Image8> panels;
                 for (std::size_t s = 0; s < sources.size(); ++s) {
                     const std::optional<render::IdMask> mask =
                         mask_of(sources[s], info.cameras[c].name, f);
-                    render::CameraOverlay overlay{colored_points(frame, labels[s]),
-                                                  boxes_at(sources[s], f), mask ? &*mask : nullptr,
-                                                  1};
+                    overlays[s].mask = mask ? &*mask : nullptr;
                     panels.push_back(
-                        render::draw_camera_view(frame.images[c], info.cameras[c], overlay));
+                        render::draw_camera_view(frame.images[c], info.cameras[c], overlays[s]));
+                    overlays[s].mask = nullptr;
                 }
                 if (panels.empty()) panels.push_back(frame.images[c]);
                 io::write_image8(dir / (info.cameras[c].name + ".png"), render::stacked(panels));
             }
-            // Bird's-eye views side by side.
+            // Bird's-eye views side by side (the cameras are done with the overlays).
             std::vector<core::Image8> bev;
             for (std::size_t s = 0; s < sources.size(); ++s) {
-                render::BevOverlay overlay{colored_points(frame, labels[s]),
-                                           boxes_at(sources[s], f),
+                render::BevOverlay overlay{std::move(overlays[s].points),
+                                           std::move(overlays[s].boxes),
                                            trails_at(sources[s], sequence.poses(), f),
                                            sources[s].name + "  frame " + std::to_string(f)};
                 bev.push_back(render::draw_bev(overlay));
