@@ -17,6 +17,9 @@ CommandRunner add_info_command(CLI::App& app);
 /// zopp synth --out DIR [--frames N] [--seed S] [--scenario NAME|FILE]: a synthetic sequence.
 CommandRunner add_synth_command(CLI::App& app);
 
+/// zopp run SEQUENCE --out RUN [--config FILE] [--set k=v] [--from S] [--until S]: the stages.
+CommandRunner add_run_command(CLI::App& app);
+
 /// zopp eval --gt SEQUENCE --pred RUN: the paper's metrics.
 CommandRunner add_eval_command(CLI::App& app);
 

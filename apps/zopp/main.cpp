@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
     add(zopp::cli::add_info_command(app));
     add(zopp::cli::add_synth_command(app));
     add(zopp::cli::add_convert_command(app));
+    add(zopp::cli::add_run_command(app));
     add(zopp::cli::add_eval_command(app));
     add(zopp::cli::add_render_command(app));
 

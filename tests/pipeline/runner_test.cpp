@@ -23,6 +23,7 @@ class RecordingStage : public Stage {
         : name_(std::move(name)), upstream_(std::move(upstream)) {}
     std::string_view name() const override { return name_; }
     std::vector<std::string> config_sections() const override { return {name_}; }
+    nlohmann::json default_config() const override { return {{name_, {{"k", 0}}}}; }
     std::vector<std::filesystem::path> outputs(const core::SequenceInfo&) const override {
         return {name_ + ".txt"};
     }

@@ -35,6 +35,10 @@ class Stage {
     [[nodiscard]] virtual std::string_view name() const = 0;
     /// The config sections whose values change this stage's outputs (part of its fingerprint).
     [[nodiscard]] virtual std::vector<std::string> config_sections() const = 0;
+    /// The defaults of the sections this stage owns, {"lift": {...}}, made from its config
+    /// struct (the paper's values are defined once, there). A stage may read sections another
+    /// stage owns (list them in config_sections) but defines only its own.
+    [[nodiscard]] virtual nlohmann::json default_config() const = 0;
     /// The files (relative to the run folder) that must exist for the stage to count as done.
     [[nodiscard]] virtual std::vector<std::filesystem::path> outputs(
         const core::SequenceInfo& info) const = 0;

@@ -14,6 +14,7 @@
 #include "zopp/io/error.hpp"
 #include "zopp/io/image_io.hpp"
 #include "zopp/io/json_fields.hpp"
+#include "zopp/io/mask_tracks_io.hpp"
 #include "zopp/io/occupancy_io.hpp"
 #include "zopp/io/points_io.hpp"
 #include "zopp/io/sequence_io.hpp"
@@ -114,21 +115,25 @@ std::vector<core::Track> assemble_tracks(const synth::World& world,
     return tracks;
 }
 
-Json mask_tracks_json(const synth::World& world, const std::vector<FrameRecord>& records) {
-    Json cameras = Json::object();
+core::MaskTrackTable mask_tracks(const synth::World& world,
+                                 const std::vector<FrameRecord>& records) {
+    core::MaskTrackTable table;
+    table.cameras.resize(world.sensors.cameras.size());
     for (std::size_t c = 0; c < world.sensors.cameras.size(); ++c) {
         std::set<std::uint16_t> ids;
         for (const FrameRecord& record : records)
             ids.insert(record.visible[c].begin(), record.visible[c].end());
-        Json list = Json::array();
         for (const std::uint16_t id : ids) {
-            const std::string cls(core::class_name(world.agents[id - 1u].model.class_id));
-            list.push_back(
-                {{"id", id}, {"class", cls}, {"prompt", cls}, {"score", 1.0}, {"global_id", id}});
+            core::MaskTrack track;
+            track.id = id;
+            track.class_id = world.agents[id - 1u].model.class_id;
+            track.prompt = std::string(core::class_name(track.class_id));
+            track.score = 1.0;
+            track.global_id = id;
+            table.cameras[c].push_back(std::move(track));
         }
-        cameras[world.sensors.cameras[c].name] = std::move(list);
     }
-    return {{"format", kMaskTracksFormat}, {"cameras", std::move(cameras)}};
+    return table;
 }
 
 Json stats_json(const synth::World& world,
@@ -231,8 +236,8 @@ SynthSummary write_synth_sequence(const SynthRequest& request) {
         const std::vector<core::Track> tracks = assemble_tracks(world, records);
         summary.tracks = tracks.size();
         io::write_boxes(temporary / "gt" / "boxes.json", tracks);
-        io::write_json_atomic(temporary / "gt" / "masks" / "tracks.json",
-                              mask_tracks_json(world, records));
+        io::write_mask_tracks(temporary / "gt" / "masks" / "tracks.json", world.sensors,
+                              mask_tracks(world, records));
         io::write_json_atomic(temporary / "gt" / "stats.json",
                               stats_json(world, records, tracks, summary));
 

@@ -14,7 +14,6 @@
 
 namespace zopp::pipeline {
 
-inline constexpr std::string_view kMaskTracksFormat = "zopp-mask-tracks/1";
 inline constexpr std::string_view kSynthStatsFormat = "zopp-synth-stats/1";
 
 struct SynthRequest {

@@ -1,0 +1,29 @@
+// SPDX-License-Identifier: MIT
+#include "zopp/pipeline/stages.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace zopp::pipeline {
+
+std::vector<std::unique_ptr<Stage>> make_stages() {
+    std::vector<std::unique_ptr<Stage>> stages;
+    // One line per stage, in pipeline order (vision, associate, lift, boxes, occupancy).
+    return stages;
+}
+
+nlohmann::json default_run_config() {
+    nlohmann::json config = nlohmann::json::object();
+    for (const std::unique_ptr<Stage>& stage : make_stages()) {
+        for (const auto& [section, values] : stage->default_config().items()) {
+            if (config.contains(section)) {
+                throw std::logic_error("config section '" + section + "' defined twice (stage " +
+                                       std::string(stage->name()) + ")");
+            }
+            config[section] = values;
+        }
+    }
+    return config;
+}
+
+}  // namespace zopp::pipeline
