@@ -26,6 +26,9 @@ CommandRunner add_eval_command(CLI::App& app);
 /// zopp render SEQUENCE [RUN] --out DIR: pictures and an HTML report.
 CommandRunner add_render_command(CLI::App& app);
 
+/// zopp demo [--out DIR]: synth -> run -> eval -> render on the embedded default.
+CommandRunner add_demo_command(CLI::App& app);
+
 /// zopp convert --from DATASET INPUT --out DIR: a dataset's files to a sequence folder.
 CommandRunner add_convert_command(CLI::App& app);
 

@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
     add(zopp::cli::add_run_command(app));
     add(zopp::cli::add_eval_command(app));
     add(zopp::cli::add_render_command(app));
+    add(zopp::cli::add_demo_command(app));
 
     try {
         app.parse(argc, argv);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "zopp/pipeline/render_run.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <fstream>
 #include <map>
@@ -15,12 +16,14 @@
 #include "zopp/io/error.hpp"
 #include "zopp/io/image_io.hpp"
 #include "zopp/io/json_fields.hpp"
+#include "zopp/io/mask_tracks_io.hpp"
 #include "zopp/io/occupancy_io.hpp"
 #include "zopp/io/points_io.hpp"
 #include "zopp/io/sequence_io.hpp"
 #include "zopp/pipeline/evaluate.hpp"
 #include "zopp/pipeline/progress.hpp"
 #include "zopp/pipeline/run_record.hpp"
+#include "zopp/pipeline/stages.hpp"
 #include "zopp/render/bev_view.hpp"
 #include "zopp/render/camera_view.hpp"
 #include "zopp/render/image_convert.hpp"
@@ -36,14 +39,17 @@ struct Source {
     std::string name;  // "truth" or "run"
     std::filesystem::path dir;
     std::optional<std::vector<core::Track>> tracks;
+    std::optional<core::MaskTrackTable> mask_tracks;  ///< masks/tracks.json: local -> global ids
 };
 
 Source load_source(const std::string& name,
                    const std::filesystem::path& dir,
-                   std::size_t frame_count) {
-    Source source{name, dir, std::nullopt};
+                   const core::SequenceInfo& info) {
+    Source source{name, dir, std::nullopt, std::nullopt};
     if (std::filesystem::exists(dir / "boxes.json"))
-        source.tracks = io::read_boxes(dir / "boxes.json", frame_count);
+        source.tracks = io::read_boxes(dir / "boxes.json", info.frame_count);
+    if (std::filesystem::exists(dir / "masks" / "tracks.json"))
+        source.mask_tracks = io::read_mask_tracks(dir / "masks" / "tracks.json", info);
     return source;
 }
 
@@ -55,12 +61,29 @@ std::optional<std::vector<core::PointLabel>> labels_of(const Source& source,
     return io::read_point_labels(path, num_points);
 }
 
+// A camera's instance mask with every pixel holding its track's global id where tracks.json
+// gives one, so that one object has one colour in every camera and on its box.
 std::optional<render::IdMask> mask_of(const Source& source,
-                                      const std::string& camera,
+                                      const core::SequenceInfo& info,
+                                      std::size_t camera,
                                       std::size_t frame) {
-    const auto path = source.dir / "masks" / camera / (io::frame_stem(frame) + ".png");
+    const auto path =
+        io::instance_mask_path(source.dir / "masks", info.cameras[camera].name, frame);
     if (!std::filesystem::exists(path)) return std::nullopt;
-    const io::Image16 image = io::read_png16(path);
+    io::Image16 image = io::read_png16(path);
+    if (source.mask_tracks) {
+        std::uint16_t last_id = 0;
+        std::uint32_t last_global = 0;
+        for (std::uint16_t& pixel : image.pixels) {
+            if (pixel == 0) continue;
+            if (pixel != last_id) {
+                const core::MaskTrack* track = source.mask_tracks->find(camera, pixel);
+                last_id = pixel;
+                last_global = track && track->global_id > 0 ? track->global_id : pixel;
+            }
+            pixel = static_cast<std::uint16_t>(last_global);
+        }
+    }
     return render::IdMask{image.width_px, image.height_px, image.pixels};
 }
 
@@ -136,7 +159,16 @@ std::string timings_table(const std::filesystem::path& run_dir) {
     if (!record || record->stages.empty()) return "";
     std::string html =
         "<h2>Stages</h2><table><tr><th>stage</th><th>seconds</th><th>counts</th></tr>";
+    std::vector<std::string> order;
+    for (const std::unique_ptr<Stage>& stage : make_stages())
+        order.emplace_back(stage->name());
     for (const auto& [name, stage] : record->stages) {
+        if (std::find(order.begin(), order.end(), name) == order.end()) order.push_back(name);
+    }
+    for (const std::string& name : order) {
+        const auto found = record->stages.find(name);
+        if (found == record->stages.end()) continue;
+        const StageRecord& stage = found->second;
         std::string counts;
         for (const auto& [key, value] : stage.counts)
             counts += key + " " + io::number_text(value) + "; ";
@@ -193,9 +225,9 @@ RenderReport render_run(const RenderOptions& options) {
     }
     std::vector<Source> sources;
     if (std::filesystem::is_directory(options.sequence / "gt")) {
-        sources.push_back(load_source("truth", options.sequence / "gt", info.frame_count));
+        sources.push_back(load_source("truth", options.sequence / "gt", info));
     }
-    if (options.run) sources.push_back(load_source("run", *options.run, info.frame_count));
+    if (options.run) sources.push_back(load_source("run", *options.run, info));
     std::vector<std::size_t> frames = options.frames;
     if (frames.empty()) {
         for (std::size_t f = 0; f < info.frame_count; ++f)
@@ -222,8 +254,7 @@ RenderReport render_run(const RenderOptions& options) {
             for (std::size_t c = 0; c < info.cameras.size(); ++c) {
                 std::vector<core::Image8> panels;
                 for (std::size_t s = 0; s < sources.size(); ++s) {
-                    const std::optional<render::IdMask> mask =
-                        mask_of(sources[s], info.cameras[c].name, f);
+                    const std::optional<render::IdMask> mask = mask_of(sources[s], info, c, f);
                     overlays[s].mask = mask ? &*mask : nullptr;
                     panels.push_back(
                         render::draw_camera_view(frame.images[c], info.cameras[c], overlays[s]));

@@ -1,0 +1,204 @@
+// SPDX-License-Identifier: MIT
+#include "zopp/pipeline/demo.hpp"
+
+#include <chrono>
+
+#include <fmt/core.h>
+
+#include "zopp/io/error.hpp"
+#include "zopp/io/json_fields.hpp"
+#include "zopp/io/sequence_io.hpp"
+#include "zopp/pipeline/config.hpp"
+#include "zopp/pipeline/evaluate.hpp"
+#include "zopp/pipeline/fingerprint.hpp"
+#include "zopp/pipeline/render_run.hpp"
+#include "zopp/pipeline/runner.hpp"
+#include "zopp/pipeline/stages.hpp"
+#include "zopp/pipeline/synth_scenario.hpp"
+#include "zopp/pipeline/synth_writer.hpp"
+
+namespace zopp::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// A finished synth folder (written whole by a rename) whose scenario, seed and length are the
+// ones asked for; anything else in that place is refused rather than overwritten.
+bool sequence_is_reusable(const fs::path& sequence,
+                          const synth::Scenario& scenario,
+                          std::uint64_t seed) {
+    const fs::path stats = sequence / "gt" / "stats.json";
+    if (!fs::exists(sequence / "sequence.json") || !fs::exists(stats)) return false;
+    const io::Json document = io::load_json_file(stats, kSynthStatsFormat);
+    return document.value("seed", std::uint64_t{0}) == seed && document.contains("scenario") &&
+           document["scenario"] == scenario_to_json(scenario);
+}
+
+// The tasks with both ground truth and predictions (a stage that is not part of this build has
+// no outputs to score).
+std::set<std::string> scorable_tasks(const fs::path& gt, const fs::path& run) {
+    std::set<std::string> tasks;
+    if (fs::exists(gt / "boxes.json") && fs::exists(run / "boxes.json")) {
+        tasks.insert({"det", "track"});
+    }
+    if (fs::is_directory(gt / "points") && fs::is_directory(run / "points")) tasks.insert("seg");
+    if (fs::is_directory(gt / "occupancy") && fs::is_directory(run / "occupancy")) {
+        tasks.insert("occ");
+    }
+    if (kEvalTasks.contains("assoc") && fs::exists(gt / "masks" / "tracks.json") &&
+        fs::exists(run / "masks" / "tracks.json")) {
+        tasks.insert("assoc");
+    }
+    return tasks;
+}
+
+const nlohmann::json* find_path(const nlohmann::json& root,
+                                std::initializer_list<const char*> path) {
+    const nlohmann::json* node = &root;
+    for (const char* key : path) {
+        if (!node->is_object() || !node->contains(key)) return nullptr;
+        node = &(*node)[key];
+    }
+    return node->is_number() ? node : nullptr;
+}
+
+}  // namespace
+
+DemoReport run_demo(const DemoOptions& options, const std::function<void(std::string_view)>& log) {
+    const auto start = Clock::now();
+    DemoReport report;
+    report.sequence = options.out / "sequence";
+    report.run = options.out / "run";
+    report.metrics_json = report.run / "metrics.json";
+    const fs::path pictures = options.out / "report";
+
+    // The run's config first: a bad --set is a usage error before any work is done.
+    RunOptions run_options;
+    run_options.config = resolve_config(default_run_config(), std::nullopt, options.overrides);
+
+    // 1. The drive.
+    synth::Scenario scenario = load_scenario(options.scenario);
+    if (options.frames) {
+        scenario.frames = static_cast<int>(*options.frames);
+        if (const std::string problem = synth::validate_scenario(scenario); !problem.empty()) {
+            throw std::invalid_argument("--frames: " + problem);
+        }
+    }
+    {
+        const auto step_start = Clock::now();
+        DemoStep step{"synth", 0.0, false};
+        if (sequence_is_reusable(report.sequence, scenario, options.seed)) {
+            step.reused = true;
+            log(fmt::format("synth     kept {} ({} frames)", report.sequence.string(),
+                            scenario.frames));
+        } else {
+            if (fs::exists(report.sequence) && !fs::is_empty(report.sequence)) {
+                throw io::InputError(report.sequence,
+                                     "holds something other than this demo's drive (another "
+                                     "scenario, seed or length): choose another --out");
+            }
+            SynthRequest request;
+            request.out = report.sequence;
+            request.scenario = scenario;
+            request.seed = options.seed;
+            request.show_progress = options.show_progress;
+            request.cancel = options.cancel;
+            const SynthSummary summary = write_synth_sequence(request);
+            step.seconds = seconds_since(step_start);
+            log(fmt::format("synth     {:8.2f} s  {} frames, {} tracks, {:.0f} LiDAR points/frame",
+                            step.seconds, summary.frames, summary.tracks, summary.mean_points));
+        }
+        report.steps.push_back(step);
+    }
+
+    // 2. Every stage (resumes like zopp run).
+    {
+        const auto step_start = Clock::now();
+        const std::vector<std::unique_ptr<Stage>> stages = make_stages();
+        std::vector<const Stage*> order;
+        for (const auto& stage : stages)
+            order.push_back(stage.get());
+        run_options.sequence = report.sequence;
+        run_options.out = report.run;
+        run_options.show_progress = options.show_progress;
+        bool all_reused = true;
+        const RunReport run = run_pipeline(order, run_options, [&](const StageOutcome& outcome) {
+            all_reused = all_reused && outcome.reused;
+            log(outcome.reused ? fmt::format("{:<9} kept from the last run", outcome.name)
+                               : fmt::format("{:<9} {:8.2f} s", outcome.name, outcome.seconds));
+        });
+        (void)run;
+        report.steps.push_back({"run", seconds_since(step_start), all_reused});
+    }
+
+    // 3. The metrics.
+    {
+        const auto step_start = Clock::now();
+        EvalOptions eval;
+        eval.gt_sequence = report.sequence;
+        eval.pred_run = report.run;
+        eval.tasks = scorable_tasks(report.sequence / "gt", report.run);
+        eval.show_progress = options.show_progress;
+        report.metrics = evaluate_run(eval);
+        io::write_json_atomic(report.metrics_json, report.metrics);
+        report.steps.push_back({"eval", seconds_since(step_start), false});
+        log(fmt::format("eval      {:8.2f} s  {}", report.steps.back().seconds,
+                        report.metrics_json.string()));
+    }
+
+    // 4. The pictures and the report.
+    {
+        const auto step_start = Clock::now();
+        RenderOptions render;
+        render.sequence = report.sequence;
+        render.run = report.run;
+        render.out = pictures;
+        render.show_progress = options.show_progress;
+        const std::size_t n = static_cast<std::size_t>(scenario.frames);
+        const std::size_t every = std::max<std::size_t>(1, options.render_every);
+        for (std::size_t f = 0; f < n; f += every)
+            render.frames.push_back(f);
+        if (render.frames.back() != n - 1) render.frames.push_back(n - 1);
+        const RenderReport pictures_report = render_run(render);
+        report.index_html = pictures_report.index_html;
+        report.steps.push_back({"render", seconds_since(step_start), false});
+        log(fmt::format("render    {:8.2f} s  {} pictures", report.steps.back().seconds,
+                        pictures_report.images));
+    }
+    report.seconds = seconds_since(start);
+    return report;
+}
+
+std::string key_metrics_text(const nlohmann::json& metrics) {
+    struct Line {
+        const char* label;
+        std::initializer_list<const char*> path;
+    };
+    const Line lines[] = {
+        {"2D association: objects with one global id", {"assoc", "object_purity"}},
+        {"3D segmentation mIoU", {"seg", "miou"}},
+        {"vehicle AP, IoU 0.7, L1", {"det", "vehicle", "iou", "l1", "ap"}},
+        {"vehicle recall, IoU 0.7, L1", {"det", "vehicle", "iou", "l1", "recall"}},
+        {"vehicle recall, BEV distance 1 m", {"det", "vehicle", "distance", "1", "recall"}},
+        {"pedestrian AP, IoU 0.5, L1", {"det", "pedestrian", "iou", "l1", "ap"}},
+        {"cyclist AP, IoU 0.5, L1", {"det", "cyclist", "iou", "l1", "ap"}},
+        {"vehicle MOTA", {"track", "vehicle", "mota"}},
+        {"vehicle motion state accuracy", {"track", "vehicle", "motion_accuracy"}},
+        {"occupancy mIoU (camera mask)", {"occ", "miou"}},
+        {"occupancy flow EPE (m/s)", {"occ", "flow_epe"}},
+    };
+    std::string text;
+    for (const Line& line : lines) {
+        if (const nlohmann::json* value = find_path(metrics, line.path)) {
+            text += fmt::format("  {:<44} {:.3f}\n", line.label, value->get<double>());
+        }
+    }
+    return text;
+}
+
+}  // namespace zopp::pipeline
