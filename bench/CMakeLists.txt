@@ -22,3 +22,5 @@ zopp_add_benchmark(eval_bench SOURCES eval_bench.cpp DEPS zopp::eval)
 zopp_add_benchmark(eval_run_bench SOURCES eval_run_bench.cpp DEPS zopp::pipeline
                    SMOKE_FILTER "BM_EvaluateRun/5/")
 zopp_add_benchmark(synth_bench SOURCES synth_bench.cpp DEPS zopp::synth)
+zopp_add_benchmark(convert_bench SOURCES convert_bench.cpp DEPS zopp::io)
+target_include_directories(convert_bench PRIVATE "${PROJECT_SOURCE_DIR}/tests")

@@ -85,27 +85,6 @@ TEST(TfRecord, RoundTripAndErrorsNameTheRecord) {
 }
 
 // A laser whose extrinsic is a yaw of yaw_rad and a translation.
-void add_laser_calibration(wire::Context* context,
-                           int laser,
-                           double yaw_rad,
-                           double tx,
-                           double ty,
-                           double tz,
-                           const std::vector<double>& inclinations,
-                           double min_rad,
-                           double max_rad) {
-    wire::LaserCalib* calib = context->add_laser_calibrations();
-    calib->set_laser(laser);
-    const double c = std::cos(yaw_rad);
-    const double s = std::sin(yaw_rad);
-    const double m[16] = {c, -s, 0, tx, s, c, 0, ty, 0, 0, 1, tz, 0, 0, 0, 1};
-    test::set_matrix(calib->mutable_extrinsic(), m);
-    for (const double v : inclinations)
-        calib->add_beam_inclinations(v);
-    calib->set_beam_inclination_min(min_rad);
-    calib->set_beam_inclination_max(max_rad);
-}
-
 // The direction of a range-image cell in the vehicle frame: for a laser whose extrinsic is a pure
 // yaw, the column's vehicle azimuth is ((W - c - 0.5) / W * 2 - 1) * pi whatever the yaw.
 Eigen::Vector3d cell_direction(int col, int width, double inclination) {
@@ -121,10 +100,10 @@ wire::Frame synthetic_frame(bool pixel_pose) {
     const double identity[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
     test::set_matrix(frame.mutable_pose(), identity);
     // TOP: per-beam inclinations (ascending), yawed 90 degrees, 2 m up and 1 m forward.
-    add_laser_calibration(frame.mutable_context(), 1, std::numbers::pi / 2, 1.0, 0.0, 2.0,
-                          {-0.2, -0.1, 0.0, 0.1}, 0.0, 0.0);
+    test::add_laser_calibration(frame.mutable_context(), 1, std::numbers::pi / 2, 1.0, 0.0, 2.0,
+                                {-0.2, -0.1, 0.0, 0.1}, 0.0, 0.0);
     // FRONT: uniform inclinations over [-0.3, 0.3] in 3 rows, no rotation.
-    add_laser_calibration(frame.mutable_context(), 2, 0.0, 3.0, 0.0, 0.5, {}, -0.3, 0.3);
+    test::add_laser_calibration(frame.mutable_context(), 2, 0.0, 3.0, 0.0, 0.5, {}, -0.3, 0.3);
 
     wire::Laser* top = frame.add_lasers();
     top->set_laser(1);
@@ -327,73 +306,20 @@ TEST(WaymoConvert, RefusesANonEmptyOutput) {
     EXPECT_EQ(io::read_file_text(dir / "out" / "keep.txt"), "mine");
 }
 
-// The benchmark of issue 9: one frame with 5 lasers and ~170k points (TOP 64 x 2650 with both
-// returns partly valid, like a real frame) and 5 small JPEGs, converted end to end.
-TEST(WaymoConvert, BenchmarkOneFrameOf170kPoints) {
+// The frame of the conversion benchmark (bench/convert_bench.cpp, issue 9): one frame with 5
+// lasers and ~170k points and 5 small JPEGs converts to exactly the points its range images hold.
+TEST(WaymoConvert, BenchmarkFrameConvertsToItsPoints) {
     test::TempDir dir;
-    wire::Frame frame;
-    frame.mutable_context()->set_name("bench");
-    frame.set_timestamp_micros(1);
-    const double identity[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
-    test::set_matrix(frame.mutable_pose(), identity);
-    std::vector<double> beams(64);
-    for (int i = 0; i < 64; ++i)
-        beams[static_cast<std::size_t>(i)] = -0.3 + 0.005 * i;
-    add_laser_calibration(frame.mutable_context(), 1, 0.01, 1.4, 0.0, 2.2, beams, 0, 0);
-    for (int laser = 2; laser <= 5; ++laser) {
-        add_laser_calibration(frame.mutable_context(), laser, laser * 1.5, 1.0, 0.5, 1.0, {}, -1.57,
-                              0.52);
-    }
     std::size_t expected = 0;
-    auto range_image = [&](int h, int w, std::size_t every) {
-        std::vector<float> values(static_cast<std::size_t>(h * w * 4), -1.0F);
-        for (std::size_t i = 0; i < static_cast<std::size_t>(h * w); ++i) {
-            if (i % every != 0) continue;
-            values[i * 4] = 5.0F + static_cast<float>(i % 70);
-            values[i * 4 + 1] = 0.1F;
-            ++expected;
-        }
-        return test::compressed_tensor(h, w, 4, values);
-    };
-    wire::Laser* top = frame.add_lasers();
-    top->set_laser(1);
-    top->mutable_ri_return1()->set_range_image_compressed(range_image(64, 2650, 1));
-    top->mutable_ri_return2()->set_range_image_compressed(range_image(64, 2650, 20));
-    std::vector<float> poses(64 * 2650 * 6, 0.0F);
-    top->mutable_ri_return1()->set_range_image_pose_compressed(
-        test::compressed_tensor(64, 2650, 6, poses));
-    for (int laser = 2; laser <= 5; ++laser) {
-        wire::Laser* l = frame.add_lasers();
-        l->set_laser(laser);
-        l->mutable_ri_return1()->set_range_image_compressed(range_image(200, 600, 40));
-    }
-    for (int camera = 1; camera <= 5; ++camera) {
-        wire::CameraCalib* calib = frame.mutable_context()->add_camera_calibrations();
-        calib->set_camera(camera);
-        for (const double v : {2000.0, 2000.0, 960.0, 640.0, 0.0, 0.0, 0.0, 0.0, 0.0})
-            calib->add_intrinsic(v);
-        test::set_matrix(calib->mutable_extrinsic(), identity);
-        calib->set_width(1920);
-        calib->set_height(1280);
-        wire::CameraImage* image = frame.add_images();
-        image->set_camera(camera);
-        image->set_image(std::string("\xFF\xD8\xFF\xE0", 4) + std::string(1000, 'x') + "\xFF\xD9");
-    }
+    const wire::Frame frame = test::waymo_bench_frame(expected);
     write_records(dir / "bench.tfrecord", {frame});
-    const auto start = std::chrono::steady_clock::now();
     io::convert_dataset("waymo", dir / "bench.tfrecord", dir / "out");
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     std::size_t points = 0;
     for (const char* name : {"TOP", "FRONT", "SIDE_LEFT", "SIDE_RIGHT", "REAR"}) {
         points += io::read_lidar_file(io::lidar_file(dir / "out", 0, name)).size();
     }
+    EXPECT_GT(expected, 150000U);
     EXPECT_EQ(points, expected);
-    std::printf("[ bench    ] waymo frame, %zu points, 5 lasers, 5 cameras: %.1f ms\n", points, ms);
-    RecordProperty("convert_ms", std::to_string(ms));
-    // Issue 9 asks for <= 100 ms; the bound here is loose so that a loaded CI machine or a
-    // debug build does not fail: the printed number is the measurement.
-    EXPECT_LT(ms, 2000.0);
 }
 
 // ---- the public sample -----------------------------------------------------------------------
