@@ -16,4 +16,11 @@ struct Image8 {
     [[nodiscard]] bool empty() const { return pixels.empty(); }
 };
 
+/// A 16-bit single-channel image (instance masks: pixel = track id, 0 = none).
+struct Image16 {
+    int width_px = 0;
+    int height_px = 0;
+    std::vector<std::uint16_t> pixels;  ///< row-major, width * height values
+};
+
 }  // namespace zopp::core

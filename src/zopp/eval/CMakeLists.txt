@@ -1,6 +1,6 @@
 # zopp::eval: the metrics, as pure functions of ground truth and predictions (no I/O).
 zopp_add_library(eval
-  SOURCES iou.cpp hungarian.cpp average_precision.cpp overlap_graph.cpp detection.cpp
+  SOURCES iou.cpp average_precision.cpp overlap_graph.cpp detection.cpp
           distance_detection.cpp
-          tracking.cpp segmentation.cpp occupancy_metrics.cpp
+          tracking.cpp segmentation.cpp occupancy_metrics.cpp association_metrics.cpp
   DEPS zopp::core TBB::tbb)

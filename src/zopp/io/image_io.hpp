@@ -11,12 +11,9 @@
 
 namespace zopp::io {
 
-/// A 16-bit single-channel image (pixel = track id, 0 = none).
-struct Image16 {
-    int width_px = 0;
-    int height_px = 0;
-    std::vector<std::uint16_t> pixels;
-};
+/// A 16-bit single-channel image (pixel = track id, 0 = none); the core's type, so that the
+/// stage libraries can hold masks without an image library.
+using Image16 = core::Image16;
 
 /// Reads a JPEG or PNG as 8-bit RGB (channels = 3) or, with grey = true, as one channel.
 /// Throws InputError if the file is missing or cannot be decoded.

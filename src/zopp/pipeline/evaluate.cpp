@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "zopp/pipeline/evaluate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -9,6 +10,7 @@
 #include <tbb/parallel_for.h>
 
 #include "zopp/core/taxonomy.hpp"
+#include "zopp/eval/association_metrics.hpp"
 #include "zopp/eval/distance_detection.hpp"
 #include "zopp/eval/occupancy_metrics.hpp"
 #include "zopp/eval/segmentation.hpp"
@@ -17,6 +19,7 @@
 #include "zopp/io/error.hpp"
 #include "zopp/io/json_fields.hpp"
 #include "zopp/io/lidar_io.hpp"
+#include "zopp/io/mask_tracks_io.hpp"
 #include "zopp/io/occupancy_io.hpp"
 #include "zopp/io/points_io.hpp"
 #include "zopp/io/sequence_io.hpp"
@@ -282,13 +285,71 @@ Json evaluate_occupancy(std::size_t n,
               {"flow_voxels", m.flow_voxels}}}};
 }
 
+// The assoc task: 2D mask tracks and their global ids against gt/masks (eval/association_metrics).
+Json evaluate_association(const io::SequenceReader& sequence,
+                          const std::filesystem::path& gt_dir,
+                          const std::filesystem::path& pred_dir,
+                          bool show_progress) {
+    const core::SequenceInfo& info = sequence.info();
+    const std::filesystem::path gt_masks = gt_dir / "masks";
+    const std::filesystem::path pred_masks = pred_dir / "masks";
+    const core::MaskTrackTable gt_table = io::read_mask_tracks(gt_masks / "tracks.json", info);
+    const core::MaskTrackTable pred_table = io::read_mask_tracks(pred_masks / "tracks.json", info);
+    std::vector<std::pair<std::uint32_t, core::ClassId>> classes;
+    for (const auto& list : gt_table.cameras)
+        for (const core::MaskTrack& t : list)
+            classes.emplace_back(t.global_id != 0 ? t.global_id : t.id, t.class_id);
+    std::sort(classes.begin(), classes.end());
+    classes.erase(std::unique(classes.begin(), classes.end(),
+                              [](const auto& a, const auto& b) { return a.first == b.first; }),
+                  classes.end());
+    const std::size_t n = sequence.frame_count();
+    const std::size_t nc = info.cameras.size();
+    std::vector<std::vector<eval::AssocFrameStats>> frames(nc, std::vector<eval::AssocFrameStats>(n));
+    std::vector<std::optional<io::InputError>> errors(n);
+    ProgressBar progress("eval assoc", n, show_progress);
+    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t f) {
+        try {
+            for (std::size_t c = 0; c < nc; ++c) {
+                const io::CameraMasks gt = io::read_camera_masks(gt_masks, info, c, f, &gt_table);
+                const io::CameraMasks pred = io::read_camera_masks(pred_masks, info, c, f, &pred_table);
+                frames[c][f] = eval::assoc_frame_stats(gt.instance, pred.instance);
+            }
+        } catch (const io::InputError& error) {
+            errors[f] = error;
+        }
+        progress.advance();
+    });
+    progress.finish();
+    for (const auto& error : errors)
+        if (error) throw *error;
+    const eval::AssociationMetrics m = eval::association_metrics(frames, pred_table, classes);
+    return {{"assoc",
+             {{"object_purity", m.object_purity},
+              {"id_purity", m.id_purity},
+              {"mask_iou", m.mask_iou},
+              {"recall", m.recall},
+              {"small_recall", m.small_recall},
+              {"class_confusion", m.class_confusion},
+              {"class_accuracy", m.class_accuracy},
+              {"objects", m.objects},
+              {"global_ids", m.global_ids},
+              {"tracks", m.tracks},
+              {"instances", m.instances},
+              {"small_instances", m.small_instances},
+              {"confusable_tracks", m.confusable_tracks},
+              {"id_switches", m.id_switches},
+              {"long_tracks", m.long_tracks},
+              {"long_tracks_switched", m.long_tracks_switched}}}};
+}
+
 }  // namespace
 
 Json evaluate_run(const EvalOptions& options) {
     for (const std::string& task : options.tasks) {
         if (!kEvalTasks.contains(task)) {
             throw std::invalid_argument("--tasks: unknown task '" + task +
-                                        "' (tasks: det, track, seg, occ)");
+                                        "' (tasks: det, track, seg, occ, assoc)");
         }
     }
     const io::SequenceReader sequence(options.gt_sequence);
@@ -306,6 +367,9 @@ Json evaluate_run(const EvalOptions& options) {
         if (std::filesystem::exists(gt_dir / "boxes.json")) tasks.insert({"det", "track"});
         if (std::filesystem::exists(gt_dir / "points")) tasks.insert("seg");
         if (std::filesystem::exists(gt_dir / "occupancy")) tasks.insert("occ");
+        if (std::filesystem::exists(gt_dir / "masks" / "tracks.json") &&
+            std::filesystem::exists(options.pred_run / "masks" / "tracks.json"))
+            tasks.insert("assoc");
         if (tasks.empty())
             throw io::InputError(
                 gt_dir, "no ground truth to evaluate (no boxes.json, points/, occupancy/)");
@@ -339,6 +403,14 @@ Json evaluate_run(const EvalOptions& options) {
         metrics.update(evaluate_points(sequence, gt_dir, options.pred_run, options.show_progress));
     if (tasks.contains("occ"))
         metrics.update(evaluate_occupancy(n, gt_dir, options.pred_run, options.show_progress));
+    if (tasks.contains("assoc")) {
+        metrics["conventions"]["assoc"] =
+            "tracks -> the gt object they overlap most; object_purity / id_purity over covered "
+            "objects / global ids; mask_iou over instances matched at IoU >= 0.5; small = under "
+            "32 px tall";
+        metrics.update(
+            evaluate_association(sequence, gt_dir, options.pred_run, options.show_progress));
+    }
     return metrics;
 }
 
@@ -378,6 +450,19 @@ std::string format_metrics_tables(const Json& metrics) {
                           m["id_switches"].dump().c_str());
             out += line;
         }
+    }
+    if (metrics.contains("assoc")) {
+        const Json& m = metrics["assoc"];
+        std::snprintf(line, sizeof(line),
+                      "Association (%%): object purity %.1f, id purity %.1f over %s objects / %s "
+                      "global ids\n  2D: mask IoU %.1f, recall %.1f, small recall %.1f, class "
+                      "confusion %.1f, id switches %s (%s of %s long tracks)\n",
+                      pct(m["object_purity"]), pct(m["id_purity"]), m["objects"].dump().c_str(),
+                      m["global_ids"].dump().c_str(), pct(m["mask_iou"]), pct(m["recall"]),
+                      pct(m["small_recall"]), pct(m["class_confusion"]),
+                      m["id_switches"].dump().c_str(), m["long_tracks_switched"].dump().c_str(),
+                      m["long_tracks"].dump().c_str());
+        out += line;
     }
     for (const char* task : {"seg", "seg_camera", "occ"}) {
         if (!metrics.contains(task)) continue;

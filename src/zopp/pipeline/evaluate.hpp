@@ -14,7 +14,7 @@ namespace zopp::pipeline {
 inline constexpr std::string_view kMetricsFormat = "zopp-metrics/1";
 
 /// The tasks zopp eval knows, in report order.
-inline const std::set<std::string> kEvalTasks{"det", "track", "seg", "occ"};
+inline const std::set<std::string> kEvalTasks{"det", "track", "seg", "occ", "assoc"};
 
 struct EvalOptions {
     std::filesystem::path gt_sequence;  ///< a zopp-sequence/1 folder with gt/

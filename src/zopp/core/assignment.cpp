@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-#include "zopp/eval/hungarian.hpp"
+#include "zopp/core/assignment.hpp"
 
 #include <algorithm>
 #include <limits>
 
-namespace zopp::eval {
+namespace zopp::core {
 
 std::vector<std::pair<std::size_t, std::size_t>> max_weight_assignment(
     const std::vector<double>& weights, std::size_t rows, std::size_t cols) {
@@ -72,4 +72,4 @@ std::vector<std::pair<std::size_t, std::size_t>> max_weight_assignment(
     return pairs;
 }
 
-}  // namespace zopp::eval
+}  // namespace zopp::core

@@ -1,0 +1,255 @@
+// SPDX-License-Identifier: MIT
+#include "zopp/pipeline/stages/associate_stage.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+
+#include <tbb/parallel_for.h>
+
+#include "zopp/io/error.hpp"
+#include "zopp/io/mask_tracks_io.hpp"
+#include "zopp/pipeline/progress.hpp"
+
+namespace zopp::pipeline {
+namespace {
+
+using Json = nlohmann::json;
+
+// One track's observation in one frame, with the camera and id it belongs to.
+struct FrameObservation {
+    std::size_t camera = 0;
+    std::uint16_t id = 0;
+    associate::Observation observation;
+};
+
+double azimuth_of_pixel(const core::CameraSensor& camera, double u, double v) {
+    const Eigen::Vector3d ray = camera.model.unproject(Eigen::Vector2d(u, v), 1.0);
+    const Eigen::Vector3d d = camera.T_vehicle_camera.rotation() * ray;
+    return std::atan2(d.y(), d.x());
+}
+
+// The observations of every track in frame f: the panoramic extent of its mask and (3d) the
+// LiDAR points that project into it.
+std::vector<FrameObservation> observe_frame(const io::SequenceReader& sequence,
+                                            const std::filesystem::path& masks_dir,
+                                            const core::MaskTrackTable& table,
+                                            std::size_t f,
+                                            bool with_points) {
+    const core::SequenceInfo& info = sequence.info();
+    std::vector<core::PointXYZI> points;
+    if (with_points) {
+        for (std::size_t l = 0; l < info.lidars.size(); ++l) {
+            const core::PointCloud cloud = sequence.read_lidar(f, l);
+            points.insert(points.end(), cloud.points.begin(), cloud.points.end());
+        }
+    }
+    const core::SE3& T_world_vehicle = sequence.poses()[f].T_world_vehicle;
+    std::vector<FrameObservation> out;
+    for (std::size_t c = 0; c < info.cameras.size(); ++c) {
+        const core::CameraSensor& camera = info.cameras[c];
+        const io::CameraMasks masks = io::read_camera_masks(masks_dir, info, c, f, &table);
+        const int w = masks.instance.width_px;
+        const int h = masks.instance.height_px;
+        struct Extent {
+            int min_x = INT32_MAX, min_x_row = 0, max_x = -1, max_x_row = 0;
+        };
+        std::map<std::uint16_t, Extent> extents;
+        for (int y = 0; y < h; ++y) {
+            for (int x = 0; x < w; ++x) {
+                const std::uint16_t id =
+                    masks.instance.pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
+                                          static_cast<std::size_t>(x)];
+                if (id == 0) continue;
+                Extent& e = extents[id];
+                if (x < e.min_x) {
+                    e.min_x = x;
+                    e.min_x_row = y;
+                }
+                if (x > e.max_x) {
+                    e.max_x = x;
+                    e.max_x_row = y;
+                }
+            }
+        }
+        if (extents.empty()) continue;
+        std::map<std::uint16_t, std::vector<std::uint32_t>> hits;
+        if (with_points) {
+            const core::SE3 T_camera_vehicle = camera.T_vehicle_camera.inverse();
+            for (std::size_t i = 0; i < points.size(); ++i) {
+                const Eigen::Vector3d p = T_camera_vehicle * Eigen::Vector3f(points[i].x, points[i].y, points[i].z);
+                const auto pixel = camera.model.project(p);
+                if (!pixel || !camera.model.in_image(*pixel)) continue;
+                const auto x = static_cast<std::size_t>(std::lround(pixel->x()));
+                const auto y = static_cast<std::size_t>(std::lround(pixel->y()));
+                const std::uint16_t id = masks.instance.pixels[y * static_cast<std::size_t>(w) + x];
+                if (id != 0) hits[id].push_back(static_cast<std::uint32_t>(i));
+            }
+        }
+        for (const auto& [id, e] : extents) {
+            FrameObservation fo;
+            fo.camera = c;
+            fo.id = id;
+            associate::Observation& o = fo.observation;
+            o.frame = static_cast<std::uint32_t>(f);
+            // Pixel edges, not centres: a one-column mask still has a width.
+            o.azimuth_left_rad = azimuth_of_pixel(camera, e.min_x - 0.5, e.min_x_row);
+            o.azimuth_right_rad = azimuth_of_pixel(camera, e.max_x + 0.5, e.max_x_row);
+            if (const auto it = hits.find(id); it != hits.end()) {
+                o.points = it->second;
+                std::array<std::vector<double>, 3> axes;
+                for (const std::uint32_t i : o.points) {
+                    const Eigen::Vector3d pw =
+                        T_world_vehicle * Eigen::Vector3f(points[i].x, points[i].y, points[i].z);
+                    for (int k = 0; k < 3; ++k)
+                        axes[static_cast<std::size_t>(k)].push_back(pw[k]);
+                }
+                for (int k = 0; k < 3; ++k) {
+                    auto& axis = axes[static_cast<std::size_t>(k)];
+                    std::nth_element(axis.begin(), axis.begin() + static_cast<std::ptrdiff_t>(axis.size() / 2),
+                                     axis.end());
+                    o.median_world[k] = axis[axis.size() / 2];
+                }
+            }
+            out.push_back(std::move(fo));
+        }
+    }
+    return out;
+}
+
+class AssociateStage final : public Stage {
+  public:
+    [[nodiscard]] std::string_view name() const override { return "associate"; }
+    [[nodiscard]] std::vector<std::string> config_sections() const override { return {"associate"}; }
+    [[nodiscard]] Json default_config() const override {
+        return {{"associate", association_config_to_json({})}};
+    }
+    [[nodiscard]] std::vector<std::filesystem::path> outputs(const core::SequenceInfo&) const override {
+        return {"masks/tracks.json"};
+    }
+
+    void run(StageContext& context) const override {
+        const core::SequenceInfo& info = context.sequence.info();
+        associate::AssociationConfig config = association_config_from_json(
+            context.config.contains("associate") ? context.config["associate"]
+                                                 : association_config_to_json({}));
+        config.frame_rate_hz = info.frame_rate_hz;
+        const std::filesystem::path masks_dir = context.run_dir / "masks";
+        const std::filesystem::path in_path = masks_dir / "vision_tracks.json";
+        if (!std::filesystem::exists(in_path)) {
+            throw io::InputError(in_path, "missing: run the vision stage first");
+        }
+        core::MaskTrackTable table = io::read_mask_tracks(in_path, info);
+        const std::size_t n = info.frame_count;
+        const bool with_points = config.method == associate::Method::k3d;
+        std::vector<std::vector<FrameObservation>> per_frame(n);
+        std::vector<std::optional<io::InputError>> errors(n);
+        ProgressBar progress("associate", n, context.show_progress);
+        tbb::parallel_for(std::size_t{0}, n, [&](std::size_t f) {
+            try {
+                per_frame[f] = observe_frame(context.sequence, masks_dir, table, f, with_points);
+            } catch (const io::InputError& error) {
+                errors[f] = error;
+            }
+            progress.advance();
+        });
+        progress.finish();
+        for (const auto& error : errors)
+            if (error) throw *error;
+
+        // Tracks in camera order, then id order; observations in frame order.
+        std::vector<associate::TrackObservations> tracks;
+        std::vector<std::vector<std::size_t>> index(info.cameras.size());
+        for (std::size_t c = 0; c < info.cameras.size(); ++c) {
+            for (const core::MaskTrack& t : table.cameras[c]) {
+                associate::TrackObservations obs;
+                obs.camera = c;
+                obs.id = t.id;
+                obs.class_id = t.class_id;
+                obs.embedding = t.embedding;
+                index[c].push_back(tracks.size());
+                tracks.push_back(std::move(obs));
+            }
+        }
+        double observations = 0;
+        for (std::size_t f = 0; f < n; ++f) {
+            for (FrameObservation& fo : per_frame[f]) {
+                const auto& list = table.cameras[fo.camera];
+                const auto it = std::lower_bound(
+                    list.begin(), list.end(), fo.id,
+                    [](const core::MaskTrack& t, std::uint16_t id) { return t.id < id; });
+                const std::size_t k = index[fo.camera][static_cast<std::size_t>(it - list.begin())];
+                tracks[k].frames.push_back(std::move(fo.observation));
+                ++observations;
+            }
+        }
+        const associate::AssociationResult result = associate::associate_tracks(config, tracks);
+        for (std::size_t k = 0; k < tracks.size(); ++k) {
+            const std::size_t c = tracks[k].camera;
+            auto& list = table.cameras[c];
+            const auto it = std::find_if(list.begin(), list.end(),
+                                         [&](const core::MaskTrack& t) { return t.id == tracks[k].id; });
+            it->global_id = result.global_ids[k];
+        }
+        io::write_mask_tracks(masks_dir / "tracks.json", info, table);
+        context.counts["tracks"] = static_cast<double>(tracks.size());
+        context.counts["observations"] = observations;
+        context.counts["objects"] = static_cast<double>(result.num_objects);
+        context.counts["view_links"] = static_cast<double>(result.view_links);
+        context.counts["temporal_links"] = static_cast<double>(result.temporal_links);
+        context.counts["rejected_links"] = static_cast<double>(result.rejected_links);
+        context.counts[with_points ? "method_3d" : "method_paper"] = 1;
+    }
+};
+
+}  // namespace
+
+Json association_config_to_json(const associate::AssociationConfig& c) {
+    return {{"method", c.method == associate::Method::k3d ? "3d" : "paper"},
+            {"appearance_weight", c.appearance_weight},
+            {"location_weight", c.location_weight},
+            {"overlap_weight", c.overlap_weight},
+            {"location_scale_rad", c.location_scale_rad},
+            {"overlap_full", c.overlap_full},
+            {"distance_scale_m", c.distance_scale_m},
+            {"min_points", c.min_points},
+            {"min_similarity", c.min_similarity},
+            {"min_vote_fraction", c.min_vote_fraction},
+            {"max_gap_frames", c.max_gap_frames},
+            {"link_min_similarity", c.link_min_similarity},
+            {"link_scale_per_frame_rad", c.link_scale_per_frame_rad},
+            {"max_speed_mps", c.max_speed_mps}};
+}
+
+associate::AssociationConfig association_config_from_json(const Json& j) {
+    associate::AssociationConfig c;
+    const std::string method = j.at("method").get<std::string>();
+    if (method == "paper") {
+        c.method = associate::Method::kPaper;
+    } else if (method == "3d") {
+        c.method = associate::Method::k3d;
+    } else {
+        throw io::InputError("config", "associate.method: unknown method '" + method + "' (paper, 3d)");
+    }
+    c.appearance_weight = j.at("appearance_weight").get<double>();
+    c.location_weight = j.at("location_weight").get<double>();
+    c.overlap_weight = j.at("overlap_weight").get<double>();
+    c.location_scale_rad = j.at("location_scale_rad").get<double>();
+    c.overlap_full = j.at("overlap_full").get<double>();
+    c.distance_scale_m = j.at("distance_scale_m").get<double>();
+    c.min_points = j.at("min_points").get<int>();
+    c.min_similarity = j.at("min_similarity").get<double>();
+    c.min_vote_fraction = j.at("min_vote_fraction").get<double>();
+    c.max_gap_frames = j.at("max_gap_frames").get<int>();
+    c.link_min_similarity = j.at("link_min_similarity").get<double>();
+    c.link_scale_per_frame_rad = j.at("link_scale_per_frame_rad").get<double>();
+    c.max_speed_mps = j.at("max_speed_mps").get<double>();
+    return c;
+}
+
+std::unique_ptr<Stage> make_associate_stage() {
+    return std::make_unique<AssociateStage>();
+}
+
+}  // namespace zopp::pipeline
