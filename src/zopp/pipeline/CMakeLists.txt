@@ -10,5 +10,11 @@ zopp_add_library(pipeline
   SOURCES config.cpp progress.cpp run_record.cpp runner.cpp fingerprint.cpp evaluate.cpp
           stages.cpp
           render_run.cpp synth_scenario.cpp synth_writer.cpp demo.cpp
-  DEPS zopp::io zopp::eval zopp::render zopp::synth zopp::core yaml-cpp fmt::fmt TBB::tbb)
+          # The stage adapters, one per line, in pipeline order.
+          stages/vision_stage.cpp
+          stages/associate_stage.cpp
+  DEPS zopp::io zopp::eval zopp::render zopp::synth zopp::core yaml-cpp fmt::fmt TBB::tbb
+       # The stage libraries, one per line, in pipeline order.
+       zopp::vision
+       zopp::associate)
 target_include_directories(zopp_pipeline PUBLIC "${CMAKE_CURRENT_BINARY_DIR}/generated")

@@ -4,11 +4,16 @@
 #include <stdexcept>
 #include <string>
 
+#include "zopp/pipeline/stages/associate_stage.hpp"
+#include "zopp/pipeline/stages/vision_stage.hpp"
+
 namespace zopp::pipeline {
 
 std::vector<std::unique_ptr<Stage>> make_stages() {
     std::vector<std::unique_ptr<Stage>> stages;
     // One line per stage, in pipeline order (vision, associate, lift, boxes, occupancy).
+    stages.push_back(make_vision_stage());
+    stages.push_back(make_associate_stage());
     return stages;
 }
 
