@@ -13,7 +13,7 @@ namespace zopp::io {
 static_assert(std::endian::native == std::endian::little,
               "zopp's binary formats are little-endian; a big-endian port needs byte swaps here");
 
-core::PointCloud read_lidar_file(const std::filesystem::path& path) {
+core::PointCloud read_lidar_file(const std::filesystem::path& path, bool allow_non_finite) {
     const std::size_t size = file_size_bytes(path);
     constexpr std::size_t kRecord = sizeof(core::PointXYZI);
     if (size % kRecord != 0) {
@@ -26,7 +26,7 @@ core::PointCloud read_lidar_file(const std::filesystem::path& path) {
     cloud.points.resize(size / kRecord);
     read_file_into(path, size, reinterpret_cast<std::uint8_t*>(cloud.points.data()));
     const std::size_t bad = core::first_non_finite(cloud.points);
-    if (bad != cloud.size()) {
+    if (!allow_non_finite && bad != cloud.size()) {
         throw InputError(path, "point " + std::to_string(bad) + " is not finite (NaN or inf)");
     }
     return cloud;

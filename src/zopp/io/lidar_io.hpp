@@ -9,8 +9,10 @@
 namespace zopp::io {
 
 /// Reads a LiDAR file. Throws InputError if its size is not a whole number of 16-byte records,
-/// if it holds no points, or if a point is not finite.
-[[nodiscard]] core::PointCloud read_lidar_file(const std::filesystem::path& path);
+/// if it holds no points, or if a point is not finite (unless allow_non_finite: a stage that
+/// skips and counts such points, as lift does, reads them as they are).
+[[nodiscard]] core::PointCloud read_lidar_file(const std::filesystem::path& path,
+                                               bool allow_non_finite = false);
 
 /// Writes a LiDAR file atomically.
 void write_lidar_file(const std::filesystem::path& path, const core::PointCloud& cloud);

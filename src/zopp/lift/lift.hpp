@@ -1,0 +1,95 @@
+// SPDX-License-Identifier: MIT
+// The lift stage's algorithm (paper section 3.2): per-point semantic class and instance id from
+// the 2D mask tracks of every camera. Every point is projected into every camera; per camera the
+// parallax occlusion filter (Algorithm 1) removes far points from each thing mask, near to far;
+// the labels of all cameras are combined (the same global id seen by two cameras is one object,
+// "we could directly combine the object points together with the same instance ID"); each
+// instance's points are cleaned with DBSCAN in 3D. Things take their track's class and global
+// id, stuff the class of the 2D semantic mask; points no camera sees stay unlabeled.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "zopp/core/labels.hpp"
+#include "zopp/core/mask_tracks.hpp"
+#include "zopp/core/point_cloud.hpp"
+#include "zopp/core/sequence.hpp"
+#include "zopp/lift/dbscan.hpp"
+#include "zopp/lift/parallax_filter.hpp"
+#include "zopp/lift/projection.hpp"
+
+namespace zopp::lift {
+
+/// Which DBSCAN clusters of an instance keep the instance's label.
+enum class ClusterKeep : std::uint8_t {
+    kLargest,  ///< only the largest cluster (ties: the lower label); the rest are outliers
+    kAll,      ///< every cluster; only DBSCAN's noise points are removed
+};
+
+struct LiftConfig {
+    bool parallax_filter = true;  ///< run Algorithm 1 (off: the paper's "before" ablation)
+    ParallaxFilterConfig parallax;
+    bool dbscan_filter = true;  ///< DBSCAN noise filtering of each instance's points
+    DbscanConfig dbscan;
+    ClusterKeep dbscan_keep = ClusterKeep::kLargest;
+};
+
+/// One camera's masks for the frame.
+struct LiftCamera {
+    const core::CameraSensor* sensor = nullptr;
+    std::span<const std::uint16_t> instance;  ///< width x height, row-major, pixel = track id
+    std::span<const std::uint8_t> semantic;   ///< width x height class ids, or empty (no labels)
+    std::span<const core::MaskTrack> tracks;  ///< this camera's tracks, sorted by id
+};
+
+struct LiftCounts {
+    std::size_t points = 0;
+    std::size_t non_finite = 0;        ///< skipped: NaN or infinite coordinates or intensity
+    std::size_t in_view = 0;           ///< points some camera sees
+    std::size_t labeled = 0;           ///< points given a class (things and stuff)
+    std::size_t thing_points = 0;      ///< points given an instance id
+    std::size_t parallax_removed = 0;  ///< points removed from a thing mask of some camera
+    std::size_t dbscan_removed = 0;    ///< points whose instance label DBSCAN dropped
+    std::size_t instances = 0;         ///< distinct instance ids with points
+    ParallaxFilterStats parallax;      ///< summed over cameras and masks
+};
+
+struct LiftResult {
+    std::vector<core::PointLabel> labels;  ///< one per input point
+    LiftCounts counts;
+};
+
+/// Reusable buffers; one per concurrent caller.
+class LiftWorkspace {
+  public:
+    LiftWorkspace();
+    ~LiftWorkspace();
+    LiftWorkspace(const LiftWorkspace&) = delete;
+    LiftWorkspace& operator=(const LiftWorkspace&) = delete;
+    struct Buffers;
+    Buffers& buffers() { return *buffers_; }
+
+  private:
+    Buffers* buffers_;
+};
+
+/// Labels the points of one frame (vehicle frame, the frame's LiDARs concatenated). Throws
+/// std::invalid_argument if a camera's mask sizes do not match its calibration.
+void lift_points(std::span<const core::PointXYZI> points_vehicle,
+                 std::span<const LiftCamera> cameras,
+                 const LiftConfig& config,
+                 LiftResult& result,
+                 LiftWorkspace& workspace);
+
+[[nodiscard]] inline LiftResult lift_points(std::span<const core::PointXYZI> points_vehicle,
+                                            std::span<const LiftCamera> cameras,
+                                            const LiftConfig& config) {
+    LiftResult result;
+    LiftWorkspace workspace;
+    lift_points(points_vehicle, cameras, config, result, workspace);
+    return result;
+}
+
+}  // namespace zopp::lift

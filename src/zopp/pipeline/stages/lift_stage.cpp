@@ -1,0 +1,168 @@
+// SPDX-License-Identifier: MIT
+#include "zopp/pipeline/stages/lift_stage.hpp"
+
+#include <exception>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <tbb/parallel_for.h>
+
+#include "zopp/io/error.hpp"
+#include "zopp/io/lidar_io.hpp"
+#include "zopp/io/mask_tracks_io.hpp"
+#include "zopp/io/points_io.hpp"
+#include "zopp/io/sequence_io.hpp"
+#include "zopp/pipeline/progress.hpp"
+
+namespace zopp::pipeline {
+namespace {
+
+std::string keep_name(lift::ClusterKeep keep) {
+    return keep == lift::ClusterKeep::kLargest ? "largest" : "all";
+}
+
+class LiftStage final : public Stage {
+  public:
+    [[nodiscard]] std::string_view name() const override { return "lift"; }
+    [[nodiscard]] std::vector<std::string> config_sections() const override { return {"lift"}; }
+    [[nodiscard]] nlohmann::json default_config() const override {
+        return {{"lift", lift_default_config()}};
+    }
+    [[nodiscard]] std::vector<std::filesystem::path> outputs(
+        const core::SequenceInfo& info) const override {
+        std::vector<std::filesystem::path> files;
+        for (std::size_t f = 0; f < info.frame_count; ++f)
+            files.push_back(std::filesystem::path("points") / (io::frame_stem(f) + ".bin"));
+        return files;
+    }
+    void run(StageContext& context) const override;
+};
+
+void LiftStage::run(StageContext& context) const {
+    const lift::LiftConfig config = lift_config_from_json(context.config.at("lift"));
+    const io::SequenceReader& sequence = context.sequence;
+    const core::SequenceInfo& info = sequence.info();
+    const std::filesystem::path masks_dir = context.run_dir / "masks";
+    const core::MaskTrackTable table = io::read_mask_tracks(masks_dir / "tracks.json", info);
+    const std::filesystem::path points_dir = context.run_dir / "points";
+    std::filesystem::create_directories(points_dir);
+
+    lift::LiftWorkspace workspace;
+    lift::LiftResult result;
+    lift::LiftCounts total;
+    std::vector<core::PointXYZI> points;
+    std::vector<io::CameraMasks> masks(info.cameras.size());
+    std::vector<std::exception_ptr> errors(info.cameras.size());
+    std::vector<lift::LiftCamera> cameras(info.cameras.size());
+    ProgressBar progress("lift", info.frame_count, context.show_progress);
+    for (std::size_t f = 0; f < info.frame_count; ++f) {
+        points.clear();
+        for (const core::LidarSensor& lidar : info.lidars) {
+            const core::PointCloud cloud = io::read_lidar_file(
+                io::lidar_file(sequence.path(), f, lidar.name), /*allow_non_finite=*/true);
+            points.insert(points.end(), cloud.points.begin(), cloud.points.end());
+        }
+        // The cameras' PNGs decode in parallel; the first bad camera (in order) is reported.
+        tbb::parallel_for(std::size_t{0}, info.cameras.size(), [&](std::size_t c) {
+            try {
+                errors[c] = nullptr;
+                masks[c] = io::read_camera_masks(masks_dir, info, c, f, &table);
+            } catch (...) {
+                errors[c] = std::current_exception();
+            }
+        });
+        for (const std::exception_ptr& error : errors)
+            if (error) std::rethrow_exception(error);
+        for (std::size_t c = 0; c < info.cameras.size(); ++c) {
+            cameras[c].sensor = &info.cameras[c];
+            cameras[c].instance = masks[c].instance.pixels;
+            cameras[c].semantic = masks[c].semantic.pixels;
+            cameras[c].tracks = c < table.cameras.size()
+                                    ? std::span<const core::MaskTrack>(table.cameras[c])
+                                    : std::span<const core::MaskTrack>();
+        }
+        lift::lift_points(points, cameras, config, result, workspace);
+        io::write_point_labels(points_dir / (io::frame_stem(f) + ".bin"), result.labels);
+        const lift::LiftCounts& c = result.counts;
+        total.points += c.points;
+        total.non_finite += c.non_finite;
+        total.in_view += c.in_view;
+        total.labeled += c.labeled;
+        total.thing_points += c.thing_points;
+        total.parallax_removed += c.parallax_removed;
+        total.dbscan_removed += c.dbscan_removed;
+        total.instances += c.instances;
+        total.parallax.windows_split += c.parallax.windows_split;
+        total.parallax.rect_many_near += c.parallax.rect_many_near;
+        total.parallax.rect_single_near += c.parallax.rect_single_near;
+        progress.advance();
+    }
+    progress.finish();
+    auto count = [&](const char* key, std::size_t value) {
+        context.counts[key] = static_cast<double>(value);
+    };
+    count("points", total.points);
+    count("points_non_finite_skipped", total.non_finite);
+    count("points_in_view", total.in_view);
+    count("points_labeled", total.labeled);
+    count("points_things", total.thing_points);
+    count("points_parallax_removed", total.parallax_removed);
+    count("points_dbscan_removed", total.dbscan_removed);
+    count("instances_per_frame_sum", total.instances);
+    count("parallax_windows_split", total.parallax.windows_split);
+    count("parallax_rect_many_near", total.parallax.rect_many_near);
+    count("parallax_rect_single_near", total.parallax.rect_single_near);
+}
+
+}  // namespace
+
+nlohmann::json lift_default_config() {
+    const lift::LiftConfig d;
+    return {{"parallax_filter", d.parallax_filter},   {"kernel_px", d.parallax.kernel_px},
+            {"step_h_px", d.parallax.step_h_px},      {"step_v_px", d.parallax.step_v_px},
+            {"depth_ratio", d.parallax.depth_ratio},  {"dbscan_filter", d.dbscan_filter},
+            {"dbscan_eps_m", d.dbscan.eps_m},         {"dbscan_min_points", d.dbscan.min_points},
+            {"dbscan_keep", keep_name(d.dbscan_keep)}};
+}
+
+lift::LiftConfig lift_config_from_json(const nlohmann::json& s) {
+    lift::LiftConfig c;
+    auto positive_int = [&](const char* key) {
+        const int value = s.at(key).get<int>();
+        if (value <= 0) {
+            throw std::invalid_argument(std::string("lift.") + key + ": must be positive, got " +
+                                        std::to_string(value));
+        }
+        return value;
+    };
+    c.parallax_filter = s.at("parallax_filter").get<bool>();
+    c.parallax.kernel_px = positive_int("kernel_px");
+    c.parallax.step_h_px = positive_int("step_h_px");
+    c.parallax.step_v_px = positive_int("step_v_px");
+    c.parallax.depth_ratio = s.at("depth_ratio").get<double>();
+    if (!(c.parallax.depth_ratio > 0.0)) {
+        throw std::invalid_argument("lift.depth_ratio: must be positive");
+    }
+    c.dbscan_filter = s.at("dbscan_filter").get<bool>();
+    c.dbscan.eps_m = s.at("dbscan_eps_m").get<double>();
+    if (!(c.dbscan.eps_m > 0.0)) throw std::invalid_argument("lift.dbscan_eps_m: must be positive");
+    c.dbscan.min_points = static_cast<std::size_t>(positive_int("dbscan_min_points"));
+    const std::string keep = s.at("dbscan_keep").get<std::string>();
+    if (keep == "largest") {
+        c.dbscan_keep = lift::ClusterKeep::kLargest;
+    } else if (keep == "all") {
+        c.dbscan_keep = lift::ClusterKeep::kAll;
+    } else {
+        throw std::invalid_argument("lift.dbscan_keep: expected 'largest' or 'all', got '" + keep +
+                                    "'");
+    }
+    return c;
+}
+
+std::unique_ptr<Stage> make_lift_stage() {
+    return std::make_unique<LiftStage>();
+}
+
+}  // namespace zopp::pipeline
