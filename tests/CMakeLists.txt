@@ -58,3 +58,7 @@ zopp_add_test(convert_tests
           io/convert/av2_convert_test.cpp io/convert/kitti_convert_test.cpp
   DEPS zopp::io ZLIB::ZLIB)
 add_dependencies(convert_tests zopp)
+
+zopp_add_test(lift_tests SOURCES lift/lift_test.cpp DEPS zopp::lift)
+zopp_add_test(lift_stage_tests SOURCES lift/lift_stage_test.cpp DEPS zopp::pipeline)
+add_dependencies(lift_stage_tests zopp)

@@ -19,8 +19,8 @@
 namespace zopp::lift {
 
 struct DbscanConfig {
-    double eps_m = 0.5;          ///< neighbourhood radius (distance <= eps), metres
-    std::size_t min_points = 3;  ///< neighbourhood size (itself included) that makes a core point
+    double eps_m = 0.3;          ///< neighbourhood radius (distance <= eps), metres
+    std::size_t min_points = 5;  ///< neighbourhood size (itself included) that makes a core point
 };
 
 /// labels[i]: the cluster of point i (0, 1, ... numbered by each cluster's lowest point index)

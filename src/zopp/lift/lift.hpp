@@ -33,7 +33,7 @@ struct LiftConfig {
     ParallaxFilterConfig parallax;
     bool dbscan_filter = true;  ///< DBSCAN noise filtering of each instance's points
     DbscanConfig dbscan;
-    ClusterKeep dbscan_keep = ClusterKeep::kLargest;
+    ClusterKeep dbscan_keep = ClusterKeep::kAll;
 };
 
 /// One camera's masks for the frame.

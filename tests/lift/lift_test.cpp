@@ -1,0 +1,416 @@
+// SPDX-License-Identifier: MIT
+// The lift library: Algorithm 1's two rectangle cases on hand-placed points, a near car in front
+// of a far wall cleaned by the filter, DBSCAN against a brute-force reference, non-finite points,
+// mask sizes, and results independent of the thread count.
+#include "zopp/lift/lift.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include "zopp/lift/dbscan.hpp"
+#include "zopp/lift/parallax_filter.hpp"
+#include "zopp/lift/projection.hpp"
+
+namespace zopp::lift {
+namespace {
+
+ParallaxFilterStats run_filter(const std::vector<MaskPoint>& points,
+                               std::vector<std::uint8_t>& removed) {
+    removed.assign(points.size(), 0U);
+    ParallaxWorkspace workspace;
+    return filter_mask_parallax(points, 320, 200, ParallaxFilterConfig{}, removed, workspace);
+}
+
+TEST(ParallaxFilter, SingleNearPointUsesThePseudoRightBoundary) {
+    // One near point at (100, 100). Windows (k 15, steps 10 and 5) covering it hold it alone as
+    // near point: case 2, rectangle from its column to the kernel's right edge, from its row down.
+    const std::vector<MaskPoint> points = {
+        {100.0F, 100.0F, 5.0F},   // near
+        {103.0F, 104.0F, 10.0F},  // far, right of and below the near point: inside, removed
+        {97.0F, 104.0F, 10.0F},   // far, left of the near point: outside
+        {103.0F, 98.0F, 10.0F},   // far, above the near point: outside
+    };
+    std::vector<std::uint8_t> removed;
+    const ParallaxFilterStats stats = run_filter(points, removed);
+    EXPECT_EQ(removed, (std::vector<std::uint8_t>{0, 1, 0, 0}));
+    EXPECT_GT(stats.rect_single_near, 0U);
+    EXPECT_EQ(stats.rect_many_near, 0U);
+    EXPECT_EQ(stats.points_removed, 1U);
+}
+
+TEST(ParallaxFilter, SeveralNearPointsBoundTheRectangleByTheirExtent) {
+    const std::vector<MaskPoint> points = {
+        {100.0F, 100.0F, 5.0F},   // near
+        {106.0F, 102.0F, 5.2F},   // near (within 25% of the minimum)
+        {103.0F, 103.0F, 10.0F},  // far, between the near columns, below the top: removed
+        {109.0F, 103.0F, 10.0F},  // far, right of the near extent: kept (case 1)
+        {103.0F, 99.0F, 10.0F},   // far, above the highest near point: kept
+    };
+    std::vector<std::uint8_t> removed;
+    const ParallaxFilterStats stats = run_filter(points, removed);
+    EXPECT_EQ(removed, (std::vector<std::uint8_t>{0, 0, 1, 0, 0}));
+    EXPECT_GT(stats.rect_many_near, 0U);
+}
+
+TEST(ParallaxFilter, SmallDepthSpreadSplitsNothing) {
+    // (max - min) / min = 0.2 <= 0.25: no window splits.
+    const std::vector<MaskPoint> points = {
+        {100.0F, 100.0F, 10.0F}, {103.0F, 103.0F, 12.0F}, {105.0F, 101.0F, 11.0F}};
+    std::vector<std::uint8_t> removed;
+    const ParallaxFilterStats stats = run_filter(points, removed);
+    EXPECT_EQ(stats.windows_split, 0U);
+    EXPECT_EQ(removed, (std::vector<std::uint8_t>{0, 0, 0}));
+}
+
+TEST(ParallaxFilter, RejectsNonPositiveKernel) {
+    std::vector<std::uint8_t> removed(2, 0U);
+    ParallaxWorkspace workspace;
+    ParallaxFilterConfig config;
+    config.step_v_px = 0;
+    const std::vector<MaskPoint> points = {{1.0F, 1.0F, 1.0F}, {2.0F, 2.0F, 2.0F}};
+    EXPECT_THROW((void)filter_mask_parallax(points, 10, 10, config, removed, workspace),
+                 std::invalid_argument);
+}
+
+// A forward camera at the vehicle origin, 1.6 m up (OpenCV axes: x right = -y vehicle, y down =
+// -z vehicle, z forward = +x vehicle).
+core::CameraSensor front_camera(int width, int height, double f) {
+    core::SE3 T_vehicle_camera;
+    Eigen::Matrix3d R;
+    R << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+    T_vehicle_camera = core::SE3(R, Eigen::Vector3d(0, 0, 1.6));
+    return {"FRONT",
+            core::PinholeCamera(width, height, {f, f, (width - 1) / 2.0, (height - 1) / 2.0}),
+            T_vehicle_camera};
+}
+
+// A near car face (x = 5 m) in front of a far wall (x = 15 m). The car's mask is the set of
+// pixels whose whole area lies inside the car face's projection; wall points are everywhere on
+// the wall (as a LiDAR higher than the camera sees them over and around the car), so many
+// project into the car's mask: the parallax case of the paper's figure.
+struct WallScene {
+    core::CameraSensor camera = front_camera(640, 400, 400.0);
+    std::vector<core::PointXYZI> points;
+    std::size_t num_car = 0;
+    std::vector<std::uint16_t> instance;
+    std::vector<std::uint8_t> semantic;
+    std::vector<core::MaskTrack> tracks;
+    double mask_u_min = 1e9, mask_u_max = -1e9, mask_v_min = 1e9;
+
+    WallScene() {
+        for (double y = -1.0; y <= 1.0 + 1e-9; y += 0.05)
+            for (double z = 0.3; z <= 1.5 + 1e-9; z += 0.05)
+                points.push_back({5.0F, static_cast<float>(y), static_cast<float>(z), 0.5F});
+        num_car = points.size();
+        for (double y = -4.0; y <= 4.0 + 1e-9; y += 0.1)
+            for (double z = 0.0; z <= 4.0 + 1e-9; z += 0.1)
+                points.push_back({15.0F, static_cast<float>(y), static_cast<float>(z), 0.2F});
+        const core::PinholeCamera& m = camera.model;
+        const core::SE3 T_camera_vehicle = camera.T_vehicle_camera.inverse();
+        const Eigen::Vector2d top_left =
+            *m.project(T_camera_vehicle * Eigen::Vector3d(5.0, 1.0, 1.5));
+        const Eigen::Vector2d bottom_right =
+            *m.project(T_camera_vehicle * Eigen::Vector3d(5.0, -1.0, 0.3));
+        const int w = m.width_px();
+        const int h = m.height_px();
+        instance.assign(static_cast<std::size_t>(w * h), 0U);
+        semantic.assign(static_cast<std::size_t>(w * h),
+                        static_cast<std::uint8_t>(core::ClassId::kBuilding));
+        for (int v = 0; v < h; ++v) {
+            for (int u = 0; u < w; ++u) {
+                if (u - 0.5 >= top_left.x() && u + 0.5 <= bottom_right.x() &&
+                    v - 0.5 >= top_left.y() && v + 0.5 <= bottom_right.y()) {
+                    const auto pixel = static_cast<std::size_t>(v * w + u);
+                    instance[pixel] = 1;
+                    mask_u_min = std::min(mask_u_min, u - 0.5);
+                    mask_u_max = std::max(mask_u_max, u + 0.5);
+                    mask_v_min = std::min(mask_v_min, v - 0.5);
+                    semantic[pixel] = static_cast<std::uint8_t>(core::ClassId::kCar);
+                }
+            }
+        }
+        core::MaskTrack car;
+        car.id = 1;
+        car.class_id = core::ClassId::kCar;
+        car.global_id = 7;
+        tracks = {car};
+    }
+    [[nodiscard]] LiftCamera lift_camera() const { return {&camera, instance, semantic, tracks}; }
+    [[nodiscard]] std::size_t wall_points_labeled_car(const LiftResult& r) const {
+        std::size_t n = 0;
+        for (std::size_t i = num_car; i < points.size(); ++i)
+            n += r.labels[i].instance_id == 7 ? 1U : 0U;
+        return n;
+    }
+    [[nodiscard]] std::size_t car_points_labeled_car(const LiftResult& r) const {
+        std::size_t n = 0;
+        for (std::size_t i = 0; i < num_car; ++i)
+            n += r.labels[i].instance_id == 7 &&
+                         r.labels[i].class_id == static_cast<std::uint16_t>(core::ClassId::kCar)
+                     ? 1U
+                     : 0U;
+        return n;
+    }
+};
+
+TEST(Lift, ParallaxFilterCleansFarWallPointsFromANearCarsMask) {
+    const WallScene scene;
+    const std::vector<LiftCamera> cameras = {scene.lift_camera()};
+    LiftConfig config;
+    config.dbscan_filter = false;  // the filter alone
+    config.parallax_filter = false;
+    const LiftResult before = lift_points(scene.points, cameras, config);
+    config.parallax_filter = true;
+    const LiftResult after = lift_points(scene.points, cameras, config);
+
+    const std::size_t leaked = scene.wall_points_labeled_car(before);
+    EXPECT_GT(leaked, 300U);  // the wall points behind the car are in its mask
+    // The local rectangle spans the near points' extent, so a wall point in the mask's rim
+    // beyond the outermost car column of its window stays (a column is 4 px wide here): all
+    // others go.
+    const std::size_t kept = scene.wall_points_labeled_car(after);
+    EXPECT_LE(kept, leaked / 50);
+    const core::SE3 T_camera_vehicle = scene.camera.T_vehicle_camera.inverse();
+    for (std::size_t i = scene.num_car; i < scene.points.size(); ++i) {
+        if (after.labels[i].instance_id != 7) continue;
+        const core::PointXYZI& p = scene.points[i];
+        const Eigen::Vector2d px =
+            *scene.camera.model.project(T_camera_vehicle * Eigen::Vector3d(p.x, p.y, p.z));
+        const bool rim = px.x() < scene.mask_u_min + 4.0 || px.x() > scene.mask_u_max - 4.0 ||
+                         px.y() < scene.mask_v_min + 4.0;
+        EXPECT_TRUE(rim) << px.transpose();
+    }
+    EXPECT_EQ(after.counts.parallax_removed, leaked - kept);
+    EXPECT_GT(after.counts.parallax.rect_many_near, 0U);
+    // The car itself loses nothing: every car point projects into the mask or onto its rim.
+    EXPECT_EQ(scene.car_points_labeled_car(after), scene.car_points_labeled_car(before));
+    EXPECT_GT(scene.car_points_labeled_car(after), scene.num_car * 8 / 10);
+    // Removed wall points take no label from this camera (its semantic mask says car there).
+    for (std::size_t i = scene.num_car; i < scene.points.size(); ++i) {
+        if (after.labels[i].instance_id == 7) continue;  // the rim, checked above
+        if (before.labels[i].instance_id == 7) {
+            EXPECT_EQ(after.labels[i].class_id, 0U);
+            EXPECT_EQ(after.labels[i].instance_id, 0U);
+        } else {
+            EXPECT_EQ(after.labels[i].class_id,
+                      static_cast<std::uint16_t>(core::ClassId::kBuilding));
+        }
+    }
+}
+
+TEST(Lift, DbscanKeepsTheCarAndThreadCountDoesNotMatter) {
+    const WallScene scene;
+    const std::vector<LiftCamera> cameras = {scene.lift_camera()};
+    LiftConfig config;  // defaults: filter and DBSCAN on
+    // The wall points left in the mask's rim form a cluster of their own, 10 m behind the car:
+    // keeping the largest cluster only drops them.
+    config.dbscan_keep = ClusterKeep::kLargest;
+    LiftResult one;
+    LiftResult two;
+    {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+        one = lift_points(scene.points, cameras, config);
+    }
+    {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+        two = lift_points(scene.points, cameras, config);
+    }
+    ASSERT_EQ(one.labels.size(), two.labels.size());
+    for (std::size_t i = 0; i < one.labels.size(); ++i) {
+        ASSERT_EQ(one.labels[i].class_id, two.labels[i].class_id) << i;
+        ASSERT_EQ(one.labels[i].instance_id, two.labels[i].instance_id) << i;
+    }
+    EXPECT_EQ(scene.wall_points_labeled_car(one), 0U);
+    EXPECT_GT(one.counts.dbscan_removed, 0U);
+    EXPECT_GT(scene.car_points_labeled_car(one), scene.num_car * 8 / 10);
+    EXPECT_EQ(one.counts.instances, 1U);
+    // With every cluster kept (the default), the rim's cluster stays: DBSCAN only drops noise.
+    config.dbscan_keep = ClusterKeep::kAll;
+    const LiftResult all = lift_points(scene.points, cameras, config);
+    EXPECT_GT(scene.wall_points_labeled_car(all), 0U);
+}
+
+TEST(Lift, NonFinitePointsAreSkippedAndCounted) {
+    WallScene scene;
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const float inf = std::numeric_limits<float>::infinity();
+    scene.points[0].x = nan;
+    scene.points[1].z = inf;
+    scene.points[2].intensity = -inf;
+    const std::vector<LiftCamera> cameras = {scene.lift_camera()};
+    const LiftResult r = lift_points(scene.points, cameras, LiftConfig{});
+    EXPECT_EQ(r.counts.non_finite, 3U);
+    ASSERT_EQ(r.labels.size(), scene.points.size());
+    for (std::size_t i = 0; i < 3; ++i) {
+        EXPECT_EQ(r.labels[i].class_id, 0U);
+        EXPECT_EQ(r.labels[i].instance_id, 0U);
+    }
+    EXPECT_EQ(r.counts.in_view, scene.points.size() - 3);
+}
+
+TEST(Lift, PointsOutsideEveryCameraStayUnlabeled) {
+    const WallScene scene;
+    std::vector<core::PointXYZI> points = {{-10.0F, 0.0F, 1.0F, 0.1F},  // behind
+                                           {5.0F, 40.0F, 1.0F, 0.1F},   // far outside the FOV
+                                           {15.0F, 0.0F, 3.5F, 0.1F}};  // on the wall, in view
+    const std::vector<LiftCamera> cameras = {scene.lift_camera()};
+    const LiftResult r = lift_points(points, cameras, LiftConfig{});
+    EXPECT_EQ(r.labels[0].class_id, 0U);
+    EXPECT_EQ(r.labels[1].class_id, 0U);
+    EXPECT_EQ(r.labels[2].class_id, static_cast<std::uint16_t>(core::ClassId::kBuilding));
+    EXPECT_EQ(r.counts.in_view, 1U);
+}
+
+TEST(Lift, MasksOfTheWrongSizeAreRefused) {
+    const WallScene scene;
+    LiftCamera camera = scene.lift_camera();
+    const std::vector<std::uint16_t> small(100, 0U);
+    camera.instance = small;
+    const std::vector<LiftCamera> cameras = {camera};
+    EXPECT_THROW((void)lift_points(scene.points, cameras, LiftConfig{}), std::invalid_argument);
+}
+
+TEST(Projection, MatchesThePinholeModelAndRejectsBehindAndOutside) {
+    core::CameraSensor camera = front_camera(320, 200, 250.0);
+    camera.model = core::PinholeCamera(
+        320, 200, {250.0, 250.0, 159.5, 99.5},
+        {core::DistortionModel::kRadialTangential, -0.05, 0.01, 0.001, -0.001, 0.0});
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> coord(-30.0F, 30.0F);
+    std::vector<core::PointXYZI> points(20000);
+    for (core::PointXYZI& p : points)
+        p = {coord(rng), coord(rng), coord(rng) / 5.0F, 0.0F};
+    std::vector<ProjectedPoint> projected;
+    const CameraProjector projector(camera);
+    projector.project(points, {}, 0, points.size(), projected);
+    const core::SE3 T_camera_vehicle = camera.T_vehicle_camera.inverse();
+    std::size_t expected = 0;
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        const Eigen::Vector3d pc =
+            T_camera_vehicle * Eigen::Vector3d(points[i].x, points[i].y, points[i].z);
+        const auto pixel = camera.model.project(pc);
+        if (!pixel || !camera.model.in_image(*pixel)) continue;
+        ++expected;
+        ASSERT_LT(k, projected.size());
+        ASSERT_EQ(projected[k].point, i);
+        EXPECT_NEAR(projected[k].u_px, pixel->x(), 1e-3);
+        EXPECT_NEAR(projected[k].v_px, pixel->y(), 1e-3);
+        EXPECT_NEAR(projected[k].depth_m, pc.z(), 1e-4);
+        ++k;
+    }
+    EXPECT_EQ(projected.size(), expected);
+    EXPECT_GT(expected, 1000U);
+}
+
+// The reference: O(n^2) neighbourhoods, clusters by breadth-first search over core points in
+// index order, border points to the lowest label among their core neighbours.
+DbscanResult brute_force_dbscan(const std::vector<Eigen::Vector3f>& points,
+                                const DbscanConfig& config) {
+    const std::size_t n = points.size();
+    std::vector<std::vector<std::size_t>> neighbours(n);
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = 0; j < n; ++j)
+            if ((points[i] - points[j]).squaredNorm() <=
+                static_cast<float>(config.eps_m * config.eps_m))
+                neighbours[i].push_back(j);
+    std::vector<bool> core(n);
+    for (std::size_t i = 0; i < n; ++i)
+        core[i] = neighbours[i].size() >= config.min_points;
+    DbscanResult r;
+    r.labels.assign(n, -1);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!core[i] || r.labels[i] >= 0) continue;
+        const std::int32_t label = r.num_clusters++;
+        std::vector<std::size_t> queue = {i};
+        r.labels[i] = label;
+        while (!queue.empty()) {
+            const std::size_t p = queue.back();
+            queue.pop_back();
+            for (const std::size_t q : neighbours[p]) {
+                if (core[q] && r.labels[q] < 0) {
+                    r.labels[q] = label;
+                    queue.push_back(q);
+                }
+            }
+        }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        if (core[i]) continue;
+        for (const std::size_t q : neighbours[i])
+            if (core[q] && (r.labels[i] < 0 || r.labels[q] < r.labels[i]))
+                r.labels[i] = r.labels[q];
+    }
+    return r;
+}
+
+std::vector<Eigen::Vector3f> random_cloud(unsigned seed, std::size_t n, float extent_m) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> uniform(0.0F, extent_m);
+    std::normal_distribution<float> blob(0.0F, 0.4F);
+    std::vector<Eigen::Vector3f> points;
+    std::vector<Eigen::Vector3f> centres;
+    for (int c = 0; c < 6; ++c)
+        centres.emplace_back(uniform(rng), uniform(rng), uniform(rng) / 4.0F);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (i % 4 == 0) {
+            points.emplace_back(uniform(rng), uniform(rng), uniform(rng) / 4.0F);  // noise
+        } else {
+            const Eigen::Vector3f& c = centres[i % centres.size()];
+            points.emplace_back(c.x() + blob(rng), c.y() + blob(rng), c.z() + blob(rng));
+        }
+    }
+    return points;
+}
+
+TEST(Dbscan, AgreesWithBruteForceOnRandomClouds) {
+    DbscanWorkspace workspace;  // reused across calls, as the lift does
+    for (unsigned seed = 1; seed <= 12; ++seed) {
+        const std::size_t n = 200 + 150 * seed;
+        const float extent = 4.0F + static_cast<float>(seed);
+        std::vector<Eigen::Vector3f> points = random_cloud(seed, n, extent);
+        if (seed % 3 == 0) points.emplace_back(2000.0F, -500.0F, 40.0F);  // sparse-grid path
+        for (const DbscanConfig config : {DbscanConfig{0.3, 5}, DbscanConfig{0.5, 3},
+                                          DbscanConfig{0.8, 10}, DbscanConfig{0.2, 1}}) {
+            const DbscanResult expected = brute_force_dbscan(points, config);
+            DbscanResult got;
+            dbscan(points, config, got, workspace);
+            ASSERT_EQ(got.num_clusters, expected.num_clusters)
+                << "seed " << seed << " eps " << config.eps_m;
+            ASSERT_EQ(got.labels, expected.labels) << "seed " << seed << " eps " << config.eps_m;
+        }
+    }
+}
+
+TEST(Dbscan, LargeCloudIsIndependentOfThreadCount) {
+    const std::vector<Eigen::Vector3f> points = random_cloud(99, 30000, 30.0F);
+    DbscanResult one;
+    DbscanResult two;
+    {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+        one = dbscan(points, DbscanConfig{});
+    }
+    {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+        two = dbscan(points, DbscanConfig{});
+    }
+    EXPECT_EQ(one.labels, two.labels);
+    EXPECT_GT(one.num_clusters, 5);
+}
+
+TEST(Dbscan, EdgeCases) {
+    EXPECT_EQ(dbscan({}, DbscanConfig{}).num_clusters, 0);
+    const std::vector<Eigen::Vector3f> one = {{1.0F, 2.0F, 3.0F}};
+    EXPECT_EQ(dbscan(one, DbscanConfig{0.3, 1}).labels, (std::vector<std::int32_t>{0}));
+    EXPECT_EQ(dbscan(one, DbscanConfig{0.3, 2}).labels, (std::vector<std::int32_t>{-1}));
+    EXPECT_THROW((void)dbscan(one, DbscanConfig{0.0, 2}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace zopp::lift
