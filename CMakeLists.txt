@@ -30,6 +30,7 @@ add_subdirectory(src/zopp/eval)
 add_subdirectory(src/zopp/render)
 add_subdirectory(src/zopp/vision)
 add_subdirectory(src/zopp/associate)
+add_subdirectory(src/zopp/lift)
 add_subdirectory(src/zopp/pipeline)
 add_subdirectory(apps/zopp)
 

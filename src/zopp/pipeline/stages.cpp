@@ -6,6 +6,7 @@
 
 #include "zopp/pipeline/stages/associate_stage.hpp"
 #include "zopp/pipeline/stages/vision_stage.hpp"
+#include "zopp/pipeline/stages/lift_stage.hpp"
 
 namespace zopp::pipeline {
 
@@ -14,6 +15,7 @@ std::vector<std::unique_ptr<Stage>> make_stages() {
     // One line per stage, in pipeline order (vision, associate, lift, boxes, occupancy).
     stages.push_back(make_vision_stage());
     stages.push_back(make_associate_stage());
+    stages.push_back(make_lift_stage());
     return stages;
 }
 
