@@ -28,6 +28,8 @@ add_subdirectory(src/zopp/io)
 add_subdirectory(src/zopp/synth)
 add_subdirectory(src/zopp/eval)
 add_subdirectory(src/zopp/render)
+add_subdirectory(src/zopp/completion)
+add_subdirectory(src/zopp/boxes)
 add_subdirectory(src/zopp/pipeline)
 add_subdirectory(apps/zopp)
 

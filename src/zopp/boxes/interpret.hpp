@@ -1,0 +1,103 @@
+// SPDX-License-Identifier: MIT
+// Box interpretation (paper 3.3.2): per-point instances over a sequence -> tracked 3D boxes with
+// a motion state.
+//   static objects:  aggregate every frame's points in the world frame, L-shape fit an initial
+//                    box (trimmed extents), drop the points outside it, farthest-point sample,
+//                    complete, refit, transform the box back into every observed frame;
+//   dynamic objects: per frame farthest-point sample, complete and fit an initial box; the long
+//                    axis follows the motion; an anchor size per track from the distribution of
+//                    the initial boxes; each frame refit with the anchor (pushed away from the
+//                    sensor behind the visible faces); the centres smoothed in the world frame
+//                    (linear fit + Kalman/RTS); heading resolved from the motion.
+// Box bottoms snap to the local ground when the lowest point is near it (LiDAR rarely sees the
+// bottom of a car); heights come from the points. Pure: no I/O.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "zopp/boxes/ground.hpp"
+#include "zopp/boxes/lshape.hpp"
+#include "zopp/boxes/motion.hpp"
+#include "zopp/boxes/smoothing.hpp"
+#include "zopp/completion/completion.hpp"
+#include "zopp/core/labels.hpp"
+#include "zopp/core/se3.hpp"
+
+namespace zopp::boxes {
+
+struct BoxesConfig {
+    LShapeConfig lshape;
+    MotionConfig motion;
+    SmoothingConfig smoothing;
+    GroundConfig ground;
+    std::size_t fps_points = 256;               ///< FPS sample size per fit (paper silent)
+    std::size_t initial_fit_max_points = 4096;  ///< stride-subsample for the initial static fit
+    double outlier_trim_fraction = 0.01;  ///< initial static box: extents between these quantiles
+    double outlier_margin_m = 0.1;        ///< points farther outside the initial box are dropped
+    double anchor_quantile = 0.8;         ///< anchor size: this quantile of the initial sizes
+    std::size_t min_fit_points = 4;       ///< fewer points: the size-prior fallback
+    double min_size_m = 0.1;              ///< floor of every box dimension
+    double ground_snap_m = 0.5;           ///< the bottom goes down to the ground if within this
+    double ground_window_m = 1.5;         ///< ground is looked up this far around the footprint
+    double heading_min_speed_mps = 1.0;   ///< slower: heading kept from the nearest moving frame
+    double score_points_scale = 20.0;     ///< score = (1 - e^(-points/this)) (1 - e^(-frames/..))
+    double score_frames_scale = 3.0;
+    /// Fallback sizes of few-point fits; the stage copies completion.priors here (one source).
+    std::array<completion::SizePrior, core::kNumClasses> priors = completion::default_size_priors();
+};
+
+/// One frame's points of one track, in that frame's vehicle frame.
+struct ObjectFrame {
+    std::size_t frame = 0;
+    std::vector<Eigen::Vector3d> points;
+};
+
+/// A track's points over the sequence (frames strictly increasing).
+struct TrackPoints {
+    std::uint32_t id = 0;
+    core::ClassId class_id = core::ClassId::kUnlabeled;
+    std::vector<ObjectFrame> frames;
+};
+
+/// What is known of a frame: the ego pose, the time, the LiDAR origin and the ground.
+struct FrameContext {
+    core::SE3 T_world_vehicle;
+    double timestamp_s = 0.0;
+    Eigen::Vector3d sensor_vehicle = Eigen::Vector3d::Zero();
+    GroundGrid ground;  ///< may be empty: bottoms then come from the points only
+};
+
+/// Counts for run.json; the degenerate cases are the documented fallbacks.
+struct BoxesCounts {
+    std::size_t tracks = 0;
+    std::size_t static_tracks = 0;
+    std::size_t dynamic_tracks = 0;
+    std::size_t boxes = 0;
+    std::size_t single_frame_tracks = 0;     ///< static by default
+    std::size_t few_point_fits = 0;          ///< < min_fit_points: prior size around the centroid
+    std::size_t collinear_fits = 0;          ///< a zero extent: floored / prior width
+    std::size_t no_ground_boxes = 0;         ///< no ground near the box: bottom from the points
+    std::size_t smoothing_outliers = 0;      ///< centres replaced by the linear fit
+    std::size_t completed_fits = 0;          ///< fits where completion added points
+    std::size_t heading_without_motion = 0;  ///< dynamic tracks that never moved fast enough
+};
+
+struct BoxesResult {
+    std::vector<core::Track> tracks;  ///< in input order, boxes in each frame's vehicle frame
+    BoxesCounts counts;
+};
+
+/// frames: indexed by frame number (every TrackPoints frame must be < frames.size()).
+/// Deterministic and independent of the thread count.
+[[nodiscard]] BoxesResult interpret_boxes(std::span<const TrackPoints> tracks,
+                                          std::span<const FrameContext> frames,
+                                          const BoxesConfig& config,
+                                          const completion::PointCompleter& completer);
+
+}  // namespace zopp::boxes

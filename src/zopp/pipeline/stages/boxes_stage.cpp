@@ -1,0 +1,305 @@
+// SPDX-License-Identifier: MIT
+#include "zopp/pipeline/stages/boxes_stage.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <numbers>
+
+#include <tbb/parallel_for.h>
+
+#include "zopp/io/boxes_io.hpp"
+#include "zopp/io/error.hpp"
+#include "zopp/io/points_io.hpp"
+#include "zopp/io/sequence_io.hpp"
+#include "zopp/pipeline/progress.hpp"
+
+namespace zopp::pipeline {
+
+namespace {
+
+using Json = nlohmann::json;
+constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+
+[[noreturn]] void bad(const std::string& key, const std::string& problem) {
+    throw io::InputError("config", key + ": " + problem);
+}
+
+template <typename T>
+void read(const Json& section, const char* key, T& value) {
+    if (section.is_object() && section.contains(key)) value = section.at(key).get<T>();
+}
+
+Json section_of(const Json& config, const char* name) {
+    return config.is_object() && config.contains(name) ? config.at(name) : Json::object();
+}
+
+class BoxesStage final : public Stage {
+  public:
+    std::string_view name() const override { return "boxes"; }
+    std::vector<std::string> config_sections() const override { return {"boxes", "completion"}; }
+    Json default_config() const override {
+        return {{"boxes", boxes_config_json({})}, {"completion", completion_config_json({})}};
+    }
+    std::vector<std::filesystem::path> outputs(const core::SequenceInfo&) const override {
+        return {"boxes.json"};
+    }
+    void run(StageContext& context) const override;
+};
+
+void BoxesStage::run(StageContext& context) const {
+    const io::SequenceReader& sequence = context.sequence;
+    const core::SequenceInfo& info = sequence.info();
+    const std::filesystem::path points_dir = context.run_dir / "points";
+    if (!std::filesystem::is_directory(points_dir))
+        throw io::InputError(points_dir,
+                             "missing: the boxes stage reads the lift stage's "
+                             "per-point labels (run the lift stage first)");
+    const boxes::BoxesConfig config = boxes_config_from(context.config);
+    const completion::CompletionConfig completion_config = completion_config_from(context.config);
+    std::unique_ptr<completion::PointCompleter> completer;
+    try {
+        completer = completion::make_completer(completion_config);
+    } catch (const std::invalid_argument& e) {
+        throw io::InputError("config", e.what());
+    }
+
+    // Per frame: the instance points (vehicle frame) and the ground grid. Frames are read in
+    // parallel into their own slots, then merged in frame order (thread-count independent).
+    const std::size_t n = info.frame_count;
+    struct FrameData {
+        std::map<std::uint32_t, std::vector<Eigen::Vector3d>> objects;
+        std::map<std::uint32_t, std::array<std::size_t, core::kNumClasses>> votes;
+        std::size_t labeled_points = 0;
+    };
+    std::vector<FrameData> data(n);
+    std::vector<boxes::FrameContext> frames(n);
+    const Eigen::Vector3d sensor = info.lidars.empty()
+                                       ? Eigen::Vector3d::Zero()
+                                       : info.lidars[0].T_vehicle_lidar.translation();
+    ProgressBar progress("boxes: read", n, context.show_progress);
+    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+        std::vector<core::PointXYZI> cloud;
+        for (std::size_t l = 0; l < info.lidars.size(); ++l) {
+            const core::PointCloud c = sequence.read_lidar(i, l);
+            cloud.insert(cloud.end(), c.points.begin(), c.points.end());
+        }
+        const std::filesystem::path label_file = points_dir / (io::frame_stem(i) + ".bin");
+        if (!std::filesystem::exists(label_file))
+            throw io::InputError(label_file, "missing: the lift stage's labels of frame " +
+                                                 std::to_string(i) + " (run the lift stage first)");
+        const std::vector<core::PointLabel> labels =
+            io::read_point_labels(label_file, cloud.size());
+        FrameData& d = data[i];
+        for (std::size_t k = 0; k < cloud.size(); ++k) {
+            const core::PointLabel& l = labels[k];
+            if (l.instance_id == 0) continue;
+            const core::PointXYZI& p = cloud[k];
+            d.objects[l.instance_id].emplace_back(p.x, p.y, p.z);
+            auto [it, inserted] = d.votes.try_emplace(l.instance_id);
+            if (inserted) it->second.fill(0);
+            ++it->second[l.class_id];
+            ++d.labeled_points;
+        }
+        boxes::FrameContext& f = frames[i];
+        f.T_world_vehicle = sequence.poses()[i].T_world_vehicle;
+        f.timestamp_s = sequence.poses()[i].timestamp_s;
+        f.sensor_vehicle = sensor;
+        f.ground = boxes::build_ground_grid(cloud, labels, config.ground);
+        progress.advance();
+    });
+    progress.finish();
+
+    // Tracks: one per instance id, frames in order, class = majority over its points' thing
+    // classes (points of stuff classes carry no vote).
+    std::map<std::uint32_t, boxes::TrackPoints> by_id;
+    std::map<std::uint32_t, std::array<std::size_t, core::kNumClasses>> votes;
+    std::size_t object_points = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        for (auto& [id, points] : data[i].objects) {
+            boxes::TrackPoints& t = by_id[id];
+            t.id = id;
+            t.frames.push_back({i, std::move(points)});
+        }
+        for (const auto& [id, v] : data[i].votes) {
+            auto [it, inserted] = votes.try_emplace(id);
+            if (inserted) it->second.fill(0);
+            for (std::size_t c = 0; c < core::kNumClasses; ++c)
+                it->second[c] += v[c];
+        }
+        object_points += data[i].labeled_points;
+        data[i] = {};
+    }
+    std::vector<boxes::TrackPoints> tracks;
+    std::size_t stuff_instances = 0;
+    for (auto& [id, t] : by_id) {
+        const auto& v = votes.at(id);
+        std::size_t best = 0, best_votes = 0;
+        for (std::size_t c = 0; c < core::kNumClasses; ++c) {
+            if (!core::is_thing(static_cast<core::ClassId>(c))) continue;
+            if (v[c] > best_votes) {
+                best_votes = v[c];
+                best = c;
+            }
+        }
+        if (best_votes == 0) {
+            ++stuff_instances;  // an instance id on stuff points only: no box
+            continue;
+        }
+        t.class_id = static_cast<core::ClassId>(best);
+        tracks.push_back(std::move(t));
+    }
+
+    const boxes::BoxesResult result = boxes::interpret_boxes(tracks, frames, config, *completer);
+    io::write_boxes(context.run_dir / "boxes.json", result.tracks);
+
+    const boxes::BoxesCounts& c = result.counts;
+    auto& counts = context.counts;
+    counts["object_points"] = static_cast<double>(object_points);
+    counts["tracks"] = static_cast<double>(c.tracks);
+    counts["static_tracks"] = static_cast<double>(c.static_tracks);
+    counts["dynamic_tracks"] = static_cast<double>(c.dynamic_tracks);
+    counts["boxes"] = static_cast<double>(c.boxes);
+    counts["single_frame_tracks"] = static_cast<double>(c.single_frame_tracks);
+    counts["few_point_fits"] = static_cast<double>(c.few_point_fits);
+    counts["collinear_fits"] = static_cast<double>(c.collinear_fits);
+    counts["no_ground_boxes"] = static_cast<double>(c.no_ground_boxes);
+    counts["smoothing_outliers"] = static_cast<double>(c.smoothing_outliers);
+    counts["completed_fits"] = static_cast<double>(c.completed_fits);
+    counts["heading_without_motion"] = static_cast<double>(c.heading_without_motion);
+    counts["stuff_instances"] = static_cast<double>(stuff_instances);
+}
+
+}  // namespace
+
+std::unique_ptr<Stage> make_boxes_stage() {
+    return std::make_unique<BoxesStage>();
+}
+
+Json boxes_config_json(const boxes::BoxesConfig& c) {
+    return {
+        {"criterion", std::string(boxes::criterion_name(c.lshape.criterion))},
+        {"angle_step_deg", c.lshape.angle_step_rad * kDegPerRad},
+        {"closeness_d0_m", c.lshape.closeness_d0_m},
+        {"fps_points", c.fps_points},
+        {"initial_fit_max_points", c.initial_fit_max_points},
+        {"outlier_trim_fraction", c.outlier_trim_fraction},
+        {"outlier_margin_m", c.outlier_margin_m},
+        {"anchor_quantile", c.anchor_quantile},
+        {"min_fit_points", c.min_fit_points},
+        {"min_size_m", c.min_size_m},
+        {"ground_snap_m", c.ground_snap_m},
+        {"ground_window_m", c.ground_window_m},
+        {"ground_cell_m", c.ground.cell_m},
+        {"heading_min_speed_mps", c.heading_min_speed_mps},
+        {"score_points_scale", c.score_points_scale},
+        {"score_frames_scale", c.score_frames_scale},
+        {"motion",
+         {{"static_max_spread_m", c.motion.static_max_spread_m},
+          {"trim_fraction", c.motion.trim_fraction},
+          {"trim_min_points", c.motion.trim_min_points}}},
+        {"smoothing",
+         {{"linear_fit_half_window", c.smoothing.linear_fit_half_window},
+          {"linear_fit_outlier_m", c.smoothing.linear_fit_outlier_m},
+          {"process_accel_mps2", c.smoothing.process_accel_mps2},
+          {"measurement_sigma_m", c.smoothing.measurement_sigma_m}}},
+    };
+}
+
+Json completion_config_json(const completion::CompletionConfig& c) {
+    Json priors = Json::object();
+    for (std::size_t k = 1; k < core::kNumClasses; ++k) {
+        const auto id = static_cast<core::ClassId>(k);
+        if (!core::is_thing(id) || !c.priors[k].valid()) continue;
+        priors[std::string(core::class_name(id))] = {c.priors[k].length_m, c.priors[k].width_m,
+                                                     c.priors[k].height_m};
+    }
+    return {{"enabled", c.enabled},
+            {"method", c.method},
+            {"mirror_long_axis", c.mirror_long_axis},
+            {"mirror_short_axis", c.mirror_short_axis},
+            {"use_size_priors", c.use_size_priors},
+            {"prior_fraction", c.prior_fraction},
+            {"priors", priors}};
+}
+
+boxes::BoxesConfig boxes_config_from(const Json& config) {
+    boxes::BoxesConfig c;
+    const Json s = section_of(config, "boxes");
+    std::string criterion(boxes::criterion_name(c.lshape.criterion));
+    read(s, "criterion", criterion);
+    const auto parsed = boxes::criterion_from_name(criterion);
+    if (!parsed)
+        bad("boxes.criterion",
+            "unknown criterion '" + criterion + "' (area, closeness or variance)");
+    c.lshape.criterion = *parsed;
+    double step_deg = c.lshape.angle_step_rad * kDegPerRad;
+    read(s, "angle_step_deg", step_deg);
+    if (!(step_deg >= 0.01 && step_deg <= 45.0))
+        bad("boxes.angle_step_deg", "must be in [0.01, 45]");
+    c.lshape.angle_step_rad = step_deg / kDegPerRad;
+    read(s, "closeness_d0_m", c.lshape.closeness_d0_m);
+    read(s, "fps_points", c.fps_points);
+    if (c.fps_points < 4) bad("boxes.fps_points", "must be at least 4");
+    read(s, "initial_fit_max_points", c.initial_fit_max_points);
+    read(s, "outlier_trim_fraction", c.outlier_trim_fraction);
+    if (!(c.outlier_trim_fraction >= 0.0 && c.outlier_trim_fraction < 0.5))
+        bad("boxes.outlier_trim_fraction", "must be in [0, 0.5)");
+    read(s, "outlier_margin_m", c.outlier_margin_m);
+    read(s, "anchor_quantile", c.anchor_quantile);
+    if (!(c.anchor_quantile >= 0.0 && c.anchor_quantile <= 1.0))
+        bad("boxes.anchor_quantile", "must be in [0, 1]");
+    read(s, "min_fit_points", c.min_fit_points);
+    read(s, "min_size_m", c.min_size_m);
+    if (!(c.min_size_m > 0.0)) bad("boxes.min_size_m", "must be positive");
+    read(s, "ground_snap_m", c.ground_snap_m);
+    read(s, "ground_window_m", c.ground_window_m);
+    read(s, "ground_cell_m", c.ground.cell_m);
+    if (!(c.ground.cell_m >= 0.1)) bad("boxes.ground_cell_m", "must be at least 0.1");
+    read(s, "heading_min_speed_mps", c.heading_min_speed_mps);
+    read(s, "score_points_scale", c.score_points_scale);
+    read(s, "score_frames_scale", c.score_frames_scale);
+    if (!(c.score_points_scale > 0.0 && c.score_frames_scale > 0.0))
+        bad("boxes.score_points_scale", "score scales must be positive");
+    const Json m = section_of(s, "motion");
+    read(m, "static_max_spread_m", c.motion.static_max_spread_m);
+    read(m, "trim_fraction", c.motion.trim_fraction);
+    read(m, "trim_min_points", c.motion.trim_min_points);
+    const Json sm = section_of(s, "smoothing");
+    read(sm, "linear_fit_half_window", c.smoothing.linear_fit_half_window);
+    read(sm, "linear_fit_outlier_m", c.smoothing.linear_fit_outlier_m);
+    read(sm, "process_accel_mps2", c.smoothing.process_accel_mps2);
+    read(sm, "measurement_sigma_m", c.smoothing.measurement_sigma_m);
+    if (!(c.smoothing.measurement_sigma_m > 0.0 && c.smoothing.process_accel_mps2 > 0.0))
+        bad("boxes.smoothing", "noise levels must be positive");
+    c.priors = completion_config_from(config).priors;
+    return c;
+}
+
+completion::CompletionConfig completion_config_from(const Json& config) {
+    completion::CompletionConfig c;
+    const Json s = section_of(config, "completion");
+    read(s, "enabled", c.enabled);
+    read(s, "method", c.method);
+    read(s, "mirror_long_axis", c.mirror_long_axis);
+    read(s, "mirror_short_axis", c.mirror_short_axis);
+    read(s, "use_size_priors", c.use_size_priors);
+    read(s, "prior_fraction", c.prior_fraction);
+    if (!(c.prior_fraction > 0.0 && c.prior_fraction <= 2.0))
+        bad("completion.prior_fraction", "must be in (0, 2]");
+    const Json priors = section_of(s, "priors");
+    for (const auto& [name, value] : priors.items()) {
+        const auto id = core::class_from_name(name);
+        if (!id || !core::is_thing(*id)) bad("completion.priors." + name, "not a thing class");
+        if (!value.is_array() || value.size() != 3)
+            bad("completion.priors." + name, "expected [length, width, height]");
+        const completion::SizePrior p{value[0].get<double>(), value[1].get<double>(),
+                                      value[2].get<double>()};
+        if (!(p.length_m > 0.0 && p.width_m > 0.0 && p.height_m > 0.0))
+            bad("completion.priors." + name, "sizes must be positive");
+        c.priors[static_cast<std::size_t>(*id)] = p;
+    }
+    return c;
+}
+
+}  // namespace zopp::pipeline
