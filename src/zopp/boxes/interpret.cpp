@@ -117,6 +117,13 @@ Fit fit_object(std::span<const Eigen::Vector3d> points,
         yaw = rect.yaw_rad + kPi / 2.0;
     }
     yaw = std::fmod(yaw, kPi);
+    // A vehicle moves along its length: an L-shape yaw far from the motion (a truck's cab and
+    // cargo box, a partial view) loses to the motion direction.
+    if (long_axis_hint && !fit.few_points &&
+        angle_gap(yaw, *long_axis_hint, kPi) > config.max_yaw_from_motion_rad) {
+        yaw = std::fmod(*long_axis_hint + 2.0 * kPi, kPi);
+        rect = rect_at_yaw(s.bev, yaw);
+    }
     // 4. Object-aligned frame at the rectangle's centre; complete there.
     s.local.clear();
     for (const Eigen::Vector3d& p : s.sampled) {
@@ -451,7 +458,9 @@ BoxesResult interpret_boxes(std::span<const TrackPoints> tracks,
             for (const Eigen::Vector3d& p : kept.frames[j].points)
                 world[j].push_back(T * p);
         }
-        const MotionEstimate motion = classify_motion(world, config.motion);
+        const completion::SizePrior prior = config.priors[static_cast<std::size_t>(track.class_id)];
+        const double view_slide_m = prior.valid() ? 0.5 * prior.length_m : 1.0;
+        const MotionEstimate motion = classify_motion(world, view_slide_m, config.motion);
         out.track.motion = motion.state;
         out.counts.tracks = 1;
         out.counts.single_frame_tracks = motion.single_frame ? 1 : 0;

@@ -45,8 +45,11 @@ struct BoxesConfig {
     double min_size_m = 0.1;              ///< floor of every box dimension
     double ground_snap_m = 0.5;           ///< the bottom goes down to the ground if within this
     double ground_window_m = 1.5;         ///< ground is looked up this far around the footprint
-    double heading_min_speed_mps = 1.0;   ///< slower: heading kept from the nearest moving frame
-    double score_points_scale = 20.0;     ///< score = (1 - e^(-points/this)) (1 - e^(-frames/..))
+    double heading_min_speed_mps = 1.0;
+    double max_yaw_from_motion_rad =
+        0.2618;  ///< 15 deg: a dynamic fit's yaw stays near the motion   ///< slower: heading kept
+                 ///< from the nearest moving frame
+    double score_points_scale = 20.0;  ///< score = (1 - e^(-points/this)) (1 - e^(-frames/..))
     double score_frames_scale = 3.0;
     /// Fallback sizes of few-point fits; the stage copies completion.priors here (one source).
     std::array<completion::SizePrior, core::kNumClasses> priors = completion::default_size_priors();

@@ -2,78 +2,186 @@
 #include "zopp/boxes/motion.hpp"
 
 #include <algorithm>
-#include <cmath>
+#include <limits>
 
-#include <Eigen/Eigenvalues>
+#include "zopp/boxes/fps.hpp"
 
 namespace zopp::boxes {
 
 namespace {
 
-// Extent of the projections after dropping `trim` of them at each end.
-double trimmed_extent(std::vector<double>& values, double trim, std::size_t min_points) {
-    if (values.empty()) return 0.0;
-    std::size_t k = 0;
-    if (values.size() >= min_points)
-        k = static_cast<std::size_t>(trim * static_cast<double>(values.size()));
-    const auto lo = values.begin() + static_cast<std::ptrdiff_t>(k);
-    const auto hi = values.end() - 1 - static_cast<std::ptrdiff_t>(k);
-    std::nth_element(values.begin(), lo, values.end());
-    const double low = *lo;
-    std::nth_element(values.begin(), hi, values.end());
-    return *hi - low;
+// One symmetric, trimmed ICP step: nearest neighbours from b + t into a and from a into b + t;
+// pairs within max_pair count; the closest `keep` share of them (trimmed ICP: the parts one
+// view sees and the other does not pair badly) give the mean offset a - (b + t) and the mean
+// squared distance. Returns the number of pairs within max_pair.
+std::size_t pair_step(const std::vector<Eigen::Vector3d>& a,
+                      const std::vector<Eigen::Vector3d>& b,
+                      const Eigen::Vector3d& t,
+                      double max_pair_m,
+                      double keep,
+                      std::vector<std::pair<double, Eigen::Vector3d>>& pairs,
+                      Eigen::Vector3d& mean_offset,
+                      double& mean_sq) {
+    const double max_sq = max_pair_m * max_pair_m;
+    pairs.clear();
+    const auto nearest = [&](const Eigen::Vector3d& q, const std::vector<Eigen::Vector3d>& set,
+                             const Eigen::Vector3d& shift) {
+        double best = std::numeric_limits<double>::infinity();
+        Eigen::Vector3d nn = Eigen::Vector3d::Zero();
+        for (const Eigen::Vector3d& p0 : set) {
+            const Eigen::Vector3d p = p0 + shift;
+            const double d = (p - q).squaredNorm();
+            if (d < best) {
+                best = d;
+                nn = p;
+            }
+        }
+        return std::pair<double, Eigen::Vector3d>(best, nn);
+    };
+    const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& q0 : b) {
+        const Eigen::Vector3d q = q0 + t;
+        const auto [d, nn] = nearest(q, a, zero);
+        if (d <= max_sq) pairs.emplace_back(d, nn - q);
+    }
+    for (const Eigen::Vector3d& p : a) {
+        const auto [d, nn] = nearest(p, b, t);
+        if (d <= max_sq) pairs.emplace_back(d, p - nn);
+    }
+    mean_offset.setZero();
+    mean_sq = 0.0;
+    if (pairs.empty()) return 0;
+    std::sort(pairs.begin(), pairs.end(),
+              [](const auto& x, const auto& y) { return x.first < y.first; });
+    const std::size_t kept = std::max<std::size_t>(
+        1, static_cast<std::size_t>(keep * static_cast<double>(pairs.size())));
+    for (std::size_t i = 0; i < kept; ++i) {
+        mean_offset += pairs[i].second;
+        mean_sq += pairs[i].first;
+    }
+    mean_offset /= static_cast<double>(kept);
+    mean_sq /= static_cast<double>(kept);
+    return pairs.size();
 }
 
-Eigen::Vector2d major_axis(const Eigen::Matrix2d& cov) {
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver(cov);
-    Eigen::Vector2d d = solver.eigenvectors().col(1);  // largest eigenvalue last
-    if (!d.allFinite() || d.norm() < 1e-9) return Eigen::Vector2d::UnitX();
-    return d.normalized();
+// The translation t minimising the distance of (b - t) to a, i.e. b moved by t since a.
+// Tried from zero motion and from the centroid difference; the start with more pairs (then the
+// lower residual) wins.
+Eigen::Vector3d icp_translation(const std::vector<Eigen::Vector3d>& a,
+                                const std::vector<Eigen::Vector3d>& b,
+                                const MotionConfig& config) {
+    Eigen::Vector3d ca = Eigen::Vector3d::Zero(), cb = Eigen::Vector3d::Zero();
+    for (const auto& p : a)
+        ca += p;
+    for (const auto& p : b)
+        cb += p;
+    ca /= static_cast<double>(a.size());
+    cb /= static_cast<double>(b.size());
+    Eigen::Vector3d best_t = Eigen::Vector3d::Zero();
+    std::vector<std::pair<double, Eigen::Vector3d>> scratch;
+    std::size_t best_pairs = 0;
+    double best_sq = std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector3d& start :
+         {Eigen::Vector3d(Eigen::Vector3d::Zero()), Eigen::Vector3d(cb - ca)}) {
+        // Align b - t onto a: the correction moves -t toward the pairs' offset.
+        Eigen::Vector3d minus_t = -start;
+        std::size_t pairs = 0;
+        double sq = 0.0;
+        Eigen::Vector3d offset;
+        for (std::size_t it = 0; it < config.icp_iterations; ++it) {
+            pairs = pair_step(a, b, minus_t, config.icp_max_pair_m, config.icp_keep_fraction,
+                              scratch, offset, sq);
+            if (pairs == 0) break;
+            minus_t += offset;
+            if (offset.norm() < 1e-4) break;
+        }
+        pairs = pair_step(a, b, minus_t, config.icp_max_pair_m, config.icp_keep_fraction, scratch,
+                          offset, sq);
+        // The zero-motion start is tried first and kept unless the centroid start explains
+        // clearly more points: on a flat face (a parked car's side) ICP can slide along the
+        // face, and the centroid difference of two partial views is exactly such a slide.
+        const bool first = best_pairs == 0;
+        const bool clearly_better =
+            static_cast<double>(pairs) > 1.25 * static_cast<double>(best_pairs) ||
+            (static_cast<double>(pairs) >= 0.9 * static_cast<double>(best_pairs) &&
+             sq < 0.25 * best_sq);
+        const bool enough = 2 * pairs >= a.size() + b.size();
+        if (enough && (first || clearly_better)) {
+            best_pairs = pairs;
+            best_sq = sq;
+            best_t = -minus_t;
+        }
+    }
+    best_t.z() = 0.0;  // upright motion only
+    return best_t;
 }
 
 }  // namespace
 
 MotionEstimate classify_motion(std::span<const std::vector<Eigen::Vector3d>> frames,
+                               double view_slide_m,
                                const MotionConfig& config) {
     MotionEstimate out;
+    std::vector<std::vector<Eigen::Vector3d>> sampled;
     std::vector<Eigen::Vector2d> centroids;
+    std::vector<double> scratch;
+    std::size_t observed = 0;
     for (const auto& f : frames) {
         if (f.empty()) continue;
+        ++observed;
         Eigen::Vector2d c = Eigen::Vector2d::Zero();
         for (const Eigen::Vector3d& p : f)
             c += p.head<2>();
         centroids.push_back(c / static_cast<double>(f.size()));
+        // Frames with too few points give no reliable alignment: left out of the chain.
+        if (f.size() < config.icp_min_points) continue;
+        std::vector<Eigen::Vector3d> s;
+        for (const std::size_t i : farthest_point_sampling(f, config.icp_points, scratch))
+            s.push_back(f[i]);
+        sampled.push_back(std::move(s));
     }
-    if (centroids.size() <= 1) {
+    if (observed <= 1) {
         out.single_frame = true;
         return out;
     }
-    // Direction: the major axis of the centroids' spread (the direction of travel if moving).
-    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-    for (const auto& c : centroids)
-        mean += c;
-    mean /= static_cast<double>(centroids.size());
-    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-    for (const auto& c : centroids)
-        cov += (c - mean) * (c - mean).transpose();
-    out.direction = major_axis(cov);
-
-    std::vector<double> all, one;
-    double largest_frame = 0.0;
-    for (const auto& f : frames) {
-        one.clear();
-        for (const Eigen::Vector3d& p : f) {
-            const double v = out.direction.dot(p.head<2>());
-            one.push_back(v);
-            all.push_back(v);
+    if (sampled.size() >= 2) {
+        // Steps between consecutive reliable frames, median-filtered over
+        // +-step_median_half_window steps: one bad alignment (two views with little in common,
+        // typically across an occlusion gap) is a lone jump, while an object's own motion is
+        // consistent over frames. (Steps, not velocities: a wrong jump across a gap has a
+        // plausible velocity.)
+        const std::size_t m = sampled.size() - 1;
+        std::vector<Eigen::Vector2d> velocity(m);
+        for (std::size_t j = 1; j < sampled.size(); ++j) {
+            velocity[j - 1] = icp_translation(sampled[j - 1], sampled[j], config).head<2>();
         }
-        largest_frame = std::max(largest_frame,
-                                 trimmed_extent(one, config.trim_fraction, config.trim_min_points));
+        const std::size_t h = config.step_median_half_window;
+        std::vector<double> vx, vy;
+        Eigen::Vector2d path = Eigen::Vector2d::Zero();
+        for (std::size_t j = 0; j < m; ++j) {
+            vx.clear();
+            vy.clear();
+            for (std::size_t k = j >= h ? j - h : 0; k <= std::min(m - 1, j + h); ++k) {
+                vx.push_back(velocity[k].x());
+                vy.push_back(velocity[k].y());
+            }
+            const auto median = [](std::vector<double>& v) {
+                const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+                std::nth_element(v.begin(), mid, v.end());
+                return *mid;
+            };
+            path += Eigen::Vector2d(median(vx), median(vy));
+            out.displacement_m = std::max(out.displacement_m, path.norm());
+        }
+    } else {
+        // Sparse tracks: the centroids' path, less the slide a change of view can cause.
+        out.sparse = true;
+        for (const Eigen::Vector2d& c : centroids)
+            out.displacement_m = std::max(out.displacement_m, (c - centroids.front()).norm());
+        out.displacement_m = std::max(0.0, out.displacement_m - view_slide_m);
     }
-    const double aggregate = trimmed_extent(all, config.trim_fraction, config.trim_min_points);
-    out.spread_m = aggregate - largest_frame;
-    out.state = out.spread_m > config.static_max_spread_m ? core::MotionState::kDynamic
-                                                          : core::MotionState::kStatic;
+    out.state = out.displacement_m > config.static_max_displacement_m ? core::MotionState::kDynamic
+                                                                      : core::MotionState::kStatic;
     return out;
 }
 

@@ -19,7 +19,7 @@ std::array<SizePrior, core::kNumClasses> default_size_priors() {
     set(ClassId::kOtherVehicle, 8.0, 2.5, 3.0);
     set(ClassId::kMotorcyclist, 2.1, 0.8, 1.7);
     set(ClassId::kBicyclist, 1.8, 0.7, 1.7);
-    set(ClassId::kPedestrian, 0.8, 0.8, 1.75);
+    set(ClassId::kPedestrian, 0.8, 0.6, 1.75);
     set(ClassId::kBicycle, 1.8, 0.6, 1.1);
     set(ClassId::kMotorcycle, 2.1, 0.8, 1.3);
     // Signs, traffic lights, poles and cones: no completion (thin or round, seen whole).

@@ -146,6 +146,17 @@ void BoxesStage::run(StageContext& context) const {
             ++stuff_instances;  // an instance id on stuff points only: no box
             continue;
         }
+        // A rider and its bicycle or motorcycle share one instance (Waymo's cyclist box): the
+        // track is the rider's whenever riders make a tenth of its thing points.
+        std::size_t thing_votes = 0;
+        for (std::size_t c = 0; c < core::kNumClasses; ++c)
+            if (core::is_thing(static_cast<core::ClassId>(c))) thing_votes += v[c];
+        const std::size_t cyclist = v[static_cast<std::size_t>(core::ClassId::kBicyclist)];
+        const std::size_t motorcyclist = v[static_cast<std::size_t>(core::ClassId::kMotorcyclist)];
+        if (10 * (cyclist + motorcyclist) >= thing_votes) {
+            best = static_cast<std::size_t>(cyclist >= motorcyclist ? core::ClassId::kBicyclist
+                                                                    : core::ClassId::kMotorcyclist);
+        }
         t.class_id = static_cast<core::ClassId>(best);
         tracks.push_back(std::move(t));
     }
@@ -192,12 +203,17 @@ Json boxes_config_json(const boxes::BoxesConfig& c) {
         {"ground_window_m", c.ground_window_m},
         {"ground_cell_m", c.ground.cell_m},
         {"heading_min_speed_mps", c.heading_min_speed_mps},
+        {"max_yaw_from_motion_deg", c.max_yaw_from_motion_rad * kDegPerRad},
         {"score_points_scale", c.score_points_scale},
         {"score_frames_scale", c.score_frames_scale},
         {"motion",
-         {{"static_max_spread_m", c.motion.static_max_spread_m},
-          {"trim_fraction", c.motion.trim_fraction},
-          {"trim_min_points", c.motion.trim_min_points}}},
+         {{"static_max_displacement_m", c.motion.static_max_displacement_m},
+          {"icp_points", c.motion.icp_points},
+          {"icp_iterations", c.motion.icp_iterations},
+          {"icp_max_pair_m", c.motion.icp_max_pair_m},
+          {"icp_min_points", c.motion.icp_min_points},
+          {"icp_keep_fraction", c.motion.icp_keep_fraction},
+          {"step_median_half_window", c.motion.step_median_half_window}}},
         {"smoothing",
          {{"linear_fit_half_window", c.smoothing.linear_fit_half_window},
           {"linear_fit_outlier_m", c.smoothing.linear_fit_outlier_m},
@@ -257,14 +273,24 @@ boxes::BoxesConfig boxes_config_from(const Json& config) {
     read(s, "ground_cell_m", c.ground.cell_m);
     if (!(c.ground.cell_m >= 0.1)) bad("boxes.ground_cell_m", "must be at least 0.1");
     read(s, "heading_min_speed_mps", c.heading_min_speed_mps);
+    double max_yaw_deg = c.max_yaw_from_motion_rad * kDegPerRad;
+    read(s, "max_yaw_from_motion_deg", max_yaw_deg);
+    c.max_yaw_from_motion_rad = max_yaw_deg / kDegPerRad;
     read(s, "score_points_scale", c.score_points_scale);
     read(s, "score_frames_scale", c.score_frames_scale);
     if (!(c.score_points_scale > 0.0 && c.score_frames_scale > 0.0))
         bad("boxes.score_points_scale", "score scales must be positive");
     const Json m = section_of(s, "motion");
-    read(m, "static_max_spread_m", c.motion.static_max_spread_m);
-    read(m, "trim_fraction", c.motion.trim_fraction);
-    read(m, "trim_min_points", c.motion.trim_min_points);
+    read(m, "static_max_displacement_m", c.motion.static_max_displacement_m);
+    read(m, "icp_points", c.motion.icp_points);
+    read(m, "icp_iterations", c.motion.icp_iterations);
+    read(m, "icp_max_pair_m", c.motion.icp_max_pair_m);
+    read(m, "icp_min_points", c.motion.icp_min_points);
+    read(m, "icp_keep_fraction", c.motion.icp_keep_fraction);
+    if (!(c.motion.icp_keep_fraction > 0.0 && c.motion.icp_keep_fraction <= 1.0))
+        bad("boxes.motion.icp_keep_fraction", "must be in (0, 1]");
+    read(m, "step_median_half_window", c.motion.step_median_half_window);
+    if (c.motion.icp_points < 1) bad("boxes.motion.icp_points", "must be at least 1");
     const Json sm = section_of(s, "smoothing");
     read(sm, "linear_fit_half_window", c.smoothing.linear_fit_half_window);
     read(sm, "linear_fit_outlier_m", c.smoothing.linear_fit_outlier_m);
