@@ -2,5 +2,5 @@
 zopp_add_library(eval
   SOURCES iou.cpp hungarian.cpp average_precision.cpp overlap_graph.cpp detection.cpp
           distance_detection.cpp
-          tracking.cpp segmentation.cpp occupancy_metrics.cpp
+          tracking.cpp segmentation.cpp occupancy_metrics.cpp motion_accuracy.cpp
   DEPS zopp::core TBB::tbb)

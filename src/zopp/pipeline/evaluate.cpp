@@ -10,6 +10,7 @@
 
 #include "zopp/core/taxonomy.hpp"
 #include "zopp/eval/distance_detection.hpp"
+#include "zopp/eval/motion_accuracy.hpp"
 #include "zopp/eval/occupancy_metrics.hpp"
 #include "zopp/eval/segmentation.hpp"
 #include "zopp/eval/tracking.hpp"
@@ -80,11 +81,17 @@ Json evaluate_boxes(const std::filesystem::path& gt_file,
                     bool track,
                     bool waymo_strict) {
     GroupFrames groups;
-    add_tracks(io::read_boxes(gt_file, frame_count), frame_count, true, waymo_strict, groups);
+    const std::vector<core::Track> gt_tracks = io::read_boxes(gt_file, frame_count);
+    add_tracks(gt_tracks, frame_count, true, waymo_strict, groups);
     // Predictions of a group without ground truth are not scored (its AP is undefined).
     GroupFrames pred_groups;
-    add_tracks(io::read_boxes(pred_file, frame_count), frame_count, false, waymo_strict,
-               pred_groups);
+    const std::vector<core::Track> pred_tracks = io::read_boxes(pred_file, frame_count);
+    add_tracks(pred_tracks, frame_count, false, waymo_strict, pred_groups);
+    std::map<std::uint32_t, core::MotionState> gt_motion, pred_motion;
+    for (const core::Track& t : gt_tracks)
+        gt_motion[t.id] = t.motion;
+    for (const core::Track& t : pred_tracks)
+        pred_motion[t.id] = t.motion;
     std::vector<std::string> names;
     for (auto& [group, frames] : groups) {
         std::size_t num_gt = 0;
@@ -139,6 +146,12 @@ Json evaluate_boxes(const std::filesystem::path& gt_file,
                              {"false_positives", t.false_positives},
                              {"num_gt", t.num_gt},
                              {"score_cutoff", t.score_cutoff}};
+            // Motion state (zopp's metric, docs/metrics.md): null when no track matched.
+            const eval::MotionAccuracy motion =
+                eval::evaluate_motion_accuracy(frames, gt_motion, pred_motion);
+            track_json[g]["motion_accuracy"] =
+                motion.matched_tracks == 0 ? Json(nullptr) : Json(motion.accuracy);
+            track_json[g]["motion_matched_tracks"] = motion.matched_tracks;
         }
     });
     Json out = Json::object();
@@ -369,13 +382,14 @@ std::string format_metrics_tables(const Json& metrics) {
     }
     if (metrics.contains("track")) {
         out += "Tracking (%)\n";
-        std::snprintf(line, sizeof(line), "  %-18s %7s %7s %7s %7s\n", "group", "MOTA", "MOTP",
-                      "HOTA", "IDsw");
+        std::snprintf(line, sizeof(line), "  %-18s %7s %7s %7s %7s %7s\n", "group", "MOTA",
+                      "MOTP", "HOTA", "IDsw", "motion");
         out += line;
         for (const auto& [group, m] : metrics["track"].items()) {
-            std::snprintf(line, sizeof(line), "  %-18s %7.1f %7.1f %7.1f %7s\n", group.c_str(),
-                          pct(m["mota"]), pct(m["motp"]), pct(m["hota"]),
-                          m["id_switches"].dump().c_str());
+            std::snprintf(line, sizeof(line), "  %-18s %7.1f %7.1f %7.1f %7s %7.1f\n",
+                          group.c_str(), pct(m["mota"]), pct(m["motp"]), pct(m["hota"]),
+                          m["id_switches"].dump().c_str(),
+                          m.contains("motion_accuracy") ? pct(m["motion_accuracy"]) : std::nan(""));
             out += line;
         }
     }
