@@ -31,6 +31,8 @@ add_subdirectory(src/zopp/render)
 add_subdirectory(src/zopp/vision)
 add_subdirectory(src/zopp/associate)
 add_subdirectory(src/zopp/lift)
+add_subdirectory(src/zopp/completion)
+add_subdirectory(src/zopp/boxes)
 add_subdirectory(src/zopp/pipeline)
 add_subdirectory(apps/zopp)
 

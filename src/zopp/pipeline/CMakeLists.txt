@@ -14,9 +14,12 @@ zopp_add_library(pipeline
           stages/vision_stage.cpp
           stages/associate_stage.cpp
           stages/lift_stage.cpp
+          stages/boxes_stage.cpp
   DEPS zopp::io zopp::eval zopp::render zopp::synth zopp::core yaml-cpp fmt::fmt TBB::tbb
        # The stage libraries, one per line, in pipeline order.
        zopp::vision
        zopp::associate
-       zopp::lift)
+       zopp::lift
+       zopp::boxes
+       zopp::completion)
 target_include_directories(zopp_pipeline PUBLIC "${CMAKE_CURRENT_BINARY_DIR}/generated")

@@ -7,6 +7,7 @@
 #include "zopp/pipeline/stages/associate_stage.hpp"
 #include "zopp/pipeline/stages/vision_stage.hpp"
 #include "zopp/pipeline/stages/lift_stage.hpp"
+#include "zopp/pipeline/stages/boxes_stage.hpp"
 
 namespace zopp::pipeline {
 
@@ -16,6 +17,7 @@ std::vector<std::unique_ptr<Stage>> make_stages() {
     stages.push_back(make_vision_stage());
     stages.push_back(make_associate_stage());
     stages.push_back(make_lift_stage());
+    stages.push_back(make_boxes_stage());
     return stages;
 }
 
@@ -23,6 +25,7 @@ nlohmann::json default_run_config() {
     nlohmann::json config = nlohmann::json::object();
     for (const std::unique_ptr<Stage>& stage : make_stages()) {
         // Held in a variable: items() of a temporary would dangle in the range-for.
+        // Bound to a local: items() of the temporary would dangle.
         const nlohmann::json defaults = stage->default_config();
         for (const auto& [section, values] : defaults.items()) {
             if (config.contains(section)) {
