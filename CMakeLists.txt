@@ -28,6 +28,7 @@ add_subdirectory(src/zopp/io)
 add_subdirectory(src/zopp/synth)
 add_subdirectory(src/zopp/eval)
 add_subdirectory(src/zopp/render)
+add_subdirectory(src/zopp/occupancy)
 add_subdirectory(src/zopp/pipeline)
 add_subdirectory(apps/zopp)
 

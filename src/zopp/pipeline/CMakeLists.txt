@@ -9,6 +9,7 @@ zopp_embed_text_files(
 zopp_add_library(pipeline
   SOURCES config.cpp progress.cpp run_record.cpp runner.cpp fingerprint.cpp evaluate.cpp
           stages.cpp
+          stages/occupancy_stage.cpp
           render_run.cpp synth_scenario.cpp synth_writer.cpp
-  DEPS zopp::io zopp::eval zopp::render zopp::synth zopp::core yaml-cpp TBB::tbb)
+  DEPS zopp::occupancy zopp::io zopp::eval zopp::render zopp::synth zopp::core yaml-cpp TBB::tbb)
 target_include_directories(zopp_pipeline PUBLIC "${CMAKE_CURRENT_BINARY_DIR}/generated")

@@ -4,18 +4,23 @@
 #include <stdexcept>
 #include <string>
 
+#include "zopp/pipeline/stages/occupancy_stage.hpp"
+
 namespace zopp::pipeline {
 
 std::vector<std::unique_ptr<Stage>> make_stages() {
     std::vector<std::unique_ptr<Stage>> stages;
     // One line per stage, in pipeline order (vision, associate, lift, boxes, occupancy).
+    stages.push_back(make_occupancy_stage());
     return stages;
 }
 
 nlohmann::json default_run_config() {
     nlohmann::json config = nlohmann::json::object();
     for (const std::unique_ptr<Stage>& stage : make_stages()) {
-        for (const auto& [section, values] : stage->default_config().items()) {
+        // Held in a local: iterating items() of the temporary would dangle.
+        const nlohmann::json defaults = stage->default_config();
+        for (const auto& [section, values] : defaults.items()) {
             if (config.contains(section)) {
                 throw std::logic_error("config section '" + section + "' defined twice (stage " +
                                        std::string(stage->name()) + ")");

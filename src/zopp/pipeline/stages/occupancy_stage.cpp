@@ -1,0 +1,175 @@
+// SPDX-License-Identifier: MIT
+#include "zopp/pipeline/stages/occupancy_stage.hpp"
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "zopp/io/boxes_io.hpp"
+#include "zopp/io/error.hpp"
+#include "zopp/io/occupancy_io.hpp"
+#include "zopp/io/points_io.hpp"
+#include "zopp/io/sequence_io.hpp"
+#include "zopp/pipeline/progress.hpp"
+
+namespace zopp::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+using occupancy::OccupancyConfig;
+
+// One table of the section's keys, used both ways, so the JSON defaults are the struct's.
+template <typename Visit>
+void for_each_key(OccupancyConfig& c, Visit&& visit) {
+    visit("voxel_m", c.voxel_m);
+    visit("min_x_m", c.min_x_m);
+    visit("min_y_m", c.min_y_m);
+    visit("min_z_m", c.min_z_m);
+    visit("max_x_m", c.max_x_m);
+    visit("max_y_m", c.max_y_m);
+    visit("max_z_m", c.max_z_m);
+    visit("world_voxel_m", c.world_voxel_m);
+    visit("min_hits", c.min_hits);
+    visit("box_margin_m", c.box_margin_m);
+    visit("ground_clearance_m", c.ground_clearance_m);
+    visit("carve_min_passes", c.carve_min_passes);
+    visit("camera_ray_stride_px", c.camera_ray_stride_px);
+    visit("max_camera_rays", c.max_camera_rays);
+    visit("max_memory_mb", c.max_memory_mb);
+}
+
+const fs::path kConfigSource = "config";
+
+class OccupancyStage final : public Stage {
+  public:
+    [[nodiscard]] std::string_view name() const override { return "occupancy"; }
+    [[nodiscard]] std::vector<std::string> config_sections() const override {
+        return {"occupancy"};
+    }
+    [[nodiscard]] nlohmann::json default_config() const override {
+        return {{"occupancy", occupancy_config_to_json(OccupancyConfig{})}};
+    }
+    [[nodiscard]] std::vector<fs::path> outputs(const core::SequenceInfo& info) const override {
+        std::vector<fs::path> files;
+        files.reserve(info.frame_count);
+        for (std::size_t f = 0; f < info.frame_count; ++f)
+            files.push_back(fs::path("occupancy") / (io::frame_stem(f) + ".npz"));
+        return files;
+    }
+    void run(StageContext& context) const override;
+};
+
+void OccupancyStage::run(StageContext& context) const {
+    const OccupancyConfig config = occupancy_config_from_json(
+        context.config.contains("occupancy") ? context.config.at("occupancy")
+                                             : occupancy_config_to_json(OccupancyConfig{}));
+    const io::SequenceReader& sequence = context.sequence;
+    const core::SequenceInfo& info = sequence.info();
+    const fs::path boxes_path = context.run_dir / "boxes.json";
+    const fs::path points_dir = context.run_dir / "points";
+    if (!fs::exists(boxes_path))
+        throw io::InputError(boxes_path,
+                             "missing: occupancy needs the boxes stage's tracks (run the boxes "
+                             "stage first, e.g. zopp run ... --from boxes)");
+    if (!fs::is_directory(points_dir))
+        throw io::InputError(points_dir,
+                             "missing: occupancy needs the lift stage's per-point labels (run the "
+                             "lift stage first, e.g. zopp run ... --from lift)");
+    const std::vector<core::Track> tracks = io::read_boxes(boxes_path, info.frame_count);
+
+    occupancy::SceneReconstruction scene(config, info, sequence.poses(), tracks);
+    const std::size_t n = info.frame_count;
+    auto read_clouds = [&](std::size_t f) {
+        std::vector<core::PointCloud> clouds;
+        clouds.reserve(info.lidars.size());
+        for (std::size_t l = 0; l < info.lidars.size(); ++l)
+            clouds.push_back(sequence.read_lidar(f, l));
+        return clouds;
+    };
+    {
+        ProgressBar progress("occupancy: fuse", n, context.show_progress);
+        for (std::size_t f = 0; f < n; ++f) {
+            const std::vector<core::PointCloud> clouds = read_clouds(f);
+            std::size_t points = 0;
+            for (const core::PointCloud& cloud : clouds)
+                points += cloud.size();
+            const fs::path labels_path = points_dir / (io::frame_stem(f) + ".bin");
+            if (!fs::exists(labels_path))
+                throw io::InputError(labels_path, "missing: the lift stage wrote no labels for "
+                                                  "this frame (run it again: --from lift)");
+            const std::vector<core::PointLabel> labels =
+                io::read_point_labels(labels_path, points);
+            scene.integrate(f, clouds, labels);
+            progress.advance();
+        }
+    }
+    scene.finalize();
+    const fs::path out_dir = context.run_dir / "occupancy";
+    fs::create_directories(out_dir);
+    double occupied = 0.0;
+    double moving = 0.0;
+    {
+        ProgressBar progress("occupancy: decode", n, context.show_progress);
+        for (std::size_t f = 0; f < n; ++f) {
+            const core::OccupancyGrid grid = scene.decode(f, read_clouds(f));
+            for (std::size_t v = 0; v < grid.num_voxels(); ++v) {
+                if (grid.semantics[v] == core::kOccFree) continue;
+                occupied += 1.0;
+                if (grid.flow[2 * v] != 0.0F || grid.flow[2 * v + 1] != 0.0F) moving += 1.0;
+            }
+            io::write_occupancy(out_dir / (io::frame_stem(f) + ".npz"), grid);
+            progress.advance();
+        }
+    }
+    const occupancy::ReconstructionStats& stats = scene.stats();
+    context.counts["frames"] = static_cast<double>(n);
+    context.counts["static_points"] = static_cast<double>(stats.static_points);
+    context.counts["object_points"] = static_cast<double>(stats.object_points);
+    context.counts["dropped_points"] = static_cast<double>(stats.dropped_points);
+    context.counts["static_surfels"] = static_cast<double>(stats.static_surfels);
+    context.counts["object_surfels"] = static_cast<double>(stats.object_surfels);
+    context.counts["moving_tracks"] = static_cast<double>(stats.dynamic_tracks);
+    context.counts["occupied_voxels_per_frame"] = n > 0 ? occupied / static_cast<double>(n) : 0.0;
+    context.counts["moving_voxels_per_frame"] = n > 0 ? moving / static_cast<double>(n) : 0.0;
+}
+
+}  // namespace
+
+nlohmann::json occupancy_config_to_json(const OccupancyConfig& config) {
+    OccupancyConfig copy = config;
+    nlohmann::json section = nlohmann::json::object();
+    for_each_key(copy, [&](const char* key, auto& value) { section[key] = value; });
+    return section;
+}
+
+OccupancyConfig occupancy_config_from_json(const nlohmann::json& section) {
+    OccupancyConfig config;
+    if (!section.is_object())
+        throw io::InputError(kConfigSource, "occupancy: expected a section of settings");
+    for_each_key(config, [&](const char* key, auto& value) {
+        using T = std::decay_t<decltype(value)>;
+        if (!section.contains(key)) return;  // the default
+        const nlohmann::json& v = section.at(key);
+        if constexpr (std::is_same_v<T, int>) {
+            if (!v.is_number_integer())
+                throw io::InputError(kConfigSource,
+                                     std::string("occupancy.") + key + ": expected an integer");
+        } else {
+            if (!v.is_number())
+                throw io::InputError(kConfigSource,
+                                     std::string("occupancy.") + key + ": expected a number");
+        }
+        value = v.get<T>();
+    });
+    try {
+        occupancy::validate(config);
+    } catch (const std::invalid_argument& e) {
+        throw io::InputError(kConfigSource, std::string("occupancy.") + e.what());
+    }
+    return config;
+}
+
+std::unique_ptr<Stage> make_occupancy_stage() { return std::make_unique<OccupancyStage>(); }
+
+}  // namespace zopp::pipeline
