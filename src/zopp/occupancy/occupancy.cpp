@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_group.h>
@@ -39,8 +40,7 @@ void parallel_ranges(std::size_t n, std::size_t grain, const Body& body) {
     tbb::task_group_context context(tbb::task_group_context::isolated);
     tbb::parallel_for(
         tbb::blocked_range<std::size_t>(0, n, grain),
-        [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); },
-        context);
+        [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); }, context);
 }
 
 std::uint64_t mix(std::uint64_t x) {  // SplitMix64's finalizer
@@ -55,6 +55,7 @@ std::uint64_t mix(std::uint64_t x) {  // SplitMix64's finalizer
 struct Accum {
     std::array<float, 3> offset{};  ///< sum of (point - cell centre)
     std::array<float, 3> view{};    ///< sum of unit vectors from the point to its sensor
+    std::array<float, 6> moment{};  ///< sum of offset offset^T (xx, xy, xz, yy, yz, zz)
     std::uint32_t hits = 0;
     std::array<std::uint16_t, kClasses> votes{};  ///< saturating
 };
@@ -125,8 +126,7 @@ bool pack_key(std::uint32_t map, const std::array<std::int64_t, 3>& cell, std::u
 std::array<std::int64_t, 3> unpack_cell(std::uint64_t key) {
     std::array<std::int64_t, 3> cell{};
     for (std::size_t axis = 0; axis < 3; ++axis) {
-        cell[axis] =
-            static_cast<std::int64_t>((key >> (32 - 16 * axis)) & 0xffffU) - kAxisOffset;
+        cell[axis] = static_cast<std::int64_t>((key >> (32 - 16 * axis)) & 0xffffU) - kAxisOffset;
     }
     return cell;
 }
@@ -135,9 +135,10 @@ std::array<std::int64_t, 3> unpack_cell(std::uint64_t key) {
 struct Surfel {
     Eigen::Vector3f mean;     ///< world frame (relative to the origin) or box frame
     Eigen::Vector3f outward;  ///< unit mean direction to the sensors
+    Eigen::Matrix3f covariance = Eigen::Matrix3f::Zero();  ///< of the points about the mean
     std::uint32_t hits = 0;
-    std::uint32_t votes = 0;   ///< votes of cls
-    std::uint8_t cls = 0;      ///< the labelled class with most votes; 0 = none labelled
+    std::uint32_t votes = 0;  ///< votes of cls
+    std::uint8_t cls = 0;     ///< the labelled class with most votes; 0 = none labelled
 };
 
 /// One integrated point, computed in parallel, applied by its shard.
@@ -166,6 +167,7 @@ struct MovingTrack {
 struct Candidate {
     Eigen::Vector3f mean;
     Eigen::Vector3f outward;
+    Eigen::Matrix3f covariance;
     std::uint32_t hits = 0;
     std::uint32_t votes = 0;
     std::int32_t next = -1;
@@ -183,33 +185,33 @@ double cell_center(std::int64_t cell, double size) {
 
 bool is_ground_class(ClassId id) {
     switch (id) {
-    case ClassId::kCurb:
-    case ClassId::kRoad:
-    case ClassId::kLaneMarker:
-    case ClassId::kOtherGround:
-    case ClassId::kWalkable:
-    case ClassId::kSidewalk:
-        return true;
-    default:
-        return false;
+        case ClassId::kCurb:
+        case ClassId::kRoad:
+        case ClassId::kLaneMarker:
+        case ClassId::kOtherGround:
+        case ClassId::kWalkable:
+        case ClassId::kSidewalk:
+            return true;
+        default:
+            return false;
     }
 }
 
 bool is_thin_class(ClassId id) {
     switch (id) {
-    case ClassId::kPole:
-    case ClassId::kSign:
-    case ClassId::kTrafficLight:
-    case ClassId::kConstructionCone:
-    case ClassId::kBicycle:
-    case ClassId::kMotorcycle:
-    case ClassId::kPedestrian:
-    case ClassId::kBicyclist:
-    case ClassId::kMotorcyclist:
-    case ClassId::kTreeTrunk:
-        return true;
-    default:
-        return false;
+        case ClassId::kPole:
+        case ClassId::kSign:
+        case ClassId::kTrafficLight:
+        case ClassId::kConstructionCone:
+        case ClassId::kBicycle:
+        case ClassId::kMotorcycle:
+        case ClassId::kPedestrian:
+        case ClassId::kBicyclist:
+        case ClassId::kMotorcyclist:
+        case ClassId::kTreeTrunk:
+            return true;
+        default:
+            return false;
     }
 }
 
@@ -262,12 +264,12 @@ void validate(const OccupancyConfig& c) {
     require(voxels < 4.0e9, "voxel_m: the grid has more than 2^32 voxels");
     const double mb = decode_memory_bytes(spec) / (1024.0 * 1024.0);
     if (mb > c.max_memory_mb) {
-        throw std::invalid_argument(
-            "the grid of " + std::to_string(n[0]) + " x " + std::to_string(n[1]) + " x " +
-            std::to_string(n[2]) + " voxels needs about " + std::to_string(static_cast<long>(mb)) +
-            " MB per frame, over max_memory_mb (" +
-            std::to_string(static_cast<long>(c.max_memory_mb)) +
-            "): use a larger voxel_m or a smaller extent");
+        throw std::invalid_argument("the grid of " + std::to_string(n[0]) + " x " +
+                                    std::to_string(n[1]) + " x " + std::to_string(n[2]) +
+                                    " voxels needs about " + std::to_string(static_cast<long>(mb)) +
+                                    " MB per frame, over max_memory_mb (" +
+                                    std::to_string(static_cast<long>(c.max_memory_mb)) +
+                                    "): use a larger voxel_m or a smaller extent");
     }
 }
 
@@ -279,7 +281,14 @@ struct SceneReconstruction::Impl {
     std::vector<core::FramePose> poses;
     Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< world cells are relative to this
     std::vector<std::vector<FrameBox>> boxes_by_frame;
-    std::vector<MovingTrack> moving;  ///< index map - 1
+    /// Boxes of vehicle tracks (moving or not) per frame, whose hidden inside is filled.
+    struct FillBox {
+        core::Box3 box;
+        std::uint8_t cls = 0;
+        std::int32_t moving_box = -1;  ///< index into boxes_by_frame[frame], for the flow
+    };
+    std::vector<std::vector<FillBox>> fill_boxes_by_frame;
+    std::vector<MovingTrack> moving;        ///< index map - 1
     std::vector<std::uint32_t> moving_ids;  ///< sorted track ids of the moving tracks
 
     // Fusion.
@@ -324,13 +333,23 @@ SceneReconstruction::SceneReconstruction(const OccupancyConfig& config,
     s.poses = poses;
     if (!poses.empty()) s.origin = poses.front().T_world_vehicle.translation();
     s.boxes_by_frame.resize(poses.size());
+    s.fill_boxes_by_frame.resize(poses.size());
+    for (const core::Track& track : tracks) {
+        const bool vehicle = core::detection_group(track.class_id) == "vehicle";
+        if (!vehicle) continue;
+        for (const core::TrackBox& b : track.boxes) {
+            if (b.frame >= poses.size()) continue;  // reported below for moving tracks
+            std::int32_t moving_box = -1;
+            s.fill_boxes_by_frame[b.frame].push_back(
+                {b.box, static_cast<std::uint8_t>(track.class_id), moving_box});
+        }
+    }
 
     // Moving tracks: their boxes per frame and their velocity over the ground (central
     // differences of the world-frame box centres; one-sided at the ends of the track).
     for (const core::Track& track : tracks) {
         if (track.motion != core::MotionState::kDynamic || track.boxes.empty()) continue;
-        if (s.moving.size() >= 65535)
-            throw std::invalid_argument("more than 65535 moving tracks");
+        if (s.moving.size() >= 65535) throw std::invalid_argument("more than 65535 moving tracks");
         s.moving.push_back({track.class_id, {}});
         s.moving_ids.push_back(track.id);
         const auto map = static_cast<std::uint32_t>(s.moving.size());
@@ -353,8 +372,13 @@ SceneReconstruction::SceneReconstruction(const OccupancyConfig& config,
             const double dt = times[hi] - times[lo];
             if (hi != lo && dt > 0.0)
                 velocity = (centers_world[hi] - centers_world[lo]).head<2>() / dt;
-            s.boxes_by_frame[b.frame].push_back(
-                {map, b.box, b.box.pose().inverse(), velocity});
+            s.boxes_by_frame[b.frame].push_back({map, b.box, b.box.pose().inverse(), velocity});
+            for (Impl::FillBox& fill : s.fill_boxes_by_frame[b.frame]) {
+                if (fill.moving_box < 0 && fill.box.center == b.box.center &&
+                    fill.box.heading_rad == b.box.heading_rad)
+                    fill.moving_box =
+                        static_cast<std::int32_t>(s.boxes_by_frame[b.frame].size() - 1);
+            }
         }
     }
     s.stats.dynamic_tracks = s.moving.size();
@@ -389,14 +413,18 @@ void SceneReconstruction::integrate(std::size_t frame,
     impl_->integrate(frame, clouds, labels);
 }
 
-void SceneReconstruction::finalize() { impl_->finalize(); }
+void SceneReconstruction::finalize() {
+    impl_->finalize();
+}
 
 core::OccupancyGrid SceneReconstruction::decode(std::size_t frame,
                                                 std::span<const core::PointCloud> clouds) const {
     return impl_->decode(frame, clouds);
 }
 
-const ReconstructionStats& SceneReconstruction::stats() const { return impl_->stats; }
+const ReconstructionStats& SceneReconstruction::stats() const {
+    return impl_->stats;
+}
 
 void SceneReconstruction::Impl::integrate(std::size_t frame,
                                           std::span<const core::PointCloud> clouds,
@@ -447,8 +475,8 @@ void SceneReconstruction::Impl::integrate(std::size_t frame,
                 const Eigen::Vector3d to_sensor = sensor - p;
                 const double range = to_sensor.norm();
                 if (!(range > 1e-6)) continue;
-                const auto cls = static_cast<ClassId>(
-                    label.class_id < kClasses ? label.class_id : 0U);
+                const auto cls =
+                    static_cast<ClassId>(label.class_id < kClasses ? label.class_id : 0U);
                 r.cls = static_cast<std::uint16_t>(cls);
                 // Moving object? The first moving box holding the point (ground points near
                 // the box's bottom stay ground).
@@ -483,8 +511,8 @@ void SceneReconstruction::Impl::integrate(std::size_t frame,
                 }
                 std::array<std::int64_t, 3> cell{};
                 for (std::size_t axis = 0; axis < 3; ++axis)
-                    cell[axis] = static_cast<std::int64_t>(
-                        std::floor(q[static_cast<int>(axis)] / cell_m));
+                    cell[axis] =
+                        static_cast<std::int64_t>(std::floor(q[static_cast<int>(axis)] / cell_m));
                 std::uint64_t key = 0;
                 if (!pack_key(map, cell, key)) {
                     ++local_dropped;
@@ -515,6 +543,13 @@ void SceneReconstruction::Impl::integrate(std::size_t frame,
                 a.offset[axis] += r.offset[axis];
                 a.view[axis] += r.view[axis];
             }
+            const auto& o = r.offset;
+            a.moment[0] += o[0] * o[0];
+            a.moment[1] += o[0] * o[1];
+            a.moment[2] += o[0] * o[2];
+            a.moment[3] += o[1] * o[1];
+            a.moment[4] += o[1] * o[2];
+            a.moment[5] += o[2] * o[2];
             ++a.hits;
             std::uint16_t& vote = a.votes[r.cls];
             if (vote < std::numeric_limits<std::uint16_t>::max()) ++vote;
@@ -525,7 +560,6 @@ void SceneReconstruction::Impl::integrate(std::size_t frame,
     stats.dropped_points += n_dropped;
     ++stats.frames_integrated;
 }
-
 
 namespace {
 
@@ -541,6 +575,11 @@ Surfel make_surfel(std::uint64_t key, const Accum& a, double cell_m) {
             static_cast<float>(cell_center(cell[axis], cell_m)) + a.offset[axis] * inv;
     }
     surfel.hits = a.hits;
+    const Eigen::Vector3f mean_offset(a.offset[0] * inv, a.offset[1] * inv, a.offset[2] * inv);
+    Eigen::Matrix3f second;
+    second << a.moment[0], a.moment[1], a.moment[2], a.moment[1], a.moment[3], a.moment[4],
+        a.moment[2], a.moment[4], a.moment[5];
+    surfel.covariance = second * inv - mean_offset * mean_offset.transpose();
     for (std::size_t c = 1; c < kClasses; ++c) {  // ties go to the lower class id
         if (a.votes[c] > surfel.votes) {
             surfel.votes = a.votes[c];
@@ -645,10 +684,11 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
     const auto ty0 = static_cast<std::int64_t>(std::floor(lo.y() / kTileM));
     const auto ty1 = static_cast<std::int64_t>(std::floor(hi.y() / kTileM));
     for (std::int64_t tx = tx0; tx <= tx1; ++tx) {
-        auto it = std::lower_bound(tiles.begin(), tiles.end(), std::pair{tx, ty0},
-                                   [](const Tile& t, const std::pair<std::int64_t, std::int64_t>& k) {
-                                       return t.x != k.first ? t.x < k.first : t.y < k.second;
-                                   });
+        auto it =
+            std::lower_bound(tiles.begin(), tiles.end(), std::pair{tx, ty0},
+                             [](const Tile& t, const std::pair<std::int64_t, std::int64_t>& k) {
+                                 return t.x != k.first ? t.x < k.first : t.y < k.second;
+                             });
         for (; it != tiles.end() && it->x == tx && it->y <= ty1; ++it)
             tile_list.push_back(static_cast<std::size_t>(it - tiles.begin()));
     }
@@ -660,17 +700,19 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
         offsets[i + 1] = offsets[i] + moving[boxes[b].map - 1].surfels.size();
     }
     std::vector<Candidate> candidates(offsets.back());
-    auto place = [&](const Surfel& surfel, const Eigen::Vector3f& mean, const Eigen::Vector3f& out,
+    auto place = [&](const Surfel& surfel, const Eigen::Matrix3f& R, const Eigen::Vector3f& mean,
                      std::uint32_t box, Candidate& c) {
         c.mean = mean;
-        c.outward = out;
+        c.outward = R * surfel.outward;
+        c.covariance = R * surfel.covariance * R.transpose();
         c.hits = surfel.hits;
         c.votes = surfel.votes;
         c.cls = surfel.cls;
         c.box = box;
         const auto voxel = spec.voxel_of(mean.cast<double>());
         c.valid = voxel.has_value();
-        if (c.valid) c.voxel = static_cast<std::uint32_t>(grid.index((*voxel)[0], (*voxel)[1], (*voxel)[2]));
+        if (c.valid)
+            c.voxel = static_cast<std::uint32_t>(grid.index((*voxel)[0], (*voxel)[1], (*voxel)[2]));
     };
     parallel_for_all(tile_list.size() + boxes.size(), [&](std::size_t i) {
         Candidate* out = candidates.data() + offsets[i];
@@ -678,7 +720,7 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
             const Tile& tile = tiles[tile_list[i]];
             for (std::size_t j = tile.begin; j < tile.end; ++j, ++out) {
                 const Surfel& s = world[j];
-                place(s, R_vw * s.mean + t_vw_rel, R_vw * s.outward, 0, *out);
+                place(s, R_vw, R_vw * s.mean + t_vw_rel, 0, *out);
             }
         } else {
             const std::size_t b = i - tile_list.size();
@@ -686,7 +728,7 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
             const Eigen::Matrix3f R = T_vehicle_box.rotation().cast<float>();
             const Eigen::Vector3f t = T_vehicle_box.translation().cast<float>();
             for (const Surfel& s : moving[boxes[b].map - 1].surfels) {
-                place(s, R * s.mean + t, R * s.outward, static_cast<std::uint32_t>(b + 1), *out);
+                place(s, R, R * s.mean + t, static_cast<std::uint32_t>(b + 1), *out);
                 ++out;
             }
         }
@@ -708,7 +750,8 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
         for (std::size_t v = begin; v < end; ++v) {
             Eigen::Vector3f sum = Eigen::Vector3f::Zero();
             std::uint32_t hits = 0;
-            for (std::int32_t i = head[v]; i >= 0; i = candidates[static_cast<std::size_t>(i)].next) {
+            for (std::int32_t i = head[v]; i >= 0;
+                 i = candidates[static_cast<std::size_t>(i)].next) {
                 const Candidate& c = candidates[static_cast<std::size_t>(i)];
                 if (c.box != 0) continue;
                 sum += static_cast<float>(c.hits) * c.mean;
@@ -725,6 +768,7 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
     //    fused static surface within half a world cell, and goes on, contradicts it.
     std::vector<std::uint32_t> passes(n, 0);
     std::vector<std::uint8_t> ends(n, 0);
+    std::vector<std::uint8_t> crossed(n, 0);  ///< a ray went through (and on)
     const auto carve_radius = static_cast<float>(0.5 * config.world_voxel_m);
     const bool carving = config.carve_min_passes > 0;
     for (std::size_t l = 0; l < clouds.size(); ++l) {
@@ -738,25 +782,26 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
                 const float length = d.norm();
                 if (!(length > 1e-6F)) continue;
                 const Eigen::Vector3f dir = d / length;
-                trace_segment(spec, dims, sensor, p.cast<double>(),
-                              [&](std::size_t v, bool last) {
-                                  std::atomic_ref<std::uint8_t>(grid.mask_lidar[v])
-                                      .store(1, std::memory_order_relaxed);
-                                  if (last) {
-                                      std::atomic_ref<std::uint8_t>(ends[v]).store(
-                                          1, std::memory_order_relaxed);
-                                  } else if (carving && has_static[v]) {
-                                      const Eigen::Vector3f m = static_mean[v] - sensor_f;
-                                      const float t = m.dot(dir);
-                                      if (t > 0.0F && t < length - 2.0F * carve_radius &&
-                                          (m - t * dir).squaredNorm() <
-                                              carve_radius * carve_radius) {
-                                          std::atomic_ref<std::uint32_t>(passes[v]).fetch_add(
-                                              1, std::memory_order_relaxed);
-                                      }
-                                  }
-                                  return true;
-                              });
+                trace_segment(spec, dims, sensor, p.cast<double>(), [&](std::size_t v, bool last) {
+                    std::atomic_ref<std::uint8_t>(grid.mask_lidar[v])
+                        .store(1, std::memory_order_relaxed);
+                    if (last) {
+                        std::atomic_ref<std::uint8_t>(ends[v]).store(1, std::memory_order_relaxed);
+                    } else {
+                        std::atomic_ref<std::uint8_t>(crossed[v])
+                            .store(1, std::memory_order_relaxed);
+                    }
+                    if (!last && carving && has_static[v]) {
+                        const Eigen::Vector3f m = static_mean[v] - sensor_f;
+                        const float t = m.dot(dir);
+                        if (t > 0.0F && t < length - 2.0F * carve_radius &&
+                            (m - t * dir).squaredNorm() < carve_radius * carve_radius) {
+                            std::atomic_ref<std::uint32_t>(passes[v]).fetch_add(
+                                1, std::memory_order_relaxed);
+                        }
+                    }
+                    return true;
+                });
             }
         });
     }
@@ -773,9 +818,9 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
     std::vector<std::uint8_t> ground(n, 0);
     std::vector<Eigen::Vector2f> box_flow(boxes.size());
     for (std::size_t b = 0; b < boxes.size(); ++b) {
-        const Eigen::Vector3d v = T_vehicle_world.rotation() *
-                                  Eigen::Vector3d(boxes[b].velocity_world_mps.x(),
-                                                  boxes[b].velocity_world_mps.y(), 0.0);
+        const Eigen::Vector3d v =
+            T_vehicle_world.rotation() *
+            Eigen::Vector3d(boxes[b].velocity_world_mps.x(), boxes[b].velocity_world_mps.y(), 0.0);
         box_flow[b] = v.head<2>().cast<float>();
     }
     parallel_ranges(n, 4096, [&](std::size_t begin, std::size_t end) {
@@ -785,11 +830,13 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
             // The moving box with the most hits here, if any.
             std::uint32_t best_box = 0;
             std::uint32_t best_hits = 0;
-            for (std::int32_t i = head[v]; i >= 0; i = candidates[static_cast<std::size_t>(i)].next) {
+            for (std::int32_t i = head[v]; i >= 0;
+                 i = candidates[static_cast<std::size_t>(i)].next) {
                 const Candidate& c = candidates[static_cast<std::size_t>(i)];
                 if (c.box == 0) continue;
                 std::uint32_t h = 0;
-                for (std::int32_t k = head[v]; k >= 0; k = candidates[static_cast<std::size_t>(k)].next) {
+                for (std::int32_t k = head[v]; k >= 0;
+                     k = candidates[static_cast<std::size_t>(k)].next) {
                     if (candidates[static_cast<std::size_t>(k)].box == c.box)
                         h += candidates[static_cast<std::size_t>(k)].hits;
                 }
@@ -799,15 +846,25 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
                 }
             }
             const std::uint32_t source = best_box;  // 0 = the static world
+            const std::size_t iz = v % dims[2];
+            const std::size_t iy = (v / dims[2]) % dims[1];
+            const std::size_t ix = v / (dims[1] * dims[2]);
+            const Eigen::Vector3f center = spec.voxel_center(ix, iy, iz).cast<float>();
+            // Moments about the voxel centre: the points' mean, scatter and outward side.
             Eigen::Vector3f mean = Eigen::Vector3f::Zero();
+            Eigen::Matrix3f second = Eigen::Matrix3f::Zero();
             Eigen::Vector3f outward = Eigen::Vector3f::Zero();
             std::uint32_t hits = 0;
             votes.fill(0);
-            for (std::int32_t i = head[v]; i >= 0; i = candidates[static_cast<std::size_t>(i)].next) {
+            for (std::int32_t i = head[v]; i >= 0;
+                 i = candidates[static_cast<std::size_t>(i)].next) {
                 const Candidate& c = candidates[static_cast<std::size_t>(i)];
                 if (c.box != source) continue;
-                mean += static_cast<float>(c.hits) * c.mean;
-                outward += static_cast<float>(c.hits) * c.outward;
+                const auto h = static_cast<float>(c.hits);
+                const Eigen::Vector3f m = c.mean - center;
+                mean += h * m;
+                second += h * (c.covariance + m * m.transpose());
+                outward += h * c.outward;
                 hits += c.hits;
                 if (c.cls != 0) votes[c.cls] += c.votes;
             }
@@ -836,21 +893,32 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
             bool here = true;
             if (cls != core::kOccUnknownClass && is_ground_class(id)) {
                 ground[v] = 1;
-            } else if (cls == core::kOccUnknownClass || !is_thin_class(id)) {
+            } else if ((cls == core::kOccUnknownClass || !is_thin_class(id))) {
                 const float norm = outward.norm();
                 if (norm > 1e-6F) {
-                    const Eigen::Vector3f nrm = outward / norm;
-                    const std::size_t iz = v % dims[2];
-                    const std::size_t iy = (v / dims[2]) % dims[1];
-                    const std::size_t ix = v / (dims[1] * dims[2]);
-                    const Eigen::Vector3f center = spec.voxel_center(ix, iy, iz).cast<float>();
-                    const float signed_distance = (center - mean / static_cast<float>(hits)).dot(nrm);
+                    // The surface's normal: the points' direction of least spread (a plane fit),
+                    // turned to the sensors' side; where the points do not form a plane, the
+                    // mean direction to the sensors.
+                    const float inv_hits = 1.0F / static_cast<float>(hits);
+                    const Eigen::Vector3f m = mean * inv_hits;
+                    const Eigen::Matrix3f cov = second * inv_hits - m * m.transpose();
+                    Eigen::Vector3f nrm = outward / norm;
+                    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> eig;
+                    eig.computeDirect(cov);
+                    const Eigen::Vector3f lambda = eig.eigenvalues();
+                    if (lambda[0] < 0.25F * lambda[1]) {
+                        Eigen::Vector3f plane = eig.eigenvectors().col(0);
+                        if (plane.dot(nrm) < 0.0F) plane = -plane;
+                        nrm = plane;
+                    }
+                    const float signed_distance = -m.dot(nrm);
                     if (signed_distance > 0.0F) {
                         here = false;
                         const auto target =
                             spec.voxel_of((center - static_cast<float>(v_m) * nrm).cast<double>());
                         if (target) {
-                            const std::size_t t = grid.index((*target)[0], (*target)[1], (*target)[2]);
+                            const std::size_t t =
+                                grid.index((*target)[0], (*target)[1], (*target)[2]);
                             if (t != v) {
                                 behind[v] = static_cast<std::int32_t>(t);
                                 behind_cls[v] = cls;
@@ -879,6 +947,143 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
         if (behind_box[v] != 0) {
             grid.flow[2 * t] = box_flow[behind_box[v] - 1].x();
             grid.flow[2 * t + 1] = box_flow[behind_box[v] - 1].y();
+        }
+    }
+
+    // 6b. Vehicles are solid: the inside of a vehicle's box that no surface claims and no ray
+    //     of this frame crossed is the vehicle (the LiDAR sees one side; the cameras, lower,
+    //     see parts of the body the LiDAR never hit).
+    if (config.box_fill_shrink_m >= 0.0) {
+        for (const FillBox& fill : fill_boxes_by_frame[frame]) {
+            const core::PointInBox inside(fill.box, -config.box_fill_shrink_m);
+            Eigen::Vector3d blo = Eigen::Vector3d::Constant(1e300);
+            Eigen::Vector3d bhi = Eigen::Vector3d::Constant(-1e300);
+            for (const Eigen::Vector3d& corner : core::box_corners(fill.box)) {
+                blo = blo.cwiseMin(corner);
+                bhi = bhi.cwiseMax(corner);
+            }
+            std::array<std::size_t, 3> a{};
+            std::array<std::size_t, 3> b{};
+            bool any = true;
+            for (std::size_t axis = 0; axis < 3 && any; ++axis) {
+                const auto i = static_cast<int>(axis);
+                const double first = std::floor((blo[i] - spec.min_m[i]) / v_m);
+                const double last = std::floor((bhi[i] - spec.min_m[i]) / v_m);
+                const auto count = static_cast<double>(dims[axis]);
+                if (last < 0.0 || first >= count) any = false;
+                a[axis] = static_cast<std::size_t>(std::max(first, 0.0));
+                b[axis] = static_cast<std::size_t>(std::min(last, count - 1.0));
+            }
+            if (!any) continue;
+            for (std::size_t ix = a[0]; ix <= b[0]; ++ix) {
+                for (std::size_t iy = a[1]; iy <= b[1]; ++iy) {
+                    for (std::size_t iz = a[2]; iz <= b[2]; ++iz) {
+                        const std::size_t v = grid.index(ix, iy, iz);
+                        if (head[v] >= 0 || crossed[v] || grid.semantics[v] != core::kOccFree)
+                            continue;
+                        if (!inside(spec.voxel_center(ix, iy, iz))) continue;
+                        grid.semantics[v] = fill.cls;
+                        if (fill.moving_box >= 0) {
+                            const auto mb = static_cast<std::size_t>(fill.moving_box);
+                            grid.flow[2 * v] = box_flow[mb].x();
+                            grid.flow[2 * v + 1] = box_flow[mb].y();
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    // 6c. Buildings go up: above a facade, space no ray of this frame crossed is building too
+    //     (the LiDAR's beams reach only a few metres up; facades rise above the grid).
+    const auto building = static_cast<std::uint8_t>(ClassId::kBuilding);
+    if (config.extend_buildings) {
+        parallel_ranges(dims[0] * dims[1], 256, [&](std::size_t begin, std::size_t end) {
+            for (std::size_t column = begin; column < end; ++column) {
+                const std::size_t base = column * dims[2];
+                bool below_is_building = false;
+                for (std::size_t z = 0; z < dims[2]; ++z) {
+                    const std::size_t v = base + z;
+                    if (grid.semantics[v] == building) {
+                        below_is_building = true;
+                    } else if (grid.semantics[v] != core::kOccFree || crossed[v] || ends[v]) {
+                        below_is_building = false;
+                    } else if (below_is_building) {
+                        grid.semantics[v] = building;
+                    }
+                }
+            }
+        });
+    }
+
+    // 6d. Ground where the LiDAR left gaps (its rings are over a metre apart at 25 m): a column
+    //     with nothing in it takes the ground of its neighbours, grown ground_fill_steps voxels
+    //     out from observed ground (the majority class and the lowest layer among them).
+    if (config.ground_fill_steps > 0) {
+        const std::size_t nx = dims[0];
+        const std::size_t ny = dims[1];
+        const std::size_t nz = dims[2];
+        // Per column: the top ground layer + 1 (0 = no ground) and its class; empty columns.
+        std::vector<std::uint8_t> layer(nx * ny, 0);
+        std::vector<std::uint8_t> layer_cls(nx * ny, 0);
+        std::vector<std::uint8_t> empty(nx * ny, 0);
+        for (std::size_t column = 0; column < nx * ny; ++column) {
+            bool nothing = true;
+            for (std::size_t z = nz; z-- > 0;) {
+                const std::size_t v = column * nz + z;
+                if (grid.semantics[v] != core::kOccFree) nothing = false;
+                if (ground[v] && layer[column] == 0) {
+                    layer[column] = static_cast<std::uint8_t>(std::min<std::size_t>(z + 1, 255));
+                    layer_cls[column] = grid.semantics[v];
+                }
+            }
+            empty[column] = nothing ? 1 : 0;
+        }
+        std::vector<std::uint8_t> next_layer = layer;
+        std::vector<std::uint8_t> next_cls = layer_cls;
+        for (int step = 0; step < config.ground_fill_steps; ++step) {
+            bool changed = false;
+            for (std::size_t ix = 0; ix < nx; ++ix) {
+                for (std::size_t iy = 0; iy < ny; ++iy) {
+                    const std::size_t column = ix * ny + iy;
+                    if (!empty[column] || layer[column] != 0) continue;
+                    std::array<std::uint8_t, kClasses> count{};
+                    std::uint8_t lowest = 255;
+                    int neighbours = 0;
+                    for (int dx = -1; dx <= 1; ++dx) {
+                        for (int dy = -1; dy <= 1; ++dy) {
+                            const auto jx = static_cast<std::int64_t>(ix) + dx;
+                            const auto jy = static_cast<std::int64_t>(iy) + dy;
+                            if ((dx == 0 && dy == 0) || jx < 0 || jy < 0 ||
+                                jx >= static_cast<std::int64_t>(nx) ||
+                                jy >= static_cast<std::int64_t>(ny))
+                                continue;
+                            const std::size_t j =
+                                static_cast<std::size_t>(jx) * ny + static_cast<std::size_t>(jy);
+                            if (layer[j] == 0) continue;
+                            ++neighbours;
+                            if (layer_cls[j] < kClasses) ++count[layer_cls[j]];
+                            lowest = std::min(lowest, layer[j]);
+                        }
+                    }
+                    if (neighbours < 3) continue;
+                    std::size_t best = 0;
+                    for (std::size_t k = 1; k < kClasses; ++k)
+                        if (count[k] > count[best]) best = k;
+                    next_layer[column] = lowest;
+                    next_cls[column] = static_cast<std::uint8_t>(best);
+                    changed = true;
+                }
+            }
+            layer = next_layer;
+            layer_cls = next_cls;
+            if (!changed) break;
+        }
+        for (std::size_t column = 0; column < nx * ny; ++column) {
+            if (!empty[column] || layer[column] == 0) continue;
+            const std::size_t top = std::min<std::size_t>(layer[column], nz);
+            ground[column * nz + top - 1] = 1;
+            grid.semantics[column * nz + top - 1] = layer_cls[column];
         }
     }
 

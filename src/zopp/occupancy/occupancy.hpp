@@ -57,6 +57,12 @@ struct OccupancyConfig {
     int camera_ray_stride_px = 2;
     /// ... but at most this many rays per camera (a larger stride for big images).
     int max_camera_rays = 40000;
+    /// The hidden inside of vehicle boxes is filled (shrunk by this; negative: off).
+    double box_fill_shrink_m = 0.25;
+    /// Building facades are extended up through space the frame's LiDAR did not see.
+    bool extend_buildings = true;
+    /// Gaps in the observed ground are filled this many voxels out (0: off).
+    int ground_fill_steps = 8;
     /// A grid whose per-frame working memory would exceed this is refused.
     double max_memory_mb = 2048.0;
 };

@@ -37,6 +37,9 @@ void for_each_key(OccupancyConfig& c, Visit&& visit) {
     visit("camera_ray_stride_px", c.camera_ray_stride_px);
     visit("max_camera_rays", c.max_camera_rays);
     visit("max_memory_mb", c.max_memory_mb);
+    visit("box_fill_shrink_m", c.box_fill_shrink_m);
+    visit("extend_buildings", c.extend_buildings);
+    visit("ground_fill_steps", c.ground_fill_steps);
 }
 
 const fs::path kConfigSource = "config";
@@ -96,10 +99,10 @@ void OccupancyStage::run(StageContext& context) const {
                 points += cloud.size();
             const fs::path labels_path = points_dir / (io::frame_stem(f) + ".bin");
             if (!fs::exists(labels_path))
-                throw io::InputError(labels_path, "missing: the lift stage wrote no labels for "
-                                                  "this frame (run it again: --from lift)");
-            const std::vector<core::PointLabel> labels =
-                io::read_point_labels(labels_path, points);
+                throw io::InputError(labels_path,
+                                     "missing: the lift stage wrote no labels for "
+                                     "this frame (run it again: --from lift)");
+            const std::vector<core::PointLabel> labels = io::read_point_labels(labels_path, points);
             scene.integrate(f, clouds, labels);
             progress.advance();
         }
@@ -151,7 +154,11 @@ OccupancyConfig occupancy_config_from_json(const nlohmann::json& section) {
         using T = std::decay_t<decltype(value)>;
         if (!section.contains(key)) return;  // the default
         const nlohmann::json& v = section.at(key);
-        if constexpr (std::is_same_v<T, int>) {
+        if constexpr (std::is_same_v<T, bool>) {
+            if (!v.is_boolean())
+                throw io::InputError(kConfigSource,
+                                     std::string("occupancy.") + key + ": expected true or false");
+        } else if constexpr (std::is_same_v<T, int>) {
             if (!v.is_number_integer())
                 throw io::InputError(kConfigSource,
                                      std::string("occupancy.") + key + ": expected an integer");
@@ -170,6 +177,8 @@ OccupancyConfig occupancy_config_from_json(const nlohmann::json& section) {
     return config;
 }
 
-std::unique_ptr<Stage> make_occupancy_stage() { return std::make_unique<OccupancyStage>(); }
+std::unique_ptr<Stage> make_occupancy_stage() {
+    return std::make_unique<OccupancyStage>();
+}
 
 }  // namespace zopp::pipeline
