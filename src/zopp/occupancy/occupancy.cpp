@@ -251,6 +251,7 @@ void validate(const OccupancyConfig& c) {
                     "_m: the extent must hold at least one voxel");
     }
     require(c.min_hits >= 1, "min_hits: must be at least 1");
+    require(c.min_class_votes >= 1, "min_class_votes: must be at least 1");
     require(c.box_margin_m >= 0.0 && c.ground_clearance_m >= 0.0,
             "box_margin_m, ground_clearance_m: must not be negative");
     require(c.carve_min_passes >= 0, "carve_min_passes: must not be negative");
@@ -483,7 +484,7 @@ void SceneReconstruction::Impl::integrate(std::size_t frame,
                 std::size_t owner = boxes.size();
                 for (std::size_t b = 0; b < boxes.size(); ++b) {
                     if (!inside[b](p)) continue;
-                    if (is_ground_class(cls) && p.z() < bottom_z[b] + config.ground_clearance_m)
+                    if (!core::is_thing(cls) && p.z() < bottom_z[b] + config.ground_clearance_m)
                         continue;
                     owner = b;
                     break;
@@ -812,6 +813,7 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
     //    behind it (step 6).
     const auto min_hits = static_cast<std::uint32_t>(config.min_hits);
     const auto carve_passes = static_cast<std::uint32_t>(config.carve_min_passes);
+    const auto min_votes = static_cast<std::uint32_t>(config.min_class_votes);
     std::vector<std::int32_t> behind(n, -1);
     std::vector<std::uint8_t> behind_cls(n, 0);
     std::vector<std::uint32_t> behind_box(n, 0);
@@ -888,6 +890,9 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
                         cls = static_cast<std::uint8_t>(k);
                     }
                 }
+                // Too few votes to name a class: occupied, class unknown (a stray wrong label
+                // must not invent a class the scene does not have).
+                if (top < min_votes) cls = core::kOccUnknownClass;
             }
             const auto id = static_cast<ClassId>(cls);
             bool here = true;

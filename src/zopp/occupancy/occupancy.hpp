@@ -44,10 +44,13 @@ struct OccupancyConfig {
     /// A static output voxel needs this many fused LiDAR hits to be occupied (noise, stray
     /// ghosts); moving objects need 1 (they are seen in fewer frames).
     int min_hits = 2;
+    /// A static voxel's class needs this many votes (labelled points); below it the voxel is
+    /// occupied with class unknown (255).
+    int min_class_votes = 2;
     /// Points within this distance of a moving box count as the object's (box edges, label
     /// bleeding), so they never smear the static background along the object's path.
     double box_margin_m = 0.15;
-    /// Ground-class points within this height above a moving box's bottom stay ground.
+    /// Stuff-labelled points within this height above a moving box's bottom stay background.
     double ground_clearance_m = 0.2;
     /// A fused static voxel that at least this many of the frame's LiDAR rays cross, and in
     /// which none of them ends, is free in that frame (0 turns carving off).

@@ -18,7 +18,7 @@ std::vector<std::unique_ptr<Stage>> make_stages() {
 nlohmann::json default_run_config() {
     nlohmann::json config = nlohmann::json::object();
     for (const std::unique_ptr<Stage>& stage : make_stages()) {
-        // Held in a local: iterating items() of the temporary would dangle.
+        // Held in a variable: items() of a temporary would dangle in the range-for.
         const nlohmann::json defaults = stage->default_config();
         for (const auto& [section, values] : defaults.items()) {
             if (config.contains(section)) {

@@ -31,6 +31,7 @@ void for_each_key(OccupancyConfig& c, Visit&& visit) {
     visit("max_z_m", c.max_z_m);
     visit("world_voxel_m", c.world_voxel_m);
     visit("min_hits", c.min_hits);
+    visit("min_class_votes", c.min_class_votes);
     visit("box_margin_m", c.box_margin_m);
     visit("ground_clearance_m", c.ground_clearance_m);
     visit("carve_min_passes", c.carve_min_passes);
