@@ -33,6 +33,7 @@ add_subdirectory(src/zopp/associate)
 add_subdirectory(src/zopp/lift)
 add_subdirectory(src/zopp/completion)
 add_subdirectory(src/zopp/boxes)
+add_subdirectory(src/zopp/occupancy)
 add_subdirectory(src/zopp/pipeline)
 add_subdirectory(apps/zopp)
 

@@ -15,11 +15,13 @@ zopp_add_library(pipeline
           stages/associate_stage.cpp
           stages/lift_stage.cpp
           stages/boxes_stage.cpp
+          stages/occupancy_stage.cpp
   DEPS zopp::io zopp::eval zopp::render zopp::synth zopp::core yaml-cpp fmt::fmt TBB::tbb
        # The stage libraries, one per line, in pipeline order.
        zopp::vision
        zopp::associate
        zopp::lift
        zopp::boxes
-       zopp::completion)
+       zopp::completion
+       zopp::occupancy)
 target_include_directories(zopp_pipeline PUBLIC "${CMAKE_CURRENT_BINARY_DIR}/generated")

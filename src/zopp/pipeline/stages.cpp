@@ -8,6 +8,7 @@
 #include "zopp/pipeline/stages/vision_stage.hpp"
 #include "zopp/pipeline/stages/lift_stage.hpp"
 #include "zopp/pipeline/stages/boxes_stage.hpp"
+#include "zopp/pipeline/stages/occupancy_stage.hpp"
 
 namespace zopp::pipeline {
 
@@ -18,6 +19,7 @@ std::vector<std::unique_ptr<Stage>> make_stages() {
     stages.push_back(make_associate_stage());
     stages.push_back(make_lift_stage());
     stages.push_back(make_boxes_stage());
+    stages.push_back(make_occupancy_stage());
     return stages;
 }
 
