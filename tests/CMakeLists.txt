@@ -38,7 +38,7 @@ zopp_add_test(synth_scenario_tests
   SOURCES synth/scenario_test.cpp
   DEPS zopp::pipeline)
 zopp_add_test(cli_tests
-  SOURCES apps/cli_test.cpp apps/eval_cli_test.cpp apps/synth_cli_test.cpp
+  SOURCES apps/cli_test.cpp apps/eval_cli_test.cpp apps/synth_cli_test.cpp apps/run_cli_test.cpp
   DEPS zopp::io)
 add_dependencies(cli_tests zopp)
 

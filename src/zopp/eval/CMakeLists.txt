@@ -5,4 +5,5 @@ zopp_add_library(eval
           tracking.cpp segmentation.cpp occupancy_metrics.cpp
           association_metrics.cpp
           motion_accuracy.cpp
+          camera_fov.cpp
   DEPS zopp::core TBB::tbb)

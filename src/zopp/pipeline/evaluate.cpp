@@ -6,11 +6,13 @@
 #include <cstdio>
 #include <map>
 #include <optional>
+#include <span>
 
 #include <tbb/parallel_for.h>
 
 #include "zopp/core/taxonomy.hpp"
 #include "zopp/eval/association_metrics.hpp"
+#include "zopp/eval/camera_fov.hpp"
 #include "zopp/eval/distance_detection.hpp"
 #include "zopp/eval/motion_accuracy.hpp"
 #include "zopp/eval/occupancy_metrics.hpp"
@@ -77,18 +79,26 @@ Json level_json(const eval::LevelMetrics& m, bool with_recall) {
     return j;
 }
 
-Json evaluate_boxes(const std::filesystem::path& gt_file,
-                    const std::filesystem::path& pred_file,
+// Detection and tracking of one region: everything ("det", "track") or, with fov_cameras, only
+// the cameras' field of view (the paper's dagger: "det_camera", "track_camera").
+Json evaluate_boxes(const std::vector<core::Track>& all_gt_tracks,
+                    const std::vector<core::Track>& all_pred_tracks,
                     std::size_t frame_count,
                     bool det,
                     bool track,
-                    bool waymo_strict) {
+                    bool waymo_strict,
+                    std::span<const core::CameraSensor> fov_cameras,
+                    const std::string& suffix) {
     GroupFrames groups;
-    const std::vector<core::Track> gt_tracks = io::read_boxes(gt_file, frame_count);
+    const std::vector<core::Track> gt_tracks =
+        fov_cameras.empty() ? all_gt_tracks
+                            : eval::tracks_in_camera_fov(all_gt_tracks, fov_cameras);
     add_tracks(gt_tracks, frame_count, true, waymo_strict, groups);
     // Predictions of a group without ground truth are not scored (its AP is undefined).
     GroupFrames pred_groups;
-    const std::vector<core::Track> pred_tracks = io::read_boxes(pred_file, frame_count);
+    const std::vector<core::Track> pred_tracks =
+        fov_cameras.empty() ? all_pred_tracks
+                            : eval::tracks_in_camera_fov(all_pred_tracks, fov_cameras);
     add_tracks(pred_tracks, frame_count, false, waymo_strict, pred_groups);
     std::map<std::uint32_t, core::MotionState> gt_motion, pred_motion;
     for (const core::Track& t : gt_tracks)
@@ -158,12 +168,14 @@ Json evaluate_boxes(const std::filesystem::path& gt_file,
         }
     });
     Json out = Json::object();
+    const std::string det_key = "det" + suffix;
+    const std::string track_key = "track" + suffix;
     for (std::size_t g = 0; g < names.size(); ++g) {
-        if (det) out["det"][names[g]] = det_json[g];
-        if (track) out["track"][names[g]] = track_json[g];
+        if (det) out[det_key][names[g]] = det_json[g];
+        if (track) out[track_key][names[g]] = track_json[g];
     }
-    if (det && !out.contains("det")) out["det"] = Json::object();
-    if (track && !out.contains("track")) out["track"] = Json::object();
+    if (det && !out.contains(det_key)) out[det_key] = Json::object();
+    if (track && !out.contains(track_key)) out[track_key] = Json::object();
     return out;
 }
 
@@ -318,14 +330,16 @@ Json evaluate_association(const io::SequenceReader& sequence,
                   classes.end());
     const std::size_t n = sequence.frame_count();
     const std::size_t nc = info.cameras.size();
-    std::vector<std::vector<eval::AssocFrameStats>> frames(nc, std::vector<eval::AssocFrameStats>(n));
+    std::vector<std::vector<eval::AssocFrameStats>> frames(nc,
+                                                           std::vector<eval::AssocFrameStats>(n));
     std::vector<std::optional<io::InputError>> errors(n);
     ProgressBar progress("eval assoc", n, show_progress);
     tbb::parallel_for(std::size_t{0}, n, [&](std::size_t f) {
         try {
             for (std::size_t c = 0; c < nc; ++c) {
                 const io::CameraMasks gt = io::read_camera_masks(gt_masks, info, c, f, &gt_table);
-                const io::CameraMasks pred = io::read_camera_masks(pred_masks, info, c, f, &pred_table);
+                const io::CameraMasks pred =
+                    io::read_camera_masks(pred_masks, info, c, f, &pred_table);
                 frames[c][f] = eval::assoc_frame_stats(gt.instance, pred.instance);
             }
         } catch (const io::InputError& error) {
@@ -408,9 +422,18 @@ Json evaluate_run(const EvalOptions& options) {
            "present; flow_epe over moving occupied voxels (m/s)"}}}};
     const std::size_t n = sequence.frame_count();
     if (tasks.contains("det") || tasks.contains("track")) {
-        metrics.update(evaluate_boxes(gt_dir / "boxes.json", options.pred_run / "boxes.json", n,
-                                      tasks.contains("det"), tasks.contains("track"),
-                                      options.waymo_strict));
+        const std::vector<core::Track> gt_tracks = io::read_boxes(gt_dir / "boxes.json", n);
+        const std::vector<core::Track> pred_tracks =
+            io::read_boxes(options.pred_run / "boxes.json", n);
+        const bool det = tasks.contains("det");
+        const bool track = tasks.contains("track");
+        metrics.update(
+            evaluate_boxes(gt_tracks, pred_tracks, n, det, track, options.waymo_strict, {}, ""));
+        if (!sequence.info().cameras.empty()) {
+            metrics.update(evaluate_boxes(gt_tracks, pred_tracks, n, det, track,
+                                          options.waymo_strict, sequence.info().cameras,
+                                          "_camera"));
+        }
     }
     if (tasks.contains("seg"))
         metrics.update(evaluate_points(sequence, gt_dir, options.pred_run, options.show_progress));
@@ -432,14 +455,17 @@ std::string format_metrics_tables(const Json& metrics) {
     char line[256];
     // Undefined values (null) print as NaN, which printf shows as "nan".
     auto pct = [](const Json& v) { return v.is_number() ? 100.0 * v.get<double>() : std::nan(""); };
-    if (metrics.contains("det")) {
-        out += "Detection (AP/APH in %, Waymo IoU criterion; distance AP nuScenes-style)\n";
+    for (const char* det_key : {"det", "det_camera"}) {
+        if (!metrics.contains(det_key)) continue;
+        out += std::string(det_key) == "det"
+                   ? "Detection (AP/APH in %, Waymo IoU criterion; distance AP nuScenes-style)\n"
+                   : "Detection in the cameras' field of view (the paper's dagger setting)\n";
         std::snprintf(line, sizeof(line),
                       "  %-18s %7s %7s %7s %7s %7s | %6s %6s %6s %6s %6s | %7s\n", "group", "L1 AP",
                       "L1 APH", "L2 AP", "L2 APH", "recall", "d0.5", "d1", "d2", "d4", "mean",
                       "n_gt");
         out += line;
-        for (const auto& [group, m] : metrics["det"].items()) {
+        for (const auto& [group, m] : metrics[det_key].items()) {
             const Json& d = m["distance"];
             std::snprintf(
                 line, sizeof(line),
@@ -452,12 +478,14 @@ std::string format_metrics_tables(const Json& metrics) {
             out += line;
         }
     }
-    if (metrics.contains("track")) {
-        out += "Tracking (%)\n";
-        std::snprintf(line, sizeof(line), "  %-18s %7s %7s %7s %7s %7s\n", "group", "MOTA",
-                      "MOTP", "HOTA", "IDsw", "motion");
+    for (const char* track_key : {"track", "track_camera"}) {
+        if (!metrics.contains(track_key)) continue;
+        out += std::string(track_key) == "track" ? "Tracking (%)\n"
+                                                 : "Tracking in the cameras' field of view (%)\n";
+        std::snprintf(line, sizeof(line), "  %-18s %7s %7s %7s %7s %7s\n", "group", "MOTA", "MOTP",
+                      "HOTA", "IDsw", "motion");
         out += line;
-        for (const auto& [group, m] : metrics["track"].items()) {
+        for (const auto& [group, m] : metrics[track_key].items()) {
             std::snprintf(line, sizeof(line), "  %-18s %7.1f %7.1f %7.1f %7s %7.1f\n",
                           group.c_str(), pct(m["mota"]), pct(m["motp"]), pct(m["hota"]),
                           m["id_switches"].dump().c_str(),
