@@ -49,6 +49,7 @@ set_tests_properties(layers_are_one_way PROPERTIES LABELS unit)
 zopp_add_test(eval_tests
   SOURCES eval/iou_test.cpp eval/average_precision_test.cpp eval/detection_test.cpp
           eval/tracking_test.cpp eval/waymo_mot_test.cpp eval/segmentation_test.cpp
+          eval/camera_fov_test.cpp
   DEPS zopp::eval)
 
 zopp_add_test(render_tests SOURCES render/render_test.cpp DEPS zopp::render)
