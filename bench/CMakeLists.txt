@@ -22,3 +22,13 @@ zopp_add_benchmark(eval_bench SOURCES eval_bench.cpp DEPS zopp::eval)
 zopp_add_benchmark(eval_run_bench SOURCES eval_run_bench.cpp DEPS zopp::pipeline
                    SMOKE_FILTER "BM_EvaluateRun/5/")
 zopp_add_benchmark(synth_bench SOURCES synth_bench.cpp DEPS zopp::synth)
+zopp_add_benchmark(lift_bench SOURCES lift_bench.cpp DEPS zopp::lift
+                   SMOKE_FILTER "BM_Dbscan/2000")
+# zopp's DBSCAN against Open3D's, only where Debian's libopen3d-dev is installed (not a
+# dependency of the project; not part of the smoke run).
+find_package(Open3D QUIET)
+if(Open3D_FOUND)
+  add_executable(lift_open3d_bench lift_open3d_bench.cpp)
+  target_link_libraries(lift_open3d_bench PRIVATE zopp::lift Open3D::Open3D benchmark::benchmark_main)
+  zopp_target_options(lift_open3d_bench)
+endif()

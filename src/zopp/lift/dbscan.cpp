@@ -70,18 +70,37 @@ void dbscan(std::span<const Eigen::Vector3f> points,
                            static_cast<std::uint64_t>(dims[1]) *
                            static_cast<std::uint64_t>(dims[2]);
 
-    // Points sorted by cell, then the list of occupied cells (key, first slot).
+    // A dense cell table when the grid is small compared with the cloud, else a hash table.
+    constexpr std::uint32_t kEmpty = std::numeric_limits<std::uint32_t>::max();
+    const bool dense = num_cells <= std::max<std::uint64_t>(32 * n, 1U << 18);
+    // Points sorted by (cell, index): a counting sort on a dense grid, else a comparison sort;
+    // then the list of occupied cells (key, first slot).
     ws.pairs.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        const Eigen::Vector3f& p = points[i];
-        ws.pairs[i] = {key_of(coord(p, 0), coord(p, 1), coord(p, 2)),
-                       static_cast<std::uint32_t>(i)};
+    ws.cell_of.resize(n);
+    if (dense) {
+        std::vector<std::uint32_t>& count = ws.dense_cell;  // reused as the table below
+        count.assign(num_cells + 1, 0U);
+        for (std::size_t i = 0; i < n; ++i) {
+            const Eigen::Vector3f& p = points[i];
+            const std::uint64_t key = key_of(coord(p, 0), coord(p, 1), coord(p, 2));
+            ws.cell_of[i] = static_cast<std::uint32_t>(key);  // < num_cells <= 2^32 here
+            ++count[key + 1];
+        }
+        for (std::uint64_t c = 0; c < num_cells; ++c)
+            count[c + 1] += count[c];
+        for (std::size_t i = 0; i < n; ++i)
+            ws.pairs[count[ws.cell_of[i]]++] = {ws.cell_of[i], static_cast<std::uint32_t>(i)};
+    } else {
+        for (std::size_t i = 0; i < n; ++i) {
+            const Eigen::Vector3f& p = points[i];
+            ws.pairs[i] = {key_of(coord(p, 0), coord(p, 1), coord(p, 2)),
+                           static_cast<std::uint32_t>(i)};
+        }
+        std::sort(ws.pairs.begin(), ws.pairs.end());
     }
-    std::sort(ws.pairs.begin(), ws.pairs.end());
     ws.order.resize(n);
     ws.cell_keys.clear();
     ws.cell_start.clear();
-    ws.cell_of.resize(n);  // per point: its occupied-cell index
     for (std::size_t s = 0; s < n; ++s) {
         ws.order[s] = ws.pairs[s].second;
         if (s == 0 || ws.pairs[s].first != ws.pairs[s - 1].first) {
@@ -92,23 +111,39 @@ void dbscan(std::span<const Eigen::Vector3f> points,
     }
     const std::size_t num_occupied = ws.cell_keys.size();
     ws.cell_start.push_back(static_cast<std::uint32_t>(n));
-    // Occupied cells by key: a dense table when the grid is small, else binary search.
-    const bool dense = num_cells <= std::max<std::uint64_t>(8 * n, 1U << 16);
+    // Occupied cells by key: the dense table, or an open-addressing hash table (linear probing,
+    // at most half full).
+    std::uint64_t hash_mask = 0;
     if (dense) {
-        ws.dense_cell.assign(num_cells, std::numeric_limits<std::uint32_t>::max());
+        ws.dense_cell.assign(num_cells, kEmpty);
         for (std::size_t c = 0; c < num_occupied; ++c)
             ws.dense_cell[ws.cell_keys[c]] = static_cast<std::uint32_t>(c);
+    } else {
+        std::uint64_t size = 16;
+        while (size < 2 * num_occupied)
+            size *= 2;
+        hash_mask = size - 1;
+        ws.dense_cell.assign(size, kEmpty);
+        for (std::size_t c = 0; c < num_occupied; ++c) {
+            std::uint64_t h = (ws.cell_keys[c] * 0x9E3779B97F4A7C15ULL) >> 20;
+            while (ws.dense_cell[h & hash_mask] != kEmpty)
+                ++h;
+            ws.dense_cell[h & hash_mask] = static_cast<std::uint32_t>(c);
+        }
     }
     auto find_cell = [&](std::uint64_t key) -> std::uint32_t {
         if (dense) return ws.dense_cell[key];
-        const auto it = std::lower_bound(ws.cell_keys.begin(), ws.cell_keys.end(), key);
-        return it != ws.cell_keys.end() && *it == key
-                   ? static_cast<std::uint32_t>(it - ws.cell_keys.begin())
-                   : std::numeric_limits<std::uint32_t>::max();
+        for (std::uint64_t h = (key * 0x9E3779B97F4A7C15ULL) >> 20;; ++h) {
+            const std::uint32_t c = ws.dense_cell[h & hash_mask];
+            if (c == kEmpty || ws.cell_keys[c] == key) return c;
+        }
     };
-    // Visits the occupied cells within reach of cell c (itself included); visit returns false
-    // to stop.
-    auto for_each_near_cell = [&](std::uint32_t c, auto&& visit) {
+    // Each occupied cell's occupied neighbours within reach (itself included), found once and
+    // shared by the three passes below and by all points of the cell.
+    ws.near_start.resize(num_occupied + 1);
+    ws.near_cells.clear();
+    for (std::size_t c = 0; c < num_occupied; ++c) {
+        ws.near_start[c] = static_cast<std::uint32_t>(ws.near_cells.size());
         const std::uint64_t key = ws.cell_keys[c];
         const auto x = static_cast<std::int64_t>(key % static_cast<std::uint64_t>(dims[0]));
         const auto yz = static_cast<std::int64_t>(key / static_cast<std::uint64_t>(dims[0]));
@@ -121,12 +156,16 @@ void dbscan(std::span<const Eigen::Vector3f> points,
                 for (std::int64_t xx = std::max<std::int64_t>(0, x - kReach);
                      xx <= std::min(dims[0] - 1, x + kReach); ++xx) {
                     const std::uint32_t other = find_cell(key_of(xx, yy, zz));
-                    if (other != std::numeric_limits<std::uint32_t>::max() && !visit(other)) {
-                        return;
-                    }
+                    if (other != kEmpty) ws.near_cells.push_back(other);
                 }
             }
         }
+    }
+    ws.near_start[num_occupied] = static_cast<std::uint32_t>(ws.near_cells.size());
+    // Visits the occupied cells within reach of cell c; visit returns false to stop.
+    auto for_each_near_cell = [&](std::uint32_t c, auto&& visit) {
+        for (std::uint32_t k = ws.near_start[c]; k < ws.near_start[c + 1]; ++k)
+            if (!visit(ws.near_cells[k])) return;
     };
     const float eps2 = static_cast<float>(config.eps_m * config.eps_m);
     auto within = [&](std::uint32_t i, std::uint32_t j) {
