@@ -3,8 +3,9 @@
 // points). Built only where Debian's libopen3d-dev is installed; the project does not depend on
 // it. Each run first checks that both give the same labels (counter labels_equal = 1, and
 // mismatches = the number of points whose labels differ).
-#include <benchmark/benchmark.h>
 #include <open3d/geometry/PointCloud.h>
+
+#include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
 #include "lift_scene.hpp"
@@ -50,7 +51,11 @@ void BM_Open3dClusterDbscan(benchmark::State& state) {
         benchmark::DoNotOptimize(labels.data());
     }
 }
-BENCHMARK(BM_Open3dClusterDbscan)->Arg(2000)->Arg(20000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Open3dClusterDbscan)
+    ->Arg(2000)
+    ->Arg(20000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace zopp

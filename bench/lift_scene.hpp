@@ -100,9 +100,9 @@ inline LiftScene make_lift_scene(int width = 1920, int height = 1280) {
         R_vehicle_camera.col(2) = forward;
         s.cameras.push_back(
             {"CAM" + std::to_string(c),
-             core::PinholeCamera(width, height, {f, f, (width - 1) / 2.0, (height - 1) / 2.0},
-                                 {core::DistortionModel::kRadialTangential, -0.05, 0.01, 0.0,
-                                  0.0, 0.0}),
+             core::PinholeCamera(
+                 width, height, {f, f, (width - 1) / 2.0, (height - 1) / 2.0},
+                 {core::DistortionModel::kRadialTangential, -0.05, 0.01, 0.0, 0.0, 0.0}),
              core::SE3(R_vehicle_camera, Eigen::Vector3d(0.0, 0.0, 1.6))});
     }
     // Masks: boxes far to near, each its projected corners' bounding rectangle.

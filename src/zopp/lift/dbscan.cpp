@@ -70,15 +70,17 @@ void dbscan(std::span<const Eigen::Vector3f> points,
                            static_cast<std::uint64_t>(dims[1]) *
                            static_cast<std::uint64_t>(dims[2]);
 
-    // A dense cell table when the grid is small compared with the cloud, else a hash table.
+    // Cell lookups: a dense table (grid key -> occupied cell) up to 2^22 cells, kept all-empty
+    // between calls (only the entries a call set are reset), so a small cloud in a big box
+    // costs no clearing; an open-addressing hash table beyond.
     constexpr std::uint32_t kEmpty = std::numeric_limits<std::uint32_t>::max();
-    const bool dense = num_cells <= std::max<std::uint64_t>(32 * n, 1U << 18);
-    // Points sorted by (cell, index): a counting sort on a dense grid, else a comparison sort;
-    // then the list of occupied cells (key, first slot).
+    const bool dense = num_cells <= (1U << 22);
+    // Points sorted by (cell, index): a counting sort where the grid is small compared with the
+    // cloud, else a comparison sort; then the list of occupied cells (key, first slot).
     ws.pairs.resize(n);
     ws.cell_of.resize(n);
-    if (dense) {
-        std::vector<std::uint32_t>& count = ws.dense_cell;  // reused as the table below
+    if (num_cells <= 4 * static_cast<std::uint64_t>(n)) {
+        std::vector<std::uint32_t>& count = ws.counts;
         count.assign(num_cells + 1, 0U);
         for (std::size_t i = 0; i < n; ++i) {
             const Eigen::Vector3f& p = points[i];
@@ -115,7 +117,7 @@ void dbscan(std::span<const Eigen::Vector3f> points,
     // at most half full).
     std::uint64_t hash_mask = 0;
     if (dense) {
-        ws.dense_cell.assign(num_cells, kEmpty);
+        if (ws.dense_cell.size() < num_cells) ws.dense_cell.resize(num_cells, kEmpty);
         for (std::size_t c = 0; c < num_occupied; ++c)
             ws.dense_cell[ws.cell_keys[c]] = static_cast<std::uint32_t>(c);
     } else {
@@ -123,18 +125,18 @@ void dbscan(std::span<const Eigen::Vector3f> points,
         while (size < 2 * num_occupied)
             size *= 2;
         hash_mask = size - 1;
-        ws.dense_cell.assign(size, kEmpty);
+        ws.hash_cell.assign(size, kEmpty);
         for (std::size_t c = 0; c < num_occupied; ++c) {
             std::uint64_t h = (ws.cell_keys[c] * 0x9E3779B97F4A7C15ULL) >> 20;
-            while (ws.dense_cell[h & hash_mask] != kEmpty)
+            while (ws.hash_cell[h & hash_mask] != kEmpty)
                 ++h;
-            ws.dense_cell[h & hash_mask] = static_cast<std::uint32_t>(c);
+            ws.hash_cell[h & hash_mask] = static_cast<std::uint32_t>(c);
         }
     }
     auto find_cell = [&](std::uint64_t key) -> std::uint32_t {
         if (dense) return ws.dense_cell[key];
         for (std::uint64_t h = (key * 0x9E3779B97F4A7C15ULL) >> 20;; ++h) {
-            const std::uint32_t c = ws.dense_cell[h & hash_mask];
+            const std::uint32_t c = ws.hash_cell[h & hash_mask];
             if (c == kEmpty || ws.cell_keys[c] == key) return c;
         }
     };
@@ -162,6 +164,10 @@ void dbscan(std::span<const Eigen::Vector3f> points,
         }
     }
     ws.near_start[num_occupied] = static_cast<std::uint32_t>(ws.near_cells.size());
+    if (dense) {
+        for (std::size_t c = 0; c < num_occupied; ++c)
+            ws.dense_cell[ws.cell_keys[c]] = kEmpty;  // the table is empty again
+    }
     // Visits the occupied cells within reach of cell c; visit returns false to stop.
     auto for_each_near_cell = [&](std::uint32_t c, auto&& visit) {
         for (std::uint32_t k = ws.near_start[c]; k < ws.near_start[c + 1]; ++k)

@@ -37,7 +37,9 @@ struct DbscanWorkspace {
     std::vector<std::uint64_t> cell_keys;                        // occupied cells, ascending
     std::vector<std::uint32_t> cell_start;  // first slot of each occupied cell (+ end)
     std::vector<std::uint32_t> cell_of;     // per point, its occupied cell
-    std::vector<std::uint32_t> dense_cell;  // grid key -> occupied cell (table or hash)
+    std::vector<std::uint32_t> counts;      // counting sort
+    std::vector<std::uint32_t> dense_cell;  // grid key -> occupied cell; all empty between calls
+    std::vector<std::uint32_t> hash_cell;   // the same as a hash table, for big grids
     std::vector<std::uint32_t> near_start;  // per occupied cell, its occupied neighbours
     std::vector<std::uint32_t> near_cells;
     std::vector<std::uint8_t> core;         // per point

@@ -274,19 +274,23 @@ void lift_points(std::span<const core::PointXYZI> points,
                 ws.parallax_removed[point] = 1;
                 continue;
             }
-            std::uint8_t semantic = 0;
-            if (!camera.semantic.empty()) {
-                semantic = camera.semantic[static_cast<std::size_t>(pixel_index(p.v_px, height)) *
-                                               static_cast<std::size_t>(width) +
-                                           static_cast<std::size_t>(pixel_index(p.u_px, width))];
-            }
+            // The semantic pixel is read only where it decides something (a cache miss each).
+            auto semantic = [&]() -> std::uint8_t {
+                if (camera.semantic.empty()) return 0;
+                return camera.semantic[static_cast<std::size_t>(pixel_index(p.v_px, height)) *
+                                           static_cast<std::size_t>(width) +
+                                       static_cast<std::size_t>(pixel_index(p.u_px, width))];
+            };
             const std::int32_t t = cam.track[i];
             if (t == kNone) {
-                if (ws.stuff_class[point] == 0) ws.stuff_class[point] = semantic;
+                if (ws.stuff_class[point] == 0) ws.stuff_class[point] = semantic();
                 continue;
             }
             const core::MaskTrack& track = camera.tracks[static_cast<std::size_t>(t)];
-            const auto cls = static_cast<std::uint8_t>(thing_class(track.class_id, semantic));
+            const bool rider = track.class_id == core::ClassId::kBicyclist ||
+                               track.class_id == core::ClassId::kMotorcyclist;
+            const auto cls = static_cast<std::uint8_t>(
+                rider ? thing_class(track.class_id, semantic()) : track.class_id);
             const std::int32_t instance = cam.track_instance[static_cast<std::size_t>(t)];
             if (instance == kNone) {
                 // A thing mask without a global id: its class, but no instance.
