@@ -22,6 +22,8 @@ zopp_add_benchmark(eval_bench SOURCES eval_bench.cpp DEPS zopp::eval)
 zopp_add_benchmark(eval_run_bench SOURCES eval_run_bench.cpp DEPS zopp::pipeline
                    SMOKE_FILTER "BM_EvaluateRun/5/")
 zopp_add_benchmark(synth_bench SOURCES synth_bench.cpp DEPS zopp::synth)
+zopp_add_benchmark(convert_bench SOURCES convert_bench.cpp DEPS zopp::io)
+target_include_directories(convert_bench PRIVATE "${PROJECT_SOURCE_DIR}/tests")
 zopp_add_benchmark(lift_bench SOURCES lift_bench.cpp DEPS zopp::lift
                    SMOKE_FILTER "BM_Dbscan/2000")
 # zopp's DBSCAN against Open3D's, only where Debian's libopen3d-dev is installed (not a
