@@ -300,6 +300,13 @@ AssociationResult associate_tracks(const AssociationConfig& config,
         std::vector<const Observation*> last_obs;
         std::vector<float> embedding;
         core::ClassId class_id = core::ClassId::kUnlabeled;
+        // 3D: where the group is at its first and last frame, and its velocity there
+        // (world frame, per frame), from the medians of its LiDAR points.
+        bool has_start_3d = false;
+        bool has_end_3d = false;
+        Eigen::Vector3d start_world = Eigen::Vector3d::Zero();
+        Eigen::Vector3d end_world = Eigen::Vector3d::Zero();
+        Eigen::Vector3d end_velocity = Eigen::Vector3d::Zero();
     };
     std::vector<GroupSummary> summary(roots.size());
     for (std::size_t g = 0; g < roots.size(); ++g) {
@@ -331,6 +338,36 @@ AssociationResult associate_tracks(const AssociationConfig& config,
             }
         }
         s.embedding.assign(sum.begin(), sum.end());
+        if (config.method == Method::k3d) {
+            // Per frame, the mean of the members' point medians (members with enough points).
+            std::map<std::uint32_t, std::pair<Eigen::Vector3d, int>> positions;
+            const auto min_points = static_cast<std::size_t>(std::max(1, config.min_points));
+            for (const std::size_t m : groups.members[roots[g]]) {
+                for (const Observation& o : tracks[m].frames) {
+                    if (o.points.size() < min_points) continue;
+                    auto& [p, count] = positions.try_emplace(o.frame, Eigen::Vector3d::Zero(), 0).first->second;
+                    p += o.median_world;
+                    ++count;
+                }
+            }
+            if (!positions.empty()) {
+                s.has_start_3d = positions.begin()->first <= s.first + 2;
+                s.start_world = positions.begin()->second.first / positions.begin()->second.second;
+                const auto last = std::prev(positions.end());
+                s.has_end_3d = last->first + 2 >= s.last;
+                s.end_world = last->second.first / last->second.second;
+                // Velocity over up to 5 frames before the end (0 for a single position).
+                auto earlier = positions.lower_bound(last->first >= 5 ? last->first - 5 : 0);
+                if (earlier != last) {
+                    const Eigen::Vector3d p0 = earlier->second.first / earlier->second.second;
+                    s.end_velocity = (s.end_world - p0) / static_cast<double>(last->first - earlier->first);
+                    s.end_velocity.z() = 0.0;
+                }
+                if (s.has_end_3d) {
+                    s.end_world += s.end_velocity * static_cast<double>(s.last - last->first);
+                }
+            }
+        }
     }
     const std::size_t ng = roots.size();
     std::vector<double> link_weights(ng * ng, 0.0);
@@ -345,18 +382,26 @@ AssociationResult associate_tracks(const AssociationConfig& config,
             Cues cues;
             cues.appearance = appearance_similarity(a.embedding, b.embedding);
             const double scale = config.location_scale_rad + config.link_scale_per_frame_rad * gap;
-            const double dist_scale = config.distance_scale_m +
-                                      config.max_speed_mps * gap / std::max(1e-9, config.frame_rate_hz);
             for (const Observation* oa : a.last_obs) {
-                for (const Observation* ob : b.first_obs) {
+                for (const Observation* ob : b.first_obs)
                     cues.location = std::max(cues.location, location_similarity(*oa, *ob, scale));
-                    if (config.method == Method::k3d)
-                        cues.overlap = std::max(cues.overlap, overlap_cue(config, *oa, *ob, false, dist_scale));
-                }
             }
-            if (cues.location <= 0.0) continue;
+            if (config.method == Method::k3d && a.has_end_3d && b.has_start_3d) {
+                // Constant velocity from the end of a to the start of b; the tolerance grows with
+                // the gap (speed changes, the median moving over the object's visible part).
+                // Whichever of standing still and keeping the velocity explains b better.
+                const Eigen::Vector3d predicted = a.end_world + a.end_velocity * static_cast<double>(gap);
+                const double dt_s = gap / std::max(1e-9, config.frame_rate_hz);
+                const double distance = std::min((predicted - b.start_world).norm(),
+                                                 (a.end_world - b.start_world).norm());
+                const double tolerance = config.distance_scale_m + config.max_speed_mps * dt_s;
+                cues.overlap = std::max(0.0, 1.0 - distance / tolerance);
+            }
+            if (cues.location <= 0.0 && cues.overlap < 0.5) continue;
+            // The longer the gap, the surer the link must be.
             const double s = combine(config, cues);
-            if (s >= config.link_min_similarity) link_weights[ga * ng + gb] = s;
+            if (s >= config.link_min_similarity + config.link_penalty_per_frame * gap)
+                link_weights[ga * ng + gb] = s;
         }
     });
     for (const auto& [ga, gb] : core::max_weight_assignment(link_weights, ng, ng)) {

@@ -49,7 +49,7 @@ struct TrackObservations {
 enum class Method { kPaper, k3d };
 
 struct AssociationConfig {
-    Method method = Method::kPaper;
+    Method method = Method::k3d;  // measured better than "paper" (docs/vision.md)
     // Similarity = weighted mean of the cues (weights need not sum to 1).
     double appearance_weight = 0.5;
     double location_weight = 0.5;
@@ -71,9 +71,10 @@ struct AssociationConfig {
     /// max_gap_frames later (an id switch, an object passing between cameras) if their
     /// similarity reaches link_min_similarity; the location scale grows by
     /// link_scale_per_frame_rad per frame of gap (3d: the distance scale by max_speed_mps).
-    int max_gap_frames = 10;
+    int max_gap_frames = 30;
     double link_min_similarity = 0.6;
     double link_scale_per_frame_rad = 0.02;
+    double link_penalty_per_frame = 0.005;  ///< link_min_similarity grows by this per frame of gap
     double max_speed_mps = 15.0;
     double frame_rate_hz = 10.0;
 };

@@ -143,10 +143,11 @@ std::optional<NoiseProfile> builtin_profile(std::string_view name) {
     if (name == "samtrack") return NoiseProfile{};
     if (name == "ideal") {
         NoiseProfile p;
-        p.min_height_px = 0.0;
-        p.full_height_px = 1.0;
+        p.min_height = 0.0;
+        p.full_height = 1e-9;
         p.detect_max = 1.0;
-        p.min_area_px = 1;
+        p.min_area = 0.0;
+        p.memory_frames = 1 << 30;
         p.sam_gap_frames = 1;
         p.lose_small = 0.0;
         p.lose_base = 0.0;
@@ -161,10 +162,10 @@ std::optional<NoiseProfile> builtin_profile(std::string_view name) {
     }
     if (name == "harsh") {
         NoiseProfile p;
-        p.min_height_px = 10.0;
-        p.full_height_px = 70.0;
+        p.min_height = 0.03;
+        p.full_height = 0.25;
         p.detect_max = 0.9;
-        p.min_area_px = 30;
+        p.min_area = 3e-4;
         p.sam_gap_frames = 10;
         p.lose_small = 0.15;
         p.lose_base = 0.01;
@@ -233,10 +234,11 @@ CameraOracleResult emulate_camera(const OracleConfig& config,
 
     // 2. The tracker, frame by frame in time order: detection at keyframes, propagation, loss,
     // id switches. Sequential (it is a recursion over time) and cheap: objects, not pixels.
-    const double height_span = std::max(1e-9, noise.full_height_px - noise.min_height_px);
+    const double height_span = std::max(1e-12, noise.full_height - noise.min_height);
     auto found_fraction = [&](int h) {
-        return smoothstep((static_cast<double>(h) - noise.min_height_px) / height_span);
+        return smoothstep((static_cast<double>(h) / height - noise.min_height) / height_span);
     };
+    const double min_area_px = noise.min_area * width * height;
     struct ObjectState {
         std::uint16_t track = 0;
         std::size_t last_frame = 0;
@@ -273,10 +275,11 @@ CameraOracleResult emulate_camera(const OracleConfig& config,
                 continue;
             ObjectState& st = state[s.id];
             const double found = found_fraction(s.height());
-            const bool big_enough = s.area >= noise.min_area_px;
+            const bool big_enough = s.area >= min_area_px;
             if (st.track != 0) {
                 // DeAOT keeps an object through a short disappearance (its memory), not longer.
-                const bool continuous = f - st.last_frame <= 2;
+                const bool continuous =
+                    f - st.last_frame <= static_cast<std::size_t>(std::max(1, noise.memory_frames));
                 const double p_lose = noise.lose_base + noise.lose_small * (1.0 - found);
                 if (!continuous || !big_enough ||
                     uniform01(hash_key({seed, cam, f, s.id, kLose})) < p_lose) {

@@ -24,20 +24,25 @@ namespace zopp::vision {
 /// The parameters of one noise profile (docs/vision.md lists the three built-in ones).
 struct NoiseProfile {
     // Detection (Grounding-DINO at SAM-Track's keyframes): an object is found at a keyframe with
-    // probability detect_max * smoothstep((h - min_height_px) / (full_height_px - min_height_px)),
-    // h = its mask's height in pixels; never if its mask has fewer than min_area_px pixels.
-    double min_height_px = 6.0;
-    double full_height_px = 48.0;
+    // probability detect_max * smoothstep((h - min_height) / (full_height - min_height)), h = its
+    // mask's height as a fraction of the image height (so a profile means the same at any camera
+    // resolution: 0.025 is 32 px of a 1280 px Waymo image, 5 px of synth's 200 px); never if its
+    // mask covers less than min_area of the image (SAM-Track's min_area 200 px of 1920 x 1280).
+    double min_height = 0.01;
+    double full_height = 0.10;
     double detect_max = 0.97;
-    int min_area_px = 12;
+    double min_area = 8e-5;
     /// SAM-Track runs the detector every sam_gap frames (model_args.py: sam_gap 10); in between,
     /// DeAOT only propagates the objects it already has, so new objects wait for a keyframe.
     int sam_gap_frames = 5;
     /// Per frame, a tracked object is lost with probability lose_small * (1 - s(h)) (s: the
     /// detection smoothstep above), plus lose_base. A lost object comes back (if at all) at a later
     /// keyframe with a new id: SAM-Track has no re-identification.
-    double lose_small = 0.08;
+    double lose_small = 0.05;
     double lose_base = 0.002;
+    /// DeAOT's memory: an object hidden (occluded, out of view) for more than this many frames
+    /// is not picked up again by its old id.
+    int memory_frames = 2;
     /// Per tracked frame, probability that DeAOT's id jumps to a new id (an id switch).
     double id_switch = 0.006;
     // Boundary errors: per pixel on a label boundary, probability it takes the neighbour's label;

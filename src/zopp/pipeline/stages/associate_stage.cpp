@@ -219,6 +219,7 @@ Json association_config_to_json(const associate::AssociationConfig& c) {
             {"max_gap_frames", c.max_gap_frames},
             {"link_min_similarity", c.link_min_similarity},
             {"link_scale_per_frame_rad", c.link_scale_per_frame_rad},
+            {"link_penalty_per_frame", c.link_penalty_per_frame},
             {"max_speed_mps", c.max_speed_mps}};
 }
 
@@ -244,6 +245,7 @@ associate::AssociationConfig association_config_from_json(const Json& j) {
     c.max_gap_frames = j.at("max_gap_frames").get<int>();
     c.link_min_similarity = j.at("link_min_similarity").get<double>();
     c.link_scale_per_frame_rad = j.at("link_scale_per_frame_rad").get<double>();
+    c.link_penalty_per_frame = j.at("link_penalty_per_frame").get<double>();
     c.max_speed_mps = j.at("max_speed_mps").get<double>();
     return c;
 }

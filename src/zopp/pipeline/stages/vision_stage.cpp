@@ -322,8 +322,9 @@ std::vector<vision::Prompt> prompts_from_config(const Json& config) {
 }
 
 Json noise_profile_to_json(const vision::NoiseProfile& p) {
-    return {{"min_height_px", p.min_height_px},   {"full_height_px", p.full_height_px},
-            {"detect_max", p.detect_max},         {"min_area_px", p.min_area_px},
+    return {{"min_height", p.min_height},         {"full_height", p.full_height},
+            {"detect_max", p.detect_max},         {"min_area", p.min_area},
+            {"memory_frames", p.memory_frames},
             {"sam_gap_frames", p.sam_gap_frames}, {"lose_small", p.lose_small},
             {"lose_base", p.lose_base},           {"id_switch", p.id_switch},
             {"boundary_flip", p.boundary_flip},   {"dilate", p.dilate},
@@ -334,10 +335,11 @@ Json noise_profile_to_json(const vision::NoiseProfile& p) {
 
 vision::NoiseProfile noise_profile_from_json(const Json& j) {
     vision::NoiseProfile p;
-    p.min_height_px = j.at("min_height_px").get<double>();
-    p.full_height_px = j.at("full_height_px").get<double>();
+    p.min_height = j.at("min_height").get<double>();
+    p.full_height = j.at("full_height").get<double>();
     p.detect_max = j.at("detect_max").get<double>();
-    p.min_area_px = j.at("min_area_px").get<int>();
+    p.min_area = j.at("min_area").get<double>();
+    p.memory_frames = j.at("memory_frames").get<int>();
     p.sam_gap_frames = j.at("sam_gap_frames").get<int>();
     p.lose_small = j.at("lose_small").get<double>();
     p.lose_base = j.at("lose_base").get<double>();
