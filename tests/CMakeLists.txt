@@ -58,3 +58,9 @@ zopp_add_test(convert_tests
           io/convert/av2_convert_test.cpp io/convert/kitti_convert_test.cpp
   DEPS zopp::io ZLIB::ZLIB)
 add_dependencies(convert_tests zopp)
+
+zopp_add_test(vision_tests
+  SOURCES vision/oracle_test.cpp vision/association_test.cpp vision/mask_io_test.cpp
+  DEPS zopp::vision zopp::associate zopp::io)
+zopp_add_test(vision_cli_tests SOURCES apps/vision_cli_test.cpp DEPS zopp::io)
+add_dependencies(vision_cli_tests zopp)
