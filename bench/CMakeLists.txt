@@ -22,3 +22,5 @@ zopp_add_benchmark(eval_bench SOURCES eval_bench.cpp DEPS zopp::eval)
 zopp_add_benchmark(eval_run_bench SOURCES eval_run_bench.cpp DEPS zopp::pipeline
                    SMOKE_FILTER "BM_EvaluateRun/5/")
 zopp_add_benchmark(synth_bench SOURCES synth_bench.cpp DEPS zopp::synth)
+zopp_add_benchmark(vision_bench SOURCES vision_bench.cpp DEPS zopp::vision zopp::associate
+                   SMOKE_FILTER "BM_Associate/20/|BM_OracleCamera/5")
