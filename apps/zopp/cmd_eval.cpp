@@ -77,7 +77,7 @@ CommandRunner add_eval_command(CLI::App& app) {
         ->add_option("--pred", args->pred,
                      "the run folder to score (SEQUENCE/gt scores the truth itself)")
         ->required();
-    command->add_option("--tasks", args->tasks, "comma-separated subset of det,track,seg,occ");
+    command->add_option("--tasks", args->tasks, "comma-separated subset of det,track,seg,occ,assoc");
     command->add_option("--json", args->json, "write every number here (zopp-metrics/1)");
     command->add_flag(
         "--waymo-strict", args->waymo_strict,

@@ -395,9 +395,12 @@ AssociationResult associate_tracks(const AssociationConfig& config,
                 const double distance = std::min((predicted - b.start_world).norm(),
                                                  (a.end_world - b.start_world).norm());
                 const double tolerance = config.distance_scale_m + config.max_speed_mps * dt_s;
-                cues.overlap = std::max(0.0, 1.0 - distance / tolerance);
+                // Across time the 3D position is the better location: the panoramic extent of a
+                // near object sweeps fast as it passes the car.
+                cues.location = std::max(0.0, 1.0 - distance / tolerance);
+                cues.overlap = -1.0;
             }
-            if (cues.location <= 0.0 && cues.overlap < 0.5) continue;
+            if (cues.location <= 0.0) continue;
             // The longer the gap, the surer the link must be.
             const double s = combine(config, cues);
             if (s >= config.link_min_similarity + config.link_penalty_per_frame * gap)
