@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // The 2D stage's algorithms: multi-view association (the target: 200 frames x 5 cameras
 // x 50 objects under 1 s) and the oracle's SAM-Track emulation of one camera.
-#include <benchmark/benchmark.h>
-
 #include <cmath>
+
+#include <benchmark/benchmark.h>
 
 #include "zopp/associate/association.hpp"
 #include "zopp/vision/oracle.hpp"
@@ -17,11 +17,14 @@ using zopp::associate::TrackObservations;
 // objects objects around the car, each seen by the cameras whose sector holds it (5 cameras of
 // 72 degrees with 5 degrees of overlap), one track per (object, camera) with an id switch
 // halfway for every 4th object, 20 LiDAR points per observation.
-std::vector<TrackObservations> make_tracks(std::size_t frames, std::size_t cameras, std::size_t objects) {
+std::vector<TrackObservations> make_tracks(std::size_t frames,
+                                           std::size_t cameras,
+                                           std::size_t objects) {
     std::vector<TrackObservations> tracks;
     const double sector = 2.0 * M_PI / static_cast<double>(cameras);
     for (std::size_t o = 0; o < objects; ++o) {
-        const double az0 = -M_PI + sector * static_cast<double>(o) * static_cast<double>(cameras) / static_cast<double>(objects);
+        const double az0 = -M_PI + sector * static_cast<double>(o) * static_cast<double>(cameras) /
+                                       static_cast<double>(objects);
         std::vector<float> e(32);
         for (std::size_t i = 0; i < e.size(); ++i)
             e[i] = static_cast<float>(zopp::vision::gaussian(zopp::vision::hash_key({o, i})));
@@ -44,7 +47,8 @@ std::vector<TrackObservations> make_tracks(std::size_t frames, std::size_t camer
                     ob.azimuth_right_rad = az - 0.02;
                     for (std::uint32_t p = 0; p < 20; ++p)
                         ob.points.push_back(static_cast<std::uint32_t>(o * 100 + p));
-                    ob.median_world = Eigen::Vector3d(10.0 * std::cos(az), 10.0 * std::sin(az), 1.0);
+                    ob.median_world =
+                        Eigen::Vector3d(10.0 * std::cos(az), 10.0 * std::sin(az), 1.0);
                     t.frames.push_back(std::move(ob));
                 }
                 if (!t.frames.empty()) tracks.push_back(std::move(t));
@@ -82,7 +86,8 @@ void BM_OracleCamera(benchmark::State& state) {
         for (std::size_t o = 1; o <= 20; ++o)
             for (int y = 80; y < 80 + static_cast<int>(o) * 3; ++y)
                 for (int x = static_cast<int>(o) * 15; x < static_cast<int>(o) * 15 + 12; ++x)
-                    instance[f].pixels[static_cast<std::size_t>(y * 320 + x)] = static_cast<std::uint16_t>(o);
+                    instance[f].pixels[static_cast<std::size_t>(y * 320 + x)] =
+                        static_cast<std::uint16_t>(o);
     }
     std::vector<std::pair<std::uint32_t, zopp::core::ClassId>> classes;
     for (std::uint32_t o = 1; o <= 20; ++o)

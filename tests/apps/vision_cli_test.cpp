@@ -1,10 +1,9 @@
 // SPDX-License-Identifier: MIT
 // The vision and associate stages end to end through the zopp binary: oracle run on a synth
 // sequence, SAM-Track import of a fixture made here, the assoc eval task, and bad input.
-#include <gtest/gtest.h>
-
 #include <map>
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "support/run_zopp.hpp"
@@ -62,7 +61,8 @@ class VisionCli : public ::testing::Test {
                     zopp::io::read_camera_masks(gt, info, c, f, &table).instance;
                 for (auto& p : ids.pixels)
                     if (p != 0) p = renumber.at(p);
-                zopp::io::write_samtrack_mask(zopp::io::samtrack_frame_path(out, info.cameras[c].name, f), ids);
+                zopp::io::write_samtrack_mask(
+                    zopp::io::samtrack_frame_path(out, info.cameras[c].name, f), ids);
             }
             zopp::io::write_text_atomic(zopp::io::samtrack_objects_path(out, info.cameras[c].name),
                                         objects.dump());
@@ -83,7 +83,8 @@ zopp::test::TempDir* VisionCli::dir_ = nullptr;
 
 TEST_F(VisionCli, RunUntilAssociateWritesMasksAndGlobalIds) {
     const fs::path run = *dir_ / "run";
-    const auto r = run_zopp(*dir_, "run " + seq().string() + " --out " + run.string() + " --until associate");
+    const auto r =
+        run_zopp(*dir_, "run " + seq().string() + " --out " + run.string() + " --until associate");
     ASSERT_EQ(r.status, 0) << r.err;
     const zopp::io::SequenceReader sequence(seq());
     const auto& info = sequence.info();
@@ -110,7 +111,8 @@ TEST_F(VisionCli, RunUntilAssociateWritesMasksAndGlobalIds) {
     EXPECT_FALSE(record["stages"].contains("lift"));
     // The assoc task scores it; the truth against itself scores 1.
     const Json m = eval_assoc(run)["assoc"];
-    for (const char* key : {"object_purity", "id_purity", "mask_iou", "small_recall", "class_confusion"}) {
+    for (const char* key :
+         {"object_purity", "id_purity", "mask_iou", "small_recall", "class_confusion"}) {
         ASSERT_TRUE(m.contains(key)) << key;
         EXPECT_GE(m[key].get<double>(), 0.0);
         EXPECT_LE(m[key].get<double>(), 1.0);
@@ -129,7 +131,8 @@ TEST_F(VisionCli, SamTrackFixtureImports) {
     const fs::path run = *dir_ / "run_import";
     const auto r = run_zopp(*dir_, "run " + seq().string() + " --out " + run.string() +
                                        " --until associate --set vision.backend=import --set "
-                                       "vision.import_path=" + fixture.string());
+                                       "vision.import_path=" +
+                                       fixture.string());
     ASSERT_EQ(r.status, 0) << r.err;
     const zopp::io::SequenceReader sequence(seq());
     const auto& info = sequence.info();
@@ -154,7 +157,8 @@ TEST_F(VisionCli, BadSamTrackInputIsOneClearError) {
     auto run_import = [&](const fs::path& fixture) {
         return run_zopp(*dir_, "run " + seq().string() + " --out " + (fixture.string() + "_run") +
                                    " --until vision --set vision.backend=import --set "
-                                   "vision.import_path=" + fixture.string());
+                                   "vision.import_path=" +
+                                   fixture.string());
     };
     {  // a mask of the wrong size
         const fs::path fixture = *dir_ / "bad_size";
@@ -163,14 +167,14 @@ TEST_F(VisionCli, BadSamTrackInputIsOneClearError) {
                                       {10, 10, std::vector<std::uint16_t>(100, 0)});
         const auto r = run_import(fixture);
         EXPECT_EQ(r.status, 1);
-        EXPECT_NE(r.err.find("00003.png: 10x10 pixels, but camera " + front), std::string::npos) << r.err;
+        EXPECT_NE(r.err.find("00003.png: 10x10 pixels, but camera " + front), std::string::npos)
+            << r.err;
     }
     {  // an id objects.json does not list
         const fs::path fixture = *dir_ / "bad_id";
         write_samtrack_fixture(fixture);
-        zopp::io::write_samtrack_mask(
-            zopp::io::samtrack_frame_path(fixture, front, 2),
-            {160, 100, std::vector<std::uint16_t>(16000, 250)});
+        zopp::io::write_samtrack_mask(zopp::io::samtrack_frame_path(fixture, front, 2),
+                                      {160, 100, std::vector<std::uint16_t>(16000, 250)});
         const auto r = run_import(fixture);
         EXPECT_EQ(r.status, 1);
         EXPECT_NE(r.err.find("pixel id 250 is not in"), std::string::npos) << r.err;
@@ -188,12 +192,34 @@ TEST_F(VisionCli, BadSamTrackInputIsOneClearError) {
 TEST_F(VisionCli, WithoutMasksOrBackendTheErrorSaysHowToSupply2DResults) {
     const fs::path bare = *dir_ / "bare";
     zopp::test::write_test_sequence(bare);
-    const auto r = run_zopp(*dir_, "run " + bare.string() + " --out " + (*dir_ / "bare_run").string() +
-                                       " --until associate");
+    const auto r = run_zopp(*dir_, "run " + bare.string() + " --out " +
+                                       (*dir_ / "bare_run").string() + " --until associate");
     EXPECT_EQ(r.status, 1);
     EXPECT_NE(r.err.find("no 2D results"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("vision.backend=import"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(*dir_ / "bare_run" / "masks" / "tracks.json"));
+}
+
+TEST_F(VisionCli, SameOutputWithOneOrTwoThreads) {
+    for (const char* threads : {"1", "2"}) {
+        const auto r = run_zopp(*dir_, "run " + seq().string() + " --out " +
+                                           (*dir_ / (std::string("threads") + threads)).string() +
+                                           " --until associate --threads " + threads);
+        ASSERT_EQ(r.status, 0) << r.err;
+    }
+    const zopp::io::SequenceReader sequence(seq());
+    const fs::path one = *dir_ / "threads1" / "masks";
+    const fs::path two = *dir_ / "threads2" / "masks";
+    EXPECT_EQ(zopp::io::read_file_text(one / "tracks.json"),
+              zopp::io::read_file_text(two / "tracks.json"));
+    for (const auto& camera : sequence.info().cameras) {
+        for (std::size_t f = 0; f < sequence.info().frame_count; ++f) {
+            EXPECT_EQ(zopp::io::read_file_bytes(zopp::io::instance_mask_path(one, camera.name, f)),
+                      zopp::io::read_file_bytes(zopp::io::instance_mask_path(two, camera.name, f)));
+            EXPECT_EQ(zopp::io::read_file_bytes(zopp::io::semantic_mask_path(one, camera.name, f)),
+                      zopp::io::read_file_bytes(zopp::io::semantic_mask_path(two, camera.name, f)));
+        }
+    }
 }
 
 }  // namespace

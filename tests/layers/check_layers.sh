@@ -23,5 +23,10 @@ check io '#include "zopp/(pipeline)/' "io must not depend on the pipeline"
 check synth '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|opencv2|yaml-cpp)' \
   "synth must stay pure: the pipeline's synth_writer does its I/O"
 check synth '#include "zopp/(io|pipeline)/' "synth depends on core only"
+for stage in vision associate; do
+  check $stage '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|opencv2|yaml-cpp)' \
+    "$stage must stay pure: its pipeline stage does the I/O"
+  check $stage '#include "zopp/(io|pipeline|eval|synth|render)/' "$stage depends on core only"
+done
 if [[ $status -eq 0 ]]; then echo "layers ok"; fi
 exit $status

@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: MIT
 // Multi-view association on hand-made tracks with known answers.
-#include <gtest/gtest.h>
+#include "zopp/associate/association.hpp"
 
 #include <cmath>
 
+#include <gtest/gtest.h>
 #include <tbb/global_control.h>
-
-#include "zopp/associate/association.hpp"
 
 namespace {
 
@@ -24,8 +23,14 @@ std::vector<float> unit(int axis, float mix = 0.0F) {
 }
 
 // A track seen in frames [first, last] at a fixed azimuth extent (degrees).
-TrackObservations track(std::size_t camera, std::uint16_t id, ClassId c, std::vector<float> e,
-                        std::uint32_t first, std::uint32_t last, double left_deg, double right_deg) {
+TrackObservations track(std::size_t camera,
+                        std::uint16_t id,
+                        ClassId c,
+                        std::vector<float> e,
+                        std::uint32_t first,
+                        std::uint32_t last,
+                        double left_deg,
+                        double right_deg) {
     TrackObservations t;
     t.camera = camera;
     t.id = id;
@@ -95,7 +100,7 @@ TEST(Association, AppearanceSeparatesObjectsAtTheSamePlace) {
 TEST(Association, AnIdSwitchIsLinkedAcrossTimeButNotAcrossTheStreet) {
     std::vector<TrackObservations> tracks{
         track(0, 1, ClassId::kTruck, unit(2), 0, 9, 10, 5),
-        track(0, 2, ClassId::kBus, unit(2), 11, 20, 11, 6),   // the same truck, relabelled
+        track(0, 2, ClassId::kBus, unit(2), 11, 20, 11, 6),       // the same truck, relabelled
         track(0, 3, ClassId::kTruck, unit(2), 12, 20, -60, -65),  // another, far away
     };
     AssociationConfig config;
@@ -145,7 +150,8 @@ TEST(Association, SameResultWithOneOrTwoThreads) {
     for (std::uint16_t k = 0; k < 40; ++k) {
         const double az = -150.0 + 7.3 * k;
         tracks.push_back(track(k % 5, static_cast<std::uint16_t>(k + 1), ClassId::kCar,
-                               unit(k % 7, 0.1F * static_cast<float>(k % 3)), k % 9, 20 + k % 11, az + 3, az));
+                               unit(k % 7, 0.1F * static_cast<float>(k % 3)), k % 9, 20 + k % 11,
+                               az + 3, az));
     }
     std::vector<std::uint32_t> one;
     std::vector<std::uint32_t> two;

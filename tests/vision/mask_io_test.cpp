@@ -50,8 +50,10 @@ TEST(MaskTracksIo, RoundTripWithEmbeddingsAndGlobalIds) {
     }
     // Masks: written, read back, checked against the table.
     const auto& camera = info.cameras[0];
-    zopp::core::Image16 ids{camera.model.width_px(), camera.model.height_px(),
-                            std::vector<std::uint16_t>(static_cast<std::size_t>(camera.model.width_px() * camera.model.height_px()), 0)};
+    zopp::core::Image16 ids{
+        camera.model.width_px(), camera.model.height_px(),
+        std::vector<std::uint16_t>(
+            static_cast<std::size_t>(camera.model.width_px() * camera.model.height_px()), 0)};
     ids.pixels[5] = 3;
     ids.pixels[6] = 9;
     zopp::io::write_png16(zopp::io::instance_mask_path(dir / "masks", camera.name, 0), ids);
@@ -60,13 +62,15 @@ TEST(MaskTracksIo, RoundTripWithEmbeddingsAndGlobalIds) {
     // An id the table lacks is an error naming the PNG.
     ids.pixels[7] = 5;
     zopp::io::write_png16(zopp::io::instance_mask_path(dir / "masks", camera.name, 0), ids);
-    const std::string e1 = error_of([&] { (void)zopp::io::read_camera_masks(dir / "masks", info, 0, 0, &back); });
+    const std::string e1 =
+        error_of([&] { (void)zopp::io::read_camera_masks(dir / "masks", info, 0, 0, &back); });
     EXPECT_NE(e1.find("pixel id 5 has no entry"), std::string::npos) << e1;
     EXPECT_NE(e1.find("000000.png"), std::string::npos) << e1;
     // A mask of the wrong size.
     zopp::core::Image16 small{4, 4, std::vector<std::uint16_t>(16, 0)};
     zopp::io::write_png16(zopp::io::instance_mask_path(dir / "masks", camera.name, 0), small);
-    const std::string e2 = error_of([&] { (void)zopp::io::read_camera_masks(dir / "masks", info, 0, 0, &back); });
+    const std::string e2 =
+        error_of([&] { (void)zopp::io::read_camera_masks(dir / "masks", info, 0, 0, &back); });
     EXPECT_NE(e2.find("4x4 pixels"), std::string::npos) << e2;
 }
 
@@ -75,13 +79,15 @@ TEST(MaskTracksIo, UnknownCameraIsAnError) {
     const zopp::core::SequenceInfo info = zopp::test::test_sequence_info();
     zopp::io::write_text_atomic(dir / "tracks.json",
                                 R"({"format": "zopp-mask-tracks/1", "cameras": {"REAR": []}})");
-    const std::string e = error_of([&] { (void)zopp::io::read_mask_tracks(dir / "tracks.json", info); });
+    const std::string e =
+        error_of([&] { (void)zopp::io::read_mask_tracks(dir / "tracks.json", info); });
     EXPECT_NE(e.find("no camera \"REAR\""), std::string::npos) << e;
 }
 
 TEST(SamTrackIo, PaletteMaskRoundTripsAsIndices) {
     zopp::test::TempDir dir;
-    zopp::core::Image16 ids{7, 3, {0, 1, 2, 255, 4, 5, 6, 0, 0, 0, 9, 9, 9, 9, 17, 17, 0, 0, 1, 1, 1}};
+    zopp::core::Image16 ids{
+        7, 3, {0, 1, 2, 255, 4, 5, 6, 0, 0, 0, 9, 9, 9, 9, 17, 17, 0, 0, 1, 1, 1}};
     const fs::path path = zopp::io::samtrack_frame_path(dir.path(), "FRONT", 12);
     EXPECT_EQ(path.filename(), "00012.png");
     zopp::io::write_samtrack_mask(path, ids);
@@ -92,8 +98,9 @@ TEST(SamTrackIo, PaletteMaskRoundTripsAsIndices) {
     zopp::core::Image16 too_big{1, 1, {256}};
     EXPECT_THROW(zopp::io::write_samtrack_mask(dir / "x.png", too_big), zopp::io::InputError);
     zopp::io::write_text_atomic(dir / "bad.png", "not a png");
-    EXPECT_NE(error_of([&] { (void)zopp::io::read_samtrack_mask(dir / "bad.png"); }).find("not a PNG"),
-              std::string::npos);
+    EXPECT_NE(
+        error_of([&] { (void)zopp::io::read_samtrack_mask(dir / "bad.png"); }).find("not a PNG"),
+        std::string::npos);
 }
 
 TEST(SamTrackIo, ObjectsJsonMapsIdsToPrompts) {
@@ -109,10 +116,12 @@ TEST(SamTrackIo, ObjectsJsonMapsIdsToPrompts) {
     EXPECT_DOUBLE_EQ(objects[1].score, 0.5);
     EXPECT_EQ(objects[1].embedding, (std::vector<float>{1.0F, 0.0F}));
     zopp::io::write_text_atomic(dir / "bad.json", R"({"300": "car"})");
-    EXPECT_NE(error_of([&] { (void)zopp::io::read_samtrack_objects(dir / "bad.json"); }).find("1..255"),
-              std::string::npos);
-    EXPECT_NE(error_of([&] { (void)zopp::io::read_samtrack_objects(dir / "none.json"); }).find("prompt"),
-              std::string::npos);
+    EXPECT_NE(
+        error_of([&] { (void)zopp::io::read_samtrack_objects(dir / "bad.json"); }).find("1..255"),
+        std::string::npos);
+    EXPECT_NE(
+        error_of([&] { (void)zopp::io::read_samtrack_objects(dir / "none.json"); }).find("prompt"),
+        std::string::npos);
 }
 
 }  // namespace

@@ -1,14 +1,13 @@
 // SPDX-License-Identifier: MIT
 // The oracle backend: ideal reproduces the truth exactly; samtrack is noisy in the documented
 // ways; results do not depend on the thread count.
-#include <gtest/gtest.h>
+#include "zopp/vision/oracle.hpp"
 
 #include <map>
 #include <set>
 
+#include <gtest/gtest.h>
 #include <tbb/global_control.h>
-
-#include "zopp/vision/oracle.hpp"
 
 namespace {
 
@@ -29,12 +28,14 @@ Truth make_truth(std::size_t frames) {
     Truth t;
     for (std::size_t f = 0; f < frames; ++f) {
         Image16 ids{100, 60, std::vector<std::uint16_t>(6000, 0)};
-        Image8 sem{100, 60, 1, std::vector<std::uint8_t>(6000, static_cast<std::uint8_t>(ClassId::kRoad))};
+        Image8 sem{100, 60, 1,
+                   std::vector<std::uint8_t>(6000, static_cast<std::uint8_t>(ClassId::kRoad))};
         auto fill = [&](int x0, int y0, int w, int h, std::uint16_t id, ClassId c) {
             for (int y = y0; y < y0 + h; ++y)
                 for (int x = x0; x < x0 + w; ++x) {
                     ids.pixels[static_cast<std::size_t>(y * 100 + x)] = id;
-                    sem.pixels[static_cast<std::size_t>(y * 100 + x)] = static_cast<std::uint8_t>(c);
+                    sem.pixels[static_cast<std::size_t>(y * 100 + x)] =
+                        static_cast<std::uint8_t>(c);
                 }
         };
         fill(55, 10, 40, 40, 9, ClassId::kTruck);
@@ -46,7 +47,9 @@ Truth make_truth(std::size_t frames) {
     return t;
 }
 
-zopp::vision::CameraOracleResult emulate(const Truth& t, const std::string& profile, std::uint64_t seed = 1) {
+zopp::vision::CameraOracleResult emulate(const Truth& t,
+                                         const std::string& profile,
+                                         std::uint64_t seed = 1) {
     zopp::vision::OracleConfig config;
     config.noise = *zopp::vision::builtin_profile(profile);
     config.seed = seed;
@@ -73,7 +76,9 @@ TEST(Oracle, IdealReproducesTheTruthWithOneTrackPerObject) {
     for (const auto& track : r.tracks) {
         EXPECT_EQ(track.global_id, 0u);
         EXPECT_EQ(track.embedding.size(), 32u);
-        const ClassId truth = gt_of[track.id] == 7 ? ClassId::kCar : gt_of[track.id] == 9 ? ClassId::kTruck : ClassId::kPedestrian;
+        const ClassId truth = gt_of[track.id] == 7   ? ClassId::kCar
+                              : gt_of[track.id] == 9 ? ClassId::kTruck
+                                                     : ClassId::kPedestrian;
         EXPECT_EQ(track.class_id, truth);
     }
     EXPECT_EQ(r.id_switches, 0u);
@@ -90,7 +95,8 @@ TEST(Oracle, SamtrackMissesSmallObjectsAndBlursBoundaries) {
             const std::uint16_t k = r.instance[f].pixels[52 * 100 + 40];
             if (k != 0) ++small_found;
             for (std::size_t p = 0; p < 6000; ++p)
-                if ((t.instance[f].pixels[p] == 0) != (r.instance[f].pixels[p] == 0)) ++boundary_errors;
+                if ((t.instance[f].pixels[p] == 0) != (r.instance[f].pixels[p] == 0))
+                    ++boundary_errors;
         }
     }
     EXPECT_LT(small_found, 200u * 7 / 10);  // found in under 70% of its frames
@@ -145,7 +151,8 @@ TEST(Oracle, ConfusesOnlySimilarClasses) {
             truck_labels.insert(track.class_id);
         }
     }
-    EXPECT_EQ(truck_labels, (std::set<ClassId>{ClassId::kTruck, ClassId::kBus, ClassId::kOtherVehicle}));
+    EXPECT_EQ(truck_labels,
+              (std::set<ClassId>{ClassId::kTruck, ClassId::kBus, ClassId::kOtherVehicle}));
 }
 
 }  // namespace

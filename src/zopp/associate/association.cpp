@@ -63,7 +63,8 @@ struct Cues {
 };
 
 double combine(const AssociationConfig& config, const Cues& cues) {
-    double sum = config.appearance_weight * cues.appearance + config.location_weight * cues.location;
+    double sum =
+        config.appearance_weight * cues.appearance + config.location_weight * cues.location;
     double weight = config.appearance_weight + config.location_weight;
     if (config.method == Method::k3d && cues.overlap >= 0.0) {
         sum += config.overlap_weight * cues.overlap;
@@ -225,7 +226,8 @@ AssociationResult associate_tracks(const AssociationConfig& config,
                         if (s >= config.min_similarity) weights[r * cols.size() + c] = s;
                     }
                 }
-                for (const auto& [r, c] : core::max_weight_assignment(weights, rows.size(), cols.size())) {
+                for (const auto& [r, c] :
+                     core::max_weight_assignment(weights, rows.size(), cols.size())) {
                     for (std::size_t v = first_vote; v < votes.size(); ++v) {
                         if (votes[v].a == rows[r].first && votes[v].b == cols[c].first)
                             votes[v].matched = true;
@@ -327,7 +329,8 @@ AssociationResult associate_tracks(const AssociationConfig& config,
                 if (sum.empty()) sum.assign(t.embedding.size(), 0.0);
                 if (sum.size() == t.embedding.size()) {
                     for (std::size_t i = 0; i < sum.size(); ++i)
-                        sum[i] += static_cast<double>(t.embedding[i]) * static_cast<double>(t.frames.size());
+                        sum[i] += static_cast<double>(t.embedding[i]) *
+                                  static_cast<double>(t.frames.size());
                 }
             }
         }
@@ -345,7 +348,8 @@ AssociationResult associate_tracks(const AssociationConfig& config,
             for (const std::size_t m : groups.members[roots[g]]) {
                 for (const Observation& o : tracks[m].frames) {
                     if (o.points.size() < min_points) continue;
-                    auto& [p, count] = positions.try_emplace(o.frame, Eigen::Vector3d::Zero(), 0).first->second;
+                    auto& [p, count] =
+                        positions.try_emplace(o.frame, Eigen::Vector3d::Zero(), 0).first->second;
                     p += o.median_world;
                     ++count;
                 }
@@ -360,7 +364,8 @@ AssociationResult associate_tracks(const AssociationConfig& config,
                 auto earlier = positions.lower_bound(last->first >= 5 ? last->first - 5 : 0);
                 if (earlier != last) {
                     const Eigen::Vector3d p0 = earlier->second.first / earlier->second.second;
-                    s.end_velocity = (s.end_world - p0) / static_cast<double>(last->first - earlier->first);
+                    s.end_velocity =
+                        (s.end_world - p0) / static_cast<double>(last->first - earlier->first);
                     s.end_velocity.z() = 0.0;
                 }
                 if (s.has_end_3d) {
@@ -390,7 +395,8 @@ AssociationResult associate_tracks(const AssociationConfig& config,
                 // Constant velocity from the end of a to the start of b; the tolerance grows with
                 // the gap (speed changes, the median moving over the object's visible part).
                 // Whichever of standing still and keeping the velocity explains b better.
-                const Eigen::Vector3d predicted = a.end_world + a.end_velocity * static_cast<double>(gap);
+                const Eigen::Vector3d predicted =
+                    a.end_world + a.end_velocity * static_cast<double>(gap);
                 const double dt_s = gap / std::max(1e-9, config.frame_rate_hz);
                 const double distance = std::min((predicted - b.start_world).norm(),
                                                  (a.end_world - b.start_world).norm());
@@ -419,7 +425,8 @@ AssociationResult associate_tracks(const AssociationConfig& config,
     std::vector<std::tuple<std::uint32_t, std::size_t, std::uint16_t, std::size_t>> firsts;
     for (std::size_t i = 0; i < n; ++i) {
         if (groups.find(i) != i) continue;
-        std::tuple<std::uint32_t, std::size_t, std::uint16_t, std::size_t> best{UINT32_MAX, 0, 0, i};
+        std::tuple<std::uint32_t, std::size_t, std::uint16_t, std::size_t> best{UINT32_MAX, 0, 0,
+                                                                                i};
         for (const std::size_t m : groups.members[i]) {
             const TrackObservations& t = tracks[m];
             const std::uint32_t f = t.frames.empty() ? UINT32_MAX : t.frames.front().frame;

@@ -42,7 +42,7 @@ struct TrackObservations {
     std::size_t camera = 0;
     std::uint16_t id = 0;
     core::ClassId class_id = core::ClassId::kUnlabeled;
-    std::vector<float> embedding;  ///< may be empty (appearance then counts as neutral, 0.5)
+    std::vector<float> embedding;     ///< may be empty (appearance then counts as neutral, 0.5)
     std::vector<Observation> frames;  ///< sorted by frame, at most one per frame
 };
 

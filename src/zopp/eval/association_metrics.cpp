@@ -72,10 +72,11 @@ AssociationMetrics association_metrics(
     std::span<const std::pair<std::uint32_t, core::ClassId>> object_classes) {
     AssociationMetrics m;
     auto class_of = [&](std::uint32_t o) {
-        const auto it = std::lower_bound(
-            object_classes.begin(), object_classes.end(), o,
-            [](const std::pair<std::uint32_t, core::ClassId>& a, std::uint32_t v) { return a.first < v; });
-        return it != object_classes.end() && it->first == o ? it->second : core::ClassId::kUnlabeled;
+        const auto it = std::lower_bound(object_classes.begin(), object_classes.end(), o,
+                                         [](const std::pair<std::uint32_t, core::ClassId>& a,
+                                            std::uint32_t v) { return a.first < v; });
+        return it != object_classes.end() && it->first == o ? it->second
+                                                            : core::ClassId::kUnlabeled;
     };
     // Each track's object: the most shared pixels over all frames (ties: the lower object id).
     std::map<std::pair<std::size_t, std::uint16_t>, std::map<std::uint32_t, std::uint64_t>> shared;
@@ -152,9 +153,12 @@ AssociationMetrics association_metrics(
         ++m.global_ids;
         if (objects.size() == 1) ++pure_ids;
     }
-    m.object_purity = m.objects ? static_cast<double>(pure_objects) / static_cast<double>(m.objects) : 0.0;
-    m.id_purity = m.global_ids ? static_cast<double>(pure_ids) / static_cast<double>(m.global_ids) : 0.0;
-    m.class_accuracy = m.tracks ? static_cast<double>(correct_class) / static_cast<double>(m.tracks) : 0.0;
+    m.object_purity =
+        m.objects ? static_cast<double>(pure_objects) / static_cast<double>(m.objects) : 0.0;
+    m.id_purity =
+        m.global_ids ? static_cast<double>(pure_ids) / static_cast<double>(m.global_ids) : 0.0;
+    m.class_accuracy =
+        m.tracks ? static_cast<double>(correct_class) / static_cast<double>(m.tracks) : 0.0;
     m.class_confusion = m.confusable_tracks ? static_cast<double>(confused) /
                                                   static_cast<double>(m.confusable_tracks)
                                             : 0.0;

@@ -61,11 +61,11 @@ struct AssociationMetrics {
     double small_recall = 0.0;
     double class_confusion = 0.0;
     double class_accuracy = 0.0;
-    std::size_t objects = 0;        ///< ground-truth objects covered by a track
-    std::size_t global_ids = 0;     ///< global ids covering an object
-    std::size_t instances = 0;      ///< ground-truth (object, camera, frame) instances
+    std::size_t objects = 0;     ///< ground-truth objects covered by a track
+    std::size_t global_ids = 0;  ///< global ids covering an object
+    std::size_t instances = 0;   ///< ground-truth (object, camera, frame) instances
     std::size_t small_instances = 0;
-    std::size_t tracks = 0;         ///< predicted tracks covering an object
+    std::size_t tracks = 0;  ///< predicted tracks covering an object
     std::size_t confusable_tracks = 0;
     std::size_t id_switches = 0;
     std::size_t long_tracks = 0;

@@ -1,11 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "zopp/io/samtrack_io.hpp"
 
-#include <png.h>
-
 #include <algorithm>
 #include <charconv>
 #include <cstring>
+#include <png.h>
 #include <set>
 
 #include "zopp/io/atomic_file.hpp"
@@ -123,8 +122,8 @@ void write_samtrack_mask(const std::filesystem::path& path, const core::Image16&
     for (std::size_t i = 0; i < rows.size(); ++i) {
         if (ids.pixels[i] > 255) {
             png_destroy_write_struct(&png, &info);
-            throw InputError(path, "SAM-Track masks hold ids up to 255, got " +
-                                       std::to_string(ids.pixels[i]));
+            throw InputError(
+                path, "SAM-Track masks hold ids up to 255, got " + std::to_string(ids.pixels[i]));
         }
         rows[i] = static_cast<std::uint8_t>(ids.pixels[i]);
     }
@@ -140,9 +139,10 @@ void write_samtrack_mask(const std::filesystem::path& path, const core::Image16&
     std::vector<png_color> palette(256);
     for (std::size_t i = 0; i < 256; ++i) {
         const auto v = static_cast<std::uint32_t>(i * 2654435761U);
-        palette[i] = i == 0 ? png_color{0, 0, 0}
-                            : png_color{static_cast<png_byte>(v >> 24), static_cast<png_byte>(v >> 16),
-                                        static_cast<png_byte>(v >> 8)};
+        palette[i] = i == 0
+                         ? png_color{0, 0, 0}
+                         : png_color{static_cast<png_byte>(v >> 24), static_cast<png_byte>(v >> 16),
+                                     static_cast<png_byte>(v >> 8)};
     }
     png_set_PLTE(png, info, palette.data(), 256);
     png_write_info(png, info);
@@ -158,8 +158,9 @@ void write_samtrack_mask(const std::filesystem::path& path, const core::Image16&
 
 std::vector<SamTrackObject> read_samtrack_objects(const std::filesystem::path& path) {
     if (!std::filesystem::exists(path)) {
-        throw InputError(path, "missing: SAM-Track stores no class per id, so zopp needs this "
-                               "JSON mapping each id to its prompt ({\"1\": \"car\", ...})");
+        throw InputError(path,
+                         "missing: SAM-Track stores no class per id, so zopp needs this "
+                         "JSON mapping each id to its prompt ({\"1\": \"car\", ...})");
     }
     const Json document = load_json_file(path, "");
     if (!document.is_object()) throw InputError(path, "expected an object {\"id\": prompt, ...}");
@@ -181,7 +182,8 @@ std::vector<SamTrackObject> read_samtrack_objects(const std::filesystem::path& p
             object.prompt = field["prompt"].string();
             if (const auto score = field.optional("score")) {
                 object.score = score->number();
-                if (object.score < 0.0 || object.score > 1.0) score->fail("expected a score in [0, 1]");
+                if (object.score < 0.0 || object.score > 1.0)
+                    score->fail("expected a score in [0, 1]");
             }
             if (const auto embedding = field.optional("embedding")) {
                 const std::vector<double> v = embedding->numbers(embedding->array_size());

@@ -305,14 +305,16 @@ Json evaluate_association(const io::SequenceReader& sequence,
                   classes.end());
     const std::size_t n = sequence.frame_count();
     const std::size_t nc = info.cameras.size();
-    std::vector<std::vector<eval::AssocFrameStats>> frames(nc, std::vector<eval::AssocFrameStats>(n));
+    std::vector<std::vector<eval::AssocFrameStats>> frames(nc,
+                                                           std::vector<eval::AssocFrameStats>(n));
     std::vector<std::optional<io::InputError>> errors(n);
     ProgressBar progress("eval assoc", n, show_progress);
     tbb::parallel_for(std::size_t{0}, n, [&](std::size_t f) {
         try {
             for (std::size_t c = 0; c < nc; ++c) {
                 const io::CameraMasks gt = io::read_camera_masks(gt_masks, info, c, f, &gt_table);
-                const io::CameraMasks pred = io::read_camera_masks(pred_masks, info, c, f, &pred_table);
+                const io::CameraMasks pred =
+                    io::read_camera_masks(pred_masks, info, c, f, &pred_table);
                 frames[c][f] = eval::assoc_frame_stats(gt.instance, pred.instance);
             }
         } catch (const io::InputError& error) {

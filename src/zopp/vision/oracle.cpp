@@ -103,9 +103,9 @@ struct TrackInfo {
 using FrameAssignment = std::vector<std::pair<std::uint32_t, std::uint16_t>>;
 
 std::uint16_t lookup(const FrameAssignment& assignment, std::uint32_t object) {
-    const auto it = std::lower_bound(
-        assignment.begin(), assignment.end(), object,
-        [](const std::pair<std::uint32_t, std::uint16_t>& a, std::uint32_t o) { return a.first < o; });
+    const auto it = std::lower_bound(assignment.begin(), assignment.end(), object,
+                                     [](const std::pair<std::uint32_t, std::uint16_t>& a,
+                                        std::uint32_t o) { return a.first < o; });
     return it != assignment.end() && it->first == object ? it->second : 0;
 }
 
@@ -203,9 +203,9 @@ CameraOracleResult emulate_camera(const OracleConfig& config,
     const int width = truth.instance[0].width_px;
     const int height = truth.instance[0].height_px;
     for (std::size_t f = 0; f < n; ++f) {
-        const bool bad_semantic = f < truth.semantic.size() && !truth.semantic[f].empty() &&
-                                  (truth.semantic[f].width_px != width ||
-                                   truth.semantic[f].height_px != height);
+        const bool bad_semantic =
+            f < truth.semantic.size() && !truth.semantic[f].empty() &&
+            (truth.semantic[f].width_px != width || truth.semantic[f].height_px != height);
         if (truth.instance[f].width_px != width || truth.instance[f].height_px != height ||
             bad_semantic) {
             throw std::invalid_argument("emulate_camera: frames differ in size");
@@ -222,15 +222,16 @@ CameraOracleResult emulate_camera(const OracleConfig& config,
         if (prompt_of[c] < 0) prompt_of[c] = static_cast<int>(i);
     }
     auto class_of = [&](std::uint32_t id) {
-        const auto it = std::lower_bound(
-            truth.classes.begin(), truth.classes.end(), id,
-            [](const std::pair<std::uint32_t, ClassId>& a, std::uint32_t o) { return a.first < o; });
+        const auto it = std::lower_bound(truth.classes.begin(), truth.classes.end(), id,
+                                         [](const std::pair<std::uint32_t, ClassId>& a,
+                                            std::uint32_t o) { return a.first < o; });
         return it != truth.classes.end() && it->first == id ? it->second : ClassId::kUnlabeled;
     };
 
     // 1. What each frame shows (parallel, one result per frame).
     std::vector<std::vector<ObjectStats>> stats(n);
-    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t f) { stats[f] = frame_stats(truth.instance[f]); });
+    tbb::parallel_for(std::size_t{0}, n,
+                      [&](std::size_t f) { stats[f] = frame_stats(truth.instance[f]); });
 
     // 2. The tracker, frame by frame in time order: detection at keyframes, propagation, loss,
     // id switches. Sequential (it is a recursion over time) and cheap: objects, not pixels.
@@ -304,8 +305,8 @@ CameraOracleResult emulate_camera(const OracleConfig& config,
     const bool any_semantic = !truth.semantic.empty();
     tbb::parallel_for(std::size_t{0}, n, [&](std::size_t f) {
         const core::Image16& gt = truth.instance[f];
-        const bool has_semantic = any_semantic && f < truth.semantic.size() &&
-                                  !truth.semantic[f].empty();
+        const bool has_semantic =
+            any_semantic && f < truth.semantic.size() && !truth.semantic[f].empty();
         const core::Image8* gt_sem = has_semantic ? &truth.semantic[f] : nullptr;
         const std::size_t w = static_cast<std::size_t>(width);
         const std::size_t num_pixels = w * static_cast<std::size_t>(height);
@@ -324,8 +325,8 @@ CameraOracleResult emulate_camera(const OracleConfig& config,
         const FrameAssignment& assign = assignment[f];
         auto label = [&](std::size_t p) { return lookup(assign, gt.pixels[p]); };
         auto sem_at = [&](std::size_t p) -> ClassId {
-            return gt_sem ? static_cast<ClassId>(gt_sem->pixels[p * static_cast<std::size_t>(
-                                                                        gt_sem->channels)])
+            return gt_sem ? static_cast<ClassId>(
+                                gt_sem->pixels[p * static_cast<std::size_t>(gt_sem->channels)])
                           : ClassId::kUnlabeled;
         };
         // The semantic class the output shows for source pixel q.
@@ -333,7 +334,8 @@ CameraOracleResult emulate_camera(const OracleConfig& config,
             const ClassId s = sem_at(q);
             if (track != 0) {
                 const TrackInfo& info = tracks[track];
-                if (gt.pixels[q] == info.object) return pixel_class(s, info.object_class, info.class_id);
+                if (gt.pixels[q] == info.object)
+                    return pixel_class(s, info.object_class, info.class_id);
                 return info.class_id;
             }
             if (gt.pixels[q] != 0) return ClassId::kUnlabeled;  // a missed thing: nothing found
@@ -371,13 +373,15 @@ CameraOracleResult emulate_camera(const OracleConfig& config,
                         source = q;  // the neighbour's mask bleeds into the background
                     } else if (a != 0 && b == 0 && growth(a) == 2) {
                         source = q;  // the mask shrinks
-                    } else if (uniform01(hash_key({seed, cam, f, p, kFlip})) < noise.boundary_flip) {
+                    } else if (uniform01(hash_key({seed, cam, f, p, kFlip})) <
+                               noise.boundary_flip) {
                         source = q;
                     }
                 }
                 const std::uint16_t track = label(source);
                 out.pixels[p] = track;
-                if (out_sem) out_sem->pixels[p] = static_cast<std::uint8_t>(semantic_of(source, track));
+                if (out_sem)
+                    out_sem->pixels[p] = static_cast<std::uint8_t>(semantic_of(source, track));
             }
         }
     });
@@ -391,7 +395,8 @@ CameraOracleResult emulate_camera(const OracleConfig& config,
         const TrackInfo& info = tracks[id];
         const std::vector<float> proto = unit_random_vector(
             hash_key({seed, kProto, static_cast<std::uint64_t>(info.object_class)}), dim);
-        const std::vector<float> object = unit_random_vector(hash_key({seed, kObject, info.object}), dim);
+        const std::vector<float> object =
+            unit_random_vector(hash_key({seed, kObject, info.object}), dim);
         std::vector<double> e(static_cast<std::size_t>(dim));
         double norm2 = 0.0;
         for (std::size_t i = 0; i < e.size(); ++i) {
@@ -403,8 +408,9 @@ CameraOracleResult emulate_camera(const OracleConfig& config,
         core::MaskTrack track;
         track.id = static_cast<std::uint16_t>(id);
         track.class_id = info.class_id;
-        track.prompt = config.prompts[static_cast<std::size_t>(
-                                          prompt_of[static_cast<std::size_t>(info.class_id)])]
+        track.prompt = config
+                           .prompts[static_cast<std::size_t>(
+                               prompt_of[static_cast<std::size_t>(info.class_id)])]
                            .text;
         track.score = std::round(info.score * 1000.0) / 1000.0;
         track.global_id = 0;

@@ -59,8 +59,9 @@ std::vector<FrameObservation> observe_frame(const io::SequenceReader& sequence,
         for (int y = 0; y < h; ++y) {
             for (int x = 0; x < w; ++x) {
                 const std::uint16_t id =
-                    masks.instance.pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
-                                          static_cast<std::size_t>(x)];
+                    masks.instance
+                        .pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
+                                static_cast<std::size_t>(x)];
                 if (id == 0) continue;
                 Extent& e = extents[id];
                 if (x < e.min_x) {
@@ -78,7 +79,8 @@ std::vector<FrameObservation> observe_frame(const io::SequenceReader& sequence,
         if (with_points) {
             const core::SE3 T_camera_vehicle = camera.T_vehicle_camera.inverse();
             for (std::size_t i = 0; i < points.size(); ++i) {
-                const Eigen::Vector3d p = T_camera_vehicle * Eigen::Vector3f(points[i].x, points[i].y, points[i].z);
+                const Eigen::Vector3d p =
+                    T_camera_vehicle * Eigen::Vector3f(points[i].x, points[i].y, points[i].z);
                 const auto pixel = camera.model.project(p);
                 if (!pixel || !camera.model.in_image(*pixel)) continue;
                 const auto x = static_cast<std::size_t>(std::lround(pixel->x()));
@@ -107,7 +109,8 @@ std::vector<FrameObservation> observe_frame(const io::SequenceReader& sequence,
                 }
                 for (int k = 0; k < 3; ++k) {
                     auto& axis = axes[static_cast<std::size_t>(k)];
-                    std::nth_element(axis.begin(), axis.begin() + static_cast<std::ptrdiff_t>(axis.size() / 2),
+                    std::nth_element(axis.begin(),
+                                     axis.begin() + static_cast<std::ptrdiff_t>(axis.size() / 2),
                                      axis.end());
                     o.median_world[k] = axis[axis.size() / 2];
                 }
@@ -121,11 +124,14 @@ std::vector<FrameObservation> observe_frame(const io::SequenceReader& sequence,
 class AssociateStage final : public Stage {
   public:
     [[nodiscard]] std::string_view name() const override { return "associate"; }
-    [[nodiscard]] std::vector<std::string> config_sections() const override { return {"associate"}; }
+    [[nodiscard]] std::vector<std::string> config_sections() const override {
+        return {"associate"};
+    }
     [[nodiscard]] Json default_config() const override {
         return {{"associate", association_config_to_json({})}};
     }
-    [[nodiscard]] std::vector<std::filesystem::path> outputs(const core::SequenceInfo&) const override {
+    [[nodiscard]] std::vector<std::filesystem::path> outputs(
+        const core::SequenceInfo&) const override {
         return {"masks/tracks.json"};
     }
 
@@ -188,8 +194,9 @@ class AssociateStage final : public Stage {
         for (std::size_t k = 0; k < tracks.size(); ++k) {
             const std::size_t c = tracks[k].camera;
             auto& list = table.cameras[c];
-            const auto it = std::find_if(list.begin(), list.end(),
-                                         [&](const core::MaskTrack& t) { return t.id == tracks[k].id; });
+            const auto it = std::find_if(list.begin(), list.end(), [&](const core::MaskTrack& t) {
+                return t.id == tracks[k].id;
+            });
             it->global_id = result.global_ids[k];
         }
         io::write_mask_tracks(masks_dir / "tracks.json", info, table);
@@ -231,7 +238,8 @@ associate::AssociationConfig association_config_from_json(const Json& j) {
     } else if (method == "3d") {
         c.method = associate::Method::k3d;
     } else {
-        throw io::InputError("config", "associate.method: unknown method '" + method + "' (paper, 3d)");
+        throw io::InputError("config",
+                             "associate.method: unknown method '" + method + "' (paper, 3d)");
     }
     c.appearance_weight = j.at("appearance_weight").get<double>();
     c.location_weight = j.at("location_weight").get<double>();

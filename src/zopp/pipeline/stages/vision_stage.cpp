@@ -30,12 +30,8 @@ Json vision_defaults() {
     Json profiles = Json::object();
     for (const std::string_view name : vision::builtin_profile_names())
         profiles[std::string(name)] = noise_profile_to_json(*vision::builtin_profile(name));
-    return {{"backend", "auto"},
-            {"profile", "samtrack"},
-            {"seed", 1},
-            {"import_path", ""},
-            {"import_format", "auto"},
-            {"profiles", profiles}};
+    return {{"backend", "auto"}, {"profile", "samtrack"},   {"seed", 1},
+            {"import_path", ""}, {"import_format", "auto"}, {"profiles", profiles}};
 }
 
 // Runs a per-frame job in parallel; the lowest failing frame's error is thrown, whatever the
@@ -104,7 +100,8 @@ void run_oracle(StageContext& context,
         id_switches += static_cast<double>(result.id_switches);
         confused += static_cast<double>(result.confused_tracks);
         for_frames(n, &progress, [&](std::size_t f) {
-            write_frame_masks(masks_out, info.cameras[c], f, result.instance[f], result.semantic[f]);
+            write_frame_masks(masks_out, info.cameras[c], f, result.instance[f],
+                              result.semantic[f]);
         });
         table.cameras[c] = std::move(result.tracks);
     }
@@ -156,7 +153,8 @@ void import_samtrack(StageContext& context,
         const std::string name = entry.path().filename().string();
         const bool known = std::any_of(info.cameras.begin(), info.cameras.end(),
                                        [&](const core::CameraSensor& s) { return s.name == name; });
-        if (!known) throw io::InputError(entry.path(), "the sequence has no camera \"" + name + "\"");
+        if (!known)
+            throw io::InputError(entry.path(), "the sequence has no camera \"" + name + "\"");
     }
     core::MaskTrackTable table;
     table.cameras.resize(info.cameras.size());
@@ -180,10 +178,11 @@ void import_samtrack(StageContext& context,
         for_frames(info.frame_count, &progress, [&](std::size_t f) {
             const std::filesystem::path path = io::samtrack_frame_path(dir, camera.name, f);
             core::Image16 ids = io::read_samtrack_mask(path);
-            if (ids.width_px != camera.model.width_px() || ids.height_px != camera.model.height_px()) {
+            if (ids.width_px != camera.model.width_px() ||
+                ids.height_px != camera.model.height_px()) {
                 throw io::InputError(path, std::to_string(ids.width_px) + "x" +
-                                               std::to_string(ids.height_px) + " pixels, but camera " +
-                                               camera.name + " is " +
+                                               std::to_string(ids.height_px) +
+                                               " pixels, but camera " + camera.name + " is " +
                                                std::to_string(camera.model.width_px()) + "x" +
                                                std::to_string(camera.model.height_px()));
             }
@@ -226,8 +225,11 @@ class VisionStage final : public Stage {
 
     void run(StageContext& context) const override {
         const Json defaults = vision_defaults();
-        const Json section = context.config.contains("vision") ? context.config["vision"] : defaults;
-        auto get = [&](const char* key) { return section.contains(key) ? section[key] : defaults[key]; };
+        const Json section =
+            context.config.contains("vision") ? context.config["vision"] : defaults;
+        auto get = [&](const char* key) {
+            return section.contains(key) ? section[key] : defaults[key];
+        };
         const std::string backend = get("backend").get<std::string>();
         const std::filesystem::path masks_out = context.run_dir / "masks";
         const std::filesystem::path gt_masks = context.sequence.path() / "gt" / "masks";
@@ -267,14 +269,16 @@ class VisionStage final : public Stage {
         } else if (used == "import") {
             const std::filesystem::path dir = get("import_path").get<std::string>();
             if (dir.empty()) {
-                throw io::InputError("config", "vision.import_path: set it to the folder of 2D "
-                                               "results (zopp masks or SAM-Track output)");
+                throw io::InputError("config",
+                                     "vision.import_path: set it to the folder of 2D "
+                                     "results (zopp masks or SAM-Track output)");
             }
             if (!std::filesystem::is_directory(dir)) {
                 throw io::InputError(dir, "not a folder (vision.import_path)");
             }
             std::string format = get("import_format").get<std::string>();
-            if (format == "auto") format = std::filesystem::exists(dir / "tracks.json") ? "zopp" : "samtrack";
+            if (format == "auto")
+                format = std::filesystem::exists(dir / "tracks.json") ? "zopp" : "samtrack";
             context.counts["backend_import"] = 1;
             if (format == "zopp") {
                 context.counts["import_zopp"] = 1;
@@ -304,7 +308,8 @@ class VisionStage final : public Stage {
 std::vector<vision::Prompt> prompts_from_config(const Json& config) {
     if (!config.contains("prompts") || config["prompts"].empty()) return vision::default_prompts();
     const Json& section = config["prompts"];
-    if (!section.is_object()) throw io::InputError("config", "prompts: expected {text: class, ...}");
+    if (!section.is_object())
+        throw io::InputError("config", "prompts: expected {text: class, ...}");
     std::vector<vision::Prompt> prompts;
     for (const auto& [text, value] : section.items()) {
         if (!value.is_string()) {
@@ -313,8 +318,8 @@ std::vector<vision::Prompt> prompts_from_config(const Json& config) {
         const std::string name = value.get<std::string>();
         const auto id = core::class_from_name(name);
         if (!id || *id == core::ClassId::kUnlabeled) {
-            throw io::InputError("config",
-                                 "prompts." + text + ": \"" + name + "\" is not a class of the taxonomy");
+            throw io::InputError(
+                "config", "prompts." + text + ": \"" + name + "\" is not a class of the taxonomy");
         }
         prompts.push_back({text, *id});
     }
@@ -322,14 +327,21 @@ std::vector<vision::Prompt> prompts_from_config(const Json& config) {
 }
 
 Json noise_profile_to_json(const vision::NoiseProfile& p) {
-    return {{"min_height", p.min_height},         {"full_height", p.full_height},
-            {"detect_max", p.detect_max},         {"min_area", p.min_area},
+    return {{"min_height", p.min_height},
+            {"full_height", p.full_height},
+            {"detect_max", p.detect_max},
+            {"min_area", p.min_area},
             {"memory_frames", p.memory_frames},
-            {"sam_gap_frames", p.sam_gap_frames}, {"lose_small", p.lose_small},
-            {"lose_base", p.lose_base},           {"id_switch", p.id_switch},
-            {"boundary_flip", p.boundary_flip},   {"dilate", p.dilate},
-            {"erode", p.erode},                   {"class_confusion", p.class_confusion},
-            {"embedding_dim", p.embedding_dim},   {"class_share", p.class_share},
+            {"sam_gap_frames", p.sam_gap_frames},
+            {"lose_small", p.lose_small},
+            {"lose_base", p.lose_base},
+            {"id_switch", p.id_switch},
+            {"boundary_flip", p.boundary_flip},
+            {"dilate", p.dilate},
+            {"erode", p.erode},
+            {"class_confusion", p.class_confusion},
+            {"embedding_dim", p.embedding_dim},
+            {"class_share", p.class_share},
             {"track_noise", p.track_noise}};
 }
 
