@@ -28,5 +28,8 @@ for stage in vision associate; do
     "$stage must stay pure: its pipeline stage does the I/O"
   check $stage '#include "zopp/(io|pipeline|eval|synth|render)/' "$stage depends on core only"
 done
+check lift '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|opencv2|yaml-cpp)' \
+  "lift must stay pure: the pipeline's lift stage does its I/O"
+check lift '#include "zopp/(io|pipeline)/' "lift depends on core only"
 if [[ $status -eq 0 ]]; then echo "layers ok"; fi
 exit $status

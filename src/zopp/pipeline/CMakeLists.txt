@@ -9,7 +9,19 @@ zopp_embed_text_files(
 zopp_add_library(pipeline
   SOURCES config.cpp progress.cpp run_record.cpp runner.cpp fingerprint.cpp evaluate.cpp
           stages.cpp
-          stages/vision_stage.cpp stages/associate_stage.cpp
-          render_run.cpp synth_scenario.cpp synth_writer.cpp
-  DEPS zopp::vision zopp::associate zopp::io zopp::eval zopp::render zopp::synth zopp::core yaml-cpp TBB::tbb)
+          render_run.cpp synth_scenario.cpp synth_writer.cpp demo.cpp
+          # The stage adapters, one per line, in pipeline order.
+          stages/vision_stage.cpp
+          stages/associate_stage.cpp
+          stages/lift_stage.cpp
+          stages/boxes_stage.cpp
+          stages/occupancy_stage.cpp
+  DEPS zopp::io zopp::eval zopp::render zopp::synth zopp::core yaml-cpp fmt::fmt TBB::tbb
+       # The stage libraries, one per line, in pipeline order.
+       zopp::vision
+       zopp::associate
+       zopp::lift
+       zopp::boxes
+       zopp::completion
+       zopp::occupancy)
 target_include_directories(zopp_pipeline PUBLIC "${CMAKE_CURRENT_BINARY_DIR}/generated")
