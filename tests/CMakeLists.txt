@@ -60,6 +60,11 @@ zopp_add_test(convert_tests
   DEPS zopp::io ZLIB::ZLIB)
 add_dependencies(convert_tests zopp)
 
+zopp_add_test(vision_tests
+  SOURCES vision/oracle_test.cpp vision/association_test.cpp vision/mask_io_test.cpp
+  DEPS zopp::vision zopp::associate zopp::io)
+zopp_add_test(vision_cli_tests SOURCES apps/vision_cli_test.cpp DEPS zopp::io)
+add_dependencies(vision_cli_tests zopp)
 zopp_add_test(lift_tests SOURCES lift/lift_test.cpp DEPS zopp::lift)
 zopp_add_test(lift_stage_tests SOURCES lift/lift_stage_test.cpp DEPS zopp::pipeline)
 add_dependencies(lift_stage_tests zopp)

@@ -23,6 +23,11 @@ check io '#include "zopp/(pipeline)/' "io must not depend on the pipeline"
 check synth '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|opencv2|yaml-cpp)' \
   "synth must stay pure: the pipeline's synth_writer does its I/O"
 check synth '#include "zopp/(io|pipeline)/' "synth depends on core only"
+for stage in vision associate; do
+  check $stage '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|opencv2|yaml-cpp)' \
+    "$stage must stay pure: its pipeline stage does the I/O"
+  check $stage '#include "zopp/(io|pipeline|eval|synth|render)/' "$stage depends on core only"
+done
 check lift '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|opencv2|yaml-cpp)' \
   "lift must stay pure: the pipeline's lift stage does its I/O"
 check lift '#include "zopp/(io|pipeline)/' "lift depends on core only"

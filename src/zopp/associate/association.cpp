@@ -63,7 +63,8 @@ struct Cues {
 };
 
 double combine(const AssociationConfig& config, const Cues& cues) {
-    double sum = config.appearance_weight * cues.appearance + config.location_weight * cues.location;
+    double sum =
+        config.appearance_weight * cues.appearance + config.location_weight * cues.location;
     double weight = config.appearance_weight + config.location_weight;
     if (config.method == Method::k3d && cues.overlap >= 0.0) {
         sum += config.overlap_weight * cues.overlap;
@@ -225,7 +226,8 @@ AssociationResult associate_tracks(const AssociationConfig& config,
                         if (s >= config.min_similarity) weights[r * cols.size() + c] = s;
                     }
                 }
-                for (const auto& [r, c] : core::max_weight_assignment(weights, rows.size(), cols.size())) {
+                for (const auto& [r, c] :
+                     core::max_weight_assignment(weights, rows.size(), cols.size())) {
                     for (std::size_t v = first_vote; v < votes.size(); ++v) {
                         if (votes[v].a == rows[r].first && votes[v].b == cols[c].first)
                             votes[v].matched = true;
@@ -300,6 +302,13 @@ AssociationResult associate_tracks(const AssociationConfig& config,
         std::vector<const Observation*> last_obs;
         std::vector<float> embedding;
         core::ClassId class_id = core::ClassId::kUnlabeled;
+        // 3D: where the group is at its first and last frame, and its velocity there
+        // (world frame, per frame), from the medians of its LiDAR points.
+        bool has_start_3d = false;
+        bool has_end_3d = false;
+        Eigen::Vector3d start_world = Eigen::Vector3d::Zero();
+        Eigen::Vector3d end_world = Eigen::Vector3d::Zero();
+        Eigen::Vector3d end_velocity = Eigen::Vector3d::Zero();
     };
     std::vector<GroupSummary> summary(roots.size());
     for (std::size_t g = 0; g < roots.size(); ++g) {
@@ -320,7 +329,8 @@ AssociationResult associate_tracks(const AssociationConfig& config,
                 if (sum.empty()) sum.assign(t.embedding.size(), 0.0);
                 if (sum.size() == t.embedding.size()) {
                     for (std::size_t i = 0; i < sum.size(); ++i)
-                        sum[i] += static_cast<double>(t.embedding[i]) * static_cast<double>(t.frames.size());
+                        sum[i] += static_cast<double>(t.embedding[i]) *
+                                  static_cast<double>(t.frames.size());
                 }
             }
         }
@@ -331,6 +341,38 @@ AssociationResult associate_tracks(const AssociationConfig& config,
             }
         }
         s.embedding.assign(sum.begin(), sum.end());
+        if (config.method == Method::k3d) {
+            // Per frame, the mean of the members' point medians (members with enough points).
+            std::map<std::uint32_t, std::pair<Eigen::Vector3d, int>> positions;
+            const auto min_points = static_cast<std::size_t>(std::max(1, config.min_points));
+            for (const std::size_t m : groups.members[roots[g]]) {
+                for (const Observation& o : tracks[m].frames) {
+                    if (o.points.size() < min_points) continue;
+                    auto& [p, count] =
+                        positions.try_emplace(o.frame, Eigen::Vector3d::Zero(), 0).first->second;
+                    p += o.median_world;
+                    ++count;
+                }
+            }
+            if (!positions.empty()) {
+                s.has_start_3d = positions.begin()->first <= s.first + 2;
+                s.start_world = positions.begin()->second.first / positions.begin()->second.second;
+                const auto last = std::prev(positions.end());
+                s.has_end_3d = last->first + 2 >= s.last;
+                s.end_world = last->second.first / last->second.second;
+                // Velocity over up to 5 frames before the end (0 for a single position).
+                auto earlier = positions.lower_bound(last->first >= 5 ? last->first - 5 : 0);
+                if (earlier != last) {
+                    const Eigen::Vector3d p0 = earlier->second.first / earlier->second.second;
+                    s.end_velocity =
+                        (s.end_world - p0) / static_cast<double>(last->first - earlier->first);
+                    s.end_velocity.z() = 0.0;
+                }
+                if (s.has_end_3d) {
+                    s.end_world += s.end_velocity * static_cast<double>(s.last - last->first);
+                }
+            }
+        }
     }
     const std::size_t ng = roots.size();
     std::vector<double> link_weights(ng * ng, 0.0);
@@ -345,18 +387,30 @@ AssociationResult associate_tracks(const AssociationConfig& config,
             Cues cues;
             cues.appearance = appearance_similarity(a.embedding, b.embedding);
             const double scale = config.location_scale_rad + config.link_scale_per_frame_rad * gap;
-            const double dist_scale = config.distance_scale_m +
-                                      config.max_speed_mps * gap / std::max(1e-9, config.frame_rate_hz);
             for (const Observation* oa : a.last_obs) {
-                for (const Observation* ob : b.first_obs) {
+                for (const Observation* ob : b.first_obs)
                     cues.location = std::max(cues.location, location_similarity(*oa, *ob, scale));
-                    if (config.method == Method::k3d)
-                        cues.overlap = std::max(cues.overlap, overlap_cue(config, *oa, *ob, false, dist_scale));
-                }
+            }
+            if (config.method == Method::k3d && a.has_end_3d && b.has_start_3d) {
+                // Constant velocity from the end of a to the start of b; the tolerance grows with
+                // the gap (speed changes, the median moving over the object's visible part).
+                // Whichever of standing still and keeping the velocity explains b better.
+                const Eigen::Vector3d predicted =
+                    a.end_world + a.end_velocity * static_cast<double>(gap);
+                const double dt_s = gap / std::max(1e-9, config.frame_rate_hz);
+                const double distance = std::min((predicted - b.start_world).norm(),
+                                                 (a.end_world - b.start_world).norm());
+                const double tolerance = config.distance_scale_m + config.max_speed_mps * dt_s;
+                // Across time the 3D position is the better location: the panoramic extent of a
+                // near object sweeps fast as it passes the car.
+                cues.location = std::max(0.0, 1.0 - distance / tolerance);
+                cues.overlap = -1.0;
             }
             if (cues.location <= 0.0) continue;
+            // The longer the gap, the surer the link must be.
             const double s = combine(config, cues);
-            if (s >= config.link_min_similarity) link_weights[ga * ng + gb] = s;
+            if (s >= config.link_min_similarity + config.link_penalty_per_frame * gap)
+                link_weights[ga * ng + gb] = s;
         }
     });
     for (const auto& [ga, gb] : core::max_weight_assignment(link_weights, ng, ng)) {
@@ -371,7 +425,8 @@ AssociationResult associate_tracks(const AssociationConfig& config,
     std::vector<std::tuple<std::uint32_t, std::size_t, std::uint16_t, std::size_t>> firsts;
     for (std::size_t i = 0; i < n; ++i) {
         if (groups.find(i) != i) continue;
-        std::tuple<std::uint32_t, std::size_t, std::uint16_t, std::size_t> best{UINT32_MAX, 0, 0, i};
+        std::tuple<std::uint32_t, std::size_t, std::uint16_t, std::size_t> best{UINT32_MAX, 0, 0,
+                                                                                i};
         for (const std::size_t m : groups.members[i]) {
             const TrackObservations& t = tracks[m];
             const std::uint32_t f = t.frames.empty() ? UINT32_MAX : t.frames.front().frame;

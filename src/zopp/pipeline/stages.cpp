@@ -26,7 +26,6 @@ std::vector<std::unique_ptr<Stage>> make_stages() {
 nlohmann::json default_run_config() {
     nlohmann::json config = nlohmann::json::object();
     for (const std::unique_ptr<Stage>& stage : make_stages()) {
-        // Held in a variable: items() of a temporary would dangle in the range-for.
         // Bound to a local: items() of the temporary would dangle.
         const nlohmann::json defaults = stage->default_config();
         for (const auto& [section, values] : defaults.items()) {
