@@ -58,3 +58,7 @@ zopp_add_test(convert_tests
           io/convert/av2_convert_test.cpp io/convert/kitti_convert_test.cpp
   DEPS zopp::io ZLIB::ZLIB)
 add_dependencies(convert_tests zopp)
+
+zopp_add_test(boxes_tests
+  SOURCES boxes/boxes_test.cpp boxes/boxes_stage_test.cpp
+  DEPS zopp::boxes zopp::pipeline)

@@ -18,6 +18,8 @@ namespace zopp::boxes {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
+// Thinner than this (about the LiDAR's range noise) counts as collinear: the width is floored.
+constexpr double kCollinearWidth_m = 0.02;
 
 double quantile(std::vector<double> values, double q) {
     if (values.empty()) return 0.0;
@@ -160,7 +162,8 @@ Fit fit_object(std::span<const Eigen::Vector3d> points,
     fit.hi_y -= mid.y();
     fit.center = from_local(mid, rect.center, yaw);
     fit.yaw_rad = yaw;
-    if (!fit.few_points && std::min(fit.length_m, fit.width_m) < 1e-3) fit.collinear = true;
+    if (!fit.few_points && std::min(fit.length_m, fit.width_m) < kCollinearWidth_m)
+        fit.collinear = true;
     return fit;
 }
 

@@ -120,7 +120,7 @@ std::optional<Rect2> fit_lshape(std::span<const Eigen::Vector2d> points,
         if (yaw >= std::numbers::pi / 2.0) break;
         const double value = score(points, std::cos(yaw), std::sin(yaw), config);
         // Strictly better only: ties keep the smallest yaw, so the result is deterministic.
-        if (value > best + 1e-12 * std::max(1.0, std::abs(best))) {
+        if (k == 0 || value > best + 1e-12 * std::max(1.0, std::abs(best))) {
             best = value;
             best_yaw = yaw;
         }

@@ -1,0 +1,93 @@
+// SPDX-License-Identifier: MIT
+// The boxes stage adapter: a run folder without the lift stage's labels is refused with a line
+// that names the missing stage; with the test sequence's ground-truth labels it writes
+// boxes.json with one track per labelled instance, the counts in the context, and its config
+// sections round-trip through JSON.
+#include "zopp/pipeline/stages/boxes_stage.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "support/temp_dir.hpp"
+#include "support/test_sequence.hpp"
+#include "zopp/io/boxes_io.hpp"
+#include "zopp/io/error.hpp"
+#include "zopp/io/points_io.hpp"
+#include "zopp/io/sequence_io.hpp"
+#include "zopp/pipeline/stages.hpp"
+
+namespace zopp::pipeline {
+namespace {
+
+TEST(BoxesStage, WithoutPointsNamesTheLiftStage) {
+    test::TempDir dir;
+    test::write_test_sequence(dir / "seq", 3);
+    io::SequenceReader reader(dir / "seq");
+    std::filesystem::create_directories(dir / "run");
+    const nlohmann::json config = default_run_config();
+    StageContext context{reader, dir / "run", config, false, {}};
+    const auto stage = make_boxes_stage();
+    try {
+        stage->run(context);
+        FAIL() << "expected InputError";
+    } catch (const io::InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("run the lift stage first"), std::string::npos)
+            << e.what();
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir / "run" / "boxes.json"));
+}
+
+TEST(BoxesStage, WritesTracksFromGroundTruthLabels) {
+    test::TempDir dir;
+    test::write_test_sequence(dir / "seq", 4);
+    test::write_test_ground_truth(dir / "seq", 4);
+    std::filesystem::create_directories(dir / "run");
+    std::filesystem::copy(dir / "seq" / "gt" / "points", dir / "run" / "points",
+                          std::filesystem::copy_options::recursive);
+    io::SequenceReader reader(dir / "seq");
+    const nlohmann::json config = default_run_config();
+    StageContext context{reader, dir / "run", config, false, {}};
+    make_boxes_stage()->run(context);
+    const auto tracks = io::read_boxes(dir / "run" / "boxes.json", 4);
+    const auto truth = io::read_boxes(dir / "seq" / "gt" / "boxes.json", 4);
+    // One track per instance id found in the labels (the test sequence labels the car's points).
+    std::set<std::uint32_t> ids;
+    for (std::size_t f = 0; f < 4; ++f) {
+        for (const auto& l :
+             io::read_point_labels(dir / "run" / "points" / (io::frame_stem(f) + ".bin")))
+            if (l.instance_id != 0) ids.insert(l.instance_id);
+    }
+    const std::size_t truth_with_points = ids.size();
+    ASSERT_GE(truth_with_points, 1U);
+    EXPECT_EQ(tracks.size(), truth_with_points);
+    EXPECT_EQ(context.counts.at("tracks"), static_cast<double>(truth_with_points));
+    for (const auto& t : tracks) {
+        const auto it = std::find_if(truth.begin(), truth.end(),
+                                     [&](const core::Track& g) { return g.id == t.id; });
+        ASSERT_NE(it, truth.end());
+        EXPECT_EQ(t.class_id, it->class_id);
+    }
+}
+
+TEST(BoxesStage, ConfigRoundTripsAndRejectsBadValues) {
+    const nlohmann::json defaults = make_boxes_stage()->default_config();
+    ASSERT_TRUE(defaults.contains("boxes"));
+    ASSERT_TRUE(defaults.contains("completion"));
+    EXPECT_EQ(defaults["boxes"]["criterion"], "variance");
+    EXPECT_EQ(defaults["completion"]["priors"]["car"].size(), 3U);
+    const boxes::BoxesConfig c = boxes_config_from(defaults);
+    EXPECT_EQ(boxes_config_json(c), defaults["boxes"]);
+    EXPECT_EQ(completion_config_json(completion_config_from(defaults)), defaults["completion"]);
+    nlohmann::json bad = defaults;
+    bad["boxes"]["criterion"] = "rectangle";
+    EXPECT_THROW((void)boxes_config_from(bad), io::InputError);
+    bad = defaults;
+    bad["completion"]["priors"]["road"] = {1.0, 1.0, 1.0};
+    EXPECT_THROW((void)completion_config_from(bad), io::InputError);
+}
+
+}  // namespace
+}  // namespace zopp::pipeline

@@ -1,0 +1,343 @@
+// SPDX-License-Identifier: MIT
+// Box interpretation with known answers: L-shape fits of exact rectangles, FPS, smoothing,
+// completion, motion state, and whole tracks (a passing static car, a moving car, degenerate
+// tracks), plus thread-count independence.
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include "zopp/boxes/fps.hpp"
+#include "zopp/boxes/interpret.hpp"
+#include "zopp/boxes/lshape.hpp"
+#include "zopp/boxes/motion.hpp"
+#include "zopp/boxes/smoothing.hpp"
+#include "zopp/completion/completion.hpp"
+#include "zopp/core/angle.hpp"
+
+namespace zopp::boxes {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// Points on the two faces of a rectangle (length l along yaw, width w) that a sensor at
+// `sensor` sees: the faces whose outward normal points toward it. 0.05 m spacing.
+std::vector<Eigen::Vector3d> visible_faces(const Eigen::Vector2d& center,
+                                           double l,
+                                           double w,
+                                           double yaw,
+                                           const Eigen::Vector2d& sensor,
+                                           double z0 = 0.3,
+                                           double z1 = 1.5) {
+    std::vector<Eigen::Vector3d> out;
+    const Eigen::Vector2d ax(std::cos(yaw), std::sin(yaw)), ay(-std::sin(yaw), std::cos(yaw));
+    const Eigen::Vector2d rel = sensor - center;
+    const double sx = rel.dot(ax) > 0 ? 1.0 : -1.0, sy = rel.dot(ay) > 0 ? 1.0 : -1.0;
+    for (double z = z0; z <= z1 + 1e-9; z += 0.3) {
+        for (double u = -l / 2; u <= l / 2 + 1e-9; u += 0.05) {
+            const Eigen::Vector2d p = center + u * ax + sy * (w / 2) * ay;
+            out.emplace_back(p.x(), p.y(), z);
+        }
+        for (double v = -w / 2; v <= w / 2 + 1e-9; v += 0.05) {
+            const Eigen::Vector2d p = center + sx * (l / 2) * ax + v * ay;
+            out.emplace_back(p.x(), p.y(), z);
+        }
+    }
+    return out;
+}
+
+std::vector<Eigen::Vector2d> bev(const std::vector<Eigen::Vector3d>& p) {
+    std::vector<Eigen::Vector2d> out;
+    for (const auto& q : p)
+        out.push_back(q.head<2>());
+    return out;
+}
+
+class LShape : public ::testing::TestWithParam<LShapeCriterion> {};
+
+TEST_P(LShape, RecoversYawAndSizeOfAnL) {
+    for (const double yaw : {0.0, 0.4, 1.2, -0.7}) {
+        auto pts = bev(visible_faces({10.0, 5.0}, 4.5, 1.8, yaw, {0.0, 0.0}));
+        if (GetParam() == LShapeCriterion::kArea) {
+            // The smallest rectangle around an L alone can lie along its hypotenuse (Zhang et
+            // al. note the area criterion's weakness): give it the whole outline.
+            const auto far = bev(visible_faces({10.0, 5.0}, 4.5, 1.8, yaw, {20.0, 10.0}));
+            pts.insert(pts.end(), far.begin(), far.end());
+        }
+        LShapeConfig config;
+        config.criterion = GetParam();
+        config.angle_step_rad = 0.5 * kPi / 180.0;
+        const auto r = fit_lshape(pts, config);
+        ASSERT_TRUE(r);
+        // yaw modulo pi/2; the longer extent is the length.
+        const double gap = std::fmod(std::abs(r->yaw_rad - yaw) + 4 * kPi, kPi / 2);
+        EXPECT_LT(std::min(gap, kPi / 2 - gap), 0.5 * kPi / 180.0 + 1e-9) << yaw;
+        const double l = std::max(r->extent1_m, r->extent2_m);
+        const double w = std::min(r->extent1_m, r->extent2_m);
+        EXPECT_NEAR(l, 4.5, 0.05) << yaw;
+        EXPECT_NEAR(w, 1.8, 0.05) << yaw;
+        EXPECT_NEAR(r->center.x(), 10.0, 0.05);
+        EXPECT_NEAR(r->center.y(), 5.0, 0.05);
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Criteria,
+                         LShape,
+                         ::testing::Values(LShapeCriterion::kArea,
+                                           LShapeCriterion::kCloseness,
+                                           LShapeCriterion::kVariance));
+
+TEST(LShapeDegenerate, EmptyOnePointAndCollinear) {
+    EXPECT_FALSE(fit_lshape({}, {}));
+    const std::vector<Eigen::Vector2d> one{{3.0, 4.0}};
+    const auto r1 = fit_lshape(one, {});
+    ASSERT_TRUE(r1);
+    EXPECT_EQ(r1->extent1_m, 0.0);
+    EXPECT_NEAR(r1->center.x(), 3.0, 1e-12);
+    std::vector<Eigen::Vector2d> line;
+    for (int i = 0; i < 20; ++i)
+        line.emplace_back(0.1 * i, 0.1 * i);
+    const auto r2 = fit_lshape(line, {});
+    ASSERT_TRUE(r2);
+    EXPECT_LT(std::min(r2->extent1_m, r2->extent2_m), 1e-9);
+    EXPECT_NEAR(std::max(r2->extent1_m, r2->extent2_m), std::hypot(1.9, 1.9), 1e-6);
+}
+
+TEST(Fps, KeepsExtremesAndIsComplete) {
+    std::vector<Eigen::Vector3d> pts;
+    for (int i = 0; i <= 100; ++i)
+        pts.emplace_back(0.01 * i, 0.0, 0.0);
+    std::vector<double> scratch;
+    const auto idx = farthest_point_sampling(pts, 3, scratch);
+    ASSERT_EQ(idx.size(), 3U);
+    // Farthest from the centroid first (an end), then the other end, then the middle.
+    EXPECT_TRUE((idx[0] == 0 && idx[1] == 100) || (idx[0] == 100 && idx[1] == 0));
+    EXPECT_EQ(idx[2], 50U);
+    EXPECT_EQ(farthest_point_sampling(pts, 500, scratch).size(), pts.size());
+    EXPECT_TRUE(farthest_point_sampling({}, 5, scratch).empty());
+}
+
+TEST(Smoothing, ReplacesAnOutlierAndRecoversVelocity) {
+    std::vector<double> t;
+    std::vector<Eigen::Vector2d> c;
+    for (int i = 0; i < 30; ++i) {
+        t.push_back(0.1 * i);
+        c.emplace_back(8.0 * 0.1 * i, 2.0);
+    }
+    c[15].y() += 2.0;  // one misfit
+    const SmoothedTrajectory s = smooth_trajectory(t, c, {});
+    EXPECT_EQ(s.outliers_replaced, 1U);
+    for (std::size_t i = 2; i < 28; ++i) {
+        EXPECT_NEAR(s.position_m[i].y(), 2.0, 0.05) << i;
+        EXPECT_NEAR(s.velocity_mps[i].x(), 8.0, 0.3) << i;
+    }
+}
+
+TEST(Completion, MirrorsAboutTheLongAxisToThePriorWidth) {
+    completion::CompletionConfig config;
+    const auto completer = completion::make_completer(config);
+    // A car's near side only (y = -0.9), seen from y = -10: x along the long axis.
+    std::vector<Eigen::Vector3d> pts;
+    for (double x = -2.3; x <= 2.3; x += 0.1)
+        pts.emplace_back(x, -0.9, 1.0);
+    const std::vector<Eigen::Vector2d> views{{0.0, -10.0}};
+    const auto r = completer->complete({core::ClassId::kCar, pts, views});
+    EXPECT_TRUE(r.completed_width);
+    double lo = 1e9, hi = -1e9;
+    for (const auto& p : r.points) {
+        lo = std::min(lo, p.y());
+        hi = std::max(hi, p.y());
+    }
+    EXPECT_NEAR(lo, -0.9, 1e-9);
+    EXPECT_NEAR(hi - lo, 0.95 * 1.9, 1e-6);
+    // Disabled: the input comes back unchanged.
+    config.enabled = false;
+    const auto off =
+        completion::make_completer(config)->complete({core::ClassId::kCar, pts, views});
+    EXPECT_EQ(off.points.size(), pts.size());
+    config.enabled = true;
+    config.method = "network";
+    EXPECT_THROW((void)completion::make_completer(config), std::invalid_argument);
+}
+
+// A sequence of identity-rotation poses; the ego drives +x at ego_speed.
+std::vector<FrameContext> frames_of(std::size_t n, double ego_speed) {
+    std::vector<FrameContext> f(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        f[i].timestamp_s = 0.1 * static_cast<double>(i);
+        f[i].T_world_vehicle = core::SE3::from_yaw(0.0, {ego_speed * f[i].timestamp_s, 0.0, 0.0});
+        f[i].sensor_vehicle = {1.5, 0.0, 2.0};
+    }
+    return f;
+}
+
+// A car (4.5 x 1.8, bottom at z = 0) moving at `speed` along +x from x0, y; points in each
+// frame's vehicle frame from the faces the sensor sees.
+TrackPoints car_track(const std::vector<FrameContext>& frames, double x0, double y, double speed) {
+    TrackPoints t;
+    t.id = 7;
+    t.class_id = core::ClassId::kCar;
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+        const Eigen::Vector2d c_w(x0 + speed * frames[i].timestamp_s, y);
+        const Eigen::Vector3d sensor_w = frames[i].T_world_vehicle * frames[i].sensor_vehicle;
+        ObjectFrame of;
+        of.frame = i;
+        for (const auto& p : visible_faces(c_w, 4.5, 1.8, 0.0, sensor_w.head<2>(), 0.3, 1.5))
+            of.points.push_back(frames[i].T_world_vehicle.inverse() * p);
+        t.frames.push_back(std::move(of));
+    }
+    return t;
+}
+
+TEST(Interpret, MovingCarIsDynamicWithASmoothTrajectory) {
+    const auto frames = frames_of(20, 5.0);
+    const std::vector<TrackPoints> tracks{car_track(frames, 12.0, 4.0, 9.0)};
+    const auto completer = completion::make_completer({});
+    const BoxesResult r = interpret_boxes(tracks, frames, {}, *completer);
+    ASSERT_EQ(r.tracks.size(), 1U);
+    const core::Track& t = r.tracks[0];
+    EXPECT_EQ(t.motion, core::MotionState::kDynamic);
+    ASSERT_EQ(t.boxes.size(), 20U);
+    std::vector<Eigen::Vector3d> world;
+    for (const core::TrackBox& b : t.boxes) {
+        EXPECT_NEAR(core::wrap_angle_rad(b.box.heading_rad), 0.0, 0.03);  // faces its motion
+        EXPECT_NEAR(b.box.size.x(), 4.5, 0.25);
+        EXPECT_NEAR(b.box.size.y(), 1.8, 0.15);
+        world.push_back(frames[b.frame].T_world_vehicle * b.box.center);
+    }
+    for (std::size_t i = 0; i < world.size(); ++i) {
+        const double truth_x = 12.0 + 9.0 * frames[i].timestamp_s;
+        EXPECT_NEAR(world[i].x(), truth_x, 0.25) << i;
+        EXPECT_NEAR(world[i].y(), 4.0, 0.1) << i;
+        if (i >= 1 && i + 1 < world.size()) {  // smooth: second differences small
+            EXPECT_LT((world[i + 1] - 2 * world[i] + world[i - 1]).head<2>().norm(), 0.05) << i;
+        }
+    }
+    EXPECT_EQ(r.counts.dynamic_tracks, 1U);
+}
+
+TEST(Interpret, PassedParkedCarIsStaticWithOneWorldBox) {
+    const auto frames = frames_of(25, 8.0);
+    const std::vector<TrackPoints> tracks{car_track(frames, 10.0, -4.5, 0.0)};
+    const auto completer = completion::make_completer({});
+    const BoxesResult r = interpret_boxes(tracks, frames, {}, *completer);
+    ASSERT_EQ(r.tracks.size(), 1U);
+    const core::Track& t = r.tracks[0];
+    EXPECT_EQ(t.motion, core::MotionState::kStatic);
+    for (const core::TrackBox& b : t.boxes) {
+        const Eigen::Vector3d c = frames[b.frame].T_world_vehicle * b.box.center;
+        EXPECT_NEAR(c.x(), 10.0, 0.05);
+        EXPECT_NEAR(c.y(), -4.5, 0.05);
+        EXPECT_NEAR(b.box.size.x(), 4.5, 0.05);
+        EXPECT_NEAR(b.box.size.y(), 1.8, 0.05);
+        // Right of the ego: faces the ego's way.
+        EXPECT_NEAR(b.box.heading_rad, 0.0, 0.02);
+    }
+}
+
+TEST(Interpret, CompletionRestoresTheHiddenWidth) {
+    // Seen from one side only (ego passes at y = 0, car at y = -6): the far side is hidden.
+    const auto frames = frames_of(10, 8.0);
+    std::vector<TrackPoints> tracks{car_track(frames, 10.0, -6.0, 0.0)};
+    for (auto& f : tracks[0].frames) {  // keep the near side (vehicle y > -5.5) only
+        std::vector<Eigen::Vector3d> kept;
+        for (const auto& p : f.points)
+            if ((frames[f.frame].T_world_vehicle * p).y() > -5.15) kept.push_back(p);
+        f.points = kept;
+    }
+    completion::CompletionConfig off;
+    off.enabled = false;
+    const BoxesResult without =
+        interpret_boxes(tracks, frames, {}, *completion::make_completer(off));
+    const BoxesResult with = interpret_boxes(tracks, frames, {}, *completion::make_completer({}));
+    ASSERT_EQ(with.tracks.size(), 1U);
+    ASSERT_EQ(without.tracks.size(), 1U);
+    EXPECT_LT(without.tracks[0].boxes[0].box.size.y(), 0.2);
+    EXPECT_NEAR(with.tracks[0].boxes[0].box.size.y(), 0.95 * 1.9, 0.05);
+    const Eigen::Vector3d c = frames[0].T_world_vehicle * with.tracks[0].boxes[0].box.center;
+    EXPECT_NEAR(c.y(), -5.1 - 0.5 * 0.95 * 1.9, 0.05);
+    EXPECT_GT(with.counts.completed_fits, 0U);
+}
+
+TEST(Interpret, DegenerateTracksFallBackAndAreCounted) {
+    const auto frames = frames_of(5, 8.0);
+    std::vector<TrackPoints> tracks;
+    TrackPoints one;  // one point, one frame
+    one.id = 1;
+    one.class_id = core::ClassId::kPedestrian;
+    one.frames.push_back({2, {{10.0, 3.0, 1.0}}});
+    tracks.push_back(one);
+    TrackPoints few;  // 2-3 points per frame over frames
+    few.id = 2;
+    few.class_id = core::ClassId::kCar;
+    for (std::size_t i = 0; i < 5; ++i) {
+        const double d = 0.8 * static_cast<double>(i);
+        few.frames.push_back(
+            {i, {{20.0 - d, -4.0, 0.5}, {20.5 - d, -4.0, 0.9}, {21.0 - d, -4.1, 1.2}}});
+    }
+    tracks.push_back(few);
+    TrackPoints line;  // collinear: a wall-like face, one frame
+    line.id = 3;
+    line.class_id = core::ClassId::kSign;
+    ObjectFrame lf;
+    lf.frame = 0;
+    for (int k = 0; k < 30; ++k)
+        lf.points.emplace_back(8.0 + 0.02 * k, 6.0 + 0.02 * k, 2.0);
+    line.frames.push_back(lf);
+    tracks.push_back(line);
+    TrackPoints empty;  // no points at all: no track
+    empty.id = 4;
+    empty.class_id = core::ClassId::kCar;
+    empty.frames.push_back({1, {}});
+    tracks.push_back(empty);
+    const BoxesResult r = interpret_boxes(tracks, frames, {}, *completion::make_completer({}));
+    ASSERT_EQ(r.tracks.size(), 3U);
+    for (const core::Track& t : r.tracks) {
+        for (const core::TrackBox& b : t.boxes) {
+            EXPECT_TRUE(b.box.center.allFinite());
+            EXPECT_GT(b.box.size.minCoeff(), 0.0);
+            EXPECT_GE(b.score, 0.0);
+            EXPECT_LE(b.score, 1.0);
+        }
+    }
+    EXPECT_EQ(r.tracks[0].boxes.size(), 1U);
+    EXPECT_NEAR(r.tracks[0].boxes[0].box.size.x(), 0.8, 1e-9);  // pedestrian prior
+    EXPECT_EQ(r.counts.single_frame_tracks, 2U);
+    EXPECT_GE(r.counts.few_point_fits, 1U);
+    EXPECT_EQ(r.counts.collinear_fits, 1U);
+    EXPECT_EQ(r.tracks[1].boxes.size(), 5U);
+}
+
+TEST(Interpret, IndependentOfThreadCount) {
+    const auto frames = frames_of(30, 8.0);
+    std::vector<TrackPoints> tracks;
+    for (int k = 0; k < 12; ++k) {
+        TrackPoints t = car_track(frames, 5.0 + 6.0 * k, k % 2 ? 4.0 : -4.5, k % 3 ? 0.0 : 7.0);
+        t.id = static_cast<std::uint32_t>(k + 1);
+        tracks.push_back(std::move(t));
+    }
+    const auto completer = completion::make_completer({});
+    BoxesResult one, two;
+    {
+        tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+        one = interpret_boxes(tracks, frames, {}, *completer);
+    }
+    {
+        tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+        two = interpret_boxes(tracks, frames, {}, *completer);
+    }
+    ASSERT_EQ(one.tracks.size(), two.tracks.size());
+    for (std::size_t i = 0; i < one.tracks.size(); ++i) {
+        ASSERT_EQ(one.tracks[i].boxes.size(), two.tracks[i].boxes.size());
+        EXPECT_EQ(one.tracks[i].motion, two.tracks[i].motion);
+        for (std::size_t j = 0; j < one.tracks[i].boxes.size(); ++j) {
+            EXPECT_EQ(one.tracks[i].boxes[j].box.center, two.tracks[i].boxes[j].box.center);
+            EXPECT_EQ(one.tracks[i].boxes[j].box.size, two.tracks[i].boxes[j].box.size);
+        }
+    }
+}
+
+}  // namespace
+}  // namespace zopp::boxes
