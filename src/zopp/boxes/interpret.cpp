@@ -177,8 +177,17 @@ std::optional<double> ground_near(const FrameContext& frame,
                                       s.ground);
 }
 
-double box_bottom(double z_min, std::optional<double> ground, const BoxesConfig& config) {
-    if (ground && z_min - *ground <= config.ground_snap_m) return std::min(z_min, *ground);
+// The bottom goes down to the ground when the lowest point is near it, or when the object is
+// of a class that stands on the ground and its top is within 1.5 typical heights of it (only
+// the roof of a car behind another car is seen).
+double box_bottom(double z_min,
+                  double z_max,
+                  std::optional<double> ground,
+                  double prior_height_m,
+                  const BoxesConfig& config) {
+    if (!ground) return z_min;
+    if (z_min - *ground <= config.ground_snap_m) return std::min(z_min, *ground);
+    if (prior_height_m > 0.0 && z_max - *ground <= 1.5 * prior_height_m) return *ground;
     return z_min;
 }
 
@@ -285,6 +294,7 @@ void process_static(const TrackPoints& track,
         if (inliers.empty()) inliers = all;
     }
     Fit fit = fit_object(inliers, views, track.class_id, std::nullopt, config, completer, s);
+    const double prior_height_m = config.priors[static_cast<std::size_t>(track.class_id)].height_m;
     count_fit(fit, out.counts);
     apply_fallback_size(fit, track.class_id, config);
     // Ground: the median over the frames of the local ground, in world z.
@@ -299,7 +309,7 @@ void process_static(const TrackPoints& track,
     }
     std::optional<double> ground;
     if (!grounds.empty()) ground = quantile(grounds, 0.5);
-    const double bottom = box_bottom(fit.z_min, ground, config);
+    const double bottom = box_bottom(fit.z_min, fit.z_max, ground, prior_height_m, config);
     const double height = std::max(config.min_size_m, fit.z_max - bottom);
     core::Box3 box;
     box.center = {fit.center.x(), fit.center.y(), bottom + 0.5 * height};
@@ -367,6 +377,7 @@ void process_dynamic(const TrackPoints& track,
             widths.push_back(fits[j].width_m);
         }
     }
+    const double prior_height_m = config.priors[static_cast<std::size_t>(track.class_id)].height_m;
     // Anchor: one size per track from the distribution of the initial boxes.
     Fit anchor;
     anchor.length_m = quantile(lengths, config.anchor_quantile);
@@ -397,7 +408,7 @@ void process_dynamic(const TrackPoints& track,
             0.5 * std::max(anchor.length_m, anchor.width_m) + config.ground_window_m;
         const std::optional<double> g = ground_near(f, c_v, radius, s);
         has_ground[j] = g.has_value();
-        bottoms[j] = box_bottom(fit.z_min, g, config);
+        bottoms[j] = box_bottom(fit.z_min, fit.z_max, g, prior_height_m, config);
         tops[j] = fit.z_max;
         heights.push_back(fit.z_max - bottoms[j]);
     }

@@ -42,7 +42,7 @@ struct BoxesConfig {
     double outlier_margin_m = 0.1;        ///< points farther outside the initial box are dropped
     double anchor_quantile = 0.8;         ///< anchor size: this quantile of the initial sizes
     std::size_t min_fit_points = 4;       ///< fewer points: the size-prior fallback
-    double min_size_m = 0.05;              ///< floor of every box dimension
+    double min_size_m = 0.05;             ///< floor of every box dimension
     double ground_snap_m = 0.5;           ///< the bottom goes down to the ground if within this
     double ground_window_m = 1.5;         ///< ground is looked up this far around the footprint
     double heading_min_speed_mps = 1.0;

@@ -17,7 +17,7 @@ namespace zopp::boxes {
 
 /// Zhang et al.'s three criteria (section III.B): the negative rectangle area, the closeness of
 /// the points to their nearer edge (sum of 1 / max(d, d0)), and the negative variance of the
-/// distances to the nearer edge (the paper's best, and the default).
+/// distances to the nearer edge (the paper's best on 2D scans).
 enum class LShapeCriterion { kArea, kCloseness, kVariance };
 
 [[nodiscard]] std::string_view criterion_name(LShapeCriterion criterion);
@@ -25,7 +25,9 @@ enum class LShapeCriterion { kArea, kCloseness, kVariance };
 [[nodiscard]] std::optional<LShapeCriterion> criterion_from_name(std::string_view name);
 
 struct LShapeConfig {
-    LShapeCriterion criterion = LShapeCriterion::kVariance;
+    /// Zhang et al. find variance best on 2D laser scans; on 3D LiDAR objects (roof and bonnet
+    /// points inside the outline), completed by mirroring, area measured best (docs/boxes.md).
+    LShapeCriterion criterion = LShapeCriterion::kArea;
     double angle_step_rad = 0.017453292519943295;  ///< 1 degree (Zhang et al. and Autoware)
     double closeness_d0_m = 0.01;                  ///< the closeness criterion's floor d0
 };

@@ -16,7 +16,7 @@ std::array<SizePrior, core::kNumClasses> default_size_priors() {
     set(ClassId::kCar, 4.6, 1.9, 1.6);
     set(ClassId::kTruck, 8.0, 2.5, 3.2);
     set(ClassId::kBus, 11.5, 2.6, 3.2);
-    set(ClassId::kOtherVehicle, 8.0, 2.5, 3.0);
+    set(ClassId::kOtherVehicle, 6.0, 2.4, 3.0);
     set(ClassId::kMotorcyclist, 2.1, 0.8, 1.7);
     set(ClassId::kBicyclist, 1.8, 0.7, 1.7);
     set(ClassId::kPedestrian, 0.8, 0.6, 1.75);
