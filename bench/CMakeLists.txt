@@ -22,3 +22,5 @@ zopp_add_benchmark(eval_bench SOURCES eval_bench.cpp DEPS zopp::eval)
 zopp_add_benchmark(eval_run_bench SOURCES eval_run_bench.cpp DEPS zopp::pipeline
                    SMOKE_FILTER "BM_EvaluateRun/5/")
 zopp_add_benchmark(synth_bench SOURCES synth_bench.cpp DEPS zopp::synth)
+zopp_add_benchmark(boxes_bench SOURCES boxes_bench.cpp DEPS zopp::boxes
+                   SMOKE_FILTER "BM_InterpretBoxes/10/")

@@ -59,6 +59,7 @@ struct Fit {
 
 struct Scratch {
     std::vector<double> fps;
+    std::vector<Eigen::Vector3d> strided;
     std::vector<Eigen::Vector3d> sampled;
     std::vector<Eigen::Vector2d> bev;
     std::vector<Eigen::Vector3d> local;
@@ -87,15 +88,29 @@ Fit fit_object(std::span<const Eigen::Vector3d> points,
                const completion::PointCompleter& completer,
                Scratch& s) {
     Fit fit;
-    // 1. Farthest-point sample.
-    const std::vector<std::size_t> idx = farthest_point_sampling(points, config.fps_points, s.fps);
+    // 1. Farthest-point sample (of a stride subsample when the aggregate is huge: FPS costs
+    // points x samples, and a dense aggregate's stride sample keeps its extent to centimetres).
+    std::span<const Eigen::Vector3d> source = points;
+    if (points.size() > config.initial_fit_max_points) {
+        const std::size_t stride =
+            (points.size() + config.initial_fit_max_points - 1) / config.initial_fit_max_points;
+        s.strided.clear();
+        for (std::size_t i = 0; i < points.size(); i += stride)
+            s.strided.push_back(points[i]);
+        source = s.strided;
+    }
+    // Clouds up to twice the sample size are kept whole: thinning them would save little and
+    // lose points.
+    const std::size_t k =
+        source.size() <= 2 * config.fps_points ? source.size() : config.fps_points;
+    const std::vector<std::size_t> idx = farthest_point_sampling(source, k, s.fps);
     s.sampled.clear();
     s.bev.clear();
     fit.z_min = std::numeric_limits<double>::infinity();
     fit.z_max = -fit.z_min;
     for (const std::size_t i : idx) {
-        s.sampled.push_back(points[i]);
-        s.bev.push_back(points[i].head<2>());
+        s.sampled.push_back(source[i]);
+        s.bev.push_back(source[i].head<2>());
     }
     for (const Eigen::Vector3d& p : points) {
         fit.z_min = std::min(fit.z_min, p.z());

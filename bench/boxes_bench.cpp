@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: MIT
+// Box interpretation at the scale: 200 frames x 50 tracks (half parked, half driving at
+// 8 m/s), each object seen on the two faces toward the sensor, 0.1 m apart on five rings (about
+// 300 points per object per frame, 3 million in all). Algorithm only: reading the run folder is
+// io's (io_bench).
+#include <cmath>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "zopp/boxes/interpret.hpp"
+
+namespace zopp {
+namespace {
+
+struct Scene {
+    std::vector<boxes::FrameContext> frames;
+    std::vector<boxes::TrackPoints> tracks;
+};
+
+Scene make_scene(std::size_t n_frames, std::size_t n_tracks) {
+    Scene s;
+    s.frames.resize(n_frames);
+    for (std::size_t i = 0; i < n_frames; ++i) {
+        s.frames[i].timestamp_s = 0.1 * static_cast<double>(i);
+        s.frames[i].T_world_vehicle =
+            core::SE3::from_yaw(0.0, {8.0 * s.frames[i].timestamp_s, 0.0, 0.0});
+        s.frames[i].sensor_vehicle = {1.5, 0.0, 2.0};
+    }
+    for (std::size_t k = 0; k < n_tracks; ++k) {
+        boxes::TrackPoints t;
+        t.id = static_cast<std::uint32_t>(k + 1);
+        t.class_id = core::ClassId::kCar;
+        const bool moving = k % 2 == 1;
+        const double y = (k % 4 < 2) ? -5.0 : 5.0;
+        const double x0 = 8.0 * static_cast<double>(k / 2);
+        for (std::size_t i = 0; i < n_frames; ++i) {
+            const double cx = x0 + (moving ? 8.0 * s.frames[i].timestamp_s : 0.0);
+            const Eigen::Vector3d sensor_w =
+                s.frames[i].T_world_vehicle * s.frames[i].sensor_vehicle;
+            const double near_x = sensor_w.x() < cx ? cx - 2.25 : cx + 2.25;
+            const double near_y = y < 0.0 ? y + 0.9 : y - 0.9;
+            boxes::ObjectFrame of;
+            of.frame = i;
+            const core::SE3 T_vehicle_world = s.frames[i].T_world_vehicle.inverse();
+            for (double z = 0.3; z < 1.6; z += 0.3) {
+                for (double u = -2.25; u <= 2.25; u += 0.1)
+                    of.points.push_back(T_vehicle_world * Eigen::Vector3d(cx + u, near_y, z));
+                for (double v = -0.9; v <= 0.9; v += 0.1)
+                    of.points.push_back(T_vehicle_world * Eigen::Vector3d(near_x, y + v, z));
+            }
+            t.frames.push_back(std::move(of));
+        }
+        s.tracks.push_back(std::move(t));
+    }
+    return s;
+}
+
+void BM_InterpretBoxes(benchmark::State& state) {
+    const Scene scene = make_scene(static_cast<std::size_t>(state.range(0)),
+                                   static_cast<std::size_t>(state.range(1)));
+    const auto completer = completion::make_completer({});
+    const boxes::BoxesConfig config;
+    for (auto _ : state) {
+        const boxes::BoxesResult r =
+            boxes::interpret_boxes(scene.tracks, scene.frames, config, *completer);
+        benchmark::DoNotOptimize(r.tracks.data());
+    }
+    state.counters["boxes"] = static_cast<double>(state.range(0) * state.range(1));
+}
+BENCHMARK(BM_InterpretBoxes)
+    ->Args({10, 5})
+    ->Args({200, 50})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
+}  // namespace zopp
