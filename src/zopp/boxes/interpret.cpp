@@ -65,6 +65,8 @@ struct Scratch {
     std::vector<Eigen::Vector3d> local;
     std::vector<Eigen::Vector2d> views;
     std::vector<float> ground;
+    std::vector<std::pair<long, long>> cells;
+    std::vector<std::pair<long, long>> unique_cells;
 };
 
 Eigen::Vector2d to_local(const Eigen::Vector2d& p, const Eigen::Vector2d& c, double yaw) {
@@ -234,6 +236,61 @@ double static_heading(double long_yaw_world,
         frame.T_world_vehicle.inverse() * Eigen::Vector3d(center_world.x(), center_world.y(), 0.0);
     const double facing = c_v.y() <= 0.0 ? ego_yaw : ego_yaw + kPi;
     return resolve_pi(long_yaw_world, facing);
+}
+
+/// The points of the largest 8-connected group of occupied BEV cells of size gap_m (ties: the
+/// group of the lowest cell). Deterministic; all points when there are fewer than 5.
+void largest_cluster(const std::vector<Eigen::Vector3d>& points,
+                     double gap_m,
+                     std::vector<Eigen::Vector3d>& out,
+                     Scratch& s) {
+    out.clear();
+    if (points.size() < 5 || gap_m <= 0.0) {
+        out = points;
+        return;
+    }
+    // Cell of each point, cells sorted and deduplicated; union-find over neighbouring cells.
+    auto& cells = s.cells;
+    cells.clear();
+    for (const Eigen::Vector3d& p : points)
+        cells.emplace_back(static_cast<long>(std::floor(p.x() / gap_m)),
+                           static_cast<long>(std::floor(p.y() / gap_m)));
+    auto& unique = s.unique_cells;
+    unique = cells;
+    std::sort(unique.begin(), unique.end());
+    unique.erase(std::unique(unique.begin(), unique.end()), unique.end());
+    std::vector<std::size_t> parent(unique.size());
+    for (std::size_t i = 0; i < parent.size(); ++i)
+        parent[i] = i;
+    const auto find = [&](std::size_t i) {
+        while (parent[i] != i)
+            i = parent[i] = parent[parent[i]];
+        return i;
+    };
+    for (std::size_t i = 0; i < unique.size(); ++i) {
+        for (long dx = -1; dx <= 1; ++dx) {
+            for (long dy = -1; dy <= 1; ++dy) {
+                const std::pair<long, long> n(unique[i].first + dx, unique[i].second + dy);
+                const auto it = std::lower_bound(unique.begin(), unique.end(), n);
+                if (it == unique.end() || *it != n) continue;
+                const std::size_t a = find(i),
+                                  b = find(static_cast<std::size_t>(it - unique.begin()));
+                if (a != b) parent[std::max(a, b)] = std::min(a, b);
+            }
+        }
+    }
+    std::vector<std::size_t> count(unique.size(), 0);
+    std::vector<std::size_t> root_of_point(points.size());
+    for (std::size_t k = 0; k < points.size(); ++k) {
+        const auto it = std::lower_bound(unique.begin(), unique.end(), cells[k]);
+        root_of_point[k] = find(static_cast<std::size_t>(it - unique.begin()));
+        ++count[root_of_point[k]];
+    }
+    std::size_t best = 0;
+    for (std::size_t r = 0; r < count.size(); ++r)
+        if (count[r] > count[best]) best = r;
+    for (std::size_t k = 0; k < points.size(); ++k)
+        if (root_of_point[k] == best) out.push_back(points[k]);
 }
 
 struct TrackOut {
@@ -477,8 +534,17 @@ BoxesResult interpret_boxes(std::span<const TrackPoints> tracks,
         TrackPoints kept;
         kept.id = track.id;
         kept.class_id = track.class_id;
-        for (const ObjectFrame& f : track.frames)
-            if (!f.points.empty() && f.frame < frames.size()) kept.frames.push_back(f);
+        // Per frame, only the largest cluster is kept (BEV cells of cluster_gap_m joined by
+        // 8-connectivity): mislabelled returns elsewhere in the scene (mask bleeding, wrong
+        // associations) are scattered and small, the object itself is one dense blob.
+        for (const ObjectFrame& f : track.frames) {
+            if (f.points.empty() || f.frame >= frames.size()) continue;
+            ObjectFrame g;
+            g.frame = f.frame;
+            largest_cluster(f.points, config.cluster_gap_m, g.points, s);
+            out.counts.outlier_points += f.points.size() - g.points.size();
+            if (!g.points.empty()) kept.frames.push_back(std::move(g));
+        }
         if (kept.frames.empty()) return;
         std::vector<std::vector<Eigen::Vector3d>> world(kept.frames.size());
         for (std::size_t j = 0; j < kept.frames.size(); ++j) {
@@ -504,6 +570,7 @@ BoxesResult interpret_boxes(std::span<const TrackPoints> tracks,
     });
     BoxesResult result;
     for (TrackOut& o : outs) {
+        result.counts.outlier_points += o.counts.outlier_points;
         if (o.track.boxes.empty()) continue;
         BoxesCounts& c = result.counts;
         const BoxesCounts& d = o.counts;

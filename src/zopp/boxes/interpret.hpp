@@ -40,11 +40,14 @@ struct BoxesConfig {
     std::size_t initial_fit_max_points = 4096;  ///< stride-subsample for the initial static fit
     double outlier_trim_fraction = 0.01;  ///< initial static box: extents between these quantiles
     double outlier_margin_m = 0.1;        ///< points farther outside the initial box are dropped
-    double anchor_quantile = 0.8;         ///< anchor size: this quantile of the initial sizes
-    std::size_t min_fit_points = 4;       ///< fewer points: the size-prior fallback
-    double min_size_m = 0.05;             ///< floor of every box dimension
-    double ground_snap_m = 0.5;           ///< the bottom goes down to the ground if within this
-    double ground_window_m = 1.5;         ///< ground is looked up this far around the footprint
+    /// Per frame only the largest cluster of the track's points is kept (BEV cells of this size,
+    /// 8-connected): scattered mislabelled returns are dropped.
+    double cluster_gap_m = 1.0;
+    double anchor_quantile = 0.8;    ///< anchor size: this quantile of the initial sizes
+    std::size_t min_fit_points = 4;  ///< fewer points: the size-prior fallback
+    double min_size_m = 0.05;        ///< floor of every box dimension
+    double ground_snap_m = 0.5;      ///< the bottom goes down to the ground if within this
+    double ground_window_m = 1.5;    ///< ground is looked up this far around the footprint
     double heading_min_speed_mps = 1.0;
     double max_yaw_from_motion_rad =
         0.2618;  ///< 15 deg: a dynamic fit's yaw stays near the motion   ///< slower: heading kept
@@ -89,6 +92,7 @@ struct BoxesCounts {
     std::size_t smoothing_outliers = 0;      ///< centres replaced by the linear fit
     std::size_t completed_fits = 0;          ///< fits where completion added points
     std::size_t heading_without_motion = 0;  ///< dynamic tracks that never moved fast enough
+    std::size_t outlier_points = 0;          ///< dropped: outside the frame's largest cluster
 };
 
 struct BoxesResult {

@@ -179,6 +179,7 @@ void BoxesStage::run(StageContext& context) const {
     counts["completed_fits"] = static_cast<double>(c.completed_fits);
     counts["heading_without_motion"] = static_cast<double>(c.heading_without_motion);
     counts["stuff_instances"] = static_cast<double>(stuff_instances);
+    counts["outlier_points"] = static_cast<double>(c.outlier_points);
 }
 
 }  // namespace
@@ -196,6 +197,7 @@ Json boxes_config_json(const boxes::BoxesConfig& c) {
         {"initial_fit_max_points", c.initial_fit_max_points},
         {"outlier_trim_fraction", c.outlier_trim_fraction},
         {"outlier_margin_m", c.outlier_margin_m},
+        {"cluster_gap_m", c.cluster_gap_m},
         {"anchor_quantile", c.anchor_quantile},
         {"min_fit_points", c.min_fit_points},
         {"min_size_m", c.min_size_m},
@@ -262,6 +264,7 @@ boxes::BoxesConfig boxes_config_from(const Json& config) {
     if (!(c.outlier_trim_fraction >= 0.0 && c.outlier_trim_fraction < 0.5))
         bad("boxes.outlier_trim_fraction", "must be in [0, 0.5)");
     read(s, "outlier_margin_m", c.outlier_margin_m);
+    read(s, "cluster_gap_m", c.cluster_gap_m);
     read(s, "anchor_quantile", c.anchor_quantile);
     if (!(c.anchor_quantile >= 0.0 && c.anchor_quantile <= 1.0))
         bad("boxes.anchor_quantile", "must be in [0, 1]");
