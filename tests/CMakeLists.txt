@@ -60,5 +60,5 @@ zopp_add_test(convert_tests
 add_dependencies(convert_tests zopp)
 
 zopp_add_test(boxes_tests
-  SOURCES boxes/boxes_test.cpp boxes/boxes_stage_test.cpp
+  SOURCES boxes/boxes_test.cpp boxes/boxes_stage_test.cpp boxes/motion_accuracy_test.cpp
   DEPS zopp::boxes zopp::pipeline)

@@ -23,5 +23,10 @@ check io '#include "zopp/(pipeline)/' "io must not depend on the pipeline"
 check synth '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|opencv2|yaml-cpp)' \
   "synth must stay pure: the pipeline's synth_writer does its I/O"
 check synth '#include "zopp/(io|pipeline)/' "synth depends on core only"
+for lib in boxes completion; do
+  check "$lib" '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|opencv2|yaml-cpp)' \
+    "$lib must stay pure: the pipeline's boxes stage does its I/O"
+  check "$lib" '#include "zopp/(io|pipeline|eval|synth|render)/' "$lib depends on core (and completion) only"
+done
 if [[ $status -eq 0 ]]; then echo "layers ok"; fi
 exit $status
