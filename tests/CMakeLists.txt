@@ -59,6 +59,9 @@ zopp_add_test(convert_tests
   DEPS zopp::io ZLIB::ZLIB)
 add_dependencies(convert_tests zopp)
 
+zopp_add_test(lift_tests SOURCES lift/lift_test.cpp DEPS zopp::lift)
+zopp_add_test(lift_stage_tests SOURCES lift/lift_stage_test.cpp DEPS zopp::pipeline)
+add_dependencies(lift_stage_tests zopp)
 zopp_add_test(boxes_tests
   SOURCES boxes/boxes_test.cpp boxes/boxes_stage_test.cpp boxes/motion_accuracy_test.cpp
   DEPS zopp::boxes zopp::pipeline)
