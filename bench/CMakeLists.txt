@@ -36,3 +36,5 @@ if(Open3D_FOUND)
   target_link_libraries(lift_open3d_bench PRIVATE zopp::lift Open3D::Open3D benchmark::benchmark_main)
   zopp_target_options(lift_open3d_bench)
 endif()
+zopp_add_benchmark(boxes_bench SOURCES boxes_bench.cpp DEPS zopp::boxes
+                   SMOKE_FILTER "BM_InterpretBoxes/10/")

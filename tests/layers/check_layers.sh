@@ -31,5 +31,10 @@ done
 check lift '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|opencv2|yaml-cpp)' \
   "lift must stay pure: the pipeline's lift stage does its I/O"
 check lift '#include "zopp/(io|pipeline)/' "lift depends on core only"
+for lib in boxes completion; do
+  check "$lib" '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|opencv2|yaml-cpp)' \
+    "$lib must stay pure: the pipeline's boxes stage does its I/O"
+  check "$lib" '#include "zopp/(io|pipeline|eval|synth|render)/' "$lib depends on core (and completion) only"
+done
 if [[ $status -eq 0 ]]; then echo "layers ok"; fi
 exit $status

@@ -18,6 +18,8 @@ namespace zopp::boxes {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
+// Thinner than this (about the LiDAR's range noise) counts as collinear: the width is floored.
+constexpr double kCollinearWidth_m = 0.02;
 
 double quantile(std::vector<double> values, double q) {
     if (values.empty()) return 0.0;
@@ -57,11 +59,14 @@ struct Fit {
 
 struct Scratch {
     std::vector<double> fps;
+    std::vector<Eigen::Vector3d> strided;
     std::vector<Eigen::Vector3d> sampled;
     std::vector<Eigen::Vector2d> bev;
     std::vector<Eigen::Vector3d> local;
     std::vector<Eigen::Vector2d> views;
     std::vector<float> ground;
+    std::vector<std::pair<long, long>> cells;
+    std::vector<std::pair<long, long>> unique_cells;
 };
 
 Eigen::Vector2d to_local(const Eigen::Vector2d& p, const Eigen::Vector2d& c, double yaw) {
@@ -85,15 +90,29 @@ Fit fit_object(std::span<const Eigen::Vector3d> points,
                const completion::PointCompleter& completer,
                Scratch& s) {
     Fit fit;
-    // 1. Farthest-point sample.
-    const std::vector<std::size_t> idx = farthest_point_sampling(points, config.fps_points, s.fps);
+    // 1. Farthest-point sample (of a stride subsample when the aggregate is huge: FPS costs
+    // points x samples, and a dense aggregate's stride sample keeps its extent to centimetres).
+    std::span<const Eigen::Vector3d> source = points;
+    if (points.size() > config.initial_fit_max_points) {
+        const std::size_t stride =
+            (points.size() + config.initial_fit_max_points - 1) / config.initial_fit_max_points;
+        s.strided.clear();
+        for (std::size_t i = 0; i < points.size(); i += stride)
+            s.strided.push_back(points[i]);
+        source = s.strided;
+    }
+    // Clouds up to twice the sample size are kept whole: thinning them would save little and
+    // lose points.
+    const std::size_t k =
+        source.size() <= 2 * config.fps_points ? source.size() : config.fps_points;
+    const std::vector<std::size_t> idx = farthest_point_sampling(source, k, s.fps);
     s.sampled.clear();
     s.bev.clear();
     fit.z_min = std::numeric_limits<double>::infinity();
     fit.z_max = -fit.z_min;
     for (const std::size_t i : idx) {
-        s.sampled.push_back(points[i]);
-        s.bev.push_back(points[i].head<2>());
+        s.sampled.push_back(source[i]);
+        s.bev.push_back(source[i].head<2>());
     }
     for (const Eigen::Vector3d& p : points) {
         fit.z_min = std::min(fit.z_min, p.z());
@@ -160,7 +179,8 @@ Fit fit_object(std::span<const Eigen::Vector3d> points,
     fit.hi_y -= mid.y();
     fit.center = from_local(mid, rect.center, yaw);
     fit.yaw_rad = yaw;
-    if (!fit.few_points && std::min(fit.length_m, fit.width_m) < 1e-3) fit.collinear = true;
+    if (!fit.few_points && std::min(fit.length_m, fit.width_m) < kCollinearWidth_m)
+        fit.collinear = true;
     return fit;
 }
 
@@ -174,8 +194,17 @@ std::optional<double> ground_near(const FrameContext& frame,
                                       s.ground);
 }
 
-double box_bottom(double z_min, std::optional<double> ground, const BoxesConfig& config) {
-    if (ground && z_min - *ground <= config.ground_snap_m) return std::min(z_min, *ground);
+// The bottom goes down to the ground when the lowest point is near it, or when the object is
+// of a class that stands on the ground and its top is within 1.5 typical heights of it (only
+// the roof of a car behind another car is seen).
+double box_bottom(double z_min,
+                  double z_max,
+                  std::optional<double> ground,
+                  double prior_height_m,
+                  const BoxesConfig& config) {
+    if (!ground) return z_min;
+    if (z_min - *ground <= config.ground_snap_m) return std::min(z_min, *ground);
+    if (prior_height_m > 0.0 && z_max - *ground <= 1.5 * prior_height_m) return *ground;
     return z_min;
 }
 
@@ -207,6 +236,61 @@ double static_heading(double long_yaw_world,
         frame.T_world_vehicle.inverse() * Eigen::Vector3d(center_world.x(), center_world.y(), 0.0);
     const double facing = c_v.y() <= 0.0 ? ego_yaw : ego_yaw + kPi;
     return resolve_pi(long_yaw_world, facing);
+}
+
+/// The points of the largest 8-connected group of occupied BEV cells of size gap_m (ties: the
+/// group of the lowest cell). Deterministic; all points when there are fewer than 5.
+void largest_cluster(const std::vector<Eigen::Vector3d>& points,
+                     double gap_m,
+                     std::vector<Eigen::Vector3d>& out,
+                     Scratch& s) {
+    out.clear();
+    if (points.size() < 5 || gap_m <= 0.0) {
+        out = points;
+        return;
+    }
+    // Cell of each point, cells sorted and deduplicated; union-find over neighbouring cells.
+    auto& cells = s.cells;
+    cells.clear();
+    for (const Eigen::Vector3d& p : points)
+        cells.emplace_back(static_cast<long>(std::floor(p.x() / gap_m)),
+                           static_cast<long>(std::floor(p.y() / gap_m)));
+    auto& unique = s.unique_cells;
+    unique = cells;
+    std::sort(unique.begin(), unique.end());
+    unique.erase(std::unique(unique.begin(), unique.end()), unique.end());
+    std::vector<std::size_t> parent(unique.size());
+    for (std::size_t i = 0; i < parent.size(); ++i)
+        parent[i] = i;
+    const auto find = [&](std::size_t i) {
+        while (parent[i] != i)
+            i = parent[i] = parent[parent[i]];
+        return i;
+    };
+    for (std::size_t i = 0; i < unique.size(); ++i) {
+        for (long dx = -1; dx <= 1; ++dx) {
+            for (long dy = -1; dy <= 1; ++dy) {
+                const std::pair<long, long> n(unique[i].first + dx, unique[i].second + dy);
+                const auto it = std::lower_bound(unique.begin(), unique.end(), n);
+                if (it == unique.end() || *it != n) continue;
+                const std::size_t a = find(i),
+                                  b = find(static_cast<std::size_t>(it - unique.begin()));
+                if (a != b) parent[std::max(a, b)] = std::min(a, b);
+            }
+        }
+    }
+    std::vector<std::size_t> count(unique.size(), 0);
+    std::vector<std::size_t> root_of_point(points.size());
+    for (std::size_t k = 0; k < points.size(); ++k) {
+        const auto it = std::lower_bound(unique.begin(), unique.end(), cells[k]);
+        root_of_point[k] = find(static_cast<std::size_t>(it - unique.begin()));
+        ++count[root_of_point[k]];
+    }
+    std::size_t best = 0;
+    for (std::size_t r = 0; r < count.size(); ++r)
+        if (count[r] > count[best]) best = r;
+    for (std::size_t k = 0; k < points.size(); ++k)
+        if (root_of_point[k] == best) out.push_back(points[k]);
 }
 
 struct TrackOut {
@@ -282,6 +366,7 @@ void process_static(const TrackPoints& track,
         if (inliers.empty()) inliers = all;
     }
     Fit fit = fit_object(inliers, views, track.class_id, std::nullopt, config, completer, s);
+    const double prior_height_m = config.priors[static_cast<std::size_t>(track.class_id)].height_m;
     count_fit(fit, out.counts);
     apply_fallback_size(fit, track.class_id, config);
     // Ground: the median over the frames of the local ground, in world z.
@@ -296,7 +381,7 @@ void process_static(const TrackPoints& track,
     }
     std::optional<double> ground;
     if (!grounds.empty()) ground = quantile(grounds, 0.5);
-    const double bottom = box_bottom(fit.z_min, ground, config);
+    const double bottom = box_bottom(fit.z_min, fit.z_max, ground, prior_height_m, config);
     const double height = std::max(config.min_size_m, fit.z_max - bottom);
     core::Box3 box;
     box.center = {fit.center.x(), fit.center.y(), bottom + 0.5 * height};
@@ -364,6 +449,7 @@ void process_dynamic(const TrackPoints& track,
             widths.push_back(fits[j].width_m);
         }
     }
+    const double prior_height_m = config.priors[static_cast<std::size_t>(track.class_id)].height_m;
     // Anchor: one size per track from the distribution of the initial boxes.
     Fit anchor;
     anchor.length_m = quantile(lengths, config.anchor_quantile);
@@ -394,7 +480,7 @@ void process_dynamic(const TrackPoints& track,
             0.5 * std::max(anchor.length_m, anchor.width_m) + config.ground_window_m;
         const std::optional<double> g = ground_near(f, c_v, radius, s);
         has_ground[j] = g.has_value();
-        bottoms[j] = box_bottom(fit.z_min, g, config);
+        bottoms[j] = box_bottom(fit.z_min, fit.z_max, g, prior_height_m, config);
         tops[j] = fit.z_max;
         heights.push_back(fit.z_max - bottoms[j]);
     }
@@ -448,8 +534,17 @@ BoxesResult interpret_boxes(std::span<const TrackPoints> tracks,
         TrackPoints kept;
         kept.id = track.id;
         kept.class_id = track.class_id;
-        for (const ObjectFrame& f : track.frames)
-            if (!f.points.empty() && f.frame < frames.size()) kept.frames.push_back(f);
+        // Per frame, only the largest cluster is kept (BEV cells of cluster_gap_m joined by
+        // 8-connectivity): mislabelled returns elsewhere in the scene (mask bleeding, wrong
+        // associations) are scattered and small, the object itself is one dense blob.
+        for (const ObjectFrame& f : track.frames) {
+            if (f.points.empty() || f.frame >= frames.size()) continue;
+            ObjectFrame g;
+            g.frame = f.frame;
+            largest_cluster(f.points, config.cluster_gap_m, g.points, s);
+            out.counts.outlier_points += f.points.size() - g.points.size();
+            if (!g.points.empty()) kept.frames.push_back(std::move(g));
+        }
         if (kept.frames.empty()) return;
         std::vector<std::vector<Eigen::Vector3d>> world(kept.frames.size());
         for (std::size_t j = 0; j < kept.frames.size(); ++j) {
@@ -475,6 +570,7 @@ BoxesResult interpret_boxes(std::span<const TrackPoints> tracks,
     });
     BoxesResult result;
     for (TrackOut& o : outs) {
+        result.counts.outlier_points += o.counts.outlier_points;
         if (o.track.boxes.empty()) continue;
         BoxesCounts& c = result.counts;
         const BoxesCounts& d = o.counts;
