@@ -58,3 +58,6 @@ zopp_add_test(convert_tests
           io/convert/av2_convert_test.cpp io/convert/kitti_convert_test.cpp
   DEPS zopp::io ZLIB::ZLIB)
 add_dependencies(convert_tests zopp)
+
+zopp_add_test(occupancy_tests SOURCES occupancy/occupancy_test.cpp DEPS zopp::pipeline zopp::occupancy)
+add_dependencies(occupancy_tests zopp)

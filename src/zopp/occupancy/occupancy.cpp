@@ -261,8 +261,6 @@ void validate(const OccupancyConfig& c) {
     const std::array<std::size_t, 3> n = spec.dims();
     const double voxels =
         static_cast<double>(n[0]) * static_cast<double>(n[1]) * static_cast<double>(n[2]);
-    // Linear voxel indices are 32-bit in the decoder.
-    require(voxels < 4.0e9, "voxel_m: the grid has more than 2^32 voxels");
     const double mb = decode_memory_bytes(spec) / (1024.0 * 1024.0);
     if (mb > c.max_memory_mb) {
         throw std::invalid_argument("the grid of " + std::to_string(n[0]) + " x " +
@@ -272,6 +270,8 @@ void validate(const OccupancyConfig& c) {
                                     std::to_string(static_cast<long>(c.max_memory_mb)) +
                                     "): use a larger voxel_m or a smaller extent");
     }
+    // Linear voxel indices are 32-bit in the decoder.
+    require(voxels < 4.0e9, "voxel_m: the grid has more than 2^32 voxels");
 }
 
 struct SceneReconstruction::Impl {
@@ -873,14 +873,16 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
             std::uint8_t cls = core::kOccUnknownClass;
             std::uint32_t top = 0;
             if (source != 0) {
-                for (std::size_t k = 1; k < kClasses; ++k) {
-                    if (core::is_thing(static_cast<ClassId>(k)) && votes[k] > top) {
-                        top = votes[k];
-                        cls = static_cast<std::uint8_t>(k);
-                    }
-                }
-                if (top == 0)
-                    cls = static_cast<std::uint8_t>(moving[boxes[source - 1].map - 1].cls);
+                // The track's class, which the boxes stage decided from all its points; a rider's
+                // track also holds its vehicle's points (Waymo's cyclist box), which keep theirs.
+                const ClassId track_cls = moving[boxes[source - 1].map - 1].cls;
+                cls = static_cast<std::uint8_t>(track_cls);
+                const ClassId ridden = track_cls == ClassId::kBicyclist      ? ClassId::kBicycle
+                                       : track_cls == ClassId::kMotorcyclist ? ClassId::kMotorcycle
+                                                                             : track_cls;
+                const auto r = static_cast<std::size_t>(ridden);
+                if (votes[r] > votes[static_cast<std::size_t>(track_cls)] && votes[r] >= min_votes)
+                    cls = static_cast<std::uint8_t>(ridden);
             } else {
                 if (hits < min_hits) continue;
                 if (carving && passes[v] >= carve_passes && ends[v] == 0) continue;
