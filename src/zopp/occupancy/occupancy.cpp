@@ -263,12 +263,12 @@ void validate(const OccupancyConfig& c) {
         static_cast<double>(n[0]) * static_cast<double>(n[1]) * static_cast<double>(n[2]);
     const double mb = decode_memory_bytes(spec) / (1024.0 * 1024.0);
     if (mb > c.max_memory_mb) {
-        throw std::invalid_argument("the grid of " + std::to_string(n[0]) + " x " +
+        throw std::invalid_argument("max_memory_mb: the grid of " + std::to_string(n[0]) + " x " +
                                     std::to_string(n[1]) + " x " + std::to_string(n[2]) +
                                     " voxels needs about " + std::to_string(static_cast<long>(mb)) +
-                                    " MB per frame, over max_memory_mb (" +
+                                    " MB per frame, over the limit of " +
                                     std::to_string(static_cast<long>(c.max_memory_mb)) +
-                                    "): use a larger voxel_m or a smaller extent");
+                                    " MB: use a larger voxel_m or a smaller extent");
     }
     // Linear voxel indices are 32-bit in the decoder.
     require(voxels < 4.0e9, "voxel_m: the grid has more than 2^32 voxels");
