@@ -24,3 +24,5 @@ zopp_add_benchmark(eval_run_bench SOURCES eval_run_bench.cpp DEPS zopp::pipeline
 zopp_add_benchmark(synth_bench SOURCES synth_bench.cpp DEPS zopp::synth)
 zopp_add_benchmark(convert_bench SOURCES convert_bench.cpp DEPS zopp::io)
 target_include_directories(convert_bench PRIVATE "${PROJECT_SOURCE_DIR}/tests")
+zopp_add_benchmark(occupancy_bench SOURCES occupancy_bench.cpp DEPS zopp::occupancy
+                   SMOKE_FILTER "BM_ReconstructSequence/3/")

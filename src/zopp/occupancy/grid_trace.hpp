@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include <Eigen/Core>
 
@@ -75,16 +76,18 @@ void trace_segment(const core::GridSpec& spec,
             t_delta[axis] = 0.0;
         }
     }
+    // Axes with no steps left never win the comparison; ties go to the lower axis, as in the
+    // truth's walk.
+    constexpr double kNever = std::numeric_limits<double>::infinity();
+    for (std::size_t axis = 0; axis < 3; ++axis)
+        if (remaining[axis] == 0) t_next[axis] = kNever;
     std::int64_t left = remaining[0] + remaining[1] + remaining[2];
     if (!visit(static_cast<std::size_t>(linear), ends_inside && left == 0)) return;
     for (; left > 0; --left) {
-        std::size_t axis = 3;
-        for (std::size_t k = 0; k < 3; ++k) {
-            if (remaining[k] > 0 && (axis == 3 || t_next[k] < t_next[axis])) axis = k;
-        }
+        const std::size_t axis = t_next[0] <= t_next[1] ? (t_next[0] <= t_next[2] ? 0 : 2)
+                                                        : (t_next[1] <= t_next[2] ? 1 : 2);
         linear += step[axis];
-        t_next[axis] += t_delta[axis];
-        --remaining[axis];
+        t_next[axis] = --remaining[axis] == 0 ? kNever : t_next[axis] + t_delta[axis];
         if (!visit(static_cast<std::size_t>(linear), ends_inside && left == 1)) return;
     }
 }

@@ -295,6 +295,7 @@ struct SceneReconstruction::Impl {
     // Fusion.
     std::array<CellTable, kShards> shards;
     std::vector<Record> records;
+    std::vector<std::uint32_t> order;  ///< records grouped by shard, in point order
     ReconstructionStats stats;
     bool finalized = false;
 
@@ -312,6 +313,22 @@ struct SceneReconstruction::Impl {
         std::vector<Eigen::Vector3d> directions;  ///< vehicle frame, unit
     };
     std::vector<CameraRays> cameras;
+    /// The decoder's per-voxel arrays, kept between frames (no page faults, no allocation in the
+    /// loops); decode() is therefore not to be called from two threads at once.
+    struct Workspace {
+        std::vector<Candidate> candidates;
+        std::vector<std::int32_t> head;
+        std::vector<Eigen::Vector3f> static_mean;
+        std::vector<std::uint8_t> has_static;
+        std::vector<std::uint32_t> passes;
+        std::vector<std::uint8_t> ends;
+        std::vector<std::uint8_t> crossed;
+        std::vector<std::int32_t> behind;
+        std::vector<std::uint8_t> behind_cls;
+        std::vector<std::uint32_t> behind_box;
+        std::vector<std::uint8_t> ground;
+    };
+    mutable Workspace work;
 
     void integrate(std::size_t frame,
                    std::span<const core::PointCloud> clouds,
@@ -534,11 +551,23 @@ void SceneReconstruction::Impl::integrate(std::size_t frame,
         base += cloud.size();
     }
 
-    // Each shard applies its records in point order.
+    // Each shard applies its records in point order (bucketed by a counting sort first).
+    std::array<std::size_t, kShards + 1> start{};
+    for (const Record& r : records)
+        if (r.key != kEmptyKey) ++start[r.shard + 1U];
+    for (std::size_t k = 0; k < kShards; ++k)
+        start[k + 1] += start[k];
+    order.resize(start[kShards]);
+    std::array<std::size_t, kShards> fill{};
+    for (std::size_t i = 0; i < records.size(); ++i) {
+        const Record& r = records[i];
+        if (r.key != kEmptyKey)
+            order[start[r.shard] + fill[r.shard]++] = static_cast<std::uint32_t>(i);
+    }
     parallel_for_all(kShards, [&](std::size_t shard) {
         CellTable& table = shards[shard];
-        for (const Record& r : records) {
-            if (r.key == kEmptyKey || r.shard != shard) continue;
+        for (std::size_t k = start[shard]; k < start[shard + 1]; ++k) {
+            const Record& r = records[order[k]];
             Accum& a = table.at(r.key);
             for (std::size_t axis = 0; axis < 3; ++axis) {
                 a.offset[axis] += r.offset[axis];
@@ -700,7 +729,8 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
         const std::size_t i = tile_list.size() + b;
         offsets[i + 1] = offsets[i] + moving[boxes[b].map - 1].surfels.size();
     }
-    std::vector<Candidate> candidates(offsets.back());
+    auto& candidates = work.candidates;
+    candidates.resize(offsets.back());
     auto place = [&](const Surfel& surfel, const Eigen::Matrix3f& R, const Eigen::Vector3f& mean,
                      std::uint32_t box, Candidate& c) {
         c.mean = mean;
@@ -736,7 +766,8 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
     });
 
     // 2. Per voxel, the list of its candidates (linked in candidate order: deterministic).
-    std::vector<std::int32_t> head(n, -1);
+    auto& head = work.head;
+    head.assign(n, -1);
     for (std::size_t i = 0; i < candidates.size(); ++i) {
         Candidate& c = candidates[i];
         if (!c.valid) continue;
@@ -745,8 +776,10 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
     }
 
     // 3. Where each voxel's static surface is (for carving).
-    std::vector<Eigen::Vector3f> static_mean(n, Eigen::Vector3f::Zero());
-    std::vector<std::uint8_t> has_static(n, 0);
+    auto& static_mean = work.static_mean;
+    static_mean.resize(n);
+    auto& has_static = work.has_static;
+    has_static.assign(n, 0);
     parallel_ranges(n, 4096, [&](std::size_t begin, std::size_t end) {
         for (std::size_t v = begin; v < end; ++v) {
             Eigen::Vector3f sum = Eigen::Vector3f::Zero();
@@ -767,9 +800,12 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
     // 4. This frame's LiDAR rays: the LiDAR visibility mask (every voxel from the sensor to the
     //    return, the return's included) and free-space evidence: a ray that passes a voxel's
     //    fused static surface within half a world cell, and goes on, contradicts it.
-    std::vector<std::uint32_t> passes(n, 0);
-    std::vector<std::uint8_t> ends(n, 0);
-    std::vector<std::uint8_t> crossed(n, 0);  ///< a ray went through (and on)
+    auto& passes = work.passes;
+    passes.assign(n, 0);
+    auto& ends = work.ends;
+    ends.assign(n, 0);
+    auto& crossed = work.crossed;
+    crossed.assign(n, 0);
     const auto carve_radius = static_cast<float>(0.5 * config.world_voxel_m);
     const bool carving = config.carve_min_passes > 0;
     for (std::size_t l = 0; l < clouds.size(); ++l) {
@@ -814,10 +850,14 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
     const auto min_hits = static_cast<std::uint32_t>(config.min_hits);
     const auto carve_passes = static_cast<std::uint32_t>(config.carve_min_passes);
     const auto min_votes = static_cast<std::uint32_t>(config.min_class_votes);
-    std::vector<std::int32_t> behind(n, -1);
-    std::vector<std::uint8_t> behind_cls(n, 0);
-    std::vector<std::uint32_t> behind_box(n, 0);
-    std::vector<std::uint8_t> ground(n, 0);
+    auto& behind = work.behind;
+    behind.assign(n, -1);
+    auto& behind_cls = work.behind_cls;
+    behind_cls.assign(n, 0);
+    auto& behind_box = work.behind_box;
+    behind_box.assign(n, 0);
+    auto& ground = work.ground;
+    ground.assign(n, 0);
     std::vector<Eigen::Vector2f> box_flow(boxes.size());
     for (std::size_t b = 0; b < boxes.size(); ++b) {
         const Eigen::Vector3d v =
@@ -1049,39 +1089,41 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
         std::vector<std::uint8_t> next_layer = layer;
         std::vector<std::uint8_t> next_cls = layer_cls;
         for (int step = 0; step < config.ground_fill_steps; ++step) {
-            bool changed = false;
-            for (std::size_t ix = 0; ix < nx; ++ix) {
-                for (std::size_t iy = 0; iy < ny; ++iy) {
-                    const std::size_t column = ix * ny + iy;
-                    if (!empty[column] || layer[column] != 0) continue;
-                    std::array<std::uint8_t, kClasses> count{};
-                    std::uint8_t lowest = 255;
-                    int neighbours = 0;
-                    for (int dx = -1; dx <= 1; ++dx) {
-                        for (int dy = -1; dy <= 1; ++dy) {
-                            const auto jx = static_cast<std::int64_t>(ix) + dx;
-                            const auto jy = static_cast<std::int64_t>(iy) + dy;
-                            if ((dx == 0 && dy == 0) || jx < 0 || jy < 0 ||
-                                jx >= static_cast<std::int64_t>(nx) ||
-                                jy >= static_cast<std::int64_t>(ny))
-                                continue;
-                            const std::size_t j =
-                                static_cast<std::size_t>(jx) * ny + static_cast<std::size_t>(jy);
-                            if (layer[j] == 0) continue;
-                            ++neighbours;
-                            if (layer_cls[j] < kClasses) ++count[layer_cls[j]];
-                            lowest = std::min(lowest, layer[j]);
+            std::atomic<bool> changed{false};
+            parallel_ranges(nx, 8, [&](std::size_t x_begin, std::size_t x_end) {
+                for (std::size_t ix = x_begin; ix < x_end; ++ix) {
+                    for (std::size_t iy = 0; iy < ny; ++iy) {
+                        const std::size_t column = ix * ny + iy;
+                        if (!empty[column] || layer[column] != 0) continue;
+                        std::array<std::uint8_t, kClasses> count{};
+                        std::uint8_t lowest = 255;
+                        int neighbours = 0;
+                        for (int dx = -1; dx <= 1; ++dx) {
+                            for (int dy = -1; dy <= 1; ++dy) {
+                                const auto jx = static_cast<std::int64_t>(ix) + dx;
+                                const auto jy = static_cast<std::int64_t>(iy) + dy;
+                                if ((dx == 0 && dy == 0) || jx < 0 || jy < 0 ||
+                                    jx >= static_cast<std::int64_t>(nx) ||
+                                    jy >= static_cast<std::int64_t>(ny))
+                                    continue;
+                                const std::size_t j = static_cast<std::size_t>(jx) * ny +
+                                                      static_cast<std::size_t>(jy);
+                                if (layer[j] == 0) continue;
+                                ++neighbours;
+                                if (layer_cls[j] < kClasses) ++count[layer_cls[j]];
+                                lowest = std::min(lowest, layer[j]);
+                            }
                         }
+                        if (neighbours < 3) continue;
+                        std::size_t best = 0;
+                        for (std::size_t k = 1; k < kClasses; ++k)
+                            if (count[k] > count[best]) best = k;
+                        next_layer[column] = lowest;
+                        next_cls[column] = static_cast<std::uint8_t>(best);
+                        changed.store(true, std::memory_order_relaxed);
                     }
-                    if (neighbours < 3) continue;
-                    std::size_t best = 0;
-                    for (std::size_t k = 1; k < kClasses; ++k)
-                        if (count[k] > count[best]) best = k;
-                    next_layer[column] = lowest;
-                    next_cls[column] = static_cast<std::uint8_t>(best);
-                    changed = true;
                 }
-            }
+            });
             layer = next_layer;
             layer_cls = next_cls;
             if (!changed) break;

@@ -59,7 +59,7 @@ struct OccupancyConfig {
     /// truth does) ...
     int camera_ray_stride_px = 2;
     /// ... but at most this many rays per camera (a larger stride for big images).
-    int max_camera_rays = 40000;
+    int max_camera_rays = 16000;
     /// The hidden inside of vehicle boxes is filled (shrunk by this; negative: off).
     double box_fill_shrink_m = 0.25;
     /// Building facades are extended up through space the frame's LiDAR did not see.
@@ -118,7 +118,7 @@ class SceneReconstruction {
     void finalize();
 
     /// The frame's grid in its vehicle frame. clouds: the frame's LiDAR (for its visibility
-    /// mask and free space). Requires finalize().
+    /// mask and free space). Requires finalize(). Reuses work arrays: one decode at a time.
     [[nodiscard]] core::OccupancyGrid decode(std::size_t frame,
                                              std::span<const core::PointCloud> clouds) const;
 
