@@ -14,6 +14,7 @@
 #include <numbers>
 #include <optional>
 #include <string>
+#include <sys/resource.h>
 
 #include <benchmark/benchmark.h>
 
@@ -160,6 +161,15 @@ void sweep(std::size_t frame,
     }
 }
 
+double process_cpu_seconds() {
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    auto seconds = [](const timeval& t) {
+        return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+    };
+    return seconds(usage.ru_utime) + seconds(usage.ru_stime);
+}
+
 double peak_rss_mb() {
     std::ifstream status("/proc/self/status");
     std::string line;
@@ -214,9 +224,12 @@ void BM_ReconstructSequence(benchmark::State& state) {
         double seconds = 0.0;
         std::array<double, 4> phase{};  // setup, fuse, finalize, decode
         std::size_t current = 0;
+        double cpu_seconds = 0.0;
         auto timed = [&](auto&& work) {
+            const double cpu_start = process_cpu_seconds();
             const auto start = std::chrono::steady_clock::now();
             work();
+            cpu_seconds += process_cpu_seconds() - cpu_start;
             const double s =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             seconds += s;
@@ -244,6 +257,8 @@ void BM_ReconstructSequence(benchmark::State& state) {
         }
         state.SetIterationTime(seconds);
         state.counters["ms_per_frame"] = 1e3 * seconds / static_cast<double>(frames);
+        // CPU time of all threads: what the work costs, whatever else shares the machine.
+        state.counters["cpu_ms_per_frame"] = 1e3 * cpu_seconds / static_cast<double>(frames);
         const double per_frame_ms = 1e3 / static_cast<double>(frames);
         state.counters["setup_ms"] = 1e3 * phase[0];
         state.counters["fuse_ms_per_frame"] = phase[1] * per_frame_ms;

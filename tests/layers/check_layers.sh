@@ -23,5 +23,8 @@ check io '#include "zopp/(pipeline)/' "io must not depend on the pipeline"
 check synth '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|opencv2|yaml-cpp)' \
   "synth must stay pure: the pipeline's synth_writer does its I/O"
 check synth '#include "zopp/(io|pipeline)/' "synth depends on core only"
+check occupancy '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|opencv2|yaml-cpp)' \
+  "occupancy must stay pure: the pipeline's occupancy stage does its I/O"
+check occupancy '#include "zopp/(io|pipeline|synth)/' "occupancy depends on core only"
 if [[ $status -eq 0 ]]; then echo "layers ok"; fi
 exit $status

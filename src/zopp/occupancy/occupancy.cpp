@@ -797,6 +797,13 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
         }
     });
 
+    // Several threads may set the same flag: relaxed atomic stores (every writer writes 1), so
+    // the result does not depend on the scheduling.
+    auto mark = [](std::uint8_t& flag) {
+        std::atomic_ref<std::uint8_t> ref(flag);
+        if (ref.load(std::memory_order_relaxed) == 0) ref.store(1, std::memory_order_relaxed);
+    };
+
     // 4. This frame's LiDAR rays: the LiDAR visibility mask (every voxel from the sensor to the
     //    return, the return's included) and free-space evidence: a ray that passes a voxel's
     //    fused static surface within half a world cell, and goes on, contradicts it.
@@ -820,14 +827,10 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
                 if (!(length > 1e-6F)) continue;
                 const Eigen::Vector3f dir = d / length;
                 trace_segment(spec, dims, sensor, p.cast<double>(), [&](std::size_t v, bool last) {
-                    std::atomic_ref<std::uint8_t>(grid.mask_lidar[v])
-                        .store(1, std::memory_order_relaxed);
-                    if (last) {
-                        std::atomic_ref<std::uint8_t>(ends[v]).store(1, std::memory_order_relaxed);
-                    } else {
-                        std::atomic_ref<std::uint8_t>(crossed[v])
-                            .store(1, std::memory_order_relaxed);
-                    }
+                    // Every ray starts in the same few voxels: storing only when the flag is
+                    // not yet set keeps the threads from bouncing those cache lines.
+                    mark(grid.mask_lidar[v]);
+                    mark(last ? ends[v] : crossed[v]);
                     if (!last && carving && has_static[v]) {
                         const Eigen::Vector3f m = static_mean[v] - sensor_f;
                         const float t = m.dot(dir);
@@ -1162,8 +1165,7 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
                 trace_segment(spec, dims, camera.origin,
                               camera.origin + reach_m * camera.directions[i],
                               [&](std::size_t v, bool) {
-                                  std::atomic_ref<std::uint8_t>(grid.mask_camera[v])
-                                      .store(1, std::memory_order_relaxed);
+                                  mark(grid.mask_camera[v]);
                                   return grid.semantics[v] == core::kOccFree;
                               });
             }
