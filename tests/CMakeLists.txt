@@ -38,7 +38,7 @@ zopp_add_test(synth_scenario_tests
   SOURCES synth/scenario_test.cpp
   DEPS zopp::pipeline)
 zopp_add_test(cli_tests
-  SOURCES apps/cli_test.cpp apps/eval_cli_test.cpp apps/synth_cli_test.cpp
+  SOURCES apps/cli_test.cpp apps/eval_cli_test.cpp apps/synth_cli_test.cpp apps/run_cli_test.cpp
   DEPS zopp::io)
 add_dependencies(cli_tests zopp)
 
@@ -49,6 +49,7 @@ set_tests_properties(layers_are_one_way PROPERTIES LABELS unit)
 zopp_add_test(eval_tests
   SOURCES eval/iou_test.cpp eval/average_precision_test.cpp eval/detection_test.cpp
           eval/tracking_test.cpp eval/waymo_mot_test.cpp eval/segmentation_test.cpp
+          eval/camera_fov_test.cpp
   DEPS zopp::eval)
 
 zopp_add_test(render_tests SOURCES render/render_test.cpp DEPS zopp::render)
@@ -59,5 +60,11 @@ zopp_add_test(convert_tests
   DEPS zopp::io ZLIB::ZLIB)
 add_dependencies(convert_tests zopp)
 
+<<<<<<< HEAD
 zopp_add_test(occupancy_tests SOURCES occupancy/occupancy_test.cpp DEPS zopp::pipeline zopp::occupancy)
 add_dependencies(occupancy_tests zopp)
+=======
+zopp_add_test(lift_tests SOURCES lift/lift_test.cpp DEPS zopp::lift)
+zopp_add_test(lift_stage_tests SOURCES lift/lift_stage_test.cpp DEPS zopp::pipeline)
+add_dependencies(lift_stage_tests zopp)
+>>>>>>> main

@@ -23,6 +23,9 @@ check io '#include "zopp/(pipeline)/' "io must not depend on the pipeline"
 check synth '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|opencv2|yaml-cpp)' \
   "synth must stay pure: the pipeline's synth_writer does its I/O"
 check synth '#include "zopp/(io|pipeline)/' "synth depends on core only"
+check lift '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|opencv2|yaml-cpp)' \
+  "lift must stay pure: the pipeline's lift stage does its I/O"
+check lift '#include "zopp/(io|pipeline)/' "lift depends on core only"
 check occupancy '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|opencv2|yaml-cpp)' \
   "occupancy must stay pure: the pipeline's occupancy stage does its I/O"
 check occupancy '#include "zopp/(io|pipeline|synth)/' "occupancy depends on core only"

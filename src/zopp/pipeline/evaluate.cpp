@@ -1,15 +1,20 @@
 // SPDX-License-Identifier: MIT
 #include "zopp/pipeline/evaluate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <optional>
+#include <span>
 
 #include <tbb/parallel_for.h>
 
 #include "zopp/core/taxonomy.hpp"
+#include "zopp/eval/association_metrics.hpp"
+#include "zopp/eval/camera_fov.hpp"
 #include "zopp/eval/distance_detection.hpp"
+#include "zopp/eval/motion_accuracy.hpp"
 #include "zopp/eval/occupancy_metrics.hpp"
 #include "zopp/eval/segmentation.hpp"
 #include "zopp/eval/tracking.hpp"
@@ -17,6 +22,7 @@
 #include "zopp/io/error.hpp"
 #include "zopp/io/json_fields.hpp"
 #include "zopp/io/lidar_io.hpp"
+#include "zopp/io/mask_tracks_io.hpp"
 #include "zopp/io/occupancy_io.hpp"
 #include "zopp/io/points_io.hpp"
 #include "zopp/io/sequence_io.hpp"
@@ -73,18 +79,32 @@ Json level_json(const eval::LevelMetrics& m, bool with_recall) {
     return j;
 }
 
-Json evaluate_boxes(const std::filesystem::path& gt_file,
-                    const std::filesystem::path& pred_file,
+// Detection and tracking of one region: everything ("det", "track") or, with fov_cameras, only
+// the cameras' field of view (the paper's dagger: "det_camera", "track_camera").
+Json evaluate_boxes(const std::vector<core::Track>& all_gt_tracks,
+                    const std::vector<core::Track>& all_pred_tracks,
                     std::size_t frame_count,
                     bool det,
                     bool track,
-                    bool waymo_strict) {
+                    bool waymo_strict,
+                    std::span<const core::CameraSensor> fov_cameras,
+                    const std::string& suffix) {
     GroupFrames groups;
-    add_tracks(io::read_boxes(gt_file, frame_count), frame_count, true, waymo_strict, groups);
+    const std::vector<core::Track> gt_tracks =
+        fov_cameras.empty() ? all_gt_tracks
+                            : eval::tracks_in_camera_fov(all_gt_tracks, fov_cameras);
+    add_tracks(gt_tracks, frame_count, true, waymo_strict, groups);
     // Predictions of a group without ground truth are not scored (its AP is undefined).
     GroupFrames pred_groups;
-    add_tracks(io::read_boxes(pred_file, frame_count), frame_count, false, waymo_strict,
-               pred_groups);
+    const std::vector<core::Track> pred_tracks =
+        fov_cameras.empty() ? all_pred_tracks
+                            : eval::tracks_in_camera_fov(all_pred_tracks, fov_cameras);
+    add_tracks(pred_tracks, frame_count, false, waymo_strict, pred_groups);
+    std::map<std::uint32_t, core::MotionState> gt_motion, pred_motion;
+    for (const core::Track& t : gt_tracks)
+        gt_motion[t.id] = t.motion;
+    for (const core::Track& t : pred_tracks)
+        pred_motion[t.id] = t.motion;
     std::vector<std::string> names;
     for (auto& [group, frames] : groups) {
         std::size_t num_gt = 0;
@@ -139,15 +159,23 @@ Json evaluate_boxes(const std::filesystem::path& gt_file,
                              {"false_positives", t.false_positives},
                              {"num_gt", t.num_gt},
                              {"score_cutoff", t.score_cutoff}};
+            // Motion state (zopp's metric, docs/metrics.md): null when no track matched.
+            const eval::MotionAccuracy motion =
+                eval::evaluate_motion_accuracy(frames, gt_motion, pred_motion);
+            track_json[g]["motion_accuracy"] =
+                motion.matched_tracks == 0 ? Json(nullptr) : Json(motion.accuracy);
+            track_json[g]["motion_matched_tracks"] = motion.matched_tracks;
         }
     });
     Json out = Json::object();
+    const std::string det_key = "det" + suffix;
+    const std::string track_key = "track" + suffix;
     for (std::size_t g = 0; g < names.size(); ++g) {
-        if (det) out["det"][names[g]] = det_json[g];
-        if (track) out["track"][names[g]] = track_json[g];
+        if (det) out[det_key][names[g]] = det_json[g];
+        if (track) out[track_key][names[g]] = track_json[g];
     }
-    if (det && !out.contains("det")) out["det"] = Json::object();
-    if (track && !out.contains("track")) out["track"] = Json::object();
+    if (det && !out.contains(det_key)) out[det_key] = Json::object();
+    if (track && !out.contains(track_key)) out[track_key] = Json::object();
     return out;
 }
 
@@ -282,13 +310,73 @@ Json evaluate_occupancy(std::size_t n,
               {"flow_voxels", m.flow_voxels}}}};
 }
 
+// The assoc task: 2D mask tracks and their global ids against gt/masks (eval/association_metrics).
+Json evaluate_association(const io::SequenceReader& sequence,
+                          const std::filesystem::path& gt_dir,
+                          const std::filesystem::path& pred_dir,
+                          bool show_progress) {
+    const core::SequenceInfo& info = sequence.info();
+    const std::filesystem::path gt_masks = gt_dir / "masks";
+    const std::filesystem::path pred_masks = pred_dir / "masks";
+    const core::MaskTrackTable gt_table = io::read_mask_tracks(gt_masks / "tracks.json", info);
+    const core::MaskTrackTable pred_table = io::read_mask_tracks(pred_masks / "tracks.json", info);
+    std::vector<std::pair<std::uint32_t, core::ClassId>> classes;
+    for (const auto& list : gt_table.cameras)
+        for (const core::MaskTrack& t : list)
+            classes.emplace_back(t.global_id != 0 ? t.global_id : t.id, t.class_id);
+    std::sort(classes.begin(), classes.end());
+    classes.erase(std::unique(classes.begin(), classes.end(),
+                              [](const auto& a, const auto& b) { return a.first == b.first; }),
+                  classes.end());
+    const std::size_t n = sequence.frame_count();
+    const std::size_t nc = info.cameras.size();
+    std::vector<std::vector<eval::AssocFrameStats>> frames(nc,
+                                                           std::vector<eval::AssocFrameStats>(n));
+    std::vector<std::optional<io::InputError>> errors(n);
+    ProgressBar progress("eval assoc", n, show_progress);
+    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t f) {
+        try {
+            for (std::size_t c = 0; c < nc; ++c) {
+                const io::CameraMasks gt = io::read_camera_masks(gt_masks, info, c, f, &gt_table);
+                const io::CameraMasks pred =
+                    io::read_camera_masks(pred_masks, info, c, f, &pred_table);
+                frames[c][f] = eval::assoc_frame_stats(gt.instance, pred.instance);
+            }
+        } catch (const io::InputError& error) {
+            errors[f] = error;
+        }
+        progress.advance();
+    });
+    progress.finish();
+    for (const auto& error : errors)
+        if (error) throw *error;
+    const eval::AssociationMetrics m = eval::association_metrics(frames, pred_table, classes);
+    return {{"assoc",
+             {{"object_purity", m.object_purity},
+              {"id_purity", m.id_purity},
+              {"mask_iou", m.mask_iou},
+              {"recall", m.recall},
+              {"small_recall", m.small_recall},
+              {"class_confusion", m.class_confusion},
+              {"class_accuracy", m.class_accuracy},
+              {"objects", m.objects},
+              {"global_ids", m.global_ids},
+              {"tracks", m.tracks},
+              {"instances", m.instances},
+              {"small_instances", m.small_instances},
+              {"confusable_tracks", m.confusable_tracks},
+              {"id_switches", m.id_switches},
+              {"long_tracks", m.long_tracks},
+              {"long_tracks_switched", m.long_tracks_switched}}}};
+}
+
 }  // namespace
 
 Json evaluate_run(const EvalOptions& options) {
     for (const std::string& task : options.tasks) {
         if (!kEvalTasks.contains(task)) {
             throw std::invalid_argument("--tasks: unknown task '" + task +
-                                        "' (tasks: det, track, seg, occ)");
+                                        "' (tasks: det, track, seg, occ, assoc)");
         }
     }
     const io::SequenceReader sequence(options.gt_sequence);
@@ -306,6 +394,9 @@ Json evaluate_run(const EvalOptions& options) {
         if (std::filesystem::exists(gt_dir / "boxes.json")) tasks.insert({"det", "track"});
         if (std::filesystem::exists(gt_dir / "points")) tasks.insert("seg");
         if (std::filesystem::exists(gt_dir / "occupancy")) tasks.insert("occ");
+        if (std::filesystem::exists(gt_dir / "masks" / "tracks.json") &&
+            std::filesystem::exists(options.pred_run / "masks" / "tracks.json"))
+            tasks.insert("assoc");
         if (tasks.empty())
             throw io::InputError(
                 gt_dir, "no ground truth to evaluate (no boxes.json, points/, occupancy/)");
@@ -331,14 +422,31 @@ Json evaluate_run(const EvalOptions& options) {
            "present; flow_epe over moving occupied voxels (m/s)"}}}};
     const std::size_t n = sequence.frame_count();
     if (tasks.contains("det") || tasks.contains("track")) {
-        metrics.update(evaluate_boxes(gt_dir / "boxes.json", options.pred_run / "boxes.json", n,
-                                      tasks.contains("det"), tasks.contains("track"),
-                                      options.waymo_strict));
+        const std::vector<core::Track> gt_tracks = io::read_boxes(gt_dir / "boxes.json", n);
+        const std::vector<core::Track> pred_tracks =
+            io::read_boxes(options.pred_run / "boxes.json", n);
+        const bool det = tasks.contains("det");
+        const bool track = tasks.contains("track");
+        metrics.update(
+            evaluate_boxes(gt_tracks, pred_tracks, n, det, track, options.waymo_strict, {}, ""));
+        if (!sequence.info().cameras.empty()) {
+            metrics.update(evaluate_boxes(gt_tracks, pred_tracks, n, det, track,
+                                          options.waymo_strict, sequence.info().cameras,
+                                          "_camera"));
+        }
     }
     if (tasks.contains("seg"))
         metrics.update(evaluate_points(sequence, gt_dir, options.pred_run, options.show_progress));
     if (tasks.contains("occ"))
         metrics.update(evaluate_occupancy(n, gt_dir, options.pred_run, options.show_progress));
+    if (tasks.contains("assoc")) {
+        metrics["conventions"]["assoc"] =
+            "tracks -> the gt object they overlap most; object_purity / id_purity over covered "
+            "objects / global ids; mask_iou over instances matched at IoU >= 0.5; small = under "
+            "32 px tall";
+        metrics.update(
+            evaluate_association(sequence, gt_dir, options.pred_run, options.show_progress));
+    }
     return metrics;
 }
 
@@ -347,14 +455,17 @@ std::string format_metrics_tables(const Json& metrics) {
     char line[256];
     // Undefined values (null) print as NaN, which printf shows as "nan".
     auto pct = [](const Json& v) { return v.is_number() ? 100.0 * v.get<double>() : std::nan(""); };
-    if (metrics.contains("det")) {
-        out += "Detection (AP/APH in %, Waymo IoU criterion; distance AP nuScenes-style)\n";
+    for (const char* det_key : {"det", "det_camera"}) {
+        if (!metrics.contains(det_key)) continue;
+        out += std::string(det_key) == "det"
+                   ? "Detection (AP/APH in %, Waymo IoU criterion; distance AP nuScenes-style)\n"
+                   : "Detection in the cameras' field of view (the paper's dagger setting)\n";
         std::snprintf(line, sizeof(line),
                       "  %-18s %7s %7s %7s %7s %7s | %6s %6s %6s %6s %6s | %7s\n", "group", "L1 AP",
                       "L1 APH", "L2 AP", "L2 APH", "recall", "d0.5", "d1", "d2", "d4", "mean",
                       "n_gt");
         out += line;
-        for (const auto& [group, m] : metrics["det"].items()) {
+        for (const auto& [group, m] : metrics[det_key].items()) {
             const Json& d = m["distance"];
             std::snprintf(
                 line, sizeof(line),
@@ -367,17 +478,33 @@ std::string format_metrics_tables(const Json& metrics) {
             out += line;
         }
     }
-    if (metrics.contains("track")) {
-        out += "Tracking (%)\n";
-        std::snprintf(line, sizeof(line), "  %-18s %7s %7s %7s %7s\n", "group", "MOTA", "MOTP",
-                      "HOTA", "IDsw");
+    for (const char* track_key : {"track", "track_camera"}) {
+        if (!metrics.contains(track_key)) continue;
+        out += std::string(track_key) == "track" ? "Tracking (%)\n"
+                                                 : "Tracking in the cameras' field of view (%)\n";
+        std::snprintf(line, sizeof(line), "  %-18s %7s %7s %7s %7s %7s\n", "group", "MOTA", "MOTP",
+                      "HOTA", "IDsw", "motion");
         out += line;
-        for (const auto& [group, m] : metrics["track"].items()) {
-            std::snprintf(line, sizeof(line), "  %-18s %7.1f %7.1f %7.1f %7s\n", group.c_str(),
-                          pct(m["mota"]), pct(m["motp"]), pct(m["hota"]),
-                          m["id_switches"].dump().c_str());
+        for (const auto& [group, m] : metrics[track_key].items()) {
+            std::snprintf(line, sizeof(line), "  %-18s %7.1f %7.1f %7.1f %7s %7.1f\n",
+                          group.c_str(), pct(m["mota"]), pct(m["motp"]), pct(m["hota"]),
+                          m["id_switches"].dump().c_str(),
+                          m.contains("motion_accuracy") ? pct(m["motion_accuracy"]) : std::nan(""));
             out += line;
         }
+    }
+    if (metrics.contains("assoc")) {
+        const Json& m = metrics["assoc"];
+        std::snprintf(line, sizeof(line),
+                      "Association (%%): object purity %.1f, id purity %.1f over %s objects / %s "
+                      "global ids\n  2D: mask IoU %.1f, recall %.1f, small recall %.1f, class "
+                      "confusion %.1f, id switches %s (%s of %s long tracks)\n",
+                      pct(m["object_purity"]), pct(m["id_purity"]), m["objects"].dump().c_str(),
+                      m["global_ids"].dump().c_str(), pct(m["mask_iou"]), pct(m["recall"]),
+                      pct(m["small_recall"]), pct(m["class_confusion"]),
+                      m["id_switches"].dump().c_str(), m["long_tracks_switched"].dump().c_str(),
+                      m["long_tracks"].dump().c_str());
+        out += line;
     }
     for (const char* task : {"seg", "seg_camera", "occ"}) {
         if (!metrics.contains(task)) continue;

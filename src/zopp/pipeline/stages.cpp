@@ -4,6 +4,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "zopp/pipeline/stages/associate_stage.hpp"
+#include "zopp/pipeline/stages/vision_stage.hpp"
+#include "zopp/pipeline/stages/lift_stage.hpp"
+#include "zopp/pipeline/stages/boxes_stage.hpp"
 #include "zopp/pipeline/stages/occupancy_stage.hpp"
 
 namespace zopp::pipeline {
@@ -11,6 +15,10 @@ namespace zopp::pipeline {
 std::vector<std::unique_ptr<Stage>> make_stages() {
     std::vector<std::unique_ptr<Stage>> stages;
     // One line per stage, in pipeline order (vision, associate, lift, boxes, occupancy).
+    stages.push_back(make_vision_stage());
+    stages.push_back(make_associate_stage());
+    stages.push_back(make_lift_stage());
+    stages.push_back(make_boxes_stage());
     stages.push_back(make_occupancy_stage());
     return stages;
 }
@@ -19,6 +27,7 @@ nlohmann::json default_run_config() {
     nlohmann::json config = nlohmann::json::object();
     for (const std::unique_ptr<Stage>& stage : make_stages()) {
         // Held in a variable: items() of a temporary would dangle in the range-for.
+        // Bound to a local: items() of the temporary would dangle.
         const nlohmann::json defaults = stage->default_config();
         for (const auto& [section, values] : defaults.items()) {
             if (config.contains(section)) {
