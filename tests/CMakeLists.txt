@@ -60,11 +60,8 @@ zopp_add_test(convert_tests
   DEPS zopp::io ZLIB::ZLIB)
 add_dependencies(convert_tests zopp)
 
-<<<<<<< HEAD
-zopp_add_test(occupancy_tests SOURCES occupancy/occupancy_test.cpp DEPS zopp::pipeline zopp::occupancy)
-add_dependencies(occupancy_tests zopp)
-=======
 zopp_add_test(lift_tests SOURCES lift/lift_test.cpp DEPS zopp::lift)
 zopp_add_test(lift_stage_tests SOURCES lift/lift_stage_test.cpp DEPS zopp::pipeline)
 add_dependencies(lift_stage_tests zopp)
->>>>>>> main
+zopp_add_test(occupancy_tests SOURCES occupancy/occupancy_test.cpp DEPS zopp::pipeline zopp::occupancy)
+add_dependencies(occupancy_tests zopp)
