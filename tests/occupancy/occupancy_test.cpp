@@ -385,8 +385,12 @@ TEST(OccupancySynth, IdealInputsScoreOnTheTruth) {
     std::filesystem::copy(dir / "seq" / "gt" / "points", dir / "run" / "points",
                           std::filesystem::copy_options::recursive);
     std::filesystem::copy_file(dir / "seq" / "gt" / "boxes.json", dir / "run" / "boxes.json");
-    const auto ran = test::run_zopp(dir, "run " + seq + " --out " + run + " --from occupancy");
-    ASSERT_EQ(ran.status, 0) << ran.err;
+    // The stage itself (zopp run --from occupancy would want the earlier stages' outputs).
+    const io::SequenceReader sequence(dir / "seq");
+    const auto stage = pipeline::make_occupancy_stage();
+    const nlohmann::json config = stage->default_config();
+    pipeline::StageContext context{sequence, dir / "run", config, false, {}};
+    stage->run(context);
     const auto scored =
         test::run_zopp(dir, "eval --gt " + seq + " --pred " + run + " --tasks occ --json " +
                                 (dir / "metrics.json").string());
