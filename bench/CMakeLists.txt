@@ -38,3 +38,5 @@ if(Open3D_FOUND)
 endif()
 zopp_add_benchmark(boxes_bench SOURCES boxes_bench.cpp DEPS zopp::boxes
                    SMOKE_FILTER "BM_InterpretBoxes/10/")
+zopp_add_benchmark(occupancy_bench SOURCES occupancy_bench.cpp DEPS zopp::occupancy
+                   SMOKE_FILTER "BM_ReconstructSequence/3/")

@@ -36,5 +36,8 @@ for lib in boxes completion; do
     "$lib must stay pure: the pipeline's boxes stage does its I/O"
   check "$lib" '#include "zopp/(io|pipeline|eval|synth|render)/' "$lib depends on core (and completion) only"
 done
+check occupancy '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|opencv2|yaml-cpp)' \
+  "occupancy must stay pure: the pipeline's occupancy stage does its I/O"
+check occupancy '#include "zopp/(io|pipeline|synth)/' "occupancy depends on core only"
 if [[ $status -eq 0 ]]; then echo "layers ok"; fi
 exit $status

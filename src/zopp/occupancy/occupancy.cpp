@@ -261,17 +261,17 @@ void validate(const OccupancyConfig& c) {
     const std::array<std::size_t, 3> n = spec.dims();
     const double voxels =
         static_cast<double>(n[0]) * static_cast<double>(n[1]) * static_cast<double>(n[2]);
-    // Linear voxel indices are 32-bit in the decoder.
-    require(voxels < 4.0e9, "voxel_m: the grid has more than 2^32 voxels");
     const double mb = decode_memory_bytes(spec) / (1024.0 * 1024.0);
     if (mb > c.max_memory_mb) {
-        throw std::invalid_argument("the grid of " + std::to_string(n[0]) + " x " +
+        throw std::invalid_argument("max_memory_mb: the grid of " + std::to_string(n[0]) + " x " +
                                     std::to_string(n[1]) + " x " + std::to_string(n[2]) +
                                     " voxels needs about " + std::to_string(static_cast<long>(mb)) +
-                                    " MB per frame, over max_memory_mb (" +
+                                    " MB per frame, over the limit of " +
                                     std::to_string(static_cast<long>(c.max_memory_mb)) +
-                                    "): use a larger voxel_m or a smaller extent");
+                                    " MB: use a larger voxel_m or a smaller extent");
     }
+    // Linear voxel indices are 32-bit in the decoder.
+    require(voxels < 4.0e9, "voxel_m: the grid has more than 2^32 voxels");
 }
 
 struct SceneReconstruction::Impl {
@@ -295,6 +295,7 @@ struct SceneReconstruction::Impl {
     // Fusion.
     std::array<CellTable, kShards> shards;
     std::vector<Record> records;
+    std::vector<std::uint32_t> order;  ///< records grouped by shard, in point order
     ReconstructionStats stats;
     bool finalized = false;
 
@@ -312,6 +313,22 @@ struct SceneReconstruction::Impl {
         std::vector<Eigen::Vector3d> directions;  ///< vehicle frame, unit
     };
     std::vector<CameraRays> cameras;
+    /// The decoder's per-voxel arrays, kept between frames (no page faults, no allocation in the
+    /// loops); decode() is therefore not to be called from two threads at once.
+    struct Workspace {
+        std::vector<Candidate> candidates;
+        std::vector<std::int32_t> head;
+        std::vector<Eigen::Vector3f> static_mean;
+        std::vector<std::uint8_t> has_static;
+        std::vector<std::uint32_t> passes;
+        std::vector<std::uint8_t> ends;
+        std::vector<std::uint8_t> crossed;
+        std::vector<std::int32_t> behind;
+        std::vector<std::uint8_t> behind_cls;
+        std::vector<std::uint32_t> behind_box;
+        std::vector<std::uint8_t> ground;
+    };
+    mutable Workspace work;
 
     void integrate(std::size_t frame,
                    std::span<const core::PointCloud> clouds,
@@ -534,11 +551,23 @@ void SceneReconstruction::Impl::integrate(std::size_t frame,
         base += cloud.size();
     }
 
-    // Each shard applies its records in point order.
+    // Each shard applies its records in point order (bucketed by a counting sort first).
+    std::array<std::size_t, kShards + 1> start{};
+    for (const Record& r : records)
+        if (r.key != kEmptyKey) ++start[r.shard + 1U];
+    for (std::size_t k = 0; k < kShards; ++k)
+        start[k + 1] += start[k];
+    order.resize(start[kShards]);
+    std::array<std::size_t, kShards> fill{};
+    for (std::size_t i = 0; i < records.size(); ++i) {
+        const Record& r = records[i];
+        if (r.key != kEmptyKey)
+            order[start[r.shard] + fill[r.shard]++] = static_cast<std::uint32_t>(i);
+    }
     parallel_for_all(kShards, [&](std::size_t shard) {
         CellTable& table = shards[shard];
-        for (const Record& r : records) {
-            if (r.key == kEmptyKey || r.shard != shard) continue;
+        for (std::size_t k = start[shard]; k < start[shard + 1]; ++k) {
+            const Record& r = records[order[k]];
             Accum& a = table.at(r.key);
             for (std::size_t axis = 0; axis < 3; ++axis) {
                 a.offset[axis] += r.offset[axis];
@@ -700,7 +729,8 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
         const std::size_t i = tile_list.size() + b;
         offsets[i + 1] = offsets[i] + moving[boxes[b].map - 1].surfels.size();
     }
-    std::vector<Candidate> candidates(offsets.back());
+    auto& candidates = work.candidates;
+    candidates.resize(offsets.back());
     auto place = [&](const Surfel& surfel, const Eigen::Matrix3f& R, const Eigen::Vector3f& mean,
                      std::uint32_t box, Candidate& c) {
         c.mean = mean;
@@ -736,7 +766,8 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
     });
 
     // 2. Per voxel, the list of its candidates (linked in candidate order: deterministic).
-    std::vector<std::int32_t> head(n, -1);
+    auto& head = work.head;
+    head.assign(n, -1);
     for (std::size_t i = 0; i < candidates.size(); ++i) {
         Candidate& c = candidates[i];
         if (!c.valid) continue;
@@ -745,8 +776,10 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
     }
 
     // 3. Where each voxel's static surface is (for carving).
-    std::vector<Eigen::Vector3f> static_mean(n, Eigen::Vector3f::Zero());
-    std::vector<std::uint8_t> has_static(n, 0);
+    auto& static_mean = work.static_mean;
+    static_mean.resize(n);
+    auto& has_static = work.has_static;
+    has_static.assign(n, 0);
     parallel_ranges(n, 4096, [&](std::size_t begin, std::size_t end) {
         for (std::size_t v = begin; v < end; ++v) {
             Eigen::Vector3f sum = Eigen::Vector3f::Zero();
@@ -764,12 +797,22 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
         }
     });
 
+    // Several threads may set the same flag: relaxed atomic stores (every writer writes 1), so
+    // the result does not depend on the scheduling.
+    auto mark = [](std::uint8_t& flag) {
+        std::atomic_ref<std::uint8_t> ref(flag);
+        if (ref.load(std::memory_order_relaxed) == 0) ref.store(1, std::memory_order_relaxed);
+    };
+
     // 4. This frame's LiDAR rays: the LiDAR visibility mask (every voxel from the sensor to the
     //    return, the return's included) and free-space evidence: a ray that passes a voxel's
     //    fused static surface within half a world cell, and goes on, contradicts it.
-    std::vector<std::uint32_t> passes(n, 0);
-    std::vector<std::uint8_t> ends(n, 0);
-    std::vector<std::uint8_t> crossed(n, 0);  ///< a ray went through (and on)
+    auto& passes = work.passes;
+    passes.assign(n, 0);
+    auto& ends = work.ends;
+    ends.assign(n, 0);
+    auto& crossed = work.crossed;
+    crossed.assign(n, 0);
     const auto carve_radius = static_cast<float>(0.5 * config.world_voxel_m);
     const bool carving = config.carve_min_passes > 0;
     for (std::size_t l = 0; l < clouds.size(); ++l) {
@@ -784,14 +827,10 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
                 if (!(length > 1e-6F)) continue;
                 const Eigen::Vector3f dir = d / length;
                 trace_segment(spec, dims, sensor, p.cast<double>(), [&](std::size_t v, bool last) {
-                    std::atomic_ref<std::uint8_t>(grid.mask_lidar[v])
-                        .store(1, std::memory_order_relaxed);
-                    if (last) {
-                        std::atomic_ref<std::uint8_t>(ends[v]).store(1, std::memory_order_relaxed);
-                    } else {
-                        std::atomic_ref<std::uint8_t>(crossed[v])
-                            .store(1, std::memory_order_relaxed);
-                    }
+                    // Every ray starts in the same few voxels: storing only when the flag is
+                    // not yet set keeps the threads from bouncing those cache lines.
+                    mark(grid.mask_lidar[v]);
+                    mark(last ? ends[v] : crossed[v]);
                     if (!last && carving && has_static[v]) {
                         const Eigen::Vector3f m = static_mean[v] - sensor_f;
                         const float t = m.dot(dir);
@@ -814,10 +853,14 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
     const auto min_hits = static_cast<std::uint32_t>(config.min_hits);
     const auto carve_passes = static_cast<std::uint32_t>(config.carve_min_passes);
     const auto min_votes = static_cast<std::uint32_t>(config.min_class_votes);
-    std::vector<std::int32_t> behind(n, -1);
-    std::vector<std::uint8_t> behind_cls(n, 0);
-    std::vector<std::uint32_t> behind_box(n, 0);
-    std::vector<std::uint8_t> ground(n, 0);
+    auto& behind = work.behind;
+    behind.assign(n, -1);
+    auto& behind_cls = work.behind_cls;
+    behind_cls.assign(n, 0);
+    auto& behind_box = work.behind_box;
+    behind_box.assign(n, 0);
+    auto& ground = work.ground;
+    ground.assign(n, 0);
     std::vector<Eigen::Vector2f> box_flow(boxes.size());
     for (std::size_t b = 0; b < boxes.size(); ++b) {
         const Eigen::Vector3d v =
@@ -873,14 +916,16 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
             std::uint8_t cls = core::kOccUnknownClass;
             std::uint32_t top = 0;
             if (source != 0) {
-                for (std::size_t k = 1; k < kClasses; ++k) {
-                    if (core::is_thing(static_cast<ClassId>(k)) && votes[k] > top) {
-                        top = votes[k];
-                        cls = static_cast<std::uint8_t>(k);
-                    }
-                }
-                if (top == 0)
-                    cls = static_cast<std::uint8_t>(moving[boxes[source - 1].map - 1].cls);
+                // The track's class, which the boxes stage decided from all its points; a rider's
+                // track also holds its vehicle's points (Waymo's cyclist box), which keep theirs.
+                const ClassId track_cls = moving[boxes[source - 1].map - 1].cls;
+                cls = static_cast<std::uint8_t>(track_cls);
+                const ClassId ridden = track_cls == ClassId::kBicyclist      ? ClassId::kBicycle
+                                       : track_cls == ClassId::kMotorcyclist ? ClassId::kMotorcycle
+                                                                             : track_cls;
+                const auto r = static_cast<std::size_t>(ridden);
+                if (votes[r] > votes[static_cast<std::size_t>(track_cls)] && votes[r] >= min_votes)
+                    cls = static_cast<std::uint8_t>(ridden);
             } else {
                 if (hits < min_hits) continue;
                 if (carving && passes[v] >= carve_passes && ends[v] == 0) continue;
@@ -1047,39 +1092,41 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
         std::vector<std::uint8_t> next_layer = layer;
         std::vector<std::uint8_t> next_cls = layer_cls;
         for (int step = 0; step < config.ground_fill_steps; ++step) {
-            bool changed = false;
-            for (std::size_t ix = 0; ix < nx; ++ix) {
-                for (std::size_t iy = 0; iy < ny; ++iy) {
-                    const std::size_t column = ix * ny + iy;
-                    if (!empty[column] || layer[column] != 0) continue;
-                    std::array<std::uint8_t, kClasses> count{};
-                    std::uint8_t lowest = 255;
-                    int neighbours = 0;
-                    for (int dx = -1; dx <= 1; ++dx) {
-                        for (int dy = -1; dy <= 1; ++dy) {
-                            const auto jx = static_cast<std::int64_t>(ix) + dx;
-                            const auto jy = static_cast<std::int64_t>(iy) + dy;
-                            if ((dx == 0 && dy == 0) || jx < 0 || jy < 0 ||
-                                jx >= static_cast<std::int64_t>(nx) ||
-                                jy >= static_cast<std::int64_t>(ny))
-                                continue;
-                            const std::size_t j =
-                                static_cast<std::size_t>(jx) * ny + static_cast<std::size_t>(jy);
-                            if (layer[j] == 0) continue;
-                            ++neighbours;
-                            if (layer_cls[j] < kClasses) ++count[layer_cls[j]];
-                            lowest = std::min(lowest, layer[j]);
+            std::atomic<bool> changed{false};
+            parallel_ranges(nx, 8, [&](std::size_t x_begin, std::size_t x_end) {
+                for (std::size_t ix = x_begin; ix < x_end; ++ix) {
+                    for (std::size_t iy = 0; iy < ny; ++iy) {
+                        const std::size_t column = ix * ny + iy;
+                        if (!empty[column] || layer[column] != 0) continue;
+                        std::array<std::uint8_t, kClasses> count{};
+                        std::uint8_t lowest = 255;
+                        int neighbours = 0;
+                        for (int dx = -1; dx <= 1; ++dx) {
+                            for (int dy = -1; dy <= 1; ++dy) {
+                                const auto jx = static_cast<std::int64_t>(ix) + dx;
+                                const auto jy = static_cast<std::int64_t>(iy) + dy;
+                                if ((dx == 0 && dy == 0) || jx < 0 || jy < 0 ||
+                                    jx >= static_cast<std::int64_t>(nx) ||
+                                    jy >= static_cast<std::int64_t>(ny))
+                                    continue;
+                                const std::size_t j = static_cast<std::size_t>(jx) * ny +
+                                                      static_cast<std::size_t>(jy);
+                                if (layer[j] == 0) continue;
+                                ++neighbours;
+                                if (layer_cls[j] < kClasses) ++count[layer_cls[j]];
+                                lowest = std::min(lowest, layer[j]);
+                            }
                         }
+                        if (neighbours < 3) continue;
+                        std::size_t best = 0;
+                        for (std::size_t k = 1; k < kClasses; ++k)
+                            if (count[k] > count[best]) best = k;
+                        next_layer[column] = lowest;
+                        next_cls[column] = static_cast<std::uint8_t>(best);
+                        changed.store(true, std::memory_order_relaxed);
                     }
-                    if (neighbours < 3) continue;
-                    std::size_t best = 0;
-                    for (std::size_t k = 1; k < kClasses; ++k)
-                        if (count[k] > count[best]) best = k;
-                    next_layer[column] = lowest;
-                    next_cls[column] = static_cast<std::uint8_t>(best);
-                    changed = true;
                 }
-            }
+            });
             layer = next_layer;
             layer_cls = next_cls;
             if (!changed) break;
@@ -1118,8 +1165,7 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
                 trace_segment(spec, dims, camera.origin,
                               camera.origin + reach_m * camera.directions[i],
                               [&](std::size_t v, bool) {
-                                  std::atomic_ref<std::uint8_t>(grid.mask_camera[v])
-                                      .store(1, std::memory_order_relaxed);
+                                  mark(grid.mask_camera[v]);
                                   return grid.semantics[v] == core::kOccFree;
                               });
             }
