@@ -57,14 +57,16 @@ TEST_F(RunCli, PrintConfigShowsEveryStageSection) {
 }
 
 TEST_F(RunCli, RunsEveryStageThenResumes) {
-    const std::string run = (*dir_ / "run").string();
+    // The tiny world's occupancy truth has 0.8 m voxels; the run's grid must match it.
+    const std::string run = (*dir_ / "run").string() + " --set occupancy.voxel_m=0.8";
     const auto first = run_zopp(*dir_, "run " + seq() + " --out " + run);
     ASSERT_EQ(first.status, 0) << first.err;
-    EXPECT_TRUE(fs::exists(fs::path(run) / "run.json"));
-    EXPECT_TRUE(fs::exists(fs::path(run) / "masks" / "tracks.json"));
-    EXPECT_TRUE(fs::exists(fs::path(run) / "points" / "000005.bin"));
-    EXPECT_TRUE(fs::exists(fs::path(run) / "boxes.json"));
-    EXPECT_TRUE(fs::exists(fs::path(run) / "occupancy" / "000005.npz"));
+    const fs::path run_dir = *dir_ / "run";
+    EXPECT_TRUE(fs::exists(run_dir / "run.json"));
+    EXPECT_TRUE(fs::exists(run_dir / "masks" / "tracks.json"));
+    EXPECT_TRUE(fs::exists(run_dir / "points" / "000005.bin"));
+    EXPECT_TRUE(fs::exists(run_dir / "boxes.json"));
+    EXPECT_TRUE(fs::exists(run_dir / "occupancy" / "000005.npz"));
 
     // Nothing changed: every stage is kept.
     const auto second = run_zopp(*dir_, "run " + seq() + " --out " + run);
@@ -82,7 +84,7 @@ TEST_F(RunCli, RunsEveryStageThenResumes) {
     EXPECT_THAT(third.err, Not(HasSubstr("occupancy  kept")));
 
     // The run scores against the truth.
-    const auto eval = run_zopp(*dir_, "eval --gt " + seq() + " --pred " + run);
+    const auto eval = run_zopp(*dir_, "eval --gt " + seq() + " --pred " + run_dir.string());
     EXPECT_EQ(eval.status, 0) << eval.err;
 }
 

@@ -77,11 +77,6 @@ DemoReport run_demo(const DemoOptions& options, const std::function<void(std::st
     report.metrics_json = report.run / "metrics.json";
     const fs::path pictures = options.out / "report";
 
-    // The run's config first: a bad --set is a usage error before any work is done.
-    RunOptions run_options;
-    run_options.config = resolve_config(default_run_config(), std::nullopt, options.overrides);
-
-    // 1. The drive.
     synth::Scenario scenario = load_scenario(options.scenario);
     if (options.frames) {
         scenario.frames = static_cast<int>(*options.frames);
@@ -89,6 +84,22 @@ DemoReport run_demo(const DemoOptions& options, const std::function<void(std::st
             throw std::invalid_argument("--frames: " + problem);
         }
     }
+    // The run's config before any work, so a bad --set fails at once. The occupancy grid is
+    // the scenario's truth grid (a scenario may choose another voxel size or extent), unless
+    // --set says otherwise.
+    RunOptions run_options;
+    const synth::OccupancyConfig& grid = scenario.occupancy;
+    std::vector<std::string> overrides = {fmt::format("occupancy.voxel_m={}", grid.voxel_m),
+                                          fmt::format("occupancy.min_x_m={}", grid.min_x_m),
+                                          fmt::format("occupancy.min_y_m={}", grid.min_y_m),
+                                          fmt::format("occupancy.min_z_m={}", grid.min_z_m),
+                                          fmt::format("occupancy.max_x_m={}", grid.max_x_m),
+                                          fmt::format("occupancy.max_y_m={}", grid.max_y_m),
+                                          fmt::format("occupancy.max_z_m={}", grid.max_z_m)};
+    overrides.insert(overrides.end(), options.overrides.begin(), options.overrides.end());
+    run_options.config = resolve_config(default_run_config(), std::nullopt, overrides);
+
+    // 1. The drive.
     {
         const auto step_start = Clock::now();
         DemoStep step{"synth", 0.0, false};
