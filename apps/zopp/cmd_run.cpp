@@ -71,7 +71,12 @@ int run_run(const RunArguments& args) {
     const pipeline::RunReport report =
         pipeline::run_pipeline(order, options, [](const pipeline::StageOutcome& outcome) {
             const std::string counts = counts_text(outcome.counts);
-            if (outcome.reused) {
+            if (outcome.external) {
+                fmt::print(
+                    stderr,
+                    "{:<10} not run (--from): its files in the run folder are read as they are\n",
+                    outcome.name);
+            } else if (outcome.reused) {
                 fmt::print(stderr, "{:<10} kept from the last run{}\n", outcome.name,
                            counts.empty() ? "" : " (" + counts + ")");
             } else {
@@ -96,8 +101,10 @@ CommandRunner add_run_command(CLI::App& app) {
         "Every stage writes its outputs into --out (DESIGN.md section 4: masks/, points/,\n"
         "boxes.json, occupancy/) and its timing and counts into run.json. Running again into the\n"
         "same folder keeps every stage whose inputs and settings are unchanged and redoes the\n"
-        "rest, so a killed run resumes where it stopped; --from STAGE forces that stage and the\n"
-        "ones after it, --until STAGE stops after it.\n\n"
+        "rest, so a killed run resumes where it stopped. --from STAGE forces that stage and the\n"
+        "ones after it without running the ones before: their files in --out are read as they\n"
+        "are (another tool's outputs, e.g. your own points/ for --from boxes). --until STAGE\n"
+        "stops after it.\n\n"
         "Settings: every stage has a config section with the paper's defaults; see them all with\n"
         "  zopp run --print-config\n"
         "then override in a YAML/JSON file (--config) or one by one (--set section.key=value;\n"

@@ -120,10 +120,19 @@ TEST_F(RunnerTest, UntilStopsAndFromForces) {
     EXPECT_EQ(runs(), (std::vector<int>{1, 2, 2}));
 }
 
-TEST_F(RunnerTest, FromNeedsEarlierStagesDone) {
+TEST_F(RunnerTest, FromReadsEarlierFilesOfAnotherTool) {
     options_.from = "b";
-    EXPECT_THAT([&] { (void)run(); }, ::testing::ThrowsMessage<io::InputError>(HasSubstr(
-                                          "stage 'a' before --from b has no valid outputs")));
+    // Nothing there: b's missing input is b's own clear error; a is never run.
+    EXPECT_THROW((void)run(), io::InputError);
+    EXPECT_EQ(runs(), (std::vector<int>{0, 1, 0}));
+    // a's output written by another tool: b and c run on it, a still is not run.
+    io::write_text_atomic(dir_ / "run" / "a.txt", "external");
+    const RunReport report = run();
+    EXPECT_EQ(runs(), (std::vector<int>{0, 2, 1}));
+    ASSERT_EQ(report.stages.size(), 3U);
+    EXPECT_TRUE(report.stages[0].external);
+    EXPECT_FALSE(report.stages[1].external);
+    EXPECT_THAT(io::read_file_text(dir_ / "run" / "c.txt"), HasSubstr("external"));
 }
 
 TEST_F(RunnerTest, UnknownStageIsAUsageError) {

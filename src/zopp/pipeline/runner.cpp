@@ -110,9 +110,14 @@ RunReport run_pipeline(std::span<const Stage* const> stages,
             outcome.counts = done->second.counts;
         } else {
             if (i < first_forced && options.from) {
-                throw io::InputError(options.out, "stage '" + name + "' before --from " +
-                                                      *options.from +
-                                                      " has no valid outputs: run without --from");
+                // A stage before --from is never run: whatever of its outputs the folder holds
+                // (written by another tool, or copied in) is what the stages after it read
+                // (DESIGN.md section 1: any stage can be fed by a file another tool produced).
+                // A missing input is then the reading stage's clear error.
+                outcome.external = true;
+                if (on_stage) on_stage(outcome);
+                report.stages.push_back(std::move(outcome));
+                continue;
             }
             record.stages.erase(name);
             write_run_record(options.out, record);  // the stage is not done until it says so

@@ -21,8 +21,10 @@ namespace zopp::pipeline {
 struct RunOptions {
     std::filesystem::path sequence;
     std::filesystem::path out;
-    nlohmann::json config;             ///< resolved (resolve_config)
-    std::optional<std::string> from;   ///< re-run this stage and the ones after it
+    nlohmann::json config;  ///< resolved (resolve_config)
+    /// Re-run this stage and the ones after it. The stages before it are not run: their valid
+    /// outputs are kept, and files without a record (another tool's) are read as they are.
+    std::optional<std::string> from;
     std::optional<std::string> until;  ///< stop after this stage
     int threads = 0;                   ///< recorded in run.json; main() sets the TBB limit
     bool show_progress = false;
@@ -30,7 +32,9 @@ struct RunOptions {
 
 struct StageOutcome {
     std::string name;
-    bool reused = false;   ///< outputs of an earlier run were kept
+    bool reused = false;  ///< outputs of an earlier run were kept
+    bool external =
+        false;             ///< before --from, no valid record: not run, its files taken as they are
     double seconds = 0.0;  ///< this run's wall time (0 when reused)
     std::map<std::string, double> counts;
 };
