@@ -14,7 +14,7 @@
 #include <tbb/task_group.h>
 
 #include "zopp/core/box.hpp"
-#include "zopp/occupancy/grid_trace.hpp"
+#include "zopp/core/grid_trace.hpp"
 
 namespace zopp::occupancy {
 namespace {
@@ -826,22 +826,23 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
                 const float length = d.norm();
                 if (!(length > 1e-6F)) continue;
                 const Eigen::Vector3f dir = d / length;
-                trace_segment(spec, dims, sensor, p.cast<double>(), [&](std::size_t v, bool last) {
-                    // Every ray starts in the same few voxels: storing only when the flag is
-                    // not yet set keeps the threads from bouncing those cache lines.
-                    mark(grid.mask_lidar[v]);
-                    mark(last ? ends[v] : crossed[v]);
-                    if (!last && carving && has_static[v]) {
-                        const Eigen::Vector3f m = static_mean[v] - sensor_f;
-                        const float t = m.dot(dir);
-                        if (t > 0.0F && t < length - 2.0F * carve_radius &&
-                            (m - t * dir).squaredNorm() < carve_radius * carve_radius) {
-                            std::atomic_ref<std::uint32_t>(passes[v]).fetch_add(
-                                1, std::memory_order_relaxed);
+                core::trace_segment(
+                    spec, dims, sensor, p.cast<double>(), [&](std::size_t v, bool last) {
+                        // Every ray starts in the same few voxels: storing only when the flag is
+                        // not yet set keeps the threads from bouncing those cache lines.
+                        mark(grid.mask_lidar[v]);
+                        mark(last ? ends[v] : crossed[v]);
+                        if (!last && carving && has_static[v]) {
+                            const Eigen::Vector3f m = static_mean[v] - sensor_f;
+                            const float t = m.dot(dir);
+                            if (t > 0.0F && t < length - 2.0F * carve_radius &&
+                                (m - t * dir).squaredNorm() < carve_radius * carve_radius) {
+                                std::atomic_ref<std::uint32_t>(passes[v]).fetch_add(
+                                    1, std::memory_order_relaxed);
+                            }
                         }
-                    }
-                    return true;
-                });
+                        return true;
+                    });
             }
         });
     }
@@ -1162,12 +1163,12 @@ core::OccupancyGrid SceneReconstruction::Impl::decode(
     for (const CameraRays& camera : cameras) {
         parallel_ranges(camera.directions.size(), 512, [&](std::size_t begin, std::size_t end) {
             for (std::size_t i = begin; i < end; ++i) {
-                trace_segment(spec, dims, camera.origin,
-                              camera.origin + reach_m * camera.directions[i],
-                              [&](std::size_t v, bool) {
-                                  mark(grid.mask_camera[v]);
-                                  return grid.semantics[v] == core::kOccFree;
-                              });
+                core::trace_segment(spec, dims, camera.origin,
+                                    camera.origin + reach_m * camera.directions[i],
+                                    [&](std::size_t v, bool) {
+                                        mark(grid.mask_camera[v]);
+                                        return grid.semantics[v] == core::kOccFree;
+                                    });
             }
         });
     }

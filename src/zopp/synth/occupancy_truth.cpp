@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 
+#include "zopp/core/grid_trace.hpp"
 #include "zopp/synth/parallel.hpp"
 
 namespace zopp::synth {
@@ -169,9 +170,12 @@ core::OccupancyGrid occupancy_truth(const Scene& scene,
             const std::size_t begin = segments.size() * chunk / kChunks;
             const std::size_t end = segments.size() * (chunk + 1) / kChunks;
             for (std::size_t i = begin; i < end; ++i) {
-                trace_segment(spec, dims, segments[i].from, segments[i].to, [&](std::size_t index) {
-                    std::atomic_ref<std::uint8_t>(mask[index]).store(1, std::memory_order_relaxed);
-                });
+                core::trace_segment(spec, dims, segments[i].from, segments[i].to,
+                                    [&](std::size_t index, bool /*last*/) {
+                                        std::atomic_ref<std::uint8_t>(mask[index])
+                                            .store(1, std::memory_order_relaxed);
+                                        return true;
+                                    });
             }
         });
     };

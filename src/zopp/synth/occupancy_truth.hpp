@@ -24,15 +24,4 @@ namespace zopp::synth {
     const std::vector<CameraView>& views,
     const std::vector<std::vector<Eigen::Vector3f>>& rays);
 
-/// Calls visit(linear voxel index) for every voxel the segment from a to b crosses (3D DDA,
-/// Amanatides and Woo), both in the grid's frame; the part outside the grid is skipped.
-template <typename Visit>
-void trace_segment(const core::GridSpec& spec,
-                   const std::array<std::size_t, 3>& dims,
-                   const Eigen::Vector3d& a,
-                   const Eigen::Vector3d& b,
-                   Visit&& visit);
-
 }  // namespace zopp::synth
-
-#include "zopp/synth/occupancy_trace.hpp"

@@ -1,18 +1,25 @@
 // SPDX-License-Identifier: MIT
-// The body of trace_segment (a template, so the visitor inlines).
+// Voxel traversal of a segment through a dense grid (3D DDA, Amanatides and Woo). One walk for
+// the synthetic truth's visibility masks and the occupancy stage's, so that they agree voxel for
+// voxel on the same rays. It can stop early (camera rays stop at the first occupied voxel) and
+// tells the visitor which voxel is the segment's last.
 #pragma once
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include <Eigen/Core>
 
 #include "zopp/core/occupancy_grid.hpp"
 
-namespace zopp::synth {
+namespace zopp::core {
 
+/// Calls visit(linear index, is_last) for the voxels the segment a -> b crosses, in order, the
+/// part outside the grid skipped; visit returns false to stop. is_last marks the voxel holding
+/// b (only when b lies inside the grid).
 template <typename Visit>
 void trace_segment(const core::GridSpec& spec,
                    const std::array<std::size_t, 3>& dims,
@@ -20,7 +27,6 @@ void trace_segment(const core::GridSpec& spec,
                    const Eigen::Vector3d& b,
                    Visit&& visit) {
     const Eigen::Vector3d d = b - a;
-    // Clip the segment to the grid box.
     double t0 = 0.0;
     double t1 = 1.0;
     for (int axis = 0; axis < 3; ++axis) {
@@ -35,11 +41,11 @@ void trace_segment(const core::GridSpec& spec,
         t1 = std::min(t1, hi);
         if (t0 > t1) return;
     }
+    const bool ends_inside = t1 >= 1.0;
     const Eigen::Vector3d start = a + t0 * d;
     const Eigen::Vector3d end = a + t1 * d;
-    // Amanatides-Woo with a step budget: the walk from the start cell to the end cell takes
-    // exactly the Manhattan distance between them, one axis at a time (the one whose boundary
-    // comes first among those with steps left), so round-off cannot overrun or stop short.
+    // A step budget: the walk takes exactly the Manhattan distance between the start and end
+    // cells, so round-off can neither overrun the grid nor stop short.
     const std::array<std::int64_t, 3> stride{static_cast<std::int64_t>(dims[1] * dims[2]),
                                              static_cast<std::int64_t>(dims[2]), 1};
     std::array<std::int64_t, 3> remaining{};
@@ -70,17 +76,20 @@ void trace_segment(const core::GridSpec& spec,
             t_delta[axis] = 0.0;
         }
     }
-    visit(static_cast<std::size_t>(linear));
-    for (std::int64_t left = remaining[0] + remaining[1] + remaining[2]; left > 0; --left) {
-        std::size_t axis = 3;
-        for (std::size_t k = 0; k < 3; ++k) {
-            if (remaining[k] > 0 && (axis == 3 || t_next[k] < t_next[axis])) axis = k;
-        }
+    // Axes with no steps left never win the comparison; ties go to the lower axis, as in the
+    // truth's walk.
+    constexpr double kNever = std::numeric_limits<double>::infinity();
+    for (std::size_t axis = 0; axis < 3; ++axis)
+        if (remaining[axis] == 0) t_next[axis] = kNever;
+    std::int64_t left = remaining[0] + remaining[1] + remaining[2];
+    if (!visit(static_cast<std::size_t>(linear), ends_inside && left == 0)) return;
+    for (; left > 0; --left) {
+        const std::size_t axis = t_next[0] <= t_next[1] ? (t_next[0] <= t_next[2] ? 0 : 2)
+                                                        : (t_next[1] <= t_next[2] ? 1 : 2);
         linear += step[axis];
-        t_next[axis] += t_delta[axis];
-        --remaining[axis];
-        visit(static_cast<std::size_t>(linear));
+        t_next[axis] = --remaining[axis] == 0 ? kNever : t_next[axis] + t_delta[axis];
+        if (!visit(static_cast<std::size_t>(linear), ends_inside && left == 1)) return;
     }
 }
 
-}  // namespace zopp::synth
+}  // namespace zopp::core
