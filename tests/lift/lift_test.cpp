@@ -236,6 +236,37 @@ TEST(Lift, DbscanKeepsTheCarAndThreadCountDoesNotMatter) {
     EXPECT_GT(scene.wall_points_labeled_car(all), 0U);
 }
 
+// A far car (60 m) as a LiDAR sees it: returns 0.2 m apart along a ring, rings 0.35 m apart.
+// Within a fixed 0.3 m radius each return has 2 neighbours, fewer than DBSCAN's 5: all noise.
+// The range-scaled radius (0.015 x 60 m = 0.9 m) keeps the car whole.
+TEST(Lift, DbscanRadiusGrowsWithRangeSoFarCarsSurvive) {
+    const core::CameraSensor camera = front_camera(320, 200, 200.0);
+    std::vector<core::PointXYZI> points;
+    for (int row = 0; row < 4; ++row)
+        for (int col = 0; col < 10; ++col)
+            points.push_back({60.0F, -0.9F + 0.2F * static_cast<float>(col),
+                              0.3F + 0.35F * static_cast<float>(row), 0.3F});
+    const std::vector<std::uint16_t> instance(320 * 200, 1U);  // the car's mask everywhere
+    const std::vector<std::uint8_t> semantic(320 * 200,
+                                             static_cast<std::uint8_t>(core::ClassId::kCar));
+    core::MaskTrack car;
+    car.id = 1;
+    car.class_id = core::ClassId::kCar;
+    car.global_id = 3;
+    const std::vector<core::MaskTrack> tracks = {car};
+    const std::vector<LiftCamera> cameras = {{&camera, instance, semantic, tracks}};
+    LiftConfig config;
+    config.parallax_filter = false;
+    ASSERT_DOUBLE_EQ(config.dbscan_eps_per_m, 0.015);
+    const LiftResult scaled = lift_points(points, cameras, config);
+    EXPECT_EQ(scaled.counts.thing_points, points.size());
+    EXPECT_EQ(scaled.counts.dbscan_removed, 0U);
+    config.dbscan_eps_per_m = 0.0;  // the paper's fixed radius
+    const LiftResult fixed = lift_points(points, cameras, config);
+    EXPECT_EQ(fixed.counts.thing_points, 0U);
+    EXPECT_EQ(fixed.counts.dbscan_removed, points.size());
+}
+
 TEST(Lift, NonFinitePointsAreSkippedAndCounted) {
     WallScene scene;
     const float nan = std::numeric_limits<float>::quiet_NaN();

@@ -2,6 +2,7 @@
 #include "zopp/lift/lift.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -334,11 +335,17 @@ void lift_points(std::span<const core::PointXYZI> points,
             if (begin == end) return;
             LiftWorkspace::Buffers::Cluster& cl = ws.cluster.local();
             cl.xyz.clear();
+            double range_sum_m = 0.0;
             for (std::uint32_t s = begin; s < end; ++s) {
                 const core::PointXYZI& p = points[ws.instance_points[s]];
                 cl.xyz.emplace_back(p.x, p.y, p.z);
+                range_sum_m += std::hypot(static_cast<double>(p.x), static_cast<double>(p.y));
             }
-            dbscan(cl.xyz, config.dbscan, cl.result, cl.workspace);
+            DbscanConfig dbscan_config = config.dbscan;
+            dbscan_config.eps_m =
+                std::max(dbscan_config.eps_m,
+                         config.dbscan_eps_per_m * range_sum_m / static_cast<double>(end - begin));
+            dbscan(cl.xyz, dbscan_config, cl.result, cl.workspace);
             std::int32_t keep = kNone;  // kNone with kAll: every cluster
             if (config.dbscan_keep == ClusterKeep::kLargest) {
                 cl.sizes.assign(static_cast<std::size_t>(cl.result.num_clusters), 0U);

@@ -33,6 +33,13 @@ struct LiftConfig {
     ParallaxFilterConfig parallax;
     bool dbscan_filter = true;  ///< DBSCAN noise filtering of each instance's points
     DbscanConfig dbscan;
+    /// The radius grows with range: an instance's DBSCAN uses max(dbscan.eps_m, this times the
+    /// mean horizontal distance of its points from the vehicle origin). A LiDAR's returns
+    /// spread with range (a 64-beam sensor's rings are 0.3 degrees, 0.27 m apart at 50 m), so a
+    /// fixed 0.3 m radius calls every point of a far car noise. 0.015 rad, about three times the
+    /// vertical beam spacing of a Waymo-like top LiDAR, measured best of 0, 0.01 and 0.015 on the
+    /// synth default drive (docs/lift.md); 0 keeps the radius fixed, as the paper's DBSCAN.
+    double dbscan_eps_per_m = 0.015;
     ClusterKeep dbscan_keep = ClusterKeep::kAll;
 };
 

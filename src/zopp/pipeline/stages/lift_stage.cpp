@@ -120,11 +120,11 @@ void LiftStage::run(StageContext& context) const {
 
 nlohmann::json lift_default_config() {
     const lift::LiftConfig d;
-    return {{"parallax_filter", d.parallax_filter},   {"kernel_px", d.parallax.kernel_px},
-            {"step_h_px", d.parallax.step_h_px},      {"step_v_px", d.parallax.step_v_px},
-            {"depth_ratio", d.parallax.depth_ratio},  {"dbscan_filter", d.dbscan_filter},
-            {"dbscan_eps_m", d.dbscan.eps_m},         {"dbscan_min_points", d.dbscan.min_points},
-            {"dbscan_keep", keep_name(d.dbscan_keep)}};
+    return {{"parallax_filter", d.parallax_filter},     {"kernel_px", d.parallax.kernel_px},
+            {"step_h_px", d.parallax.step_h_px},        {"step_v_px", d.parallax.step_v_px},
+            {"depth_ratio", d.parallax.depth_ratio},    {"dbscan_filter", d.dbscan_filter},
+            {"dbscan_eps_m", d.dbscan.eps_m},           {"dbscan_eps_per_m", d.dbscan_eps_per_m},
+            {"dbscan_min_points", d.dbscan.min_points}, {"dbscan_keep", keep_name(d.dbscan_keep)}};
 }
 
 lift::LiftConfig lift_config_from_json(const nlohmann::json& s) {
@@ -149,6 +149,10 @@ lift::LiftConfig lift_config_from_json(const nlohmann::json& s) {
     c.dbscan.eps_m = s.at("dbscan_eps_m").get<double>();
     if (!(c.dbscan.eps_m > 0.0)) throw std::invalid_argument("lift.dbscan_eps_m: must be positive");
     c.dbscan.min_points = static_cast<std::size_t>(positive_int("dbscan_min_points"));
+    c.dbscan_eps_per_m = s.at("dbscan_eps_per_m").get<double>();
+    if (!(c.dbscan_eps_per_m >= 0.0)) {
+        throw std::invalid_argument("lift.dbscan_eps_per_m: must be zero or positive");
+    }
     const std::string keep = s.at("dbscan_keep").get<std::string>();
     if (keep == "largest") {
         c.dbscan_keep = lift::ClusterKeep::kLargest;
