@@ -339,7 +339,8 @@ void lift_points(std::span<const core::PointXYZI> points,
             for (std::uint32_t s = begin; s < end; ++s) {
                 const core::PointXYZI& p = points[ws.instance_points[s]];
                 cl.xyz.emplace_back(p.x, p.y, p.z);
-                range_sum_m += std::hypot(static_cast<double>(p.x), static_cast<double>(p.y));
+                range_sum_m += std::sqrt(static_cast<double>(p.x) * p.x +
+                                         static_cast<double>(p.y) * p.y);  // hypot is slow
             }
             DbscanConfig dbscan_config = config.dbscan;
             dbscan_config.eps_m =
