@@ -39,24 +39,6 @@ bool sequence_is_reusable(const fs::path& sequence,
            document["scenario"] == scenario_to_json(scenario);
 }
 
-// The tasks with both ground truth and predictions (a stage that is not part of this build has
-// no outputs to score).
-std::set<std::string> scorable_tasks(const fs::path& gt, const fs::path& run) {
-    std::set<std::string> tasks;
-    if (fs::exists(gt / "boxes.json") && fs::exists(run / "boxes.json")) {
-        tasks.insert({"det", "track"});
-    }
-    if (fs::is_directory(gt / "points") && fs::is_directory(run / "points")) tasks.insert("seg");
-    if (fs::is_directory(gt / "occupancy") && fs::is_directory(run / "occupancy")) {
-        tasks.insert("occ");
-    }
-    if (kEvalTasks.contains("assoc") && fs::exists(gt / "masks" / "tracks.json") &&
-        fs::exists(run / "masks" / "tracks.json")) {
-        tasks.insert("assoc");
-    }
-    return tasks;
-}
-
 const nlohmann::json* find_path(const nlohmann::json& root,
                                 std::initializer_list<const char*> path) {
     const nlohmann::json* node = &root;
@@ -153,7 +135,8 @@ DemoReport run_demo(const DemoOptions& options, const std::function<void(std::st
         EvalOptions eval;
         eval.gt_sequence = report.sequence;
         eval.pred_run = report.run;
-        eval.tasks = scorable_tasks(report.sequence / "gt", report.run);
+        // No task list: every task whose ground truth exists (the demo ran every stage, so
+        // every prediction is there).
         eval.show_progress = options.show_progress;
         report.metrics = evaluate_run(eval);
         io::write_json_atomic(report.metrics_json, report.metrics);

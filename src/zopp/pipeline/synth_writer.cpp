@@ -81,12 +81,11 @@ void write_frame_files(const fs::path& root,
     for (std::size_t c = 0; c < info.cameras.size(); ++c) {
         const core::CameraSensor& camera = info.cameras[c];
         const synth::CameraView& view = frame.views[c];
-        const fs::path folder = gt / "masks" / camera.name;
         io::write_png16(
-            folder / (stem + ".png"),
+            io::instance_mask_path(gt / "masks", camera.name, frame.frame.pose.index),
             io::Image16{camera.model.width_px(), camera.model.height_px(), view.instance});
         io::write_image8(
-            folder / (stem + "_semantic.png"),
+            io::semantic_mask_path(gt / "masks", camera.name, frame.frame.pose.index),
             core::Image8{camera.model.width_px(), camera.model.height_px(), 1, view.semantic});
     }
     io::write_occupancy(gt / "occupancy" / (stem + ".npz"), frame.occupancy);

@@ -23,6 +23,7 @@
 #include "zopp/io/image_io.hpp"
 #include "zopp/io/json_fields.hpp"
 #include "zopp/io/lidar_io.hpp"
+#include "zopp/io/mask_tracks_io.hpp"
 #include "zopp/io/sequence_io.hpp"
 #include "zopp/io/waymo/range_image.hpp"
 #include "zopp/io/waymo/tfrecord.hpp"
@@ -342,26 +343,29 @@ void write_panoptic(const RecordContext& where,
             tracks.emplace(id, class_id);
         }
     }
-    const std::filesystem::path folder = out / "gt" / "masks" / camera;
-    write_png16(folder / (frame_stem(frame_index) + ".png"), instances);
-    write_image8(folder / (frame_stem(frame_index) + "_semantic.png"), semantic);
+    write_png16(instance_mask_path(out / "gt" / "masks", camera, frame_index), instances);
+    write_image8(semantic_mask_path(out / "gt" / "masks", camera, frame_index), semantic);
 }
 
-void write_mask_tracks(
-    const std::filesystem::path& out,
+// The panoptic labels' instances as gt/masks/tracks.json: every id is its own global id.
+core::MaskTrackTable mask_track_table(
+    const core::SequenceInfo& info,
     const std::map<std::string, std::map<std::uint32_t, core::ClassId>>& tracks) {
-    Json cameras = Json::object();
-    for (const auto& [camera, ids] : tracks) {
-        Json list = Json::array();
-        for (const auto& [id, class_id] : ids) {
-            const std::string name(core::class_name(class_id));
-            list.push_back(
-                {{"id", id}, {"class", name}, {"prompt", name}, {"score", 1.0}, {"global_id", id}});
+    core::MaskTrackTable table;
+    table.cameras.resize(info.cameras.size());
+    for (std::size_t c = 0; c < info.cameras.size(); ++c) {
+        const auto found = tracks.find(info.cameras[c].name);
+        if (found == tracks.end()) continue;
+        for (const auto& [id, class_id] : found->second) {
+            core::MaskTrack track;
+            track.id = static_cast<std::uint16_t>(id);  // checked <= 65535 where it was read
+            track.class_id = class_id;
+            track.prompt = std::string(core::class_name(class_id));
+            track.global_id = id;
+            table.cameras[c].push_back(std::move(track));
         }
-        cameras[camera] = std::move(list);
     }
-    write_json_atomic(out / "gt" / "masks" / "tracks.json",
-                      {{"format", "zopp-mask-tracks/1"}, {"cameras", std::move(cameras)}});
+    return table;
 }
 
 // A segment file, or a folder that holds exactly one (*.tfrecord).
@@ -544,7 +548,10 @@ void convert_waymo(const std::filesystem::path& input,
     write_sequence_info(out, info);
     write_poses(out, poses);
     if (!tracks.tracks.empty()) write_boxes(out / "gt" / "boxes.json", tracks.tracks);
-    if (!mask_tracks.empty()) write_mask_tracks(out, mask_tracks);
+    if (!mask_tracks.empty()) {
+        write_mask_tracks(out / "gt" / "masks" / "tracks.json", info,
+                          mask_track_table(info, mask_tracks));
+    }
 }
 
 }  // namespace zopp::io::waymo
