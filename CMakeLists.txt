@@ -5,7 +5,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 
 option(ZOPP_BUILD_TESTS "Build the unit and integration tests" ON)
 option(ZOPP_BUILD_BENCHMARKS "Build the Google Benchmark targets in bench/" OFF)
-option(ZOPP_WERROR "Treat warnings as errors on zopp's own targets" ON)
+option(ZOPP_WERROR "Treat warnings as errors on zopp's own targets (CI turns it on; a user's build does not inherit it)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   # A default only: never forced, a user's -DCMAKE_BUILD_TYPE wins.

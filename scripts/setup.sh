@@ -5,6 +5,7 @@
 #   bash scripts/setup.sh            # as root, or with sudo available
 #   ZOPP_SKIP_APT=1 bash scripts/setup.sh   # packages already there: configure and build only
 #   ZOPP_BUILD_DIR=out bash scripts/setup.sh
+#   ZOPP_WERROR=ON bash scripts/setup.sh    # warnings as errors (what CI does)
 #
 # Nothing is downloaded at build time: every dependency is a Debian package.
 set -euo pipefail
@@ -22,6 +23,12 @@ PACKAGES=(
   libcli11-dev libfmt-dev                    # command line, formatting
   libgtest-dev libgmock-dev libbenchmark-dev # tests and benchmarks
   python3-numpy                              # tests: numpy reads our .npz back
+  libtorch-dev python3-torch                 # vision backend (TorchScript); tests make models
+  libopenblas0-openmp                        # libtorch's BLAS: the reference one is ~4x slower
+  clang libclang-rt-14-dev                   # fuzz harnesses (libFuzzer), sanitizer runtimes
+  python3-protobuf                           # tests: Waymo export read back by Python protobuf
+  chromium libjs-three                       # zopp view: the browser test, three.js inlined
+  slurm-wlm munge                            # zopp batch: the test's one-node Slurm cluster
 )
 
 if [[ "${ZOPP_SKIP_APT:-0}" != 1 ]]; then
@@ -39,6 +46,8 @@ BUILD_DIR="${ZOPP_BUILD_DIR:-build}"
 export CCACHE_BASEDIR="${PWD}"
 export CCACHE_NOHASHDIR=1
 echo "setup: configuring and building into ${BUILD_DIR}/" >&2
-cmake -S . -B "${BUILD_DIR}" -G Ninja -DZOPP_BUILD_TESTS=ON -DZOPP_BUILD_BENCHMARKS=ON >/dev/null
+# Warnings are errors only where asked (CI: ZOPP_WERROR=ON); a user's build never inherits it.
+cmake -S . -B "${BUILD_DIR}" -G Ninja -DZOPP_BUILD_TESTS=ON -DZOPP_BUILD_BENCHMARKS=ON \
+  -DZOPP_WERROR="${ZOPP_WERROR:-OFF}" >/dev/null
 cmake --build "${BUILD_DIR}" -j "$(nproc)"
 echo "setup: done; the CLI is ${BUILD_DIR}/bin/zopp (try: ${BUILD_DIR}/bin/zopp --help)" >&2

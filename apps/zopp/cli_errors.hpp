@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The exit-status contract of DESIGN.md section 5: 0 success, 1 bad input (one line on stderr
+// The exit-status contract of docs/cli.md: 0 success, 1 bad input (one line on stderr
 // naming the file and the problem), 2 usage error.
 #pragma once
 

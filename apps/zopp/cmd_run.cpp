@@ -98,7 +98,7 @@ CommandRunner add_run_command(CLI::App& app) {
     command->footer(
         "Stages, in order: " + stage_names(stages) +
         ".\n"
-        "Every stage writes its outputs into --out (DESIGN.md section 4: masks/, points/,\n"
+        "Every stage writes its outputs into --out (docs/formats.md: masks/, points/,\n"
         "boxes.json, occupancy/) and its timing and counts into run.json. Running again into the\n"
         "same folder keeps every stage whose inputs and settings are unchanged and redoes the\n"
         "rest, so a killed run resumes where it stopped. --from STAGE forces that stage and the\n"

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The command-line contract (DESIGN.md section 5): exit 0 / 1 (one stderr line naming the
+// The command-line contract (docs/cli.md): exit 0 / 1 (one stderr line naming the
 // file) / 2 (usage), tested on the real binary.
 #include <cstdlib>
 #include <string>

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The layering rules of DESIGN.md section 2, checked on every test run:
+# The layering rules of docs/architecture.md, checked on every test run:
 #  - core is pure: no I/O, logging or format libraries;
 #  - dependencies point downward: core includes no other zopp layer, io no pipeline;
 #  - synth (a stage-like library) is pure too: core only, no I/O.

@@ -7,7 +7,7 @@
 
 namespace zopp::core {
 
-/// Wraps an angle into (-pi, pi], the heading convention of DESIGN.md section 3.
+/// Wraps an angle into (-pi, pi], the heading convention of docs/conventions.md.
 [[nodiscard]] inline double wrap_angle_rad(double angle_rad) {
     constexpr double kTwoPi = 2.0 * std::numbers::pi;
     double wrapped = std::fmod(angle_rad, kTwoPi);  // (-2pi, 2pi)

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// 7-DoF upright boxes (DESIGN.md section 3): centre at the geometric centre, size = (length along
+// 7-DoF upright boxes (docs/conventions.md): centre at the geometric centre, size = (length along
 // the heading, width, height), heading = yaw counter-clockwise from +x, in (-pi, pi].
 #pragma once
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Label types shared by ground truth and predictions: tracked boxes and per-point labels
-// (DESIGN.md section 4, boxes.json and points/NNNNNN.bin).
+// (docs/formats.md, boxes.json and points/NNNNNN.bin).
 #pragma once
 
 #include <cstdint>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The 2D mask-track model (DESIGN.md section 4, masks/tracks.json): per camera, the tracks a 2D
+// The 2D mask-track model (docs/formats.md, masks/tracks.json): per camera, the tracks a 2D
 // segment-and-track run produced. A track's id is what its pixels hold in that camera's
 // masks/<CAMERA>/NNNNNN.png; ids mean nothing across cameras until association (paper 3.1.2)
 // gives every track the global id of its physical object.

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// A per-frame semantic voxel grid in the Occ3D layout (DESIGN.md section 4): arrays indexed
+// A per-frame semantic voxel grid in the Occ3D layout (docs/formats.md): arrays indexed
 // [x][y][z] in C order, in the frame's vehicle frame.
 #pragma once
 
@@ -12,7 +12,7 @@
 
 namespace zopp::core {
 
-/// Semantics values besides class ids (DESIGN.md section 4).
+/// Semantics values besides class ids (docs/formats.md).
 inline constexpr std::uint8_t kOccFree = 0;
 inline constexpr std::uint8_t kOccUnknownClass = 255;
 

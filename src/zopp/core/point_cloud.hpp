@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// LiDAR points. The in-memory layout is the on-disk record of DESIGN.md section 4 (four float32:
+// LiDAR points. The in-memory layout is the on-disk record of docs/formats.md (four float32:
 // x, y, z, intensity; 16 bytes, so a point is one aligned SSE load and a file is one memcpy).
 #pragma once
 

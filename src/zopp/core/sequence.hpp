@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The sequence/frame model: what a logged drive is, independent of how it is stored
-// (the zopp-sequence/1 folder of DESIGN.md section 4 is its on-disk form).
+// (the zopp-sequence/1 folder of docs/formats.md is its on-disk form).
 #pragma once
 
 #include <cstddef>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The class taxonomy of DESIGN.md section 3: Waymo's 3D segmentation classes. The numeric value
+// The class taxonomy of docs/conventions.md: Waymo's 3D segmentation classes. The numeric value
 // of each enumerator is its class id on disk (0 = unlabeled, car = 1, ..., sidewalk = 22).
 #pragma once
 
@@ -58,7 +58,7 @@ inline constexpr std::size_t kNumClasses = 23;
     return id >= ClassId::kCar && id <= ClassId::kMotorcycle;
 }
 
-/// The detection group of a thing class (DESIGN.md section 3): "vehicle" for car, truck, bus and
+/// The detection group of a thing class (docs/conventions.md): "vehicle" for car, truck, bus and
 /// other_vehicle; "cyclist" for bicyclist and bicycle; otherwise the class's own name
 /// ("pedestrian", "sign", "motorcyclist", ...). Stuff classes have no group (empty view).
 [[nodiscard]] std::string_view detection_group(ClassId id);

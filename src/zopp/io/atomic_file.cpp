@@ -6,6 +6,7 @@
 #include <cstring>
 #include <fcntl.h>
 #include <stdexcept>
+#include <string>
 #include <sys/stat.h>
 #include <system_error>
 #include <unistd.h>
@@ -23,8 +24,15 @@ std::string system_reason() {
 // A name unique within this process and among processes: pid plus a counter.
 std::filesystem::path temporary_sibling(const std::filesystem::path& path) {
     static std::atomic<unsigned long> counter{0};
-    return path.parent_path() / ("." + path.filename().string() + ".tmp-" +
-                                 std::to_string(::getpid()) + "-" + std::to_string(counter++));
+    // Built by append, not by a chain of operator+ on temporaries: GCC 12 at -O3 reports a
+    // false -Wrestrict on the chain (libstdc++ PR 105329).
+    std::string name = ".";
+    name.append(path.filename().string())
+        .append(".tmp-")
+        .append(std::to_string(::getpid()))
+        .append("-")
+        .append(std::to_string(counter++));
+    return path.parent_path() / name;
 }
 
 class FileDescriptor {

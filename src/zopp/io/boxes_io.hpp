@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// boxes.json (DESIGN.md section 4): {"format": "zopp-boxes/1", "tracks": [{id, class, motion,
+// boxes.json (docs/formats.md): {"format": "zopp-boxes/1", "tracks": [{id, class, motion,
 // boxes: [{frame, center, size, heading, score, num_points[, difficulty]}]}]}; boxes in the
 // vehicle frame of their frame.
 #pragma once

@@ -36,7 +36,7 @@ void write_json_atomic(const std::filesystem::path& path, const Json& document);
 /// A number for a message: up to 10 significant digits, no trailing zeros ("320", "0.25").
 [[nodiscard]] std::string number_text(double value);
 
-/// A 4x4 matrix as nested row-major lists, the transform format of DESIGN.md section 4.
+/// A 4x4 matrix as nested row-major lists, the transform format of docs/formats.md.
 [[nodiscard]] Json matrix_to_json(const Eigen::Matrix4d& matrix);
 
 class JsonField {

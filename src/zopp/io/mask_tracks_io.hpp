@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// masks/ of a run folder or of gt/ (DESIGN.md section 4): per camera and frame a uint16 instance
+// masks/ of a run folder or of gt/ (docs/formats.md): per camera and frame a uint16 instance
 // PNG (pixel = the camera's track id, 0 = none) and a uint8 semantic PNG (pixel = class id), and
 // masks/tracks.json (zopp-mask-tracks/1): per camera per id, class, prompt, score, global id and
 // optionally an appearance embedding.

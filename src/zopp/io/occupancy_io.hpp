@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// occupancy/NNNNNN.npz in the Occ3D layout (DESIGN.md section 4): semantics, mask_lidar,
+// occupancy/NNNNNN.npz in the Occ3D layout (docs/formats.md): semantics, mask_lidar,
 // mask_camera uint8 [X, Y, Z] and flow float32 [X, Y, Z, 2]. zopp adds grid_min_m, grid_max_m
 // and voxel_m (float64), so a grid carries its own extent; Occ3D readers ignore extra keys.
 #pragma once

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The zopp-sequence/1 folder (DESIGN.md section 4): sequence.json, poses.json,
+// The zopp-sequence/1 folder (docs/formats.md): sequence.json, poses.json,
 // frames/NNNNNN/lidar_<LIDAR>.bin and frames/NNNNNN/<CAMERA>.jpg|png.
 #pragma once
 

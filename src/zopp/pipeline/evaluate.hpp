@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // zopp eval: loads a sequence's ground truth and a run's predictions, runs the metrics of
-// zopp::eval, and returns the zopp-metrics/1 document of DESIGN.md section 4.
+// zopp::eval, and returns the zopp-metrics/1 document of docs/formats.md.
 #pragma once
 
 #include <filesystem>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// run.json (DESIGN.md section 4): the config used, versions, and per stage its status,
+// run.json (docs/formats.md): the config used, versions, and per stage its status,
 // fingerprint, timing and counts. Rewritten atomically after every stage, so a killed run leaves
 // a record of exactly the stages that finished.
 #pragma once

@@ -112,7 +112,7 @@ RunReport run_pipeline(std::span<const Stage* const> stages,
             if (i < first_forced && options.from) {
                 // A stage before --from is never run: whatever of its outputs the folder holds
                 // (written by another tool, or copied in) is what the stages after it read
-                // (DESIGN.md section 1: any stage can be fed by a file another tool produced).
+                // (docs/architecture.md: any stage can be fed by a file another tool produced).
                 // A missing input is then the reading stage's clear error.
                 outcome.external = true;
                 if (on_stage) on_stage(outcome);

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The stage registry: zopp's stages in pipeline order (DESIGN.md section 1) and the default
+// The stage registry: zopp's stages in pipeline order (docs/architecture.md) and the default
 // configuration made of their sections. Each stage's adapter is in stages/<name>_stage.*.
 #pragma once
 

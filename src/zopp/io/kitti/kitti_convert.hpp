@@ -2,7 +2,7 @@
 // KITTI to zopp-sequence/1 folders, in its two layouts:
 // - 3D object (calib/, velodyne/, image_2/, label_2/ with one file per frame id): every frame has
 //   its own calibration, so each frame becomes its own one-frame sequence, DIR/<frame id>/
-//   (DESIGN.md section 4);
+//   (docs/formats.md);
 // - tracking (calib/<seq>.txt, velodyne/<seq>/, image_02/<seq>/, label_02/<seq>.txt,
 //   oxts/<seq>.txt): one calibration per sequence, so each becomes a sequence DIR/<seq>/.
 #pragma once
