@@ -56,7 +56,7 @@ for build in "${BUILD_DIRS[@]}"; do
   build_dir=$(cd "$build" && pwd)
   while IFS='=' read -r key path; do
     [[ -e "$path" ]] || continue
-    case "$path" in "$source_dir"/* | "$build_dir"/*) continue ;; esac  # the project's own files
+    case "$path" in "$source_dir" | "$source_dir"/* | "$build_dir" | "$build_dir"/*) continue ;; esac  # our own
     mapfile -t owners < <(owners_of "$path")
     if [[ ${#owners[@]} -eq 0 ]]; then
       echo "check_deps: ${key%%:*} = $path: no Debian package owns this file (installed by hand?)" >&2

@@ -18,6 +18,7 @@ PACKAGES=(
   libtbb-dev                                 # parallel loops
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev  # images
   zlib1g-dev                                 # npz (deflate, CRC-32), Waymo range images
+  libpng-dev                                 # SAM-Track palette masks (indices, not colours)
   protobuf-compiler libprotobuf-dev          # Waymo Frame records (protoc at build time)
   nlohmann-json3-dev libyaml-cpp-dev         # JSON formats, YAML config
   libcli11-dev libfmt-dev                    # command line, formatting

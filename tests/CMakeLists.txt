@@ -45,6 +45,9 @@ add_dependencies(cli_tests zopp)
 add_test(NAME layers_are_one_way COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.sh"
                                           "${PROJECT_SOURCE_DIR}")
 set_tests_properties(layers_are_one_way PROPERTIES LABELS unit)
+add_test(NAME check_deps_catches_unlisted_packages
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_deps_test.sh")
+set_tests_properties(check_deps_catches_unlisted_packages PROPERTIES LABELS unit)
 
 zopp_add_test(eval_tests
   SOURCES eval/iou_test.cpp eval/average_precision_test.cpp eval/detection_test.cpp
