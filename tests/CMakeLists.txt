@@ -74,3 +74,13 @@ zopp_add_test(boxes_tests
   DEPS zopp::boxes zopp::pipeline)
 zopp_add_test(occupancy_tests SOURCES occupancy/occupancy_test.cpp DEPS zopp::pipeline zopp::occupancy)
 add_dependencies(occupancy_tests zopp)
+
+# Byte-identity: the demo on a small drive writes exactly the files of the saved list (a refactor
+# or speed-up changes no output). A change meant to change outputs records a new list:
+#   bash scripts/check_outputs.sh record tests/golden/demo_small.sha256 --scenario tests/golden/small.yaml
+add_test(NAME demo_outputs_byte_identical
+         COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/check_outputs.sh" check
+                 "${PROJECT_SOURCE_DIR}/tests/golden/demo_small.sha256"
+                 --zopp "$<TARGET_FILE:zopp>"
+                 --scenario "${PROJECT_SOURCE_DIR}/tests/golden/small.yaml")
+set_tests_properties(demo_outputs_byte_identical PROPERTIES LABELS unit)
