@@ -24,6 +24,7 @@ include(ZoppTargets)
 include(ZoppEmbed)
 
 add_subdirectory(src/zopp/core)
+add_subdirectory(src/zopp/parallel)
 add_subdirectory(src/zopp/io)
 add_subdirectory(src/zopp/synth)
 add_subdirectory(src/zopp/eval)

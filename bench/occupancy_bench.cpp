@@ -6,6 +6,9 @@
 // outside the timed region, twice (fuse, decode), so memory holds the fused scene and one frame.
 //
 //   build/bin/occupancy_bench --benchmark_filter=BM_ReconstructSequence/200
+//
+// Besides the phases (setup, fuse, finalize, decode) it reports each decode step in ms per frame
+// (decode_<step>_ms: the steps of zopp/occupancy/decode.cpp). 40 frames: a quicker look.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -236,6 +239,7 @@ void BM_ReconstructSequence(benchmark::State& state) {
             phase[current] += s;
         };
         std::optional<occupancy::SceneReconstruction> scene;
+        occupancy::DecodeProfile profile;
         timed([&] { scene.emplace(occupancy::OccupancyConfig{}, info, poses, tracks); });
         current = 1;
         for (std::size_t f = 0; f < frames; ++f) {
@@ -248,7 +252,7 @@ void BM_ReconstructSequence(benchmark::State& state) {
         for (std::size_t f = 0; f < frames; ++f) {
             sweep(f, all_cars, clouds[0], labels);
             timed([&] {
-                const core::OccupancyGrid grid = scene->decode(f, clouds);
+                const core::OccupancyGrid grid = scene->decode(f, clouds, profile);
                 benchmark::DoNotOptimize(grid.semantics.data());
                 occupied = static_cast<double>(
                     grid.num_voxels() - static_cast<std::size_t>(std::count(
@@ -265,6 +269,9 @@ void BM_ReconstructSequence(benchmark::State& state) {
         state.counters["finalize_ms"] = 1e3 * phase[2];
         state.counters["decode_ms_per_frame"] = phase[3] * per_frame_ms;
         state.counters["surfels"] = static_cast<double>(scene->stats().static_surfels);
+        // Each decode step on its own (ms per frame): where the decode's time goes.
+        for (const auto& [step, step_seconds] : profile.seconds)
+            state.counters["decode_" + step + "_ms"] = step_seconds * per_frame_ms;
     }
     state.counters["points_per_frame"] = static_cast<double>(clouds[0].size());
     state.counters["occupied_last_frame"] = occupied;
@@ -272,6 +279,7 @@ void BM_ReconstructSequence(benchmark::State& state) {
 }
 BENCHMARK(BM_ReconstructSequence)
     ->Arg(3)
+    ->Arg(40)
     ->Arg(200)
     ->Unit(benchmark::kMillisecond)
     ->UseManualTime()

@@ -34,6 +34,17 @@ struct GridSpec {
                                                std::size_t iz) const;
 };
 
+/// The grid of a config that names its extent and voxel as min_x_m ... max_z_m and voxel_m (the
+/// occupancy stage's and the synthetic truth's settings).
+template <typename Config>
+[[nodiscard]] GridSpec grid_spec_of(const Config& config) {
+    GridSpec spec;
+    spec.min_m = {config.min_x_m, config.min_y_m, config.min_z_m};
+    spec.max_m = {config.max_x_m, config.max_y_m, config.max_z_m};
+    spec.voxel_m = config.voxel_m;
+    return spec;
+}
+
 struct OccupancyGrid {
     GridSpec spec;
     std::array<std::size_t, 3> dims{0, 0, 0};

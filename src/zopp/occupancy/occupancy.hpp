@@ -22,6 +22,8 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "zopp/core/labels.hpp"
@@ -70,9 +72,6 @@ struct OccupancyConfig {
     double max_memory_mb = 2048.0;
 };
 
-/// The output grid of the config.
-[[nodiscard]] core::GridSpec grid_spec(const OccupancyConfig& config);
-
 /// Bytes one decoded frame needs: the grid itself and the decoder's per-voxel work arrays.
 [[nodiscard]] double decode_memory_bytes(const core::GridSpec& spec);
 
@@ -89,6 +88,13 @@ struct ReconstructionStats {
     std::size_t static_surfels = 0;
     std::size_t object_surfels = 0;
     std::size_t dynamic_tracks = 0;
+};
+
+/// Seconds per named decode step, summed over the decodes it is given to (for the benchmark:
+/// bench/occupancy_bench prints one counter per step). Steps keep their first-seen order.
+struct DecodeProfile {
+    std::vector<std::pair<std::string, double>> seconds;
+    void add(std::string_view step, double s);
 };
 
 /// The scene over a sequence. Use: integrate() every frame (any order), finalize() once, then
@@ -121,6 +127,10 @@ class SceneReconstruction {
     /// mask and free space). Requires finalize(). Reuses work arrays: one decode at a time.
     [[nodiscard]] core::OccupancyGrid decode(std::size_t frame,
                                              std::span<const core::PointCloud> clouds) const;
+    /// The same, adding each step's time to profile.
+    [[nodiscard]] core::OccupancyGrid decode(std::size_t frame,
+                                             std::span<const core::PointCloud> clouds,
+                                             DecodeProfile& profile) const;
 
     [[nodiscard]] const ReconstructionStats& stats() const;
 

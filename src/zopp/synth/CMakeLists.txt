@@ -3,4 +3,4 @@
 zopp_add_library(synth
   SOURCES scenario.cpp primitive.cpp bvh.cpp street.cpp objects.cpp trajectory.cpp world.cpp
           scene.cpp lidar.cpp camera_render.cpp occupancy_truth.cpp frame.cpp
-  DEPS zopp::core TBB::tbb)
+  DEPS zopp::core zopp::parallel)

@@ -6,7 +6,7 @@
 #include <limits>
 #include <numbers>
 
-#include "zopp/synth/parallel.hpp"
+#include "zopp/parallel/parallel_for.hpp"
 #include "zopp/synth/rng.hpp"
 
 namespace zopp::synth {
@@ -134,7 +134,7 @@ CameraView render_camera(const Scene& scene,
     view.semantic.assign(w * h, 0);
     view.range_m.assign(w * h, std::numeric_limits<float>::infinity());
 
-    parallel_for_all(h, [&](std::size_t v) {
+    parallel::parallel_for_all(h, [&](std::size_t v) {
         for (std::size_t u = 0; u < w; ++u) {
             const std::size_t i = v * w + u;
             const Ray ray{T_world_camera.translation(),

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "zopp/synth/parallel.hpp"
+#include "zopp/parallel/parallel_for.hpp"
 #include "zopp/synth/rng.hpp"
 
 namespace zopp::synth {
@@ -37,7 +37,7 @@ LidarSweep simulate_lidar(const Scene& scene) {
     }
 
     std::vector<LidarSweep> per_beam(beams);
-    parallel_for_all(beams, [&](std::size_t b) {
+    parallel::parallel_for_all(beams, [&](std::size_t b) {
         const double elevation =
             beams == 1 ? config.max_elevation_deg * kDeg
                        : (config.max_elevation_deg -

@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "zopp/core/grid_trace.hpp"
-#include "zopp/synth/parallel.hpp"
+#include "zopp/parallel/parallel_for.hpp"
 
 namespace zopp::synth {
 namespace {
@@ -32,21 +32,13 @@ bool axis_range(const core::GridSpec& spec,
 
 }  // namespace
 
-core::GridSpec grid_spec(const OccupancyConfig& config) {
-    core::GridSpec spec;
-    spec.min_m = {config.min_x_m, config.min_y_m, config.min_z_m};
-    spec.max_m = {config.max_x_m, config.max_y_m, config.max_z_m};
-    spec.voxel_m = config.voxel_m;
-    return spec;
-}
-
 core::OccupancyGrid occupancy_truth(const Scene& scene,
                                     const LidarSweep& sweep,
                                     const std::vector<CameraView>& views,
                                     const std::vector<std::vector<Eigen::Vector3f>>& rays) {
     const World& world = scene.world();
     const std::size_t frame = scene.frame();
-    const core::GridSpec spec = grid_spec(world.scenario.occupancy);
+    const core::GridSpec spec = core::grid_spec_of(world.scenario.occupancy);
     core::OccupancyGrid grid = core::OccupancyGrid::empty(spec);
     const auto& dims = grid.dims;
     const core::SE3& T_world_vehicle = world.ego_poses[frame].T_world_vehicle;
@@ -166,7 +158,7 @@ core::OccupancyGrid occupancy_truth(const Scene& scene,
     // writes 1), so the result is the same whatever the scheduling.
     auto trace_all = [&](const std::vector<Segment>& segments, std::vector<std::uint8_t>& mask) {
         constexpr std::size_t kChunks = 16;
-        parallel_for_all(kChunks, [&](std::size_t chunk) {
+        parallel::parallel_for_all(kChunks, [&](std::size_t chunk) {
             const std::size_t begin = segments.size() * chunk / kChunks;
             const std::size_t end = segments.size() * (chunk + 1) / kChunks;
             for (std::size_t i = begin; i < end; ++i) {

@@ -15,9 +15,6 @@
 
 namespace zopp::synth {
 
-/// The grid of the scenario's occupancy section.
-[[nodiscard]] core::GridSpec grid_spec(const OccupancyConfig& config);
-
 [[nodiscard]] core::OccupancyGrid occupancy_truth(
     const Scene& scene,
     const LidarSweep& sweep,

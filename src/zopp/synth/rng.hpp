@@ -12,15 +12,12 @@
 #include <cstdint>
 #include <numbers>
 
+#include "zopp/core/hash.hpp"
+
 namespace zopp::synth {
 
-/// SplitMix64's finaliser: a bijective 64-bit mix with good avalanche.
-[[nodiscard]] constexpr std::uint64_t mix64(std::uint64_t x) {
-    x += 0x9E3779B97F4A7C15ULL;
-    x = (x ^ (x >> 30U)) * 0xBF58476D1CE4E5B9ULL;
-    x = (x ^ (x >> 27U)) * 0x94D049BB133111EBULL;
-    return x ^ (x >> 31U);
-}
+/// One SplitMix64 step (the shared mixer of zopp/core/hash.hpp).
+using core::mix64;
 
 /// A key from several counters: mix64 chained over the values.
 [[nodiscard]] constexpr std::uint64_t hash_key(std::uint64_t a,

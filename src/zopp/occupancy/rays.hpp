@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: MIT
+// Ray casting and visibility (Occ3D's masks, paper 3.4): the frame's LiDAR rays mark the voxels
+// they cross (visible to the LiDAR) and carry free-space evidence against the fused static
+// surfaces; camera rays mark every voxel up to the first occupied one.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "zopp/core/occupancy_grid.hpp"
+#include "zopp/core/point_cloud.hpp"
+#include "zopp/core/sequence.hpp"
+
+namespace zopp::occupancy::detail {
+
+/// Sets a flag that several threads may set: a relaxed atomic store (every writer writes 1), so
+/// the result does not depend on the scheduling. Storing only when the flag is not yet set keeps
+/// the threads from bouncing the cache lines of the voxels every ray starts in.
+inline void mark(std::uint8_t& flag) {
+    std::atomic_ref<std::uint8_t> ref(flag);
+    if (ref.load(std::memory_order_relaxed) == 0) ref.store(1, std::memory_order_relaxed);
+}
+
+/// One camera's rays: every stride-th pixel centre (the truth's sampling), unprojected once.
+struct CameraRays {
+    Eigen::Vector3d origin;
+    std::vector<Eigen::Vector3d> directions;  ///< vehicle frame, unit
+};
+
+/// The rays of every camera; the stride grows until a camera has at most max_rays.
+[[nodiscard]] std::vector<CameraRays> camera_rays(std::span<const core::CameraSensor> cameras,
+                                                  int stride_px,
+                                                  int max_rays);
+
+/// Per voxel, what this frame's LiDAR rays say (sized to the grid, zeroed by trace_lidar).
+struct LidarEvidence {
+    std::vector<std::uint32_t> passes;  ///< rays that passed the voxel's static surface
+    std::vector<std::uint8_t> ends;     ///< a ray ended here
+    std::vector<std::uint8_t> crossed;  ///< a ray crossed it without ending
+};
+
+/// The fused static surface per voxel (for carving): the hit-weighted mean of its static
+/// surfels, vehicle frame.
+struct StaticSurfaces {
+    std::vector<Eigen::Vector3f> mean;
+    std::vector<std::uint8_t> present;
+};
+
+/// Traces every LiDAR return from its sensor: sets grid.mask_lidar on every voxel from the
+/// sensor to the return (the return's included), and the evidence. A ray that passes a voxel's
+/// static surface within carve_radius_m, and goes on, counts a pass (carving off: no passes).
+void trace_lidar(std::span<const core::LidarSensor> lidars,
+                 std::span<const core::PointCloud> clouds,
+                 const StaticSurfaces& surfaces,
+                 bool carving,
+                 float carve_radius_m,
+                 core::OccupancyGrid& grid,
+                 LidarEvidence& evidence);
+
+/// Sets grid.mask_camera on every voxel a camera ray crosses up to the first occupied one (that
+/// one included), or to the grid's edge.
+void trace_cameras(std::span<const CameraRays> cameras, core::OccupancyGrid& grid);
+
+}  // namespace zopp::occupancy::detail
