@@ -42,8 +42,13 @@ std::vector<std::size_t> overlapping_tiles(const Scene& scene, const core::SE3& 
     return out;
 }
 
+// A candidate outside the grid is only marked invalid: nothing reads the rest of it.
 void place(const Surfel& surfel, const Eigen::Matrix3f& R, const Eigen::Vector3f& mean,
            std::uint32_t box, const core::OccupancyGrid& grid, Candidate& c) {
+    const auto voxel = grid.spec.voxel_of(mean.cast<double>());
+    c.valid = voxel.has_value();
+    if (!c.valid) return;
+    c.voxel = static_cast<std::uint32_t>(grid.index((*voxel)[0], (*voxel)[1], (*voxel)[2]));
     c.mean = mean;
     c.outward = R * surfel.outward;
     c.covariance = R * surfel.covariance * R.transpose();
@@ -51,10 +56,6 @@ void place(const Surfel& surfel, const Eigen::Matrix3f& R, const Eigen::Vector3f
     c.votes = surfel.votes;
     c.cls = surfel.cls;
     c.box = box;
-    const auto voxel = grid.spec.voxel_of(mean.cast<double>());
-    c.valid = voxel.has_value();
-    if (c.valid)
-        c.voxel = static_cast<std::uint32_t>(grid.index((*voxel)[0], (*voxel)[1], (*voxel)[2]));
 }
 
 // Per voxel, the list of its candidates (linked in candidate order: deterministic).

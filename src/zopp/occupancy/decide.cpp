@@ -133,7 +133,7 @@ void decide_voxel(std::size_t v, const Thresholds& th, const FrameBoxes& boxes, 
         cls = moving_class(boxes.track_cls[source - 1], votes, th.min_votes);
     } else {
         if (m.hits < th.min_hits) return;
-        if (th.carving && work.lidar.passes[v] >= th.carve_passes && work.lidar.ends[v] == 0)
+        if (th.carving && work.lidar.passes[v] >= th.carve_passes && !work.lidar.ends(v))
             return;
         cls = static_class(votes, th.min_votes);
     }

@@ -47,7 +47,7 @@ void fill_box(const FillBox& fill, double shrink_m, const FrameBoxes& boxes, con
         for (std::size_t iy = a[1]; iy <= b[1]; ++iy) {
             for (std::size_t iz = a[2]; iz <= b[2]; ++iz) {
                 const std::size_t v = grid.index(ix, iy, iz);
-                if (work.head[v] >= 0 || work.lidar.crossed[v] ||
+                if (work.head[v] >= 0 || work.lidar.crossed(v) ||
                     grid.semantics[v] != core::kOccFree)
                     continue;
                 if (!inside(grid.spec.voxel_center(ix, iy, iz))) continue;
@@ -160,8 +160,8 @@ void extend_buildings(const LidarEvidence& lidar, core::OccupancyGrid& grid) {
             for (std::size_t v = column * nz; v < (column + 1) * nz; ++v) {
                 if (grid.semantics[v] == building) {
                     below_is_building = true;
-                } else if (grid.semantics[v] != core::kOccFree || lidar.crossed[v] ||
-                           lidar.ends[v]) {
+                } else if (grid.semantics[v] != core::kOccFree || lidar.crossed(v) ||
+                           lidar.ends(v)) {
                     below_is_building = false;
                 } else if (below_is_building) {
                     grid.semantics[v] = building;

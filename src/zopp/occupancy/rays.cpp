@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "zopp/occupancy/rays.hpp"
 
+#include <atomic>
+
 #include "zopp/core/grid_trace.hpp"
 #include "zopp/parallel/parallel_for.hpp"
 
@@ -36,6 +38,24 @@ std::vector<CameraRays> camera_rays(std::span<const core::CameraSensor> cameras,
     return out;
 }
 
+namespace {
+
+// Sets bit in a flag byte that several threads may set (see mark).
+void mark_bit(std::uint8_t& flags, std::uint8_t seen, std::uint8_t bit) {
+    if ((seen & bit) != 0) return;
+    std::atomic_ref<std::uint8_t>(flags).fetch_or(bit, std::memory_order_relaxed);
+}
+
+// The flags of every voxel before tracing: which hold a static surface.
+void reset_evidence(const StaticSurfaces& surfaces, std::size_t voxels, LidarEvidence& evidence) {
+    evidence.passes.assign(voxels, 0);
+    evidence.flags.resize(voxels);
+    for (std::size_t v = 0; v < voxels; ++v)
+        evidence.flags[v] = surfaces.present[v] != 0 ? LidarEvidence::kStaticSurface : 0;
+}
+
+}  // namespace
+
 void trace_lidar(std::span<const core::LidarSensor> lidars,
                  std::span<const core::PointCloud> clouds,
                  const StaticSurfaces& surfaces,
@@ -44,10 +64,9 @@ void trace_lidar(std::span<const core::LidarSensor> lidars,
                  core::OccupancyGrid& grid,
                  LidarEvidence& evidence) {
     const std::size_t n = grid.num_voxels();
-    evidence.passes.assign(n, 0);
-    evidence.ends.assign(n, 0);
-    evidence.crossed.assign(n, 0);
+    reset_evidence(surfaces, n, evidence);
     const float r2 = carve_radius_m * carve_radius_m;
+    const std::uint8_t carve_bit = carving ? LidarEvidence::kStaticSurface : 0;
     for (std::size_t l = 0; l < clouds.size(); ++l) {
         const core::PointCloud& cloud = clouds[l];
         const Eigen::Vector3d sensor = lidars[l].T_vehicle_lidar.translation();
@@ -60,9 +79,11 @@ void trace_lidar(std::span<const core::LidarSensor> lidars,
                 if (!(length > 1e-6F)) continue;
                 const Eigen::Vector3f dir = d / length;
                 auto visit = [&](std::size_t v, bool last) {
-                    mark(grid.mask_lidar[v]);
-                    mark(last ? evidence.ends[v] : evidence.crossed[v]);
-                    if (!last && carving && surfaces.present[v]) {
+                    const std::uint8_t seen = std::atomic_ref<std::uint8_t>(evidence.flags[v])
+                                                  .load(std::memory_order_relaxed);
+                    mark_bit(evidence.flags[v], seen,
+                             last ? LidarEvidence::kEnds : LidarEvidence::kCrossed);
+                    if (!last && (seen & carve_bit) != 0) {
                         const Eigen::Vector3f m = surfaces.mean[v] - sensor_f;
                         const float t = m.dot(dir);
                         if (t > 0.0F && t < length - 2.0F * carve_radius_m &&
@@ -77,6 +98,10 @@ void trace_lidar(std::span<const core::LidarSensor> lidars,
             }
         });
     }
+    // Every voxel a ray reached, the return's included, is visible to the LiDAR.
+    constexpr std::uint8_t kSeen = LidarEvidence::kEnds | LidarEvidence::kCrossed;
+    for (std::size_t v = 0; v < n; ++v)
+        grid.mask_lidar[v] = (evidence.flags[v] & kSeen) != 0 ? 1 : 0;
 }
 
 void trace_cameras(std::span<const CameraRays> cameras, core::OccupancyGrid& grid) {

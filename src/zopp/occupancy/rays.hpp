@@ -36,11 +36,17 @@ struct CameraRays {
                                                   int stride_px,
                                                   int max_rays);
 
-/// Per voxel, what this frame's LiDAR rays say (sized to the grid, zeroed by trace_lidar).
+/// Per voxel, what this frame's LiDAR rays say (sized to the grid by trace_lidar). The flags of
+/// a voxel share one byte, so that a ray's step reads and writes one byte.
 struct LidarEvidence {
+    static constexpr std::uint8_t kEnds = 1;           ///< a ray ended here
+    static constexpr std::uint8_t kCrossed = 2;        ///< a ray crossed it without ending
+    static constexpr std::uint8_t kStaticSurface = 4;  ///< it holds a static surface (input)
+    std::vector<std::uint8_t> flags;
     std::vector<std::uint32_t> passes;  ///< rays that passed the voxel's static surface
-    std::vector<std::uint8_t> ends;     ///< a ray ended here
-    std::vector<std::uint8_t> crossed;  ///< a ray crossed it without ending
+
+    [[nodiscard]] bool ends(std::size_t v) const { return (flags[v] & kEnds) != 0; }
+    [[nodiscard]] bool crossed(std::size_t v) const { return (flags[v] & kCrossed) != 0; }
 };
 
 /// The fused static surface per voxel (for carving): the hit-weighted mean of its static
