@@ -77,17 +77,28 @@ void trace_segment(const core::GridSpec& spec,
         }
     }
     // Axes with no steps left never win the comparison; ties go to the lower axis, as in the
-    // truth's walk.
+    // truth's walk. The loop keeps each axis's state in its own variables (registers, not an
+    // array indexed by the axis), with the same arithmetic: the same voxels in the same order.
     constexpr double kNever = std::numeric_limits<double>::infinity();
-    for (std::size_t axis = 0; axis < 3; ++axis)
-        if (remaining[axis] == 0) t_next[axis] = kNever;
-    std::int64_t left = remaining[0] + remaining[1] + remaining[2];
+    double tx = remaining[0] == 0 ? kNever : t_next[0];
+    double ty = remaining[1] == 0 ? kNever : t_next[1];
+    double tz = remaining[2] == 0 ? kNever : t_next[2];
+    std::int64_t rx = remaining[0];
+    std::int64_t ry = remaining[1];
+    std::int64_t rz = remaining[2];
+    std::int64_t left = rx + ry + rz;
     if (!visit(static_cast<std::size_t>(linear), ends_inside && left == 0)) return;
     for (; left > 0; --left) {
-        const std::size_t axis = t_next[0] <= t_next[1] ? (t_next[0] <= t_next[2] ? 0 : 2)
-                                                        : (t_next[1] <= t_next[2] ? 1 : 2);
-        linear += step[axis];
-        t_next[axis] = --remaining[axis] == 0 ? kNever : t_next[axis] + t_delta[axis];
+        if (tx <= ty && tx <= tz) {
+            linear += step[0];
+            tx = --rx == 0 ? kNever : tx + t_delta[0];
+        } else if (ty <= tz) {
+            linear += step[1];
+            ty = --ry == 0 ? kNever : ty + t_delta[1];
+        } else {
+            linear += step[2];
+            tz = --rz == 0 ? kNever : tz + t_delta[2];
+        }
         if (!visit(static_cast<std::size_t>(linear), ends_inside && left == 1)) return;
     }
 }

@@ -47,7 +47,8 @@ core::OccupancyGrid decode_frame(const Scene& scene, std::size_t frame,
     timer.lap("candidates");
     find_static_surfaces(grid.num_voxels(), work);
     timer.lap("static_surfaces");
-    trace_lidar(scene.info.lidars, clouds, work.surfaces, config.carve_min_passes > 0,
+    trace_lidar(scene.info.lidars, clouds, work.surfaces,
+                static_cast<std::uint32_t>(config.carve_min_passes),
                 static_cast<float>(0.5 * config.world_voxel_m), grid, work.lidar);
     timer.lap("lidar_rays");
     decide_voxels(config, boxes, work, grid);

@@ -25,16 +25,22 @@ inline void mark(std::uint8_t& flag) {
     if (ref.load(std::memory_order_relaxed) == 0) ref.store(1, std::memory_order_relaxed);
 }
 
-/// One camera's rays: every stride-th pixel centre (the truth's sampling), unprojected once.
+/// One camera's rays: every stride-th pixel centre (the truth's sampling), unprojected once. The
+/// grid is fixed in the vehicle frame and so is each ray, so each ray's walk through the grid
+/// (trace_segment's voxels, in order) is the same in every frame: it is traced once and kept
+/// as a start voxel and one step code (a byte) per further voxel.
 struct CameraRays {
-    Eigen::Vector3d origin;
-    std::vector<Eigen::Vector3d> directions;  ///< vehicle frame, unit
+    static constexpr std::uint32_t kMisses = ~std::uint32_t{0};  ///< the ray misses the grid
+    std::vector<std::uint32_t> start;    ///< per ray: its first voxel, or kMisses
+    std::vector<std::uint32_t> offsets;  ///< per ray, into steps; one more at the end
+    std::vector<std::uint8_t> steps;     ///< index into the grid's step strides (6 codes)
 };
 
 /// The rays of every camera; the stride grows until a camera has at most max_rays.
 [[nodiscard]] std::vector<CameraRays> camera_rays(std::span<const core::CameraSensor> cameras,
                                                   int stride_px,
-                                                  int max_rays);
+                                                  int max_rays,
+                                                  const core::GridSpec& spec);
 
 /// Per voxel, what this frame's LiDAR rays say (sized to the grid by trace_lidar). The flags of
 /// a voxel share one byte, so that a ray's step reads and writes one byte.
@@ -43,7 +49,7 @@ struct LidarEvidence {
     static constexpr std::uint8_t kCrossed = 2;        ///< a ray crossed it without ending
     static constexpr std::uint8_t kStaticSurface = 4;  ///< it holds a static surface (input)
     std::vector<std::uint8_t> flags;
-    std::vector<std::uint32_t> passes;  ///< rays that passed the voxel's static surface
+    std::vector<std::uint32_t> passes;  ///< rays that passed the voxel's static surface (capped)
 
     [[nodiscard]] bool ends(std::size_t v) const { return (flags[v] & kEnds) != 0; }
     [[nodiscard]] bool crossed(std::size_t v) const { return (flags[v] & kCrossed) != 0; }
@@ -58,11 +64,12 @@ struct StaticSurfaces {
 
 /// Traces every LiDAR return from its sensor: sets grid.mask_lidar on every voxel from the
 /// sensor to the return (the return's included), and the evidence. A ray that passes a voxel's
-/// static surface within carve_radius_m, and goes on, counts a pass (carving off: no passes).
+/// static surface within carve_radius_m, and goes on, counts a pass, up to carve_min_passes or a
+/// few more (0: carving off, no passes).
 void trace_lidar(std::span<const core::LidarSensor> lidars,
                  std::span<const core::PointCloud> clouds,
                  const StaticSurfaces& surfaces,
-                 bool carving,
+                 std::uint32_t carve_min_passes,
                  float carve_radius_m,
                  core::OccupancyGrid& grid,
                  LidarEvidence& evidence);

@@ -43,7 +43,7 @@ SceneReconstruction::SceneReconstruction(const OccupancyConfig& config,
     s.tracks = detail::lay_out_tracks(poses, tracks);
     impl_->stats.dynamic_tracks = s.tracks.moving.size();
     s.cameras = detail::camera_rays(info.cameras, config.camera_ray_stride_px,
-                                    config.max_camera_rays);
+                                    config.max_camera_rays, s.spec);
 }
 
 SceneReconstruction::~SceneReconstruction() = default;
