@@ -37,6 +37,8 @@ add_subdirectory(src/zopp/boxes)
 add_subdirectory(src/zopp/occupancy)
 add_subdirectory(src/zopp/pipeline)
 add_subdirectory(apps/zopp)
+# `zopp convert` is the one command that needs every dataset converter; the pipeline links none.
+target_link_libraries(zopp PRIVATE zopp::io_convert)
 
 if(ZOPP_BUILD_TESTS)
   enable_testing()

@@ -24,7 +24,7 @@ zopp_add_benchmark(eval_run_bench SOURCES eval_run_bench.cpp DEPS zopp::pipeline
 zopp_add_benchmark(synth_bench SOURCES synth_bench.cpp DEPS zopp::synth)
 zopp_add_benchmark(vision_bench SOURCES vision_bench.cpp DEPS zopp::vision zopp::associate
                    SMOKE_FILTER "BM_Associate/20/|BM_OracleCamera/5")
-zopp_add_benchmark(convert_bench SOURCES convert_bench.cpp DEPS zopp::io)
+zopp_add_benchmark(convert_bench SOURCES convert_bench.cpp DEPS zopp::io_convert)
 target_include_directories(convert_bench PRIVATE "${PROJECT_SOURCE_DIR}/tests")
 zopp_add_benchmark(lift_bench SOURCES lift_bench.cpp DEPS zopp::lift
                    SMOKE_FILTER "BM_Dbscan/2000")

@@ -27,10 +27,12 @@ zopp_add_test(core_tests
 zopp_add_test(io_tests
   SOURCES io/sequence_io_test.cpp io/npz_test.cpp io/labels_io_test.cpp io/image_io_test.cpp
           io/json_fields_test.cpp io/pointcloud/point_file_test.cpp
-  DEPS zopp::io)
+  DEPS zopp::io zopp::io_points)
 zopp_add_test(pipeline_tests
   SOURCES pipeline/config_test.cpp pipeline/runner_test.cpp pipeline/progress_test.cpp
+          pipeline/config_docs_test.cpp
   DEPS zopp::pipeline)
+target_compile_definitions(pipeline_tests PRIVATE ZOPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 zopp_add_test(synth_tests
   SOURCES synth/synth_geometry_test.cpp
   DEPS zopp::synth)
@@ -58,13 +60,13 @@ zopp_add_test(convert_tests
   SOURCES io/convert/waymo_convert_test.cpp io/convert/nuscenes_convert_test.cpp
           io/convert/av2_convert_test.cpp io/convert/kitti_convert_test.cpp
           io/convert/kitti_tracking_test.cpp io/convert/generic_convert_test.cpp
-  DEPS zopp::io ZLIB::ZLIB)
+  DEPS zopp::io_convert ZLIB::ZLIB)
 add_dependencies(convert_tests zopp)
 
 zopp_add_test(vision_tests
   SOURCES vision/oracle_test.cpp vision/association_test.cpp vision/mask_io_test.cpp
-  DEPS zopp::vision zopp::associate zopp::io)
-zopp_add_test(vision_cli_tests SOURCES apps/vision_cli_test.cpp DEPS zopp::io)
+  DEPS zopp::vision zopp::associate zopp::io_samtrack)
+zopp_add_test(vision_cli_tests SOURCES apps/vision_cli_test.cpp DEPS zopp::io_samtrack)
 add_dependencies(vision_cli_tests zopp)
 zopp_add_test(lift_tests SOURCES lift/lift_test.cpp DEPS zopp::lift)
 zopp_add_test(lift_stage_tests SOURCES lift/lift_stage_test.cpp DEPS zopp::pipeline)

@@ -2,7 +2,11 @@
 # The layering rules of docs/architecture.md, checked on every test run:
 #  - core is pure: no I/O, logging or format libraries;
 #  - dependencies point downward: core includes no other zopp layer, io no pipeline;
-#  - synth (a stage-like library) is pure too: core only, no I/O.
+#  - synth (a stage-like library) is pure too: core only, no I/O;
+#  - io is in layers: zopp's own formats (zopp::io) include no dataset converter and no
+#    point-file format; each converter (waymo, nuscenes, av2, kitti, generic) includes no other;
+#    only waymo includes protobuf; nothing above io includes a converter or a point-file format,
+#    and no library above io links one (CMake DEPS).
 set -u
 root="$1"
 status=0
@@ -39,5 +43,56 @@ done
 check occupancy '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|opencv2|yaml-cpp)' \
   "occupancy must stay pure: the pipeline's occupancy stage does its I/O"
 check occupancy '#include "zopp/(io|pipeline|synth)/' "occupancy depends on core only"
+check parallel '#include "zopp/' "parallel is below every zopp layer"
+
+# io in layers.
+converters='waymo|nuscenes|av2|kitti|generic'
+check_files() {  # check_files REGEX MESSAGE FILE...
+  local regex="$1" message="$2" hits
+  shift 2
+  hits=$(grep -nE "$regex" "$@" /dev/null || true)
+  if [[ -n "$hits" ]]; then
+    echo "layer violation: $message"
+    echo "$hits"
+    status=1
+  fi
+}
+own_io=$(find "$root/src/zopp/io" -maxdepth 1 \( -name '*.hpp' -o -name '*.cpp' \))
+check_files "#include \"zopp/io/($converters|convert|pointcloud)/" \
+  "zopp's own formats (src/zopp/io/*) include no converter and no point-file format" $own_io
+for c in waymo nuscenes av2 kitti generic; do
+  others=$(echo "$converters" | tr '|' '\n' | grep -vx "$c" | paste -sd'|')
+  check "io/$c" "#include \"zopp/io/($others)/" "the $c converter includes no other converter"
+  check "io/$c" '#include "zopp/io/convert/(convert)' "the $c converter does not dispatch"
+done
+for c in nuscenes av2 kitti; do
+  check "io/$c" '#include "zopp/io/pointcloud/' "the $c converter reads no point-file format"
+done
+check io/pointcloud "#include \"zopp/io/($converters|convert)/" "point-file formats are below the converters"
+protobuf=$(grep -rlnE '#include [<"](google/protobuf|[^">]*\.pb\.h)' "$root/src" "$root/apps" \
+  --include='*.hpp' --include='*.cpp' | grep -v "^$root/src/zopp/io/waymo/" || true)
+if [[ -n "$protobuf" ]]; then
+  echo "layer violation: only src/zopp/io/waymo includes protobuf"
+  echo "$protobuf"
+  status=1
+fi
+for dir in core parallel synth eval render vision associate lift completion boxes occupancy pipeline; do
+  check "$dir" "#include \"zopp/io/($converters|convert|pointcloud)/" \
+    "$dir includes no dataset converter and no point-file format (zopp::io's own formats only)"
+  cmake_file="$root/src/zopp/$dir/CMakeLists.txt"
+  check_files "zopp::io_($converters|convert|points)|zopp_waymo_proto|protobuf" \
+    "src/zopp/$dir links no converter, point-file format or protobuf" "$cmake_file"
+done
+# In io's CMakeLists, protobuf (through zopp_waymo_proto) goes into io_waymo only.
+io_cmake="$root/src/zopp/io/CMakeLists.txt"
+proto_users=$(awk '/^zopp_add_library\(/ { lib = $1 } /zopp_waymo_proto|protobuf::/ && lib != "" { print lib }
+                   /\)[[:space:]]*$/ { if (lib != "") done = 1 } done { lib = ""; done = 0 }' "$io_cmake" |
+              sort -u)
+if [[ -n "$proto_users" && "$proto_users" != "zopp_add_library(io_waymo" ]]; then
+  echo "layer violation: in src/zopp/io/CMakeLists.txt only io_waymo links protobuf, not:"
+  echo "$proto_users"
+  status=1
+fi
+
 if [[ $status -eq 0 ]]; then echo "layers ok"; fi
 exit $status

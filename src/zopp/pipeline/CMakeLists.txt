@@ -16,7 +16,7 @@ zopp_add_library(pipeline
           stages/lift_stage.cpp
           stages/boxes_stage.cpp
           stages/occupancy_stage.cpp
-  DEPS zopp::io zopp::eval zopp::render zopp::synth zopp::core yaml-cpp fmt::fmt TBB::tbb
+  DEPS zopp::io zopp::io_samtrack zopp::eval zopp::render zopp::synth zopp::core yaml-cpp fmt::fmt TBB::tbb
        # The stage libraries, one per line, in pipeline order.
        zopp::vision
        zopp::associate
