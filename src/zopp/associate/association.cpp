@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <tuple>
 #include <utility>
 
@@ -163,80 +164,109 @@ double location_similarity(const Observation& a, const Observation& b, double sc
     return std::max(0.0, 1.0 - gap / std::max(1e-9, scale_rad));
 }
 
-AssociationResult associate_tracks(const AssociationConfig& config,
-                                   std::span<const TrackObservations> tracks) {
-    const std::size_t n = tracks.size();
-    AssociationResult result;
-    result.global_ids.assign(n, 0);
-    if (n == 0) return result;
+namespace {
 
-    // Who is seen in which frame: (track, observation) per frame.
-    std::uint32_t last_frame = 0;
+using Entry = std::pair<std::size_t, std::size_t>;  // (track, observation)
+
+// Who is seen in which frame: (track, observation) per frame, and the highest camera index.
+struct Sightings {
+    std::vector<std::vector<Entry>> by_frame;
     std::size_t max_camera = 0;
+};
+
+Sightings sightings(std::span<const TrackObservations> tracks) {
+    std::uint32_t last_frame = 0;
+    Sightings out;
     for (const TrackObservations& t : tracks) {
         if (!t.frames.empty()) last_frame = std::max(last_frame, t.frames.back().frame);
-        max_camera = std::max(max_camera, t.camera);
+        out.max_camera = std::max(out.max_camera, t.camera);
     }
-    const std::size_t num_frames = static_cast<std::size_t>(last_frame) + 1;
-    std::vector<std::vector<std::pair<std::size_t, std::size_t>>> seen(num_frames);
-    for (std::size_t i = 0; i < n; ++i) {
+    out.by_frame.resize(static_cast<std::size_t>(last_frame) + 1);
+    for (std::size_t i = 0; i < tracks.size(); ++i) {
         for (std::size_t k = 0; k < tracks[i].frames.size(); ++k)
-            seen[tracks[i].frames[k].frame].emplace_back(i, k);
+            out.by_frame[tracks[i].frames[k].frame].emplace_back(i, k);
     }
+    return out;
+}
 
-    // 1. Per frame and pair of cameras, the assignment of the tracks each camera sees (one
-    // object has at most one track per camera and frame, so a frame's matching is one-to-one).
-    struct PairVote {
-        std::size_t a = 0;
-        std::size_t b = 0;
-        bool matched = false;
-        double similarity = 0.0;
-    };
-    std::vector<std::vector<PairVote>> frame_votes(num_frames);
-    const double distance_scale = config.distance_scale_m;
-    tbb::parallel_for(std::size_t{0}, num_frames, [&](std::size_t f) {
-        const auto& here = seen[f];
-        std::vector<PairVote>& votes = frame_votes[f];
-        for (std::size_t ca = 0; ca <= max_camera; ++ca) {
-            for (std::size_t cb = ca + 1; cb <= max_camera; ++cb) {
-                std::vector<std::pair<std::size_t, std::size_t>> rows;
-                std::vector<std::pair<std::size_t, std::size_t>> cols;
-                for (const auto& entry : here) {
-                    if (tracks[entry.first].camera == ca) rows.push_back(entry);
-                    if (tracks[entry.first].camera == cb) cols.push_back(entry);
-                }
-                if (rows.empty() || cols.empty()) continue;
-                std::vector<double> weights(rows.size() * cols.size(), 0.0);
-                const std::size_t first_vote = votes.size();
-                for (std::size_t r = 0; r < rows.size(); ++r) {
-                    const TrackObservations& ta = tracks[rows[r].first];
-                    const Observation& oa = ta.frames[rows[r].second];
-                    for (std::size_t c = 0; c < cols.size(); ++c) {
-                        const TrackObservations& tb = tracks[cols[c].first];
-                        if (!compatible_classes(ta.class_id, tb.class_id)) continue;
-                        const Observation& ob = tb.frames[cols[c].second];
-                        Cues cues;
-                        cues.location = location_similarity(oa, ob, config.location_scale_rad);
-                        if (cues.location <= 0.0) continue;  // far apart in the panorama
-                        cues.appearance = appearance_similarity(ta.embedding, tb.embedding);
-                        if (config.method == Method::k3d)
-                            cues.overlap = overlap_cue(config, oa, ob, true, distance_scale);
-                        const double s = combine(config, cues);
-                        votes.push_back({rows[r].first, cols[c].first, false, s});
-                        if (s >= config.min_similarity) weights[r * cols.size() + c] = s;
-                    }
-                }
-                for (const auto& [r, c] :
-                     core::max_weight_assignment(weights, rows.size(), cols.size())) {
-                    for (std::size_t v = first_vote; v < votes.size(); ++v) {
-                        if (votes[v].a == rows[r].first && votes[v].b == cols[c].first)
-                            votes[v].matched = true;
-                    }
-                }
-            }
+struct PairVote {
+    std::size_t a = 0;
+    std::size_t b = 0;
+    bool matched = false;
+    double similarity = 0.0;
+};
+
+// The similarity of two observations of one frame in two cameras (none: not a candidate).
+std::optional<double> view_similarity(const AssociationConfig& config,
+                                      const TrackObservations& ta,
+                                      const Observation& oa,
+                                      const TrackObservations& tb,
+                                      const Observation& ob) {
+    if (!compatible_classes(ta.class_id, tb.class_id)) return std::nullopt;
+    Cues cues;
+    cues.location = location_similarity(oa, ob, config.location_scale_rad);
+    if (cues.location <= 0.0) return std::nullopt;  // far apart in the panorama
+    cues.appearance = appearance_similarity(ta.embedding, tb.embedding);
+    if (config.method == Method::k3d)
+        cues.overlap = overlap_cue(config, oa, ob, true, config.distance_scale_m);
+    return combine(config, cues);
+}
+
+// One frame and pair of cameras: the votes of every candidate pair, and the assignment of the
+// tracks each camera sees (one object has at most one track per camera and frame, so a frame's
+// matching is one-to-one).
+void vote_camera_pair(const AssociationConfig& config,
+                      std::span<const TrackObservations> tracks,
+                      const std::vector<Entry>& here,
+                      std::size_t ca,
+                      std::size_t cb,
+                      std::vector<PairVote>& votes) {
+    std::vector<Entry> rows;
+    std::vector<Entry> cols;
+    for (const auto& entry : here) {
+        if (tracks[entry.first].camera == ca) rows.push_back(entry);
+        if (tracks[entry.first].camera == cb) cols.push_back(entry);
+    }
+    if (rows.empty() || cols.empty()) return;
+    std::vector<double> weights(rows.size() * cols.size(), 0.0);
+    const std::size_t first_vote = votes.size();
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+        const TrackObservations& ta = tracks[rows[r].first];
+        const Observation& oa = ta.frames[rows[r].second];
+        for (std::size_t c = 0; c < cols.size(); ++c) {
+            const TrackObservations& tb = tracks[cols[c].first];
+            const std::optional<double> s =
+                view_similarity(config, ta, oa, tb, tb.frames[cols[c].second]);
+            if (!s) continue;
+            votes.push_back({rows[r].first, cols[c].first, false, *s});
+            if (*s >= config.min_similarity) weights[r * cols.size() + c] = *s;
         }
+    }
+    for (const auto& [r, c] : core::max_weight_assignment(weights, rows.size(), cols.size())) {
+        for (std::size_t v = first_vote; v < votes.size(); ++v) {
+            if (votes[v].a == rows[r].first && votes[v].b == cols[c].first) votes[v].matched = true;
+        }
+    }
+}
+
+struct Edge {
+    double strength;
+    std::size_t a;
+    std::size_t b;
+};
+
+// Step 1: per frame and pair of cameras, the votes; reduced in frame order (the same totals
+// whatever the scheduling) into the pairs matched in enough of their common frames, strongest
+// first.
+std::vector<Edge> view_edges(const AssociationConfig& config,
+                             std::span<const TrackObservations> tracks,
+                             const Sightings& seen) {
+    std::vector<std::vector<PairVote>> frame_votes(seen.by_frame.size());
+    tbb::parallel_for(std::size_t{0}, seen.by_frame.size(), [&](std::size_t f) {
+        for (std::size_t ca = 0; ca <= seen.max_camera; ++ca)
+            for (std::size_t cb = ca + 1; cb <= seen.max_camera; ++cb)
+                vote_camera_pair(config, tracks, seen.by_frame[f], ca, cb, frame_votes[f]);
     });
-    // Reduced in frame order: the same totals whatever the scheduling.
     struct PairTotal {
         std::size_t covisible = 0;
         std::size_t matched = 0;
@@ -253,11 +283,6 @@ AssociationResult associate_tracks(const AssociationConfig& config,
             }
         }
     }
-    struct Edge {
-        double strength;
-        std::size_t a;
-        std::size_t b;
-    };
     std::vector<Edge> edges;
     for (const auto& [pair, t] : totals) {
         if (t.matched == 0) continue;
@@ -269,164 +294,192 @@ AssociationResult associate_tracks(const AssociationConfig& config,
     std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) {
         return std::tie(y.strength, x.a, x.b) < std::tie(x.strength, y.a, y.b);
     });
+    return edges;
+}
 
-    // 2. Join the strongest pairs first, never two tracks of one camera at the same time.
-    Groups groups(n);
-    auto groups_conflict = [&](std::size_t ra, std::size_t rb) {
-        for (const std::size_t x : groups.members[ra])
-            for (const std::size_t y : groups.members[rb])
-                if (tracks_conflict(tracks[x], tracks[y])) return true;
-        return false;
-    };
+bool groups_conflict(Groups& groups,
+                     std::span<const TrackObservations> tracks,
+                     std::size_t ra,
+                     std::size_t rb) {
+    for (const std::size_t x : groups.members[ra])
+        for (const std::size_t y : groups.members[rb])
+            if (tracks_conflict(tracks[x], tracks[y])) return true;
+    return false;
+}
+
+// Step 2: join the strongest pairs first, never two tracks of one camera at the same time.
+void join_views(const std::vector<Edge>& edges,
+                std::span<const TrackObservations> tracks,
+                Groups& groups,
+                AssociationResult& result) {
     for (const Edge& e : edges) {
         const std::size_t ra = groups.find(e.a);
         const std::size_t rb = groups.find(e.b);
         if (ra == rb) continue;
-        if (groups_conflict(ra, rb)) {
+        if (groups_conflict(groups, tracks, ra, rb)) {
             ++result.rejected_links;
             continue;
         }
         groups.join(ra, rb);
         ++result.view_links;
     }
+}
 
-    // 3. Across time: groups that end, linked to groups that start shortly after (one
-    // assignment over all ends and starts).
+struct GroupSummary {
+    std::uint32_t first = 0;
+    std::uint32_t last = 0;
+    std::vector<const Observation*> first_obs;
+    std::vector<const Observation*> last_obs;
+    std::vector<float> embedding;
+    core::ClassId class_id = core::ClassId::kUnlabeled;
+    // 3D: where the group is at its first and last frame, and its velocity there (world frame,
+    // per frame), from the medians of its LiDAR points.
+    bool has_start_3d = false;
+    bool has_end_3d = false;
+    Eigen::Vector3d start_world = Eigen::Vector3d::Zero();
+    Eigen::Vector3d end_world = Eigen::Vector3d::Zero();
+    Eigen::Vector3d end_velocity = Eigen::Vector3d::Zero();
+};
+
+// The group's span, class (its longest track's), frame-weighted mean embedding, and the
+// observations at its first and last frames.
+void summarize_members(std::span<const TrackObservations> tracks,
+                       const std::vector<std::size_t>& members,
+                       GroupSummary& s) {
+    s.first = UINT32_MAX;
+    std::size_t longest = 0;
+    std::vector<double> sum;
+    for (const std::size_t m : members) {
+        const TrackObservations& t = tracks[m];
+        if (t.frames.empty()) continue;
+        s.first = std::min(s.first, t.frames.front().frame);
+        s.last = std::max(s.last, t.frames.back().frame);
+        if (t.frames.size() > longest) {
+            longest = t.frames.size();
+            s.class_id = t.class_id;
+        }
+        if (t.embedding.empty()) continue;
+        if (sum.empty()) sum.assign(t.embedding.size(), 0.0);
+        if (sum.size() != t.embedding.size()) continue;
+        for (std::size_t i = 0; i < sum.size(); ++i)
+            sum[i] += static_cast<double>(t.embedding[i]) * static_cast<double>(t.frames.size());
+    }
+    for (const std::size_t m : members) {
+        for (const Observation& o : tracks[m].frames) {
+            if (o.frame == s.first) s.first_obs.push_back(&o);
+            if (o.frame == s.last) s.last_obs.push_back(&o);
+        }
+    }
+    s.embedding.assign(sum.begin(), sum.end());
+}
+
+// 3D: per frame, the mean of the members' point medians (members with enough points); from
+// them the group's start, end and velocity at the end (over up to 5 frames before it).
+void locate_members(const AssociationConfig& config,
+                    std::span<const TrackObservations> tracks,
+                    const std::vector<std::size_t>& members,
+                    GroupSummary& s) {
+    std::map<std::uint32_t, std::pair<Eigen::Vector3d, int>> positions;
+    const auto min_points = static_cast<std::size_t>(std::max(1, config.min_points));
+    for (const std::size_t m : members) {
+        for (const Observation& o : tracks[m].frames) {
+            if (o.points.size() < min_points) continue;
+            auto& [p, count] =
+                positions.try_emplace(o.frame, Eigen::Vector3d::Zero(), 0).first->second;
+            p += o.median_world;
+            ++count;
+        }
+    }
+    if (positions.empty()) return;
+    s.has_start_3d = positions.begin()->first <= s.first + 2;
+    s.start_world = positions.begin()->second.first / positions.begin()->second.second;
+    const auto last = std::prev(positions.end());
+    s.has_end_3d = last->first + 2 >= s.last;
+    s.end_world = last->second.first / last->second.second;
+    auto earlier = positions.lower_bound(last->first >= 5 ? last->first - 5 : 0);
+    if (earlier != last) {  // 0 for a single position
+        const Eigen::Vector3d p0 = earlier->second.first / earlier->second.second;
+        s.end_velocity = (s.end_world - p0) / static_cast<double>(last->first - earlier->first);
+        s.end_velocity.z() = 0.0;
+    }
+    if (s.has_end_3d) s.end_world += s.end_velocity * static_cast<double>(s.last - last->first);
+}
+
+// The similarity of linking group b (starting later) to group a (ending before); 0: no link.
+double link_similarity(const AssociationConfig& config,
+                       const GroupSummary& a,
+                       const GroupSummary& b) {
+    if (b.first <= a.last) return 0.0;
+    const std::uint32_t gap = b.first - a.last;
+    if (gap > static_cast<std::uint32_t>(std::max(0, config.max_gap_frames))) return 0.0;
+    if (!compatible_classes(a.class_id, b.class_id)) return 0.0;
+    Cues cues;
+    cues.appearance = appearance_similarity(a.embedding, b.embedding);
+    const double scale = config.location_scale_rad + config.link_scale_per_frame_rad * gap;
+    for (const Observation* oa : a.last_obs) {
+        for (const Observation* ob : b.first_obs)
+            cues.location = std::max(cues.location, location_similarity(*oa, *ob, scale));
+    }
+    if (config.method == Method::k3d && a.has_end_3d && b.has_start_3d) {
+        // Constant velocity from the end of a to the start of b; the tolerance grows with the
+        // gap (speed changes, the median moving over the object's visible part). Whichever of
+        // standing still and keeping the velocity explains b better. Across time the 3D position
+        // is the better location: the panoramic extent of a near object sweeps fast as it
+        // passes the car.
+        const Eigen::Vector3d predicted = a.end_world + a.end_velocity * static_cast<double>(gap);
+        const double dt_s = gap / std::max(1e-9, config.frame_rate_hz);
+        const double distance =
+            std::min((predicted - b.start_world).norm(), (a.end_world - b.start_world).norm());
+        const double tolerance = config.distance_scale_m + config.max_speed_mps * dt_s;
+        cues.location = std::max(0.0, 1.0 - distance / tolerance);
+        cues.overlap = -1.0;
+    }
+    if (cues.location <= 0.0) return 0.0;
+    // The longer the gap, the surer the link must be.
+    const double s = combine(config, cues);
+    return s >= config.link_min_similarity + config.link_penalty_per_frame * gap ? s : 0.0;
+}
+
+// Step 3: across time, groups that end linked to groups that start shortly after (one
+// assignment over all ends and starts).
+void join_across_time(const AssociationConfig& config,
+                      std::span<const TrackObservations> tracks,
+                      Groups& groups,
+                      AssociationResult& result) {
     std::vector<std::size_t> roots;
-    for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t i = 0; i < tracks.size(); ++i)
         if (groups.find(i) == i && !tracks[i].frames.empty()) roots.push_back(i);
-    struct GroupSummary {
-        std::uint32_t first = 0;
-        std::uint32_t last = 0;
-        std::vector<const Observation*> first_obs;
-        std::vector<const Observation*> last_obs;
-        std::vector<float> embedding;
-        core::ClassId class_id = core::ClassId::kUnlabeled;
-        // 3D: where the group is at its first and last frame, and its velocity there
-        // (world frame, per frame), from the medians of its LiDAR points.
-        bool has_start_3d = false;
-        bool has_end_3d = false;
-        Eigen::Vector3d start_world = Eigen::Vector3d::Zero();
-        Eigen::Vector3d end_world = Eigen::Vector3d::Zero();
-        Eigen::Vector3d end_velocity = Eigen::Vector3d::Zero();
-    };
     std::vector<GroupSummary> summary(roots.size());
     for (std::size_t g = 0; g < roots.size(); ++g) {
-        GroupSummary& s = summary[g];
-        s.first = UINT32_MAX;
-        std::size_t longest = 0;
-        std::vector<double> sum;
-        for (const std::size_t m : groups.members[roots[g]]) {
-            const TrackObservations& t = tracks[m];
-            if (t.frames.empty()) continue;
-            s.first = std::min(s.first, t.frames.front().frame);
-            s.last = std::max(s.last, t.frames.back().frame);
-            if (t.frames.size() > longest) {
-                longest = t.frames.size();
-                s.class_id = t.class_id;
-            }
-            if (!t.embedding.empty()) {
-                if (sum.empty()) sum.assign(t.embedding.size(), 0.0);
-                if (sum.size() == t.embedding.size()) {
-                    for (std::size_t i = 0; i < sum.size(); ++i)
-                        sum[i] += static_cast<double>(t.embedding[i]) *
-                                  static_cast<double>(t.frames.size());
-                }
-            }
-        }
-        for (const std::size_t m : groups.members[roots[g]]) {
-            for (const Observation& o : tracks[m].frames) {
-                if (o.frame == s.first) s.first_obs.push_back(&o);
-                if (o.frame == s.last) s.last_obs.push_back(&o);
-            }
-        }
-        s.embedding.assign(sum.begin(), sum.end());
-        if (config.method == Method::k3d) {
-            // Per frame, the mean of the members' point medians (members with enough points).
-            std::map<std::uint32_t, std::pair<Eigen::Vector3d, int>> positions;
-            const auto min_points = static_cast<std::size_t>(std::max(1, config.min_points));
-            for (const std::size_t m : groups.members[roots[g]]) {
-                for (const Observation& o : tracks[m].frames) {
-                    if (o.points.size() < min_points) continue;
-                    auto& [p, count] =
-                        positions.try_emplace(o.frame, Eigen::Vector3d::Zero(), 0).first->second;
-                    p += o.median_world;
-                    ++count;
-                }
-            }
-            if (!positions.empty()) {
-                s.has_start_3d = positions.begin()->first <= s.first + 2;
-                s.start_world = positions.begin()->second.first / positions.begin()->second.second;
-                const auto last = std::prev(positions.end());
-                s.has_end_3d = last->first + 2 >= s.last;
-                s.end_world = last->second.first / last->second.second;
-                // Velocity over up to 5 frames before the end (0 for a single position).
-                auto earlier = positions.lower_bound(last->first >= 5 ? last->first - 5 : 0);
-                if (earlier != last) {
-                    const Eigen::Vector3d p0 = earlier->second.first / earlier->second.second;
-                    s.end_velocity =
-                        (s.end_world - p0) / static_cast<double>(last->first - earlier->first);
-                    s.end_velocity.z() = 0.0;
-                }
-                if (s.has_end_3d) {
-                    s.end_world += s.end_velocity * static_cast<double>(s.last - last->first);
-                }
-            }
-        }
+        summarize_members(tracks, groups.members[roots[g]], summary[g]);
+        if (config.method == Method::k3d)
+            locate_members(config, tracks, groups.members[roots[g]], summary[g]);
     }
     const std::size_t ng = roots.size();
     std::vector<double> link_weights(ng * ng, 0.0);
     tbb::parallel_for(std::size_t{0}, ng, [&](std::size_t ga) {
-        const GroupSummary& a = summary[ga];
-        for (std::size_t gb = 0; gb < ng; ++gb) {
-            const GroupSummary& b = summary[gb];
-            if (ga == gb || b.first <= a.last) continue;
-            const std::uint32_t gap = b.first - a.last;
-            if (gap > static_cast<std::uint32_t>(std::max(0, config.max_gap_frames))) continue;
-            if (!compatible_classes(a.class_id, b.class_id)) continue;
-            Cues cues;
-            cues.appearance = appearance_similarity(a.embedding, b.embedding);
-            const double scale = config.location_scale_rad + config.link_scale_per_frame_rad * gap;
-            for (const Observation* oa : a.last_obs) {
-                for (const Observation* ob : b.first_obs)
-                    cues.location = std::max(cues.location, location_similarity(*oa, *ob, scale));
-            }
-            if (config.method == Method::k3d && a.has_end_3d && b.has_start_3d) {
-                // Constant velocity from the end of a to the start of b; the tolerance grows with
-                // the gap (speed changes, the median moving over the object's visible part).
-                // Whichever of standing still and keeping the velocity explains b better.
-                const Eigen::Vector3d predicted =
-                    a.end_world + a.end_velocity * static_cast<double>(gap);
-                const double dt_s = gap / std::max(1e-9, config.frame_rate_hz);
-                const double distance = std::min((predicted - b.start_world).norm(),
-                                                 (a.end_world - b.start_world).norm());
-                const double tolerance = config.distance_scale_m + config.max_speed_mps * dt_s;
-                // Across time the 3D position is the better location: the panoramic extent of a
-                // near object sweeps fast as it passes the car.
-                cues.location = std::max(0.0, 1.0 - distance / tolerance);
-                cues.overlap = -1.0;
-            }
-            if (cues.location <= 0.0) continue;
-            // The longer the gap, the surer the link must be.
-            const double s = combine(config, cues);
-            if (s >= config.link_min_similarity + config.link_penalty_per_frame * gap)
-                link_weights[ga * ng + gb] = s;
-        }
+        for (std::size_t gb = 0; gb < ng; ++gb)
+            if (ga != gb)
+                link_weights[ga * ng + gb] = link_similarity(config, summary[ga], summary[gb]);
     });
     for (const auto& [ga, gb] : core::max_weight_assignment(link_weights, ng, ng)) {
         const std::size_t ra = groups.find(roots[ga]);
         const std::size_t rb = groups.find(roots[gb]);
-        if (ra == rb || groups_conflict(ra, rb)) continue;
+        if (ra == rb || groups_conflict(groups, tracks, ra, rb)) continue;
         groups.join(ra, rb);
         ++result.temporal_links;
     }
+}
 
-    // 4. Global ids by first appearance (frame, camera, id).
-    std::vector<std::tuple<std::uint32_t, std::size_t, std::uint16_t, std::size_t>> firsts;
-    for (std::size_t i = 0; i < n; ++i) {
+// Step 4: global ids by first appearance (frame, camera, id).
+void assign_global_ids(std::span<const TrackObservations> tracks,
+                       Groups& groups,
+                       AssociationResult& result) {
+    using First = std::tuple<std::uint32_t, std::size_t, std::uint16_t, std::size_t>;
+    std::vector<First> firsts;
+    for (std::size_t i = 0; i < tracks.size(); ++i) {
         if (groups.find(i) != i) continue;
-        std::tuple<std::uint32_t, std::size_t, std::uint16_t, std::size_t> best{UINT32_MAX, 0, 0,
-                                                                                i};
+        First best{UINT32_MAX, 0, 0, i};
         for (const std::size_t m : groups.members[i]) {
             const TrackObservations& t = tracks[m];
             const std::uint32_t f = t.frames.empty() ? UINT32_MAX : t.frames.front().frame;
@@ -436,11 +489,23 @@ AssociationResult associate_tracks(const AssociationConfig& config,
     }
     std::sort(firsts.begin(), firsts.end());
     for (std::size_t k = 0; k < firsts.size(); ++k) {
-        const std::size_t root = std::get<3>(firsts[k]);
-        for (const std::size_t m : groups.members[root])
+        for (const std::size_t m : groups.members[std::get<3>(firsts[k])])
             result.global_ids[m] = static_cast<std::uint32_t>(k + 1);
     }
     result.num_objects = firsts.size();
+}
+
+}  // namespace
+
+AssociationResult associate_tracks(const AssociationConfig& config,
+                                   std::span<const TrackObservations> tracks) {
+    AssociationResult result;
+    result.global_ids.assign(tracks.size(), 0);
+    if (tracks.empty()) return result;
+    Groups groups(tracks.size());
+    join_views(view_edges(config, tracks, sightings(tracks)), tracks, groups, result);
+    join_across_time(config, tracks, groups, result);
+    assign_global_ids(tracks, groups, result);
     return result;
 }
 

@@ -43,8 +43,12 @@ std::vector<std::size_t> overlapping_tiles(const Scene& scene, const core::SE3& 
 }
 
 // A candidate outside the grid is only marked invalid: nothing reads the rest of it.
-void place(const Surfel& surfel, const Eigen::Matrix3f& R, const Eigen::Vector3f& mean,
-           std::uint32_t box, const core::OccupancyGrid& grid, Candidate& c) {
+void place(const Surfel& surfel,
+           const Eigen::Matrix3f& R,
+           const Eigen::Vector3f& mean,
+           std::uint32_t box,
+           const core::OccupancyGrid& grid,
+           Candidate& c) {
     const auto voxel = grid.spec.voxel_of(mean.cast<double>());
     c.valid = voxel.has_value();
     if (!c.valid) return;
@@ -71,8 +75,11 @@ void link_voxels(std::size_t voxels, Workspace& work) {
 
 }  // namespace
 
-void place_candidates(const Scene& scene, const core::SE3& T_world_vehicle,
-                      const FrameBoxes& boxes, const core::OccupancyGrid& grid, Workspace& work) {
+void place_candidates(const Scene& scene,
+                      const core::SE3& T_world_vehicle,
+                      const FrameBoxes& boxes,
+                      const core::OccupancyGrid& grid,
+                      Workspace& work) {
     const std::vector<FrameBox>& frame_boxes = *boxes.boxes;
     const std::vector<std::size_t> tile_list = overlapping_tiles(scene, T_world_vehicle);
     const std::vector<Tile>& tiles = scene.world.tiles;

@@ -74,7 +74,8 @@ class CellTable {
 /// Cell keys: 16 bits of map (0 = the static world, k = the k-th moving track) and 16 bits per
 /// axis of the cell index, offset by 2^15 (+-6.5 km at 0.2 m around the first pose). False if
 /// the cell lies beyond that range.
-[[nodiscard]] bool pack_key(std::uint32_t map, const std::array<std::int64_t, 3>& cell,
+[[nodiscard]] bool pack_key(std::uint32_t map,
+                            const std::array<std::int64_t, 3>& cell,
                             std::uint64_t& key);
 [[nodiscard]] std::array<std::int64_t, 3> unpack_cell(std::uint64_t key);
 [[nodiscard]] inline std::uint32_t map_of(std::uint64_t key) {

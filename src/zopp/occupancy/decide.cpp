@@ -46,8 +46,11 @@ struct Moments {
     std::uint32_t hits = 0;
 };
 
-Moments voxel_moments(std::int32_t head, const std::vector<Candidate>& candidates,
-                      std::uint32_t source, const Eigen::Vector3f& center, Votes& votes) {
+Moments voxel_moments(std::int32_t head,
+                      const std::vector<Candidate>& candidates,
+                      std::uint32_t source,
+                      const Eigen::Vector3f& center,
+                      Votes& votes) {
     Moments m;
     votes.fill(0);
     for (std::int32_t i = head; i >= 0; i = candidates[static_cast<std::size_t>(i)].next) {
@@ -118,8 +121,12 @@ struct Thresholds {
 };
 
 // Decides voxel v (which has candidates).
-void decide_voxel(std::size_t v, const Thresholds& th, const FrameBoxes& boxes, Votes& votes,
-                  Workspace& work, core::OccupancyGrid& grid) {
+void decide_voxel(std::size_t v,
+                  const Thresholds& th,
+                  const FrameBoxes& boxes,
+                  Votes& votes,
+                  Workspace& work,
+                  core::OccupancyGrid& grid) {
     const std::int32_t head = work.head[v];
     const std::uint32_t source = best_moving_box(head, work.candidates);  // 0 = static world
     const std::array<std::size_t, 3>& dims = grid.dims;
@@ -133,8 +140,7 @@ void decide_voxel(std::size_t v, const Thresholds& th, const FrameBoxes& boxes, 
         cls = moving_class(boxes.track_cls[source - 1], votes, th.min_votes);
     } else {
         if (m.hits < th.min_hits) return;
-        if (th.carving && work.lidar.passes[v] >= th.carve_passes && !work.lidar.ends(v))
-            return;
+        if (th.carving && work.lidar.passes[v] >= th.carve_passes && !work.lidar.ends(v)) return;
         cls = static_class(votes, th.min_votes);
     }
     const auto id = static_cast<ClassId>(cls);
@@ -163,7 +169,9 @@ void decide_voxel(std::size_t v, const Thresholds& th, const FrameBoxes& boxes, 
 
 }  // namespace
 
-void decide_voxels(const OccupancyConfig& config, const FrameBoxes& boxes, Workspace& work,
+void decide_voxels(const OccupancyConfig& config,
+                   const FrameBoxes& boxes,
+                   Workspace& work,
                    core::OccupancyGrid& grid) {
     const std::size_t n = grid.num_voxels();
     const Thresholds th{static_cast<std::uint32_t>(config.min_hits),

@@ -34,8 +34,10 @@ FrameBoxes frame_boxes(const Scene& scene, std::size_t frame, const core::SE3& T
 
 }  // namespace
 
-core::OccupancyGrid decode_frame(const Scene& scene, std::size_t frame,
-                                 std::span<const core::PointCloud> clouds, Workspace& work,
+core::OccupancyGrid decode_frame(const Scene& scene,
+                                 std::size_t frame,
+                                 std::span<const core::PointCloud> clouds,
+                                 Workspace& work,
                                  DecodeProfile* profile) {
     StepTimer timer(profile);
     const OccupancyConfig& config = scene.config;

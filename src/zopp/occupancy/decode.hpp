@@ -41,11 +41,11 @@ struct Candidate {
     Eigen::Matrix3f covariance;
     std::uint32_t hits = 0;
     std::uint32_t votes = 0;
-    std::int32_t next = -1;   ///< the voxel's next candidate (lower index), -1 at the end
+    std::int32_t next = -1;  ///< the voxel's next candidate (lower index), -1 at the end
     std::uint32_t voxel = 0;
     std::uint32_t box = 0;  ///< 0 = static, else 1 + index into the frame's boxes
     std::uint8_t cls = 0;
-    bool valid = false;     ///< inside the grid
+    bool valid = false;  ///< inside the grid
 };
 
 /// One frame's moving boxes as the decode needs them.
@@ -78,15 +78,20 @@ struct Workspace {
 /// Every world surfel of the tiles the grid overlaps, and every moving object's surfels at its
 /// box of this frame, placed in the vehicle frame; linked into per-voxel lists (in candidate
 /// order: deterministic).
-void place_candidates(const Scene& scene, const core::SE3& T_world_vehicle,
-                      const FrameBoxes& boxes, const core::OccupancyGrid& grid, Workspace& work);
+void place_candidates(const Scene& scene,
+                      const core::SE3& T_world_vehicle,
+                      const FrameBoxes& boxes,
+                      const core::OccupancyGrid& grid,
+                      Workspace& work);
 /// Where each voxel's static surface is (for carving).
 void find_static_surfaces(std::size_t voxels, Workspace& work);
 
 // decide.cpp
 /// Each voxel with candidates decides itself: the class, the flow, a ground mark, or the voxel
 /// behind it.
-void decide_voxels(const OccupancyConfig& config, const FrameBoxes& boxes, Workspace& work,
+void decide_voxels(const OccupancyConfig& config,
+                   const FrameBoxes& boxes,
+                   Workspace& work,
                    core::OccupancyGrid& grid);
 /// Surfaces whose voxel centre lay outside the solid occupy the voxel behind.
 void occupy_behind(const FrameBoxes& boxes, const Workspace& work, core::OccupancyGrid& grid);
@@ -94,15 +99,20 @@ void occupy_behind(const FrameBoxes& boxes, const Workspace& work, core::Occupan
 // fill.cpp
 /// The hidden inside of vehicle boxes, space above facades, gaps in the ground, and everything
 /// below a ground surface.
-void fill_vehicle_boxes(const std::vector<FillBox>& fills, double shrink_m, const FrameBoxes& boxes,
-                        const Workspace& work, core::OccupancyGrid& grid);
+void fill_vehicle_boxes(const std::vector<FillBox>& fills,
+                        double shrink_m,
+                        const FrameBoxes& boxes,
+                        const Workspace& work,
+                        core::OccupancyGrid& grid);
 void extend_buildings(const LidarEvidence& lidar, core::OccupancyGrid& grid);
 void fill_ground_gaps(int steps, std::vector<std::uint8_t>& ground, core::OccupancyGrid& grid);
 void fill_below_ground(const std::vector<std::uint8_t>& ground, core::OccupancyGrid& grid);
 
 // decode.cpp
-[[nodiscard]] core::OccupancyGrid decode_frame(const Scene& scene, std::size_t frame,
+[[nodiscard]] core::OccupancyGrid decode_frame(const Scene& scene,
+                                               std::size_t frame,
                                                std::span<const core::PointCloud> clouds,
-                                               Workspace& work, DecodeProfile* profile);
+                                               Workspace& work,
+                                               DecodeProfile* profile);
 
 }  // namespace zopp::occupancy::detail

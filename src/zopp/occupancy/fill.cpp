@@ -16,8 +16,10 @@ namespace {
 
 // The voxel index ranges [a, b] per axis that the box's axis-aligned bounds touch; false if the
 // box misses the grid.
-bool box_voxel_range(const core::Box3& box, const core::OccupancyGrid& grid,
-                     std::array<std::size_t, 3>& a, std::array<std::size_t, 3>& b) {
+bool box_voxel_range(const core::Box3& box,
+                     const core::OccupancyGrid& grid,
+                     std::array<std::size_t, 3>& a,
+                     std::array<std::size_t, 3>& b) {
     const core::GridSpec& spec = grid.spec;
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300);
     Eigen::Vector3d hi = Eigen::Vector3d::Constant(-1e300);
@@ -37,7 +39,10 @@ bool box_voxel_range(const core::Box3& box, const core::OccupancyGrid& grid,
     return true;
 }
 
-void fill_box(const FillBox& fill, double shrink_m, const FrameBoxes& boxes, const Workspace& work,
+void fill_box(const FillBox& fill,
+              double shrink_m,
+              const FrameBoxes& boxes,
+              const Workspace& work,
               core::OccupancyGrid& grid) {
     std::array<std::size_t, 3> a{};
     std::array<std::size_t, 3> b{};
@@ -90,8 +95,12 @@ GroundLayers ground_layers(const std::vector<std::uint8_t>& ground,
 
 // An empty column without ground next to at least 3 with ground takes their majority class
 // and lowest layer (into next); false if it does not.
-bool grow_column(std::size_t ix, std::size_t iy, std::size_t nx, std::size_t ny,
-                 const GroundLayers& g, GroundLayers& next) {
+bool grow_column(std::size_t ix,
+                 std::size_t iy,
+                 std::size_t nx,
+                 std::size_t ny,
+                 const GroundLayers& g,
+                 GroundLayers& next) {
     const std::size_t column = ix * ny + iy;
     if (!g.empty[column] || g.layer[column] != 0) return false;
     std::array<std::uint8_t, kClasses> count{};
@@ -138,8 +147,11 @@ bool grow_ground(const core::OccupancyGrid& grid, GroundLayers& g, GroundLayers&
 
 }  // namespace
 
-void fill_vehicle_boxes(const std::vector<FillBox>& fills, double shrink_m, const FrameBoxes& boxes,
-                        const Workspace& work, core::OccupancyGrid& grid) {
+void fill_vehicle_boxes(const std::vector<FillBox>& fills,
+                        double shrink_m,
+                        const FrameBoxes& boxes,
+                        const Workspace& work,
+                        core::OccupancyGrid& grid) {
     // The inside of a vehicle's box that no surface claims and no ray of this frame crossed is
     // the vehicle (the LiDAR sees one side; the cameras, lower, see parts of the body the LiDAR
     // never hit).
@@ -153,22 +165,22 @@ void extend_buildings(const LidarEvidence& lidar, core::OccupancyGrid& grid) {
     // reach only a few metres up; facades rise above the grid).
     const auto building = static_cast<std::uint8_t>(core::ClassId::kBuilding);
     const std::size_t nz = grid.dims[2];
-    parallel::parallel_ranges(grid.dims[0] * grid.dims[1], 256, [&](std::size_t begin,
-                                                                    std::size_t end) {
-        for (std::size_t column = begin; column < end; ++column) {
-            bool below_is_building = false;
-            for (std::size_t v = column * nz; v < (column + 1) * nz; ++v) {
-                if (grid.semantics[v] == building) {
-                    below_is_building = true;
-                } else if (grid.semantics[v] != core::kOccFree || lidar.crossed(v) ||
-                           lidar.ends(v)) {
-                    below_is_building = false;
-                } else if (below_is_building) {
-                    grid.semantics[v] = building;
+    parallel::parallel_ranges(
+        grid.dims[0] * grid.dims[1], 256, [&](std::size_t begin, std::size_t end) {
+            for (std::size_t column = begin; column < end; ++column) {
+                bool below_is_building = false;
+                for (std::size_t v = column * nz; v < (column + 1) * nz; ++v) {
+                    if (grid.semantics[v] == building) {
+                        below_is_building = true;
+                    } else if (grid.semantics[v] != core::kOccFree || lidar.crossed(v) ||
+                               lidar.ends(v)) {
+                        below_is_building = false;
+                    } else if (below_is_building) {
+                        grid.semantics[v] = building;
+                    }
                 }
             }
-        }
-    });
+        });
 }
 
 void fill_ground_gaps(int steps, std::vector<std::uint8_t>& ground, core::OccupancyGrid& grid) {
@@ -191,20 +203,20 @@ void fill_ground_gaps(int steps, std::vector<std::uint8_t>& ground, core::Occupa
 void fill_below_ground(const std::vector<std::uint8_t>& ground, core::OccupancyGrid& grid) {
     // The truth's rule: a voxel whose bottom lies below the surface is ground.
     const std::size_t nz = grid.dims[2];
-    parallel::parallel_ranges(grid.dims[0] * grid.dims[1], 256, [&](std::size_t begin,
-                                                                    std::size_t end) {
-        for (std::size_t column = begin; column < end; ++column) {
-            std::uint8_t cls = core::kOccFree;
-            for (std::size_t z = nz; z-- > 0;) {
-                const std::size_t v = column * nz + z;
-                if (ground[v]) {
-                    cls = grid.semantics[v];
-                } else if (cls != core::kOccFree && grid.semantics[v] == core::kOccFree) {
-                    grid.semantics[v] = cls;
+    parallel::parallel_ranges(
+        grid.dims[0] * grid.dims[1], 256, [&](std::size_t begin, std::size_t end) {
+            for (std::size_t column = begin; column < end; ++column) {
+                std::uint8_t cls = core::kOccFree;
+                for (std::size_t z = nz; z-- > 0;) {
+                    const std::size_t v = column * nz + z;
+                    if (ground[v]) {
+                        cls = grid.semantics[v];
+                    } else if (cls != core::kOccFree && grid.semantics[v] == core::kOccFree) {
+                        grid.semantics[v] = cls;
+                    }
                 }
             }
-        }
-    });
+        });
 }
 
 }  // namespace zopp::occupancy::detail

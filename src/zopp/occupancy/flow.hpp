@@ -11,9 +11,9 @@
 #include <Eigen/Core>
 
 #include "zopp/core/box.hpp"
+#include "zopp/core/labels.hpp"
 #include "zopp/core/occupancy_grid.hpp"
 #include "zopp/core/se3.hpp"
-#include "zopp/core/labels.hpp"
 #include "zopp/core/sequence.hpp"
 #include "zopp/occupancy/surfel.hpp"
 

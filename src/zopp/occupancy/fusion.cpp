@@ -38,7 +38,9 @@ FrameBoxes frame_boxes(const FusionFrame& frame) {
 
 // The first moving box holding the point (ground points near the box's bottom stay ground), or
 // boxes.size().
-std::size_t owner_box(const FrameBoxes& boxes, const Eigen::Vector3d& p, ClassId cls,
+std::size_t owner_box(const FrameBoxes& boxes,
+                      const Eigen::Vector3d& p,
+                      ClassId cls,
                       double ground_clearance_m) {
     for (std::size_t b = 0; b < boxes.boxes.size(); ++b) {
         if (!boxes.inside[b](p)) continue;
@@ -49,9 +51,12 @@ std::size_t owner_box(const FrameBoxes& boxes, const Eigen::Vector3d& p, ClassId
 }
 
 // The record of one point (its key stays kEmptyKey unless it is fused).
-PointKind record_point(const FusionFrame& frame, const FrameBoxes& boxes,
-                       const Eigen::Vector3d& sensor, const Eigen::Vector3d& p,
-                       const core::PointLabel& label, Record& r) {
+PointKind record_point(const FusionFrame& frame,
+                       const FrameBoxes& boxes,
+                       const Eigen::Vector3d& sensor,
+                       const Eigen::Vector3d& p,
+                       const core::PointLabel& label,
+                       Record& r) {
     r.key = kEmptyKey;
     const Eigen::Vector3d to_sensor = sensor - p;
     const double range = to_sensor.norm();
@@ -72,8 +77,8 @@ PointKind record_point(const FusionFrame& frame, const FrameBoxes& boxes,
     } else {
         // A point labelled with a moving track that lies outside every moving box: the label or
         // the box is wrong; it joins neither the object nor the world.
-        if (label.instance_id != 0 && std::binary_search(frame.moving_ids.begin(),
-                                                         frame.moving_ids.end(), label.instance_id))
+        if (label.instance_id != 0 &&
+            std::binary_search(frame.moving_ids.begin(), frame.moving_ids.end(), label.instance_id))
             return PointKind::kDropped;
         q = frame.T_world_vehicle.rotation() * p + frame.t_rel;
         u = frame.T_world_vehicle.rotation() * (to_sensor / range);
@@ -96,9 +101,11 @@ PointKind record_point(const FusionFrame& frame, const FrameBoxes& boxes,
 }
 
 // Every point's record, in parallel; the counts of each kind.
-PointCounts record_points(const FusionFrame& frame, std::span<const core::LidarSensor> lidars,
+PointCounts record_points(const FusionFrame& frame,
+                          std::span<const core::LidarSensor> lidars,
                           std::span<const core::PointCloud> clouds,
-                          std::span<const core::PointLabel> labels, std::vector<Record>& records) {
+                          std::span<const core::PointLabel> labels,
+                          std::vector<Record>& records) {
     const FrameBoxes boxes = frame_boxes(frame);
     std::atomic<std::size_t> n_static{0};
     std::atomic<std::size_t> n_object{0};
@@ -110,8 +117,9 @@ PointCounts record_points(const FusionFrame& frame, std::span<const core::LidarS
         parallel::parallel_ranges(cloud.size(), 4096, [&](std::size_t begin, std::size_t end) {
             std::array<std::size_t, 6> local{};
             for (std::size_t i = begin; i < end; ++i) {
-                const PointKind kind = record_point(frame, boxes, sensor, cloud.xyz(i).cast<double>(),
-                                                    labels[base + i], records[base + i]);
+                const PointKind kind =
+                    record_point(frame, boxes, sensor, cloud.xyz(i).cast<double>(),
+                                 labels[base + i], records[base + i]);
                 ++local[static_cast<std::size_t>(kind)];
             }
             auto count = [&](PointKind kind) { return local[static_cast<std::size_t>(kind)]; };
@@ -216,9 +224,9 @@ WorldSurfels group_in_tiles(std::vector<WorldEntry>& entries) {
     for (std::size_t i = 0; i < entries.size(); ++i) {
         if (i == 0 || entries[i].tile != entries[i - 1].tile) {
             const std::uint64_t t = entries[i].tile;
-            out.tiles.push_back({static_cast<std::int64_t>(t >> 32) - (std::int64_t{1} << 31),
-                                 static_cast<std::int64_t>(t & 0xffffffffU) - (std::int64_t{1} << 31),
-                                 i, i});
+            out.tiles.push_back(
+                {static_cast<std::int64_t>(t >> 32) - (std::int64_t{1} << 31),
+                 static_cast<std::int64_t>(t & 0xffffffffU) - (std::int64_t{1} << 31), i, i});
         }
         out.surfels.push_back(entries[i].surfel);
         out.tiles.back().end = i + 1;
@@ -228,9 +236,11 @@ WorldSurfels group_in_tiles(std::vector<WorldEntry>& entries) {
 
 }  // namespace
 
-PointCounts fuse_frame(const FusionFrame& frame, std::span<const core::LidarSensor> lidars,
+PointCounts fuse_frame(const FusionFrame& frame,
+                       std::span<const core::LidarSensor> lidars,
                        std::span<const core::PointCloud> clouds,
-                       std::span<const core::PointLabel> labels, Fusion& fusion) {
+                       std::span<const core::PointLabel> labels,
+                       Fusion& fusion) {
     fusion.records.resize(labels.size());
     const PointCounts counts = record_points(frame, lidars, clouds, labels, fusion.records);
     apply_records(fusion);

@@ -44,8 +44,8 @@ struct FusionFrame {
     core::SE3 T_world_vehicle;
     /// T_world_vehicle's translation relative to the origin (world cells are relative to it).
     Eigen::Vector3d t_rel = Eigen::Vector3d::Zero();
-    const std::vector<FrameBox>* boxes = nullptr;      ///< the frame's moving boxes
-    std::span<const std::uint32_t> moving_ids;         ///< sorted
+    const std::vector<FrameBox>* boxes = nullptr;  ///< the frame's moving boxes
+    std::span<const std::uint32_t> moving_ids;     ///< sorted
     double cell_m = 0.2;
     double box_margin_m = 0.15;
     double ground_clearance_m = 0.2;

@@ -25,8 +25,11 @@ std::uint8_t step_code(std::int64_t delta, const std::array<std::int64_t, 6>& st
 }
 
 // Appends one ray's walk from origin along direction (unit) to the grid's edge.
-void add_path(const core::GridSpec& spec, const std::array<std::size_t, 3>& dims,
-              const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, CameraRays& rays) {
+void add_path(const core::GridSpec& spec,
+              const std::array<std::size_t, 3>& dims,
+              const Eigen::Vector3d& origin,
+              const Eigen::Vector3d& direction,
+              CameraRays& rays) {
     const std::array<std::int64_t, 6> strides = step_strides(dims);
     const double reach_m = (spec.max_m - spec.min_m).norm() * 2.0;
     std::uint32_t start = CameraRays::kMisses;
@@ -45,7 +48,9 @@ void add_path(const core::GridSpec& spec, const std::array<std::size_t, 3>& dims
     rays.offsets.push_back(static_cast<std::uint32_t>(rays.steps.size()));
 }
 
-CameraRays rays_of(const core::CameraSensor& camera, int stride_px, int max_rays,
+CameraRays rays_of(const core::CameraSensor& camera,
+                   int stride_px,
+                   int max_rays,
                    const core::GridSpec& spec) {
     const std::array<std::size_t, 3> dims = spec.dims();
     CameraRays rays;
@@ -152,20 +157,21 @@ void trace_lidar(std::span<const core::LidarSensor> lidars,
 void trace_cameras(std::span<const CameraRays> cameras, core::OccupancyGrid& grid) {
     const std::array<std::int64_t, 6> strides = step_strides(grid.dims);
     for (const CameraRays& camera : cameras) {
-        parallel::parallel_ranges(camera.start.size(), 512, [&](std::size_t begin, std::size_t end) {
-            for (std::size_t i = begin; i < end; ++i) {
-                if (camera.start[i] == CameraRays::kMisses) continue;
-                auto linear = static_cast<std::int64_t>(camera.start[i]);
-                auto v = static_cast<std::size_t>(linear);
-                mark(grid.mask_camera[v]);
-                for (std::uint32_t k = camera.offsets[i];
-                     k < camera.offsets[i + 1] && grid.semantics[v] == core::kOccFree; ++k) {
-                    linear += strides[camera.steps[k]];
-                    v = static_cast<std::size_t>(linear);
+        parallel::parallel_ranges(
+            camera.start.size(), 512, [&](std::size_t begin, std::size_t end) {
+                for (std::size_t i = begin; i < end; ++i) {
+                    if (camera.start[i] == CameraRays::kMisses) continue;
+                    auto linear = static_cast<std::int64_t>(camera.start[i]);
+                    auto v = static_cast<std::size_t>(linear);
                     mark(grid.mask_camera[v]);
+                    for (std::uint32_t k = camera.offsets[i];
+                         k < camera.offsets[i + 1] && grid.semantics[v] == core::kOccFree; ++k) {
+                        linear += strides[camera.steps[k]];
+                        v = static_cast<std::size_t>(linear);
+                        mark(grid.mask_camera[v]);
+                    }
                 }
-            }
-        });
+            });
     }
 }
 

@@ -9,6 +9,46 @@
 #include "zopp/synth/rng.hpp"
 
 namespace zopp::synth {
+namespace {
+
+// Azimuth from +x counter-clockwise; odd beams are offset by half a step, as the firing times
+// of real beams are staggered. Tabulated once per sweep: [parity * steps + a].
+struct AzimuthTable {
+    std::vector<double> cos;
+    std::vector<double> sin;
+};
+
+AzimuthTable azimuth_table(std::size_t steps) {
+    AzimuthTable t{std::vector<double>(2 * steps), std::vector<double>(2 * steps)};
+    for (std::size_t parity = 0; parity < 2; ++parity) {
+        for (std::size_t a = 0; a < steps; ++a) {
+            const double azimuth = 2.0 * std::numbers::pi *
+                                   (static_cast<double>(a) + 0.5 * static_cast<double>(parity)) /
+                                   static_cast<double>(steps);
+            t.cos[parity * steps + a] = std::cos(azimuth);
+            t.sin[parity * steps + a] = std::sin(azimuth);
+        }
+    }
+    return t;
+}
+
+// The beams' points in beam order.
+LidarSweep concatenate(const std::vector<LidarSweep>& per_beam) {
+    LidarSweep sweep;
+    std::size_t total = 0;
+    for (const LidarSweep& beam : per_beam)
+        total += beam.cloud.size();
+    sweep.cloud.points.reserve(total);
+    sweep.labels.reserve(total);
+    for (const LidarSweep& beam : per_beam) {
+        sweep.cloud.points.insert(sweep.cloud.points.end(), beam.cloud.points.begin(),
+                                  beam.cloud.points.end());
+        sweep.labels.insert(sweep.labels.end(), beam.labels.begin(), beam.labels.end());
+    }
+    return sweep;
+}
+
+}  // namespace
 
 LidarSweep simulate_lidar(const Scene& scene) {
     const World& world = scene.world();
@@ -22,20 +62,7 @@ LidarSweep simulate_lidar(const Scene& scene) {
     const auto steps = static_cast<std::size_t>(config.azimuth_steps);
     constexpr double kDeg = std::numbers::pi / 180.0;
 
-    // Azimuth from +x counter-clockwise; odd beams are offset by half a step, as the firing
-    // times of real beams are staggered. Tabulated once per sweep.
-    std::vector<double> cos_azimuth(2 * steps);
-    std::vector<double> sin_azimuth(2 * steps);
-    for (std::size_t parity = 0; parity < 2; ++parity) {
-        for (std::size_t a = 0; a < steps; ++a) {
-            const double azimuth = 2.0 * std::numbers::pi *
-                                   (static_cast<double>(a) + 0.5 * static_cast<double>(parity)) /
-                                   static_cast<double>(steps);
-            cos_azimuth[parity * steps + a] = std::cos(azimuth);
-            sin_azimuth[parity * steps + a] = std::sin(azimuth);
-        }
-    }
-
+    const AzimuthTable azimuths = azimuth_table(steps);
     std::vector<LidarSweep> per_beam(beams);
     parallel::parallel_for_all(beams, [&](std::size_t b) {
         const double elevation =
@@ -53,8 +80,8 @@ LidarSweep simulate_lidar(const Scene& scene) {
             const std::uint64_t ray_index = b * steps + a;
             const std::uint64_t key = hash_key(world.seed, frame, ray_index);
             const std::size_t slot = (b % 2) * steps + a;
-            const Eigen::Vector3d d_lidar(cos_elevation * cos_azimuth[slot],
-                                          cos_elevation * sin_azimuth[slot], sin_elevation);
+            const Eigen::Vector3d d_lidar(cos_elevation * azimuths.cos[slot],
+                                          cos_elevation * azimuths.sin[slot], sin_elevation);
             const Ray ray{T_world_lidar.translation(), T_world_lidar.rotation() * d_lidar};
             const auto hit = scene.cast(ray, config.max_range_m);
             if (!hit || hit->t < config.min_range_m) continue;
@@ -81,18 +108,8 @@ LidarSweep simulate_lidar(const Scene& scene) {
         }
     });
 
-    LidarSweep sweep;
+    LidarSweep sweep = concatenate(per_beam);
     sweep.rays = beams * steps;
-    std::size_t total = 0;
-    for (const LidarSweep& beam : per_beam)
-        total += beam.cloud.size();
-    sweep.cloud.points.reserve(total);
-    sweep.labels.reserve(total);
-    for (const LidarSweep& beam : per_beam) {
-        sweep.cloud.points.insert(sweep.cloud.points.end(), beam.cloud.points.begin(),
-                                  beam.cloud.points.end());
-        sweep.labels.insert(sweep.labels.end(), beam.labels.begin(), beam.labels.end());
-    }
     return sweep;
 }
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "zopp/io/pointcloud/pcd.hpp"
 
+#include <array>
 #include <cstdlib>
 #include <cstring>
 #include <optional>
@@ -85,25 +86,40 @@ std::vector<std::uint8_t> lzf_decompress(const std::filesystem::path& path,
     return out;
 }
 
-PointFile read_pcd(const std::filesystem::path& path) {
-    const std::vector<std::uint8_t> bytes = read_file_bytes(path);
-    std::size_t offset = 0;
-    std::size_t line_number = 0;
-    const auto next_line = [&]() -> std::optional<std::string> {
-        if (offset >= bytes.size()) return std::nullopt;
-        const std::size_t start = offset;
-        while (offset < bytes.size() && bytes[offset] != '\n')
-            ++offset;
-        std::string line(bytes.begin() + static_cast<std::ptrdiff_t>(start),
-                         bytes.begin() + static_cast<std::ptrdiff_t>(offset));
-        if (offset < bytes.size()) ++offset;  // the newline
-        ++line_number;
+namespace {
+
+// The file's lines, one at a time, counted for error messages.
+class Lines {
+  public:
+    Lines(const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes)
+        : path_(path), bytes_(bytes) {}
+
+    std::optional<std::string> next() {
+        if (offset_ >= bytes_.size()) return std::nullopt;
+        const std::size_t start = offset_;
+        while (offset_ < bytes_.size() && bytes_[offset_] != '\n')
+            ++offset_;
+        std::string line(bytes_.begin() + static_cast<std::ptrdiff_t>(start),
+                         bytes_.begin() + static_cast<std::ptrdiff_t>(offset_));
+        if (offset_ < bytes_.size()) ++offset_;  // the newline
+        ++line_number_;
         if (!line.empty() && line.back() == '\r') line.pop_back();
         return line;
-    };
-    const auto header_error = [&](const std::string& problem) {
-        return InputError(path, "header line " + std::to_string(line_number) + ": " + problem);
-    };
+    }
+    [[nodiscard]] InputError header_error(const std::string& problem) const {
+        return InputError(path_, "header line " + std::to_string(line_number_) + ": " + problem);
+    }
+    [[nodiscard]] std::size_t line_number() const { return line_number_; }
+    [[nodiscard]] std::size_t offset() const { return offset_; }
+
+  private:
+    const std::filesystem::path& path_;
+    const std::vector<std::uint8_t>& bytes_;
+    std::size_t offset_ = 0;
+    std::size_t line_number_ = 0;
+};
+
+struct Header {
     std::vector<Field> fields;
     std::vector<std::size_t> sizes;
     std::vector<char> types;
@@ -112,76 +128,104 @@ PointFile read_pcd(const std::filesystem::path& path) {
     std::size_t height = 1;
     std::optional<std::size_t> points;
     std::string data_kind;
-    const auto numbers = [&](std::istringstream& words, const std::string& key) {
-        std::vector<std::size_t> values;
-        long long v = 0;
-        std::string token;
-        while (words >> token) {
-            char* end = nullptr;
-            v = std::strtoll(token.c_str(), &end, 10);
-            if (end != token.c_str() + token.size() || v < 0) {
-                throw header_error(key + ": \"" + token + "\" is not a count");
-            }
-            values.push_back(static_cast<std::size_t>(v));
+};
+
+std::vector<std::size_t> counts_of(std::istringstream& words,
+                                   const std::string& key,
+                                   const Lines& lines) {
+    std::vector<std::size_t> values;
+    std::string token;
+    while (words >> token) {
+        char* end = nullptr;
+        const long long v = std::strtoll(token.c_str(), &end, 10);
+        if (end != token.c_str() + token.size() || v < 0)
+            throw lines.header_error(key + ": \"" + token + "\" is not a count");
+        values.push_back(static_cast<std::size_t>(v));
+    }
+    return values;
+}
+
+// One header line's key and values into the header.
+void parse_header_line(const std::string& key,
+                       std::istringstream& words,
+                       const Lines& lines,
+                       Header& h) {
+    if (key == "VERSION" || key == "VIEWPOINT") return;
+    if (key == "FIELDS") {
+        std::string name;
+        while (words >> name)
+            h.fields.push_back({name});
+    } else if (key == "SIZE") {
+        h.sizes = counts_of(words, key, lines);
+    } else if (key == "TYPE") {
+        std::string t;
+        while (words >> t) {
+            if (t.size() != 1) throw lines.header_error("TYPE: \"" + t + "\" is not I, U or F");
+            h.types.push_back(t[0]);
         }
-        return values;
-    };
-    while (data_kind.empty()) {
-        const std::optional<std::string> line = next_line();
+    } else if (key == "COUNT") {
+        h.counts = counts_of(words, key, lines);
+    } else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
+        const std::vector<std::size_t> v = counts_of(words, key, lines);
+        if (v.size() != 1) throw lines.header_error(key + ": expected one number");
+        if (key == "WIDTH") h.width = v[0];
+        if (key == "HEIGHT") h.height = v[0];
+        if (key == "POINTS") h.points = v[0];
+    } else if (key == "DATA") {
+        words >> h.data_kind;
+        if (h.data_kind.empty()) throw lines.header_error("DATA without a kind");
+    } else {
+        throw lines.header_error("unknown key \"" + key + "\"");
+    }
+}
+
+// The header, up to and including its DATA line; the field lists checked against each other.
+Header parse_header(const std::filesystem::path& path, Lines& lines) {
+    Header h;
+    while (h.data_kind.empty()) {
+        const std::optional<std::string> line = lines.next();
         if (!line) throw InputError(path, "PCD header has no DATA line");
         std::istringstream words(*line);
         std::string key;
         if (!(words >> key) || key[0] == '#') continue;
-        if (key == "VERSION" || key == "VIEWPOINT") continue;
-        if (key == "FIELDS") {
-            std::string name;
-            while (words >> name)
-                fields.push_back({name});
-        } else if (key == "SIZE") {
-            sizes = numbers(words, key);
-        } else if (key == "TYPE") {
-            std::string t;
-            while (words >> t) {
-                if (t.size() != 1) throw header_error("TYPE: \"" + t + "\" is not I, U or F");
-                types.push_back(t[0]);
-            }
-        } else if (key == "COUNT") {
-            counts = numbers(words, key);
-        } else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
-            const std::vector<std::size_t> v = numbers(words, key);
-            if (v.size() != 1) throw header_error(key + ": expected one number");
-            if (key == "WIDTH") width = v[0];
-            if (key == "HEIGHT") height = v[0];
-            if (key == "POINTS") points = v[0];
-        } else if (key == "DATA") {
-            words >> data_kind;
-            if (data_kind.empty()) throw header_error("DATA without a kind");
-        } else {
-            throw header_error("unknown key \"" + key + "\"");
-        }
+        parse_header_line(key, words, lines, h);
     }
-    if (fields.empty()) throw InputError(path, "PCD header has no FIELDS");
-    if (counts.empty()) counts.assign(fields.size(), 1);  // COUNT is optional
-    if (sizes.size() != fields.size() || types.size() != fields.size() ||
-        counts.size() != fields.size()) {
-        throw InputError(
-            path, "PCD header: FIELDS, SIZE, TYPE and COUNT differ in length (" +
-                      std::to_string(fields.size()) + ", " + std::to_string(sizes.size()) + ", " +
-                      std::to_string(types.size()) + ", " + std::to_string(counts.size()) + ")");
+    if (h.fields.empty()) throw InputError(path, "PCD header has no FIELDS");
+    if (h.counts.empty()) h.counts.assign(h.fields.size(), 1);  // COUNT is optional
+    if (h.sizes.size() != h.fields.size() || h.types.size() != h.fields.size() ||
+        h.counts.size() != h.fields.size()) {
+        throw InputError(path, "PCD header: FIELDS, SIZE, TYPE and COUNT differ in length (" +
+                                   std::to_string(h.fields.size()) + ", " +
+                                   std::to_string(h.sizes.size()) + ", " +
+                                   std::to_string(h.types.size()) + ", " +
+                                   std::to_string(h.counts.size()) + ")");
     }
-    if (!width) throw InputError(path, "PCD header has no WIDTH");
-    const std::size_t n = points.value_or(*width * height);
-    if (n != *width * height) {
-        throw InputError(path, "PCD header: POINTS " + std::to_string(n) +
-                                   " is not WIDTH x HEIGHT " + std::to_string(*width * height));
-    }
+    if (!h.width) throw InputError(path, "PCD header has no WIDTH");
+    return h;
+}
+
+// The point records: every field's type and offset, the record size, the point count, and
+// which fields are x, y, z and the intensity (-1: none).
+struct Layout {
+    std::vector<Field> fields;
     std::size_t record = 0;
-    int xyzi[4] = {-1, -1, -1, -1};
-    for (std::size_t f = 0; f < fields.size(); ++f) {
-        Field& field = fields[f];
-        field.size = sizes[f];
-        field.type = types[f];
-        field.count = counts[f];
+    std::size_t n = 0;
+    std::array<int, 4> xyzi{-1, -1, -1, -1};
+};
+
+Layout lay_out(const std::filesystem::path& path, Header& h) {
+    Layout l;
+    l.n = h.points.value_or(*h.width * h.height);
+    if (l.n != *h.width * h.height) {
+        throw InputError(path, "PCD header: POINTS " + std::to_string(l.n) +
+                                   " is not WIDTH x HEIGHT " + std::to_string(*h.width * h.height));
+    }
+    l.fields = std::move(h.fields);
+    for (std::size_t f = 0; f < l.fields.size(); ++f) {
+        Field& field = l.fields[f];
+        field.size = h.sizes[f];
+        field.type = h.types[f];
+        field.count = h.counts[f];
         const std::optional<Scalar> scalar = scalar_of(field.type, field.size);
         if (!scalar) {
             throw InputError(path, "PCD field " + field.name + ": no type " +
@@ -189,106 +233,142 @@ PointFile read_pcd(const std::filesystem::path& path) {
                                        std::to_string(field.size));
         }
         field.scalar = *scalar;
-        field.offset = record;
-        record += field.size * field.count;
-        const int slot = field.name == "x"                              ? 0
-                         : field.name == "y"                            ? 1
-                         : field.name == "z"                            ? 2
-                         : is_intensity_name(field.name) && xyzi[3] < 0 ? 3
-                                                                        : -1;
+        field.offset = l.record;
+        l.record += field.size * field.count;
+        const int slot = field.name == "x"                                ? 0
+                         : field.name == "y"                              ? 1
+                         : field.name == "z"                              ? 2
+                         : is_intensity_name(field.name) && l.xyzi[3] < 0 ? 3
+                                                                          : -1;
         if (slot < 0) continue;
         if (field.count != 1) {
             throw InputError(path, "PCD field " + field.name + " has COUNT " +
                                        std::to_string(field.count) + ", expected 1");
         }
-        xyzi[slot] = static_cast<int>(f);
+        l.xyzi[static_cast<std::size_t>(slot)] = static_cast<int>(f);
     }
-    if (xyzi[0] < 0 || xyzi[1] < 0 || xyzi[2] < 0) {
+    if (l.xyzi[0] < 0 || l.xyzi[1] < 0 || l.xyzi[2] < 0)
         throw InputError(path, "PCD has no x, y and z fields");
-    }
+    return l;
+}
 
-    PointFile file;
-    file.cloud.points.reserve(n);
-    if (data_kind == "ascii") {
-        for (std::size_t p = 0; p < n; ++p) {
-            std::optional<std::string> line = next_line();
-            while (line && line->find_first_not_of(" \t") == std::string::npos)
-                line = next_line();
-            if (!line) {
-                throw InputError(path, "truncated: the data ends at point " + std::to_string(p) +
-                                           " of " + std::to_string(n));
+// One ascii point line's x, y, z and intensity.
+std::array<double, 4> ascii_point(const std::filesystem::path& path,
+                                  const Layout& l,
+                                  const std::string& line,
+                                  std::size_t p,
+                                  std::size_t line_number) {
+    std::istringstream words(line);
+    std::array<double, 4> values{0.0, 0.0, 0.0, 0.0};
+    const auto where = [&] {
+        return "point " + std::to_string(p) + " (line " + std::to_string(line_number) + "): ";
+    };
+    for (std::size_t f = 0; f < l.fields.size(); ++f) {
+        for (std::size_t c = 0; c < l.fields[f].count; ++c) {
+            std::string token;
+            if (!(words >> token))
+                throw InputError(path, where() + "expected a value for every field");
+            // strtod reads "nan" and "inf", PCL's spelling of a missing return.
+            char* end = nullptr;
+            const double v = std::strtod(token.c_str(), &end);
+            if (end != token.c_str() + token.size())
+                throw InputError(path, where() + "\"" + token + "\" is not a number");
+            for (std::size_t slot = 0; slot < 4; ++slot) {
+                if (l.xyzi[slot] == static_cast<int>(f)) values[slot] = v;
             }
-            std::istringstream words(*line);
-            double values[4] = {0.0, 0.0, 0.0, 0.0};
-            for (std::size_t f = 0; f < fields.size(); ++f) {
-                for (std::size_t c = 0; c < fields[f].count; ++c) {
-                    std::string token;
-                    if (!(words >> token)) {
-                        throw InputError(path, "point " + std::to_string(p) + " (line " +
-                                                   std::to_string(line_number) + "): expected " +
-                                                   "a value for every field");
-                    }
-                    // strtod reads "nan" and "inf", PCL's spelling of a missing return.
-                    char* end = nullptr;
-                    const double v = std::strtod(token.c_str(), &end);
-                    if (end != token.c_str() + token.size()) {
-                        throw InputError(path, "point " + std::to_string(p) + " (line " +
-                                                   std::to_string(line_number) + "): \"" + token +
-                                                   "\" is not a number");
-                    }
-                    for (int slot = 0; slot < 4; ++slot) {
-                        if (xyzi[slot] == static_cast<int>(f)) values[slot] = v;
-                    }
-                }
-            }
-            add_point(file, values[0], values[1], values[2], values[3]);
         }
-        return file;
     }
+    return values;
+}
 
-    // Binary data: point records (binary), or one array per field (binary_compressed, where
-    // grouping a field's values makes them compress better).
+void read_ascii(const std::filesystem::path& path, const Layout& l, Lines& lines, PointFile& file) {
+    for (std::size_t p = 0; p < l.n; ++p) {
+        std::optional<std::string> line = lines.next();
+        while (line && line->find_first_not_of(" \t") == std::string::npos)
+            line = lines.next();
+        if (!line) {
+            throw InputError(path, "truncated: the data ends at point " + std::to_string(p) +
+                                       " of " + std::to_string(l.n));
+        }
+        const std::array<double, 4> v = ascii_point(path, l, *line, p, lines.line_number());
+        add_point(file, v[0], v[1], v[2], v[3]);
+    }
+}
+
+// binary_compressed: the sizes, then the LZF stream of one array per field.
+std::vector<std::uint8_t> decompress(const std::filesystem::path& path,
+                                     const std::uint8_t* data,
+                                     std::size_t available,
+                                     std::size_t needed,
+                                     std::size_t n) {
+    if (available < 8) throw InputError(path, "truncated: no binary_compressed sizes");
+    const std::size_t compressed = read_u32_le(data);
+    const std::size_t uncompressed = read_u32_le(data + 4);
+    if (available - 8 < compressed) {
+        throw InputError(path, "truncated: " + std::to_string(compressed) +
+                                   " compressed bytes declared, the file has " +
+                                   std::to_string(available - 8));
+    }
+    if (uncompressed != needed) {
+        throw InputError(path, "binary_compressed: " + std::to_string(uncompressed) +
+                                   " bytes uncompressed, " + std::to_string(n) + " points need " +
+                                   std::to_string(needed));
+    }
+    return lzf_decompress(path, data + 8, compressed, uncompressed);
+}
+
+// Binary data: point records (binary), or one array per field (binary_compressed, where
+// grouping a field's values makes them compress better).
+void read_binary(const std::filesystem::path& path,
+                 const Layout& l,
+                 const std::string& kind,
+                 const std::vector<std::uint8_t>& bytes,
+                 std::size_t offset,
+                 PointFile& file) {
     std::vector<std::uint8_t> decompressed;
     const std::uint8_t* data = bytes.data() + offset;
     const std::size_t available = bytes.size() - offset;
-    const std::size_t needed = n * record;
+    const std::size_t needed = l.n * l.record;
     bool by_field = false;
-    if (data_kind == "binary") {
+    if (kind == "binary") {
         if (available < needed) {
-            throw InputError(path, "truncated: " + std::to_string(n) + " points need " +
+            throw InputError(path, "truncated: " + std::to_string(l.n) + " points need " +
                                        std::to_string(needed) + " bytes of data, the file has " +
                                        std::to_string(available));
         }
-    } else if (data_kind == "binary_compressed") {
-        if (available < 8) throw InputError(path, "truncated: no binary_compressed sizes");
-        const std::size_t compressed = read_u32_le(data);
-        const std::size_t uncompressed = read_u32_le(data + 4);
-        if (available - 8 < compressed) {
-            throw InputError(path, "truncated: " + std::to_string(compressed) +
-                                       " compressed bytes declared, the file has " +
-                                       std::to_string(available - 8));
-        }
-        if (uncompressed != needed) {
-            throw InputError(path, "binary_compressed: " + std::to_string(uncompressed) +
-                                       " bytes uncompressed, " + std::to_string(n) +
-                                       " points need " + std::to_string(needed));
-        }
-        decompressed = lzf_decompress(path, data + 8, compressed, uncompressed);
+    } else if (kind == "binary_compressed") {
+        decompressed = decompress(path, data, available, needed, l.n);
         data = decompressed.data();
         by_field = true;
     } else {
-        throw InputError(path, "unknown DATA kind \"" + data_kind + "\"");
+        throw InputError(path, "unknown DATA kind \"" + kind + "\"");
     }
-    for (std::size_t p = 0; p < n; ++p) {
-        double values[4] = {0.0, 0.0, 0.0, 0.0};
-        for (int slot = 0; slot < 4; ++slot) {
-            if (xyzi[slot] < 0) continue;
-            const Field& field = fields[static_cast<std::size_t>(xyzi[slot])];
-            const std::size_t at = by_field ? field.offset * n + p * field.size * field.count
-                                            : p * record + field.offset;
+    for (std::size_t p = 0; p < l.n; ++p) {
+        std::array<double, 4> values{0.0, 0.0, 0.0, 0.0};
+        for (std::size_t slot = 0; slot < 4; ++slot) {
+            if (l.xyzi[slot] < 0) continue;
+            const Field& field = l.fields[static_cast<std::size_t>(l.xyzi[slot])];
+            const std::size_t at = by_field ? field.offset * l.n + p * field.size * field.count
+                                            : p * l.record + field.offset;
             values[slot] = decode_scalar(field.scalar, data + at, /*big_endian=*/false);
         }
         add_point(file, values[0], values[1], values[2], values[3]);
+    }
+}
+
+}  // namespace
+
+PointFile read_pcd(const std::filesystem::path& path) {
+    const std::vector<std::uint8_t> bytes = read_file_bytes(path);
+    Lines lines(path, bytes);
+    Header header = parse_header(path, lines);
+    const Layout layout = lay_out(path, header);
+    PointFile file;
+    file.cloud.points.reserve(layout.n);
+    if (header.data_kind == "ascii") {
+        read_ascii(path, layout, lines, file);
+    } else {
+        read_binary(path, layout, header.data_kind, bytes, lines.offset(), file);
     }
     return file;
 }

@@ -7,6 +7,7 @@
 
 #include "zopp/io/error.hpp"
 #include "zopp/io/mask_tracks_io.hpp"
+#include "zopp/pipeline/config_table.hpp"
 #include "zopp/pipeline/for_frames.hpp"
 #include "zopp/pipeline/progress.hpp"
 
@@ -202,50 +203,51 @@ class AssociateStage final : public Stage {
 
 }  // namespace
 
+namespace {
+
+constexpr EnumNames<associate::Method, 2> kMethodNames{
+    {{"paper", associate::Method::kPaper}, {"3d", associate::Method::k3d}}};
+
+// The section's keys (pipeline/config_table.hpp): JSON both ways and the table of
+// docs/vision.md come from here. frame_rate_hz is the sequence's, not a setting.
+template <typename Visit>
+void for_each_key(associate::AssociationConfig& c, Visit&& visit) {
+    visit("method", c.method, kMethodNames, "\"paper\" or \"3d\"");
+    visit("appearance_weight", c.appearance_weight, "weight of the appearance cue");
+    visit("location_weight", c.location_weight, "weight of the panoramic location cue");
+    visit("overlap_weight", c.overlap_weight, "weight of the 3D cue (3d only)");
+    visit("location_scale_rad", c.location_scale_rad, "panoramic gap at which location is 0");
+    visit("overlap_full", c.overlap_full, "shared-point share at which the 3D cue is 1");
+    visit("distance_scale_m", c.distance_scale_m, "median distance at which the 3D cue is 0");
+    visit("min_points", c.min_points, "fewer LiDAR points in a mask: no 3D cue");
+    visit("min_similarity", c.min_similarity, "a pair is matched in a frame from this");
+    visit("min_vote_fraction", c.min_vote_fraction,
+          "share of common frames a pair must be matched in to be joined");
+    visit("max_gap_frames", c.max_gap_frames, "longest gap a link across time bridges");
+    visit("link_min_similarity", c.link_min_similarity, "a link across time needs this");
+    visit("link_scale_per_frame_rad", c.link_scale_per_frame_rad,
+          "location scale growth per frame of gap");
+    visit("link_penalty_per_frame", c.link_penalty_per_frame,
+          "link_min_similarity growth per frame of gap");
+    visit("max_speed_mps", c.max_speed_mps, "3d: distance tolerance growth over the gap");
+}
+
+constexpr auto kKeys = [](associate::AssociationConfig& c, auto&& visit) {
+    for_each_key(c, visit);
+};
+
+}  // namespace
+
 Json association_config_to_json(const associate::AssociationConfig& c) {
-    return {{"method", c.method == associate::Method::k3d ? "3d" : "paper"},
-            {"appearance_weight", c.appearance_weight},
-            {"location_weight", c.location_weight},
-            {"overlap_weight", c.overlap_weight},
-            {"location_scale_rad", c.location_scale_rad},
-            {"overlap_full", c.overlap_full},
-            {"distance_scale_m", c.distance_scale_m},
-            {"min_points", c.min_points},
-            {"min_similarity", c.min_similarity},
-            {"min_vote_fraction", c.min_vote_fraction},
-            {"max_gap_frames", c.max_gap_frames},
-            {"link_min_similarity", c.link_min_similarity},
-            {"link_scale_per_frame_rad", c.link_scale_per_frame_rad},
-            {"link_penalty_per_frame", c.link_penalty_per_frame},
-            {"max_speed_mps", c.max_speed_mps}};
+    return config_to_json(c, kKeys);
 }
 
 associate::AssociationConfig association_config_from_json(const Json& j) {
-    associate::AssociationConfig c;
-    const std::string method = j.at("method").get<std::string>();
-    if (method == "paper") {
-        c.method = associate::Method::kPaper;
-    } else if (method == "3d") {
-        c.method = associate::Method::k3d;
-    } else {
-        throw io::InputError("config",
-                             "associate.method: unknown method '" + method + "' (paper, 3d)");
-    }
-    c.appearance_weight = j.at("appearance_weight").get<double>();
-    c.location_weight = j.at("location_weight").get<double>();
-    c.overlap_weight = j.at("overlap_weight").get<double>();
-    c.location_scale_rad = j.at("location_scale_rad").get<double>();
-    c.overlap_full = j.at("overlap_full").get<double>();
-    c.distance_scale_m = j.at("distance_scale_m").get<double>();
-    c.min_points = j.at("min_points").get<int>();
-    c.min_similarity = j.at("min_similarity").get<double>();
-    c.min_vote_fraction = j.at("min_vote_fraction").get<double>();
-    c.max_gap_frames = j.at("max_gap_frames").get<int>();
-    c.link_min_similarity = j.at("link_min_similarity").get<double>();
-    c.link_scale_per_frame_rad = j.at("link_scale_per_frame_rad").get<double>();
-    c.link_penalty_per_frame = j.at("link_penalty_per_frame").get<double>();
-    c.max_speed_mps = j.at("max_speed_mps").get<double>();
-    return c;
+    return config_from_json<associate::AssociationConfig>(j, "associate", kKeys);
+}
+
+std::string association_config_table() {
+    return config_markdown_table<associate::AssociationConfig>(kKeys);
 }
 
 std::unique_ptr<Stage> make_associate_stage() {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -17,6 +18,9 @@ namespace zopp::pipeline {
 
 /// The associate section as JSON (from the struct's defaults), and back.
 [[nodiscard]] nlohmann::json association_config_to_json(const associate::AssociationConfig& config);
+/// Missing keys keep their defaults; throws io::InputError naming the key on a bad value.
 [[nodiscard]] associate::AssociationConfig association_config_from_json(const nlohmann::json& json);
+/// The section's table in docs/vision.md (key, default, meaning), generated from the keys.
+[[nodiscard]] std::string association_config_table();
 
 }  // namespace zopp::pipeline

@@ -11,6 +11,7 @@
 #include "zopp/io/occupancy_io.hpp"
 #include "zopp/io/points_io.hpp"
 #include "zopp/io/sequence_io.hpp"
+#include "zopp/pipeline/config_table.hpp"
 #include "zopp/pipeline/progress.hpp"
 
 namespace zopp::pipeline {
@@ -19,28 +20,39 @@ namespace {
 namespace fs = std::filesystem;
 using occupancy::OccupancyConfig;
 
-// One table of the section's keys, used both ways, so the JSON defaults are the struct's.
+// The section's keys (pipeline/config_table.hpp): JSON both ways and the table of
+// docs/occupancy.md come from here.
 template <typename Visit>
 void for_each_key(OccupancyConfig& c, Visit&& visit) {
-    visit("voxel_m", c.voxel_m);
-    visit("min_x_m", c.min_x_m);
-    visit("min_y_m", c.min_y_m);
-    visit("min_z_m", c.min_z_m);
-    visit("max_x_m", c.max_x_m);
-    visit("max_y_m", c.max_y_m);
-    visit("max_z_m", c.max_z_m);
-    visit("world_voxel_m", c.world_voxel_m);
-    visit("min_hits", c.min_hits);
-    visit("min_class_votes", c.min_class_votes);
-    visit("box_margin_m", c.box_margin_m);
-    visit("ground_clearance_m", c.ground_clearance_m);
-    visit("carve_min_passes", c.carve_min_passes);
-    visit("camera_ray_stride_px", c.camera_ray_stride_px);
-    visit("max_camera_rays", c.max_camera_rays);
-    visit("max_memory_mb", c.max_memory_mb);
-    visit("box_fill_shrink_m", c.box_fill_shrink_m);
-    visit("extend_buildings", c.extend_buildings);
-    visit("ground_fill_steps", c.ground_fill_steps);
+    visit("voxel_m", c.voxel_m, "output voxel edge (Occ3D-Waymo)");
+    visit("min_x_m", c.min_x_m, "grid extent along x, vehicle frame");
+    visit("min_y_m", c.min_y_m, "along y");
+    visit("min_z_m", c.min_z_m, "along z");
+    visit("max_x_m", c.max_x_m, "grid extent along x, vehicle frame");
+    visit("max_y_m", c.max_y_m, "along y");
+    visit("max_z_m", c.max_z_m, "along z");
+    visit("world_voxel_m", c.world_voxel_m, "cell edge of the fused scene (world and box frames)");
+    visit("min_hits", c.min_hits, "fused hits a background voxel needs");
+    visit("min_class_votes", c.min_class_votes,
+          "votes a background voxel's class needs; fewer: 255");
+    visit("box_margin_m", c.box_margin_m, "points this close to a moving box are the object's");
+    visit("ground_clearance_m", c.ground_clearance_m,
+          "stuff points this close above a moving box's bottom stay background");
+    visit("carve_min_passes", c.carve_min_passes,
+          "rays that must pass a background surface (ending beyond, none in it) to carve it; "
+          "0 = off");
+    visit("camera_ray_stride_px", c.camera_ray_stride_px,
+          "camera visibility: every n-th pixel in each direction");
+    visit("max_camera_rays", c.max_camera_rays,
+          "at most this many camera rays per camera (larger stride for big images)");
+    visit("max_memory_mb", c.max_memory_mb,
+          "a grid whose per-frame working memory exceeds this is refused");
+    visit("box_fill_shrink_m", c.box_fill_shrink_m,
+          "vehicle boxes' hidden inside is filled, shrunk by this; negative = off");
+    visit("extend_buildings", c.extend_buildings,
+          "facades continue up through unobserved space");
+    visit("ground_fill_steps", c.ground_fill_steps,
+          "ground gap filling, in voxels from observed ground; 0 = off");
 }
 
 const fs::path kConfigSource = "config";
@@ -141,41 +153,23 @@ void OccupancyStage::run(StageContext& context) const {
 }  // namespace
 
 nlohmann::json occupancy_config_to_json(const OccupancyConfig& config) {
-    OccupancyConfig copy = config;
-    nlohmann::json section = nlohmann::json::object();
-    for_each_key(copy, [&](const char* key, auto& value) { section[key] = value; });
-    return section;
+    return config_to_json(config, [](OccupancyConfig& c, auto&& visit) { for_each_key(c, visit); });
 }
 
 OccupancyConfig occupancy_config_from_json(const nlohmann::json& section) {
-    OccupancyConfig config;
-    if (!section.is_object())
-        throw io::InputError(kConfigSource, "occupancy: expected a section of settings");
-    for_each_key(config, [&](const char* key, auto& value) {
-        using T = std::decay_t<decltype(value)>;
-        if (!section.contains(key)) return;  // the default
-        const nlohmann::json& v = section.at(key);
-        if constexpr (std::is_same_v<T, bool>) {
-            if (!v.is_boolean())
-                throw io::InputError(kConfigSource,
-                                     std::string("occupancy.") + key + ": expected true or false");
-        } else if constexpr (std::is_same_v<T, int>) {
-            if (!v.is_number_integer())
-                throw io::InputError(kConfigSource,
-                                     std::string("occupancy.") + key + ": expected an integer");
-        } else {
-            if (!v.is_number())
-                throw io::InputError(kConfigSource,
-                                     std::string("occupancy.") + key + ": expected a number");
-        }
-        value = v.get<T>();
-    });
+    const OccupancyConfig config = config_from_json<OccupancyConfig>(
+        section, "occupancy", [](OccupancyConfig& c, auto&& visit) { for_each_key(c, visit); });
     try {
         occupancy::validate(config);
     } catch (const std::invalid_argument& e) {
         throw io::InputError(kConfigSource, std::string("occupancy.") + e.what());
     }
     return config;
+}
+
+std::string occupancy_config_table() {
+    return config_markdown_table<OccupancyConfig>(
+        [](OccupancyConfig& c, auto&& visit) { for_each_key(c, visit); });
 }
 
 std::unique_ptr<Stage> make_occupancy_stage() {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -20,5 +21,7 @@ namespace zopp::pipeline {
 /// Throws io::InputError naming the key when a value is missing, of the wrong type or unusable
 /// (occupancy::validate, the memory limit included).
 [[nodiscard]] occupancy::OccupancyConfig occupancy_config_from_json(const nlohmann::json& section);
+/// The section's table in docs/occupancy.md (key, default, meaning), generated from the keys.
+[[nodiscard]] std::string occupancy_config_table();
 
 }  // namespace zopp::pipeline

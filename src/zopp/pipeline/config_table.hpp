@@ -1,0 +1,145 @@
+// SPDX-License-Identifier: MIT
+// One idiom for a stage's config section: a table that names each key once, next to its field
+// and its meaning,
+//
+//   template <typename Visit> void for_each_key(XConfig& c, Visit&& visit) {
+//       visit("voxel_m", c.voxel_m, "output voxel edge");
+//       visit("method", c.method, kMethodNames, "paper or 3d");  // an enum: its names
+//   }
+//
+// from which everything else is generated: the section as JSON (its defaults are the struct's),
+// the struct from JSON (a missing key keeps its default; a wrong type or an unknown name is an
+// error naming "section.key"), and the Markdown table of the docs (a test compares it with the
+// stage's doc). Fields are bool, int, double, std::string or an enum with a name table.
+#pragma once
+
+#include <array>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <utility>
+
+#include <nlohmann/json.hpp>
+
+#include "zopp/io/error.hpp"
+
+namespace zopp::pipeline {
+
+/// An enum's values and their names in the config.
+template <typename E, std::size_t N>
+using EnumNames = std::array<std::pair<const char*, E>, N>;
+
+namespace config_table_detail {
+
+template <typename E, std::size_t N>
+const char* name_of(E value, const EnumNames<E, N>& names) {
+    for (const auto& [name, v] : names)
+        if (v == value) return name;
+    return names.front().first;
+}
+
+template <typename E, std::size_t N>
+std::string list_of(const EnumNames<E, N>& names) {
+    std::string out;
+    for (const auto& [name, v] : names)
+        out += (out.empty() ? "" : ", ") + std::string(name);
+    return out;
+}
+
+inline io::InputError error(std::string_view section, const char* key, const std::string& what) {
+    return io::InputError("config", std::string(section) + "." + key + ": " + what);
+}
+
+struct ToJson {
+    nlohmann::json& section;
+    template <typename T>
+    void operator()(const char* key, const T& value, const char* /*meaning*/) {
+        section[key] = value;
+    }
+    template <typename E, std::size_t N>
+    void operator()(const char* key, const E& value, const EnumNames<E, N>& names, const char*) {
+        section[key] = name_of(value, names);
+    }
+};
+
+struct FromJson {
+    const nlohmann::json& section;
+    std::string_view name;
+    template <typename T>
+    void operator()(const char* key, T& value, const char* /*meaning*/) {
+        if (!section.contains(key)) return;  // the default
+        const nlohmann::json& v = section.at(key);
+        if constexpr (std::is_same_v<T, bool>) {
+            if (!v.is_boolean()) throw error(name, key, "expected true or false");
+        } else if constexpr (std::is_same_v<T, int>) {
+            if (!v.is_number_integer()) throw error(name, key, "expected an integer");
+        } else if constexpr (std::is_same_v<T, std::string>) {
+            if (!v.is_string()) throw error(name, key, "expected a string");
+        } else {
+            static_assert(std::is_same_v<T, double>, "config fields: bool, int, double, string");
+            if (!v.is_number()) throw error(name, key, "expected a number");
+        }
+        value = v.get<T>();
+    }
+    template <typename E, std::size_t N>
+    void operator()(const char* key, E& value, const EnumNames<E, N>& names, const char*) {
+        if (!section.contains(key)) return;
+        const nlohmann::json& v = section.at(key);
+        const std::string text = v.is_string() ? v.get<std::string>() : v.dump();
+        for (const auto& [n, e] : names) {
+            if (text == n) {
+                value = e;
+                return;
+            }
+        }
+        throw error(name, key, "unknown value '" + text + "' (" + list_of(names) + ")");
+    }
+};
+
+struct ToMarkdown {
+    std::string& rows;
+    template <typename T>
+    void operator()(const char* key, const T& value, const char* meaning) {
+        rows += "| `" + std::string(key) + "` | " + nlohmann::json(value).dump() + " | " +
+                meaning + " |\n";
+    }
+    template <typename E, std::size_t N>
+    void operator()(const char* key, const E& value, const EnumNames<E, N>& names,
+                    const char* meaning) {
+        (*this)(key, std::string(name_of(value, names)), meaning);
+    }
+};
+
+}  // namespace config_table_detail
+
+/// The section as JSON, every key of the table.
+template <typename Config, typename Table>
+[[nodiscard]] nlohmann::json config_to_json(const Config& config, Table&& table) {
+    Config copy = config;
+    nlohmann::json section = nlohmann::json::object();
+    table(copy, config_table_detail::ToJson{section});
+    return section;
+}
+
+/// The struct from a section (name: for errors, "name.key: ..."); missing keys keep the
+/// struct's default. Throws io::InputError (file "config") on a bad value.
+template <typename Config, typename Table>
+[[nodiscard]] Config config_from_json(const nlohmann::json& section, std::string_view name,
+                                      Table&& table) {
+    if (!section.is_object())
+        throw io::InputError("config", std::string(name) + ": expected a section of settings");
+    Config config;
+    table(config, config_table_detail::FromJson{section, name});
+    return config;
+}
+
+/// The docs' table of the section: key, default, meaning, one row per key, in table order.
+template <typename Config, typename Table>
+[[nodiscard]] std::string config_markdown_table(Table&& table) {
+    std::string rows = "| key | default | meaning |\n| --- | --- | --- |\n";
+    Config defaults;
+    table(defaults, config_table_detail::ToMarkdown{rows});
+    return rows;
+}
+
+}  // namespace zopp::pipeline

@@ -1,0 +1,67 @@
+// SPDX-License-Identifier: MIT
+// The config tables of the docs are generated from the stage adapters' key tables
+// (pipeline/config_table.hpp): each doc holds its table between two markers, and this test fails
+// when the doc and the code differ (a key added, renamed, or a default changed without the doc).
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "zopp/pipeline/stages/associate_stage.hpp"
+#include "zopp/pipeline/stages/occupancy_stage.hpp"
+
+namespace {
+
+// The text between "<!-- generated: NAME -->\n" and "<!-- end generated -->" in a doc.
+std::string generated_block(const std::string& doc, const std::string& name) {
+    std::ifstream in(std::string(ZOPP_SOURCE_DIR) + "/docs/" + doc);
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::string s = text.str();
+    const std::string begin = "<!-- generated: " + name + " -->\n";
+    const std::size_t a = s.find(begin);
+    if (a == std::string::npos) return "(no marker '" + begin + "' in docs/" + doc + ")";
+    const std::size_t b = s.find("<!-- end generated -->", a);
+    if (b == std::string::npos) return "(no end marker after '" + begin + "')";
+    return s.substr(a + begin.size(), b - a - begin.size());
+}
+
+TEST(ConfigDocs, OccupancyTableIsGeneratedFromTheKeys) {
+    EXPECT_EQ(generated_block("occupancy.md", "occupancy_config_table"),
+              zopp::pipeline::occupancy_config_table())
+        << "docs/occupancy.md: replace the table between the markers with the text above";
+}
+
+TEST(ConfigDocs, AssociateTableIsGeneratedFromTheKeys) {
+    EXPECT_EQ(generated_block("vision.md", "association_config_table"),
+              zopp::pipeline::association_config_table())
+        << "docs/vision.md: replace the table between the markers with the text above";
+}
+
+TEST(ConfigDocs, BothDirectionsComeFromOneTable) {
+    // Every key written is read back to the same value; a missing key keeps its default; a bad
+    // enum name is an error naming the key.
+    using zopp::pipeline::association_config_from_json;
+    using zopp::pipeline::association_config_to_json;
+    nlohmann::json section = association_config_to_json({});
+    section["method"] = "paper";
+    section["min_points"] = 7;
+    const auto config = association_config_from_json(section);
+    EXPECT_EQ(config.method, zopp::associate::Method::kPaper);
+    EXPECT_EQ(config.min_points, 7);
+    EXPECT_EQ(association_config_to_json(config), section);
+    EXPECT_EQ(association_config_from_json(nlohmann::json::object()).min_similarity,
+              zopp::associate::AssociationConfig{}.min_similarity);
+    section["method"] = "nosuch";
+    try {
+        (void)association_config_from_json(section);
+        FAIL() << "no error";
+    } catch (const zopp::io::InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("associate.method: unknown value 'nosuch'"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
+}  // namespace
