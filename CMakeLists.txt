@@ -24,6 +24,7 @@ include(ZoppTargets)
 include(ZoppEmbed)
 
 add_subdirectory(src/zopp/core)
+add_subdirectory(src/zopp/parallel)
 add_subdirectory(src/zopp/io)
 add_subdirectory(src/zopp/synth)
 add_subdirectory(src/zopp/eval)
@@ -36,6 +37,8 @@ add_subdirectory(src/zopp/boxes)
 add_subdirectory(src/zopp/occupancy)
 add_subdirectory(src/zopp/pipeline)
 add_subdirectory(apps/zopp)
+# `zopp convert` is the one command that needs every dataset converter; the pipeline links none.
+target_link_libraries(zopp PRIVATE zopp::io_convert)
 
 if(ZOPP_BUILD_TESTS)
   enable_testing()
