@@ -25,6 +25,7 @@ include(ZoppEmbed)
 
 add_subdirectory(src/zopp/core)
 add_subdirectory(src/zopp/io)
+add_subdirectory(src/zopp/io/export)
 add_subdirectory(src/zopp/synth)
 add_subdirectory(src/zopp/eval)
 add_subdirectory(src/zopp/render)

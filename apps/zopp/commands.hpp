@@ -32,4 +32,7 @@ CommandRunner add_demo_command(CLI::App& app);
 /// zopp convert --from DATASET INPUT --out DIR: a dataset's files to a sequence folder.
 CommandRunner add_convert_command(CLI::App& app);
 
+/// zopp export RUN --to FORMAT --out DIR: a run's labels in other tools' formats.
+CommandRunner add_export_command(CLI::App& app);
+
 }  // namespace zopp::cli

@@ -10,7 +10,7 @@ constexpr std::array<std::string_view, kNumClasses> kNames{
     "sign",          "traffic_light", "pole",      "construction_cone",
     "bicycle",       "motorcycle",    "building",  "vegetation",
     "tree_trunk",    "curb",          "road",      "lane_marker",
-    "other_ground",  "walkable",      "sidewalk",
+    "other_ground",  "walkable",      "sidewalk",  "barrier",
 };
 
 constexpr std::array<ClassId, kNumClasses - 1> make_labeled() {

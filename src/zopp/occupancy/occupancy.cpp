@@ -203,6 +203,7 @@ bool is_thin_class(ClassId id) {
         case ClassId::kSign:
         case ClassId::kTrafficLight:
         case ClassId::kConstructionCone:
+        case ClassId::kBarrier:
         case ClassId::kBicycle:
         case ClassId::kMotorcycle:
         case ClassId::kPedestrian:

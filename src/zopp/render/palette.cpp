@@ -80,6 +80,8 @@ Rgb class_color(core::ClassId id) {
             return {160, 150, 120};
         case ClassId::kSidewalk:
             return {190, 130, 170};
+        case ClassId::kBarrier:
+            return {255, 200, 120};
         case ClassId::kUnlabeled:
             break;
     }

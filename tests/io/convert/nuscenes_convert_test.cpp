@@ -57,15 +57,24 @@ TEST(NuscenesKeyframe, CountsAndPointsInsideBoxes) {
     const core::PointCloud cloud = sequence.read_lidar(0, 0);
     EXPECT_EQ(cloud.size(), 34688U);
     const std::vector<core::Track> tracks = io::read_boxes(dir / "seq" / "gt" / "boxes.json", 1);
-    // 69 instances; barriers (label 9) have no zopp class, label -1 marks an ignored box.
+    // 69 instances, 22 of them barriers (label 9, zopp's barrier class); label -1 marks an
+    // ignored box: 68 boxes, every nuScenes detection class included.
     const io::Json info = io::load_json_file(kKeyframe / "derived" / "info.json", "");
     ASSERT_EQ(info["data_list"][0]["instances"].size(), 69U);
     std::size_t convertible = 0;
+    std::size_t barriers_in = 0;
     for (const auto& instance : info["data_list"][0]["instances"]) {
         const int label = instance["bbox_label_3d"].get<int>();
-        convertible += label >= 0 && label != 9 ? 1U : 0U;
+        convertible += label >= 0 ? 1U : 0U;
+        barriers_in += label == 9 ? 1U : 0U;
     }
+    EXPECT_EQ(barriers_in, 22U);
     EXPECT_EQ(tracks.size(), convertible);
+    EXPECT_EQ(tracks.size(), 68U);
+    const auto barriers = std::count_if(tracks.begin(), tracks.end(), [](const core::Track& t) {
+        return t.class_id == core::ClassId::kBarrier;
+    });
+    EXPECT_EQ(barriers, 22);
     // SOURCES.md: 61 of 69 boxes contain exactly num_lidar_pts points; with the boxes and the
     // points both moved to the vehicle frame, the count must survive.
     std::size_t exact = 0;
@@ -113,7 +122,7 @@ TEST(NuscenesKeyframe, BoxPointsProjectInsideTheCamera2dBoxes) {
                     match = &track;
                 }
             }
-            if (match == nullptr || best > 20.0) continue;  // a barrier, which is not converted
+            if (match == nullptr || best > 20.0) continue;  // no converted box near it
             centre_errors_px.push_back(best);
             const core::PointInBox inside(match->boxes[0].box);
             std::size_t in_box = 0;
@@ -241,7 +250,9 @@ TEST(NuscenesConvert, ClassTables) {
     EXPECT_EQ(io::nuscenes::class_of_lidarseg16(99), core::ClassId::kUnlabeled);
     EXPECT_EQ(io::nuscenes::class_of_detection_name("traffic_cone"),
               core::ClassId::kConstructionCone);
-    EXPECT_FALSE(io::nuscenes::class_of_detection_name("barrier").has_value());
+    EXPECT_EQ(io::nuscenes::class_of_detection_name("barrier"), core::ClassId::kBarrier);
+    EXPECT_EQ(io::nuscenes::class_of_lidarseg16(1), core::ClassId::kBarrier);
+    EXPECT_FALSE(io::nuscenes::class_of_detection_name("sign").has_value());
 }
 
 }  // namespace

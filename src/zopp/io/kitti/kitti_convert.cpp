@@ -2,6 +2,7 @@
 #include "zopp/io/kitti/kitti_convert.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -56,6 +57,14 @@ std::optional<core::ClassId> class_of_type(std::string_view type) {
     if (type == "Tram") return ClassId::kOtherVehicle;
     if (type == "Pedestrian" || type == "Person_sitting") return ClassId::kPedestrian;
     if (type == "Cyclist") return ClassId::kBicyclist;
+    // zopp's other thing classes, as `zopp export --to kitti` writes them ("Bus", "Sign",
+    // "Construction_cone", ...): the class name with a capital first letter.
+    if (!type.empty() && std::isupper(static_cast<unsigned char>(type[0]))) {
+        std::string name(type);
+        name[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(name[0])));
+        const std::optional<ClassId> id = core::class_from_name(name);
+        if (id && core::is_thing(*id)) return id;
+    }
     return std::nullopt;
 }
 

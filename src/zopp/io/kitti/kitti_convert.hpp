@@ -37,7 +37,9 @@ void convert_kitti_tracking(const std::filesystem::path& input,
                             const std::filesystem::path& out,
                             const ConvertProgress& progress = {});
 
-/// The zopp class of a KITTI object type; empty for Misc, DontCare and unknown types.
+/// The zopp class of a KITTI object type (Car, Van, Truck, Tram, Pedestrian, Person_sitting,
+/// Cyclist), or of a zopp thing class name with a capital first letter (Bus, Sign, Barrier, ...,
+/// as zopp export writes the classes KITTI lacks); empty for Misc, DontCare and unknown types.
 [[nodiscard]] std::optional<core::ClassId> class_of_type(std::string_view type);
 
 }  // namespace zopp::io::kitti

@@ -176,7 +176,7 @@ void convert_mmdet3d(const std::filesystem::path& input,
             const auto name = category_names.find(label.get<std::uint64_t>());
             if (name == category_names.end()) instance["bbox_label_3d"].fail("unknown category");
             const std::optional<core::ClassId> class_id = class_of_detection_name(name->second);
-            if (!class_id) continue;  // barrier: no zopp thing class
+            if (!class_id) continue;  // not a nuScenes detection class
             const std::vector<double> b = instance["bbox_3d"].numbers(7);
             core::Box3 box_lidar;
             box_lidar.center = {b[0], b[1], b[2]};
@@ -265,7 +265,7 @@ void convert_keyframes(const std::filesystem::path& input,
             const JsonField entry = boxes.at(i);
             const core::ClassId class_id = class_of_lidarseg16(
                 static_cast<unsigned>(entry["category16"].unsigned_integer(255)));
-            if (!core::is_thing(class_id)) continue;  // barrier
+            if (!core::is_thing(class_id)) continue;  // noise, stuff
             const std::vector<double> b = entry["mmdet3d_v0_box"].numbers(7);
             core::Box3 box_lidar;
             box_lidar.center = {b[0], b[1], b[2] + b[5] / 2.0};
@@ -365,14 +365,15 @@ std::optional<core::ClassId> class_of_detection_name(std::string_view name) {
     if (name == "motorcycle") return ClassId::kMotorcycle;
     if (name == "pedestrian") return ClassId::kPedestrian;
     if (name == "traffic_cone") return ClassId::kConstructionCone;
-    return std::nullopt;  // barrier
+    if (name == "barrier") return ClassId::kBarrier;
+    return std::nullopt;
 }
 
 core::ClassId class_of_lidarseg16(unsigned id) {
     using core::ClassId;
     static const std::array<ClassId, 17> table = {
         ClassId::kUnlabeled,         // 0 noise / ignore
-        ClassId::kUnlabeled,         // 1 barrier (zopp has no barrier class)
+        ClassId::kBarrier,           // 1 barrier
         ClassId::kBicycle,           // 2 bicycle
         ClassId::kBus,               // 3 bus
         ClassId::kCar,               // 4 car

@@ -20,8 +20,8 @@ void convert_nuscenes(const std::filesystem::path& input,
                       const std::filesystem::path& out,
                       const ConvertProgress& progress = {});
 
-/// zopp class of a nuScenes detection class name (mmdet3d's 10 classes); empty for classes zopp
-/// has no thing class for (barrier).
+/// zopp class of a nuScenes detection class name (mmdet3d's 10 classes, barrier included);
+/// empty for any other name.
 [[nodiscard]] std::optional<core::ClassId> class_of_detection_name(std::string_view name);
 
 /// zopp class of a nuScenes-lidarseg 16-class challenge id (0 noise ... 16 vegetation).
