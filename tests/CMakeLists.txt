@@ -76,9 +76,11 @@ zopp_add_test(occupancy_tests SOURCES occupancy/occupancy_test.cpp DEPS zopp::pi
 add_dependencies(occupancy_tests zopp)
 
 # zopp export: every format's corner round trip (the Waymo one through Python protobuf, with the
-# test's own protoc compile of the .proto), and the CLI round trips through zopp convert + eval.
+# test's own protoc compile of the .proto) and the MCAP container; then the CLI round trips
+# through zopp convert + zopp eval.
 zopp_add_test(export_tests
-  SOURCES io/export/export_corners_test.cpp io/export/mcap_test.cpp apps/export_cli_test.cpp
+  SOURCES io/export/export_corners_test.cpp io/export/mcap_test.cpp
   DEPS zopp::exporters zopp::io)
 target_compile_definitions(export_tests PRIVATE ZOPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(export_tests zopp)
+zopp_add_test(export_cli_tests SOURCES apps/export_cli_test.cpp DEPS zopp::io)
+add_dependencies(export_cli_tests zopp)

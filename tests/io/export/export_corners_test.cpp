@@ -7,7 +7,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
+#include <numbers>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -22,6 +24,7 @@
 #include "zopp/io/boxes_io.hpp"
 #include "zopp/io/convert/convert.hpp"
 #include "zopp/io/export/export.hpp"
+#include "zopp/io/export/kitti_camera.hpp"
 #include "zopp/io/export/writers.hpp"
 #include "zopp/io/json_fields.hpp"
 #include "zopp/io/points_io.hpp"
@@ -60,6 +63,11 @@ Corners to_world(const Corners& vehicle, const core::SE3& T_world_vehicle) {
     return out;
 }
 
+// {"x", "y", "z"} of a JSON object.
+Eigen::Vector3d xyz(const io::Json& j) {
+    return {j["x"].get<double>(), j["y"].get<double>(), j["z"].get<double>()};
+}
+
 void expect_corners(const Corners& expected, const Corners& actual, const std::string& format) {
     double worst = 0.0;
     for (std::size_t i = 0; i < 8; ++i)
@@ -67,39 +75,49 @@ void expect_corners(const Corners& expected, const Corners& actual, const std::s
     EXPECT_LT(worst, 1e-4) << format << ": corners differ by " << worst << " m";
 }
 
-// A sequence of 3 frames with one track (one box in frame 1) and per-point labels.
+// A sequence of 3 frames with one track (one box in frame 1) and per-point labels, exported to
+// every format once for the whole suite.
 class ExportCorners : public ::testing::Test {
   protected:
-    void SetUp() override {
-        test::write_test_sequence(dir_ / "seq", 3);
+    static void SetUpTestSuite() {
+        dir_ = new test::TempDir();
+        test::write_test_sequence(*dir_ / "seq", 3);
         core::Track track;
         track.id = kTrack;
         track.class_id = core::ClassId::kCar;
         track.motion = core::MotionState::kDynamic;
         track.boxes.push_back({kFrame, known_box(), 0.875, 12, 0});
-        io::write_boxes(dir_ / "run" / "boxes.json", {track});
-        const io::SequenceReader reader(dir_ / "seq");
+        io::write_boxes(*dir_ / "run" / "boxes.json", {track});
+        const io::SequenceReader reader(*dir_ / "seq");
         for (std::size_t f = 0; f < 3; ++f) {
             std::vector<core::PointLabel> labels(reader.read_lidar(f, 0).size());
             for (std::size_t i = 0; i < labels.size(); ++i) {
                 labels[i].class_id = static_cast<std::uint16_t>(i % core::kNumClasses);
                 labels[i].instance_id = i % 5 == 0 ? kTrack : 0;
             }
-            io::write_point_labels(dir_ / "run" / "points" / (io::frame_stem(f) + ".bin"), labels);
+            io::write_point_labels(*dir_ / "run" / "points" / (io::frame_stem(f) + ".bin"), labels);
         }
-        run_ = io::exports::load_export_run(dir_ / "run", dir_ / "seq");
-        io::exports::export_run(run_, {"all"}, {}, dir_ / "out");
+        run_ = new io::exports::ExportRun(io::exports::load_export_run(*dir_ / "run", *dir_ / "seq"));
+        io::exports::export_run(*run_, {"all"}, {}, *dir_ / "out");
+    }
+    static void TearDownTestSuite() {
+        delete run_;
+        delete dir_;
+    }
+    void SetUp() override {
         expected_ = core::box_corners(known_box());
-        T_world_vehicle_ = run_.poses[kFrame].T_world_vehicle;
+        T_world_vehicle_ = run_->poses[kFrame].T_world_vehicle;
     }
 
-    [[nodiscard]] fs::path out(const std::string& format) const { return dir_ / "out" / format; }
+    [[nodiscard]] static fs::path out(const std::string& format) { return *dir_ / "out" / format; }
 
-    test::TempDir dir_;
-    io::exports::ExportRun run_;
+    static test::TempDir* dir_;
+    static io::exports::ExportRun* run_;
     Corners expected_;
     core::SE3 T_world_vehicle_;
 };
+test::TempDir* ExportCorners::dir_ = nullptr;
+io::exports::ExportRun* ExportCorners::run_ = nullptr;
 
 core::Box3 only_box(const fs::path& boxes_json, std::size_t frame) {
     const std::vector<core::Track> tracks = io::read_boxes(boxes_json);
@@ -112,20 +130,20 @@ core::Box3 only_box(const fs::path& boxes_json, std::size_t frame) {
 }
 
 TEST_F(ExportCorners, KittiObjectReadBackByZoppsKittiReader) {
-    io::convert_dataset("kitti", out("kitti") / "training", dir_ / "k");
-    const core::Box3 box = only_box(dir_ / "k" / "000001" / "gt" / "boxes.json", 0);
+    io::convert_dataset("kitti", out("kitti") / "training", *dir_ / "k");
+    const core::Box3 box = only_box(*dir_ / "k" / "000001" / "gt" / "boxes.json", 0);
     expect_corners(expected_, core::box_corners(box), "kitti");
-    EXPECT_FALSE(fs::exists(dir_ / "k" / "000000" / "gt" / "boxes.json") &&
-                 !io::read_boxes(dir_ / "k" / "000000" / "gt" / "boxes.json").empty());
+    EXPECT_FALSE(fs::exists(*dir_ / "k" / "000000" / "gt" / "boxes.json") &&
+                 !io::read_boxes(*dir_ / "k" / "000000" / "gt" / "boxes.json").empty());
 }
 
 TEST_F(ExportCorners, KittiTrackingReadBackByZoppsKittiReader) {
-    io::convert_dataset("kitti", out("kitti-tracking") / "training", dir_ / "k");
-    const core::Box3 box = only_box(dir_ / "k" / "0000" / "gt" / "boxes.json", kFrame);
+    io::convert_dataset("kitti", out("kitti-tracking") / "training", *dir_ / "kt");
+    const core::Box3 box = only_box(*dir_ / "kt" / "0000" / "gt" / "boxes.json", kFrame);
     expect_corners(expected_, core::box_corners(box), "kitti-tracking");
     // The poses come back too (relative to frame 0, as KITTI's oxts are).
-    const io::SequenceReader back(dir_ / "k" / "0000");
-    const core::SE3 expected = run_.poses[0].T_world_vehicle.inverse() * T_world_vehicle_;
+    const io::SequenceReader back(*dir_ / "kt" / "0000");
+    const core::SE3 expected = run_->poses[0].T_world_vehicle.inverse() * T_world_vehicle_;
     EXPECT_TRUE(back.poses()[kFrame].T_world_vehicle.is_approx(expected, 1e-6));
 }
 
@@ -141,11 +159,11 @@ TEST_F(ExportCorners, KittiLabelLineHasAlphaAnd2dBox) {
     EXPECT_GE(left, 0.0);
     EXPECT_LE(right, 63.0);
     // alpha = rotation_y - atan2(x, z) of the centre in camera 2.
-    const core::CameraSensor& camera = run_.info.cameras[0];
+    const core::CameraSensor& camera = run_->info.cameras[0];
     const Eigen::Vector3d c = camera.T_vehicle_camera.inverse() * known_box().center;
     double h, w, l, x, y, z, ry;
     file >> h >> w >> l >> x >> y >> z >> ry;
-    EXPECT_NEAR(std::remainder(alpha - (ry - std::atan2(c.x(), c.z())), 2 * M_PI), 0.0, 1e-5);
+    EXPECT_NEAR(std::remainder(alpha - (ry - std::atan2(c.x(), c.z())), 2 * std::numbers::pi), 0.0, 1e-5);
     EXPECT_NEAR(l, 4.6, 1e-6);
     EXPECT_NEAR(w, 1.9, 1e-6);
     EXPECT_NEAR(h, 1.7, 1e-6);
@@ -153,7 +171,7 @@ TEST_F(ExportCorners, KittiLabelLineHasAlphaAnd2dBox) {
 
 TEST_F(ExportCorners, KittiKeepsBoxesOutsideTheCamera) {
     // A box behind the car: no camera sees it, it is written with a 0 0 0 0 2D box.
-    const io::exports::KittiCamera camera = io::exports::kitti_camera(run_, "");
+    const io::exports::KittiCamera camera = io::exports::kitti_camera(*run_, "");
     core::Box3 behind = known_box();
     behind.center.x() = -15.0;
     const io::exports::KittiObject object = io::exports::kitti_object(behind, camera);
@@ -166,7 +184,7 @@ TEST_F(ExportCorners, NuscenesResultJsonInTheGlobalFrame) {
     for (const char* file : {"results_detection.json", "results_tracking.json"}) {
         const io::Json doc = io::load_json_file(out("nuscenes") / file, "");
         ASSERT_EQ(doc["results"].size(), 3U) << "every sample token present";
-        const std::string token = io::exports::sample_token(run_.info.name, kFrame);
+        const std::string token = io::exports::sample_token(run_->info.name, kFrame);
         ASSERT_EQ(doc["results"][token].size(), 1U);
         const io::Json& b = doc["results"][token][0];
         const auto t = b["translation"].get<std::vector<double>>();
@@ -182,15 +200,15 @@ TEST_F(ExportCorners, NuscenesResultJsonInTheGlobalFrame) {
         EXPECT_EQ(b["velocity"].size(), 2U);
     }
     const io::Json det = io::load_json_file(out("nuscenes") / "results_detection.json", "");
-    const io::Json& b = det["results"][io::exports::sample_token(run_.info.name, kFrame)][0];
+    const io::Json& b = det["results"][io::exports::sample_token(run_->info.name, kFrame)][0];
     EXPECT_EQ(b["detection_name"], "car");
-    EXPECT_EQ(b["attribute_name"], "vehicle.parked");  // one box: no velocity
+    EXPECT_EQ(b["attribute_name"], "vehicle.stopped");  // dynamic track, one box: no velocity
     EXPECT_TRUE(det["meta"]["use_lidar"].get<bool>());
 }
 
 TEST_F(ExportCorners, NuscenesMmdet3dInfoReadBackByZoppsNuscenesReader) {
-    io::convert_dataset("nuscenes", out("nuscenes") / "mmdet3d", dir_ / "n");
-    const core::Box3 box = only_box(dir_ / "n" / "gt" / "boxes.json", kFrame);
+    io::convert_dataset("nuscenes", out("nuscenes") / "mmdet3d", *dir_ / "n");
+    const core::Box3 box = only_box(*dir_ / "n" / "gt" / "boxes.json", kFrame);
     expect_corners(expected_, core::box_corners(box), "nuscenes mmdet3d info");
 }
 
@@ -200,7 +218,7 @@ TEST_F(ExportCorners, WaymoObjectsReadByPythonProtobuf) {
         GTEST_SKIP() << "needs /usr/bin/python3 with python3-protobuf and protoc";
     }
     // The test's own compile of the .proto, then Python reads the .bin with it.
-    const fs::path py = dir_ / "py";
+    const fs::path py = *dir_ / "py";
     fs::create_directories(py);
     const std::string proto_root = std::string(ZOPP_SOURCE_DIR) + "/src";
     ASSERT_EQ(std::system(("protoc --python_out=" + py.string() + " -I " + proto_root + " " +
@@ -220,7 +238,7 @@ TEST_F(ExportCorners, WaymoObjectsReadByPythonProtobuf) {
         "            x.object.box.center_z, x.object.box.length, x.object.box.width,\n"
         "            x.object.box.height, x.object.box.heading]) for x in o.objects]\n"
         "print(json.dumps(out))\n");
-    const fs::path result = dir_ / "waymo.json";
+    const fs::path result = *dir_ / "waymo.json";
     ASSERT_EQ(std::system(("/usr/bin/python3 " + (py / "read.py").string() + " " + py.string() + " " +
                            (out("waymo") / "objects.bin").string() + " > " + result.string())
                               .c_str()),
@@ -230,7 +248,7 @@ TEST_F(ExportCorners, WaymoObjectsReadByPythonProtobuf) {
     const auto b = objects[0]["b"].get<std::vector<double>>();
     expect_corners(expected_, corners_of({b[0], b[1], b[2]}, {b[3], b[4], b[5]}, b[6]), "waymo");
     EXPECT_EQ(objects[0]["context"], "test_drive");
-    EXPECT_EQ(objects[0]["ts"].get<long long>(), std::llround(run_.poses[kFrame].timestamp_s * 1e6));
+    EXPECT_EQ(objects[0]["ts"].get<long long>(), std::llround(run_->poses[kFrame].timestamp_s * 1e6));
     EXPECT_EQ(objects[0]["type"], 1);  // TYPE_VEHICLE
     EXPECT_EQ(objects[0]["id"], "7");
     EXPECT_NEAR(objects[0]["score"].get<double>(), 0.875, 1e-6);
@@ -247,7 +265,7 @@ TEST_F(ExportCorners, OpenPcdetLabels) {
     const std::vector<std::uint8_t> npy = io::read_file_bytes(out("openpcdet") / "points" / "000001.npy");
     const std::string header(npy.begin(), npy.begin() + 128);
     EXPECT_NE(header.find("'descr': '<f4'"), std::string::npos);
-    const std::size_t n = run_.read_points(kFrame).size();
+    const std::size_t n = run_->read_points(kFrame).size();
     EXPECT_NE(header.find("(" + std::to_string(n) + ", 4)"), std::string::npos) << header;
     EXPECT_TRUE(fs::exists(out("openpcdet") / "ImageSets" / "train.txt"));
 }
@@ -276,9 +294,7 @@ TEST_F(ExportCorners, Xtreme1Result) {
     EXPECT_EQ(o["trackName"], "7");
     const io::Json& c = o["contour"];
     expect_corners(expected_,
-                   corners_of({c["center3D"]["x"], c["center3D"]["y"], c["center3D"]["z"]},
-                              {c["size3D"]["x"], c["size3D"]["y"], c["size3D"]["z"]},
-                              c["rotation3D"]["z"]),
+                   corners_of(xyz(c["center3D"]), xyz(c["size3D"]), c["rotation3D"]["z"].get<double>()),
                    "xtreme1");
 }
 
@@ -287,9 +303,7 @@ TEST_F(ExportCorners, SegmentsCuboidInTheWorldFrame) {
     ASSERT_EQ(doc["frames"].size(), 3U);
     const io::Json& a = doc["frames"][kFrame]["annotations"][0];
     EXPECT_EQ(a["track_id"], kTrack);
-    const Corners world = corners_of({a["position"]["x"], a["position"]["y"], a["position"]["z"]},
-                                     {a["dimensions"]["x"], a["dimensions"]["y"], a["dimensions"]["z"]},
-                                     a["yaw"]);
+    const Corners world = corners_of(xyz(a["position"]), xyz(a["dimensions"]), a["yaw"].get<double>());
     expect_corners(to_world(expected_, T_world_vehicle_), world, "segments");
 }
 
@@ -326,17 +340,16 @@ TEST_F(ExportCorners, McapSceneUpdateCube) {
     const io::Json& cube = scene["entities"][0]["cubes"][0];
     const io::Json& p = cube["pose"]["position"];
     const io::Json& o = cube["pose"]["orientation"];
-    const Eigen::Quaterniond q(o["w"], o["x"], o["y"], o["z"]);
+    const Eigen::Quaterniond q(o["w"].get<double>(), o["x"].get<double>(), o["y"].get<double>(),
+                               o["z"].get<double>());
     const Eigen::Vector3d forward = q * Eigen::Vector3d::UnitX();
-    expect_corners(expected_, corners_of({p["x"], p["y"], p["z"]},
-                                         {cube["size"]["x"], cube["size"]["y"], cube["size"]["z"]},
-                                         std::atan2(forward.y(), forward.x())),
+    expect_corners(expected_, corners_of(xyz(p), xyz(cube["size"]), std::atan2(forward.y(), forward.x())),
                    "mcap");
 }
 
 TEST_F(ExportCorners, PerPointLabels) {
     const std::vector<core::PointLabel> labels =
-        io::read_point_labels(dir_ / "run" / "points" / "000001.bin");
+        io::read_point_labels(*dir_ / "run" / "points" / "000001.bin");
     const std::vector<std::uint8_t> raw =
         io::read_file_bytes(out("semantickitti") / "sequences" / "00" / "labels" / "000001.label");
     ASSERT_EQ(raw.size(), labels.size() * 4);
@@ -352,16 +365,20 @@ TEST_F(ExportCorners, PerPointLabels) {
         }
     }
     const std::vector<std::uint8_t> seg = io::read_file_bytes(
-        out("lidarseg") / "lidarseg" / (io::exports::sample_token(run_.info.name, 1) + "_lidarseg.bin"));
+        out("lidarseg") / "lidarseg" / (io::exports::sample_token(run_->info.name, 1) + "_lidarseg.bin"));
     ASSERT_EQ(seg.size(), labels.size());
     for (std::size_t i = 0; i < labels.size(); ++i) {
-        if (labels[i].class_id == static_cast<std::uint16_t>(core::ClassId::kCar)) EXPECT_EQ(seg[i], 17);
-        if (labels[i].class_id == static_cast<std::uint16_t>(core::ClassId::kBarrier)) EXPECT_EQ(seg[i], 9);
+        if (labels[i].class_id == static_cast<std::uint16_t>(core::ClassId::kCar)) {
+            EXPECT_EQ(seg[i], 17);
+        }
+        if (labels[i].class_id == static_cast<std::uint16_t>(core::ClassId::kBarrier)) {
+            EXPECT_EQ(seg[i], 9);
+        }
     }
     // SemanticKITTI's scans: the frame's points in the Velodyne frame (1.73 m above zopp's).
     const std::vector<std::uint8_t> scan =
         io::read_file_bytes(out("semantickitti") / "sequences" / "00" / "velodyne" / "000001.bin");
-    const core::PointCloud cloud = run_.read_points(1);
+    const core::PointCloud cloud = run_->read_points(1);
     ASSERT_EQ(scan.size(), cloud.size() * 16);
     float z = 0.0F;
     std::memcpy(&z, scan.data() + 8, 4);

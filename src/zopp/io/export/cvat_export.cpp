@@ -45,10 +45,11 @@ std::string tracklet_xml(const std::vector<ExportBox>& boxes) {
     const double height = median(h);
     std::string poses;
     std::size_t count = 0;
+    const auto bottom = [&](const ExportBox& b) {
+        const Eigen::Vector3d p = b.box.center - Eigen::Vector3d(0, 0, b.box.size.z() / 2);
+        return Eigen::Vector3d(T * p);
+    };
     for (std::size_t i = 0; i < boxes.size(); ++i) {
-        const auto bottom = [&](const ExportBox& b) {
-            return Eigen::Vector3d(T * (b.box.center - Eigen::Vector3d(0, 0, b.box.size.z() / 2)));
-        };
         poses += pose_xml(bottom(boxes[i]), boxes[i].box.heading_rad, 2);
         ++count;
         if (i + 1 == boxes.size()) break;
@@ -92,8 +93,7 @@ void write_cvat(const ExportRun& run,
     xml += "</tracklets>\n</boost_serialization>\n";
     write_text_atomic(out / "tracklet_labels.xml", xml);
     for_each_frame(run.info.frame_count, progress, [&](std::size_t f) {
-        write_records(out / "velodyne_points" / "data" / format_text("%010zu.bin", f),
-                      transform_cloud(T_velo_vehicle(), run.read_points(f)).points);
+        write_velodyne_scan(run, f, out / "velodyne_points" / "data" / format_text("%010zu.bin", f));
     });
 }
 

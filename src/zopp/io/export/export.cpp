@@ -101,6 +101,10 @@ void export_run(const ExportRun& run,
     std::sort(chosen.begin(), chosen.end());
     chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
     Staging staging(out);
+    {
+        const std::lock_guard lock(run.scans->mutex);
+        run.scans->first.clear();  // scans of an earlier export are not this one's
+    }
     for (std::size_t i = 0; i < chosen.size(); ++i) {
         const std::filesystem::path folder =
             chosen.size() == 1 ? staging.path() : staging.path() / chosen[i]->name;

@@ -8,6 +8,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -53,6 +56,13 @@ struct WorldBox {
 [[nodiscard]] std::vector<std::vector<ExportBox>> export_boxes(
     const std::vector<core::Track>& tracks, const std::vector<core::FramePose>& poses);
 
+/// The first file written for each frame's Velodyne scan in this export (see
+/// write_velodyne_scan), shared by the copies of an ExportRun.
+struct ScanCache {
+    std::mutex mutex;
+    std::map<std::size_t, std::filesystem::path> first;
+};
+
 /// What a writer needs: metadata and boxes up front, frames read on demand.
 struct ExportRun {
     std::filesystem::path sequence;
@@ -60,6 +70,7 @@ struct ExportRun {
     core::SequenceInfo info;
     std::vector<core::FramePose> poses;
     std::vector<std::vector<ExportBox>> frames;  ///< boxes per frame
+    std::shared_ptr<ScanCache> scans = std::make_shared<ScanCache>();
 
     /// Every LiDAR of a frame concatenated in sequence.json order (the order of points/*.bin),
     /// in the vehicle frame.

@@ -67,6 +67,28 @@ core::SE3 T_velo_vehicle() {
     return {Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.0, 0.0, -kitti::kVelodyneHeightM)};
 }
 
+void write_velodyne_scan(const ExportRun& run,
+                         std::size_t frame,
+                         const std::filesystem::path& path,
+                         const core::PointCloud* cloud) {
+    {
+        const std::lock_guard lock(run.scans->mutex);
+        const auto it = run.scans->first.find(frame);
+        if (it != run.scans->first.end()) {
+            std::filesystem::create_directories(path.parent_path());
+            std::error_code error;
+            std::filesystem::create_hard_link(it->second, path, error);
+            if (error) std::filesystem::copy_file(it->second, path);
+            return;
+        }
+    }
+    const core::PointCloud points =
+        transform_cloud(T_velo_vehicle(), cloud != nullptr ? *cloud : run.read_points(frame));
+    write_records(path, points.points);
+    const std::lock_guard lock(run.scans->mutex);
+    run.scans->first.emplace(frame, path);
+}
+
 KittiCamera kitti_camera(const ExportRun& run, const std::string& name) {
     const std::filesystem::path file = run.sequence / "sequence.json";
     if (run.info.cameras.empty()) {

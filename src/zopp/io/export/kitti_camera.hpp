@@ -4,6 +4,7 @@
 // Shared by the object and tracking writers.
 #pragma once
 
+#include <filesystem>
 #include <string>
 
 #include "zopp/core/camera.hpp"
@@ -51,5 +52,14 @@ struct KittiObject {
 
 /// KITTI's Velodyne frame: zopp's vehicle frame raised by the published mounting height.
 [[nodiscard]] core::SE3 T_velo_vehicle();
+
+/// Writes a frame's points (every LiDAR; read from the sequence unless cloud is given) as a
+/// KITTI Velodyne .bin to path. The kitti, kitti-tracking, cvat, semantickitti and nuScenes
+/// mmdet3d scans of one frame are the same bytes: within one export, later calls for a frame hard-link the first
+/// file (a copy where the file system has no hard links).
+void write_velodyne_scan(const ExportRun& run,
+                         std::size_t frame,
+                         const std::filesystem::path& path,
+                         const core::PointCloud* cloud = nullptr);
 
 }  // namespace zopp::io::exports

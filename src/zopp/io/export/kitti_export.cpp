@@ -17,10 +17,6 @@ namespace {
 constexpr double kEarthRadiusM = 6378137.0;  // the KITTI devkit's Mercator radius
 constexpr const char* kSequenceId = "0000";
 
-void write_velodyne(const ExportRun& run, std::size_t frame, const std::filesystem::path& path) {
-    write_records(path, transform_cloud(T_velo_vehicle(), run.read_points(frame)).points);
-}
-
 // One oxts line: the pose of the IMU (here the Velodyne frame) relative to frame 0's vehicle,
 // as latitude/longitude of the devkit's Mercator projection at scale 1 (frame 0 is on the
 // equator: its latitude is 0), altitude, roll, pitch, yaw (R = Rz(yaw) Ry(pitch) Rx(roll)).
@@ -60,7 +56,7 @@ void write_kitti_object(const ExportRun& run,
         }
         write_text_atomic(root / "label_2" / (stem + ".txt"), labels);
         write_text_atomic(root / "calib" / (stem + ".txt"), calib);
-        write_velodyne(run, f, root / "velodyne" / (stem + ".bin"));
+        write_velodyne_scan(run, f, root / "velodyne" / (stem + ".bin"));
     });
 }
 
@@ -89,7 +85,7 @@ void write_kitti_tracking(const ExportRun& run,
     write_text_atomic(root / "label_02" / (std::string(kSequenceId) + ".txt"), labels);
     write_text_atomic(root / "oxts" / (std::string(kSequenceId) + ".txt"), oxts);
     for_each_frame(run.info.frame_count, progress, [&](std::size_t f) {
-        write_velodyne(run, f, root / "velodyne" / kSequenceId / (frame_stem(f) + ".bin"));
+        write_velodyne_scan(run, f, root / "velodyne" / kSequenceId / (frame_stem(f) + ".bin"));
     });
 }
 

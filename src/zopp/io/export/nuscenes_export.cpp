@@ -9,6 +9,7 @@
 #include <string>
 
 #include "zopp/io/export/export_util.hpp"
+#include "zopp/io/export/kitti_camera.hpp"
 #include "zopp/io/export/writers.hpp"
 #include "zopp/io/json_fields.hpp"
 #include "zopp/io/sequence_io.hpp"
@@ -130,11 +131,13 @@ Json samples_document(const ExportRun& run) {
     return {{"scene_name", run.info.name}, {"samples", samples}};
 }
 
-// derived/info.json (mmdet3d info v1.1 as JSON) and samples/LIDAR_TOP/NNNNNN.bin: points and
-// boxes in the first LiDAR's frame, bbox_3d = [x, y, z_centre, l, w, h, yaw].
+// derived/info.json (mmdet3d info v1.1 as JSON) and samples/LIDAR_TOP/NNNNNN.bin. The info's
+// LiDAR frame is KITTI's Velodyne frame (the vehicle frame raised 1.73 m, vehicle axes; its
+// lidar2ego says so), so that the scans are the same files as the KITTI exports' (hard links
+// when exported together); bbox_3d = [x, y, z_centre, l, w, h, yaw] in it.
 void write_mmdet3d(const ExportRun& run, const Out& out, const ExportProgress& progress) {
-    const core::SE3 T_vehicle_lidar = run.info.lidars.at(0).T_vehicle_lidar;
-    const core::SE3 T_lidar_vehicle = T_vehicle_lidar.inverse();
+    const core::SE3 T_lidar_vehicle = T_velo_vehicle();
+    const core::SE3 T_vehicle_lidar = T_lidar_vehicle.inverse();
     Json categories = Json::object();
     for (int i = 0; i < 10; ++i)
         categories[kDetectionNames[i]] = i;
@@ -148,8 +151,7 @@ void write_mmdet3d(const ExportRun& run, const Out& out, const ExportProgress& p
             while (*name != kDetectionNames[label])
                 ++label;
             const core::Box3 box = core::transform_box(T_lidar_vehicle, b.box);
-            const Eigen::Vector3d v =
-                T_lidar_vehicle.rotation() * velocity_in_vehicle(b, run.poses[f]);
+            const Eigen::Vector3d v = velocity_in_vehicle(b, run.poses[f]);
             instances.push_back({{"bbox_3d", {box.center.x(), box.center.y(), box.center.z(),
                                               box.size.x(), box.size.y(), box.size.z(),
                                               box.heading_rad}},
@@ -157,14 +159,13 @@ void write_mmdet3d(const ExportRun& run, const Out& out, const ExportProgress& p
                                  {"velocity", {v.x(), v.y()}},
                                  {"num_lidar_pts", b.num_points}});
         }
-        const std::string stem = frame_stem(f);
         data_list.push_back(
             {{"token", sample_token(run.info.name, f)},
              {"timestamp", run.poses[f].timestamp_s},
              {"ego2global", matrix_to_json(run.poses[f].T_world_vehicle.matrix())},
              {"lidar_points",
-              {{"lidar_path", "samples/LIDAR_TOP/" + stem + ".bin"},
-               {"num_pts_feats", 5},
+              {{"lidar_path", "samples/LIDAR_TOP/" + frame_stem(f) + ".bin"},
+               {"num_pts_feats", 4},
                {"lidar2ego", matrix_to_json(T_vehicle_lidar.matrix())}}},
              {"images", Json::object()},
              {"instances", instances}});
@@ -172,14 +173,8 @@ void write_mmdet3d(const ExportRun& run, const Out& out, const ExportProgress& p
     write_json_atomic(out / "derived" / "info.json",
                       {{"metainfo", {{"categories", categories}, {"dataset", "nuscenes"}}},
                        {"data_list", data_list}});
-    // x, y, z, intensity, ring (0: zopp keeps no ring index), as a nuScenes .pcd.bin.
     for_each_frame(run.info.frame_count, progress, [&](std::size_t f) {
-        const core::PointCloud cloud = transform_cloud(T_lidar_vehicle, run.read_points(f));
-        std::vector<float> values;
-        values.reserve(cloud.size() * 5);
-        for (const core::PointXYZI& p : cloud.points)
-            values.insert(values.end(), {p.x, p.y, p.z, p.intensity, 0.0F});
-        write_records(out / "samples" / "LIDAR_TOP" / (frame_stem(f) + ".bin"), values);
+        write_velodyne_scan(run, f, out / "samples" / "LIDAR_TOP" / (frame_stem(f) + ".bin"));
     });
 }
 

@@ -143,8 +143,7 @@ void write_semantickitti(const ExportRun& run,
             out_labels[i] = semantickitti_label(label, it != moving.end() && it->second);
         }
         write_records(root / "labels" / (frame_stem(f) + ".label"), out_labels);
-        write_records(root / "velodyne" / (frame_stem(f) + ".bin"),
-                      transform_cloud(T_velo_vehicle(), cloud).points);
+        write_velodyne_scan(run, f, root / "velodyne" / (frame_stem(f) + ".bin"), &cloud);
     });
 }
 
