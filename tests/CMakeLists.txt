@@ -89,3 +89,13 @@ add_test(NAME demo_outputs_byte_identical
                  --zopp "$<TARGET_FILE:zopp>"
                  --scenario "${PROJECT_SOURCE_DIR}/tests/golden/small.yaml")
 set_tests_properties(demo_outputs_byte_identical PROPERTIES LABELS unit)
+
+# zopp export: every format's corner round trip (the Waymo one through Python protobuf, with the
+# test's own protoc compile of the .proto) and the MCAP container; then the CLI round trips
+# through zopp convert + zopp eval.
+zopp_add_test(export_tests
+  SOURCES io/export/export_corners_test.cpp io/export/mcap_test.cpp
+  DEPS zopp::exporters zopp::io)
+target_compile_definitions(export_tests PRIVATE ZOPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+zopp_add_test(export_cli_tests SOURCES apps/export_cli_test.cpp DEPS zopp::io)
+add_dependencies(export_cli_tests zopp)
