@@ -35,6 +35,7 @@ add_subdirectory(src/zopp/completion)
 add_subdirectory(src/zopp/boxes)
 add_subdirectory(src/zopp/occupancy)
 add_subdirectory(src/zopp/pipeline)
+add_subdirectory(src/zopp/batch)
 add_subdirectory(apps/zopp)
 
 if(ZOPP_BUILD_TESTS)

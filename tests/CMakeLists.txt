@@ -74,3 +74,9 @@ zopp_add_test(boxes_tests
   DEPS zopp::boxes zopp::pipeline)
 zopp_add_test(occupancy_tests SOURCES occupancy/occupancy_test.cpp DEPS zopp::pipeline zopp::occupancy)
 add_dependencies(occupancy_tests zopp)
+
+zopp_add_test(batch_tests
+  SOURCES batch/batch_cli_test.cpp batch/concatenate.cpp batch/batch_unit_test.cpp
+  DEPS zopp::batch zopp::io)
+target_compile_definitions(batch_tests PRIVATE ZOPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(batch_tests zopp)

@@ -7,6 +7,7 @@
 
 #include "cli_errors.hpp"
 #include "commands.hpp"
+#include "zopp/batch/dataset_eval.hpp"
 #include "zopp/io/json_fields.hpp"
 #include "zopp/pipeline/evaluate.hpp"
 #include "zopp/pipeline/progress.hpp"
@@ -20,6 +21,8 @@ struct EvalArguments {
     std::string tasks;
     std::filesystem::path json;
     bool waymo_strict = false;
+    std::filesystem::path gt_manifest;  ///< a batch manifest: pooled over its sequences
+    std::size_t worst = 5;
 };
 
 std::set<std::string> split_tasks(const std::string& text) {
@@ -32,7 +35,35 @@ std::set<std::string> split_tasks(const std::string& text) {
     return tasks;
 }
 
+// --gt-manifest: every sequence of a batch scored together (pipeline::evaluate_dataset).
+int run_dataset_eval(const EvalArguments& args) {
+    const batch::DatasetInputs inputs = batch::dataset_inputs(args.gt_manifest, args.pred);
+    for (const std::string& line : inputs.excluded)
+        fmt::print(stderr, "eval: left out {}\n", line);
+    pipeline::EvalOptions options;
+    options.tasks = split_tasks(args.tasks);
+    options.show_progress = pipeline::ProgressBar::stderr_is_terminal();
+    options.waymo_strict = args.waymo_strict;
+    nlohmann::json metrics = pipeline::evaluate_dataset(inputs.sequences, options);
+    metrics["excluded"] = inputs.excluded;
+    fmt::print("Pooled over {} sequences ({} frames){}\n", inputs.sequences.size(),
+               metrics["frames"].dump(),
+               inputs.excluded.empty() ? "" : fmt::format(", {} left out", inputs.excluded.size()));
+    fmt::print("{}", pipeline::format_metrics_tables(metrics));
+    fmt::print("{}", pipeline::format_sequence_tables(metrics, args.worst));
+    if (!args.json.empty()) {
+        io::write_json_atomic(args.json, metrics);
+        fmt::print("metrics written to {}\n", args.json.string());
+    }
+    return kExitOk;
+}
+
 int run_eval(const EvalArguments& args) {
+    if (!args.gt_manifest.empty()) {
+        if (!args.gt.empty()) throw std::invalid_argument("give --gt or --gt-manifest, not both");
+        return run_dataset_eval(args);
+    }
+    if (args.gt.empty()) throw std::invalid_argument("zopp eval needs --gt (or --gt-manifest)");
     pipeline::EvalOptions options;
     options.gt_sequence = args.gt;
     options.pred_run = args.pred;
@@ -70,9 +101,16 @@ CommandRunner add_eval_command(CLI::App& app) {
         "         not averaged), per-class IoU, flow end-point error (m/s) on moving voxels.\n"
         "Definitions and references: docs/metrics.md. Every number goes to --json as\n"
         "zopp-metrics/1 (fractions in [0, 1], counts, errors in m/s).\n\n"
-        "Example: zopp eval --gt data/drive --pred runs/drive --json runs/drive/metrics.json");
+        "Example: zopp eval --gt data/drive --pred runs/drive --json runs/drive/metrics.json\n"
+        "Dataset: zopp eval --gt-manifest val.yaml --pred runs/val (a zopp batch folder) pools\n"
+        "every sequence's detections, points and voxels before each metric, as the official\n"
+        "tools do, then prints the per-sequence table and the worst sequences.");
     auto args = std::make_shared<EvalArguments>();
-    command->add_option("--gt", args->gt, "the sequence folder whose gt/ is the truth")->required();
+    command->add_option("--gt", args->gt, "the sequence folder whose gt/ is the truth");
+    command->add_option("--gt-manifest", args->gt_manifest,
+                        "a zopp batch manifest: score all its sequences pooled, with --pred the\n"
+                        "batch folder (docs/batch.md)");
+    command->add_option("--worst", args->worst, "with --gt-manifest: list this many worst sequences");
     command
         ->add_option("--pred", args->pred,
                      "the run folder to score (SEQUENCE/gt scores the truth itself)")

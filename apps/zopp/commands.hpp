@@ -32,4 +32,7 @@ CommandRunner add_demo_command(CLI::App& app);
 /// zopp convert --from DATASET INPUT --out DIR: a dataset's files to a sequence folder.
 CommandRunner add_convert_command(CLI::App& app);
 
+/// zopp batch MANIFEST --out DIR [--executor local|slurm] [--resume] [--status]: many sequences.
+CommandRunner add_batch_command(CLI::App& app);
+
 }  // namespace zopp::cli

@@ -8,6 +8,7 @@ zopp_embed_text_files(
         "${PROJECT_SOURCE_DIR}/scenarios/sparse-far.yaml")
 zopp_add_library(pipeline
   SOURCES config.cpp progress.cpp run_record.cpp runner.cpp fingerprint.cpp evaluate.cpp
+          dataset_tables.cpp
           stages.cpp
           render_run.cpp synth_scenario.cpp synth_writer.cpp demo.cpp
           # The stage adapters, one per line, in pipeline order.

@@ -214,10 +214,17 @@ std::vector<std::uint8_t> points_in_view(const io::SequenceReader& sequence, std
     return in_view;
 }
 
-Json evaluate_points(const io::SequenceReader& sequence,
-                     const std::filesystem::path& gt_dir,
-                     const std::filesystem::path& pred_dir,
-                     bool show_progress) {
+// The seg confusion matrices of a sequence (or, merged, of a dataset).
+struct PointsTotals {
+    eval::ConfusionMatrix all;
+    eval::ConfusionMatrix in_view;
+    bool with_cameras = false;
+};
+
+PointsTotals accumulate_points(const io::SequenceReader& sequence,
+                               const std::filesystem::path& gt_dir,
+                               const std::filesystem::path& pred_dir,
+                               bool show_progress) {
     const std::size_t n = sequence.frame_count();
     std::vector<eval::ConfusionMatrix> all(n);
     std::vector<eval::ConfusionMatrix> in_view(n);
@@ -242,19 +249,23 @@ Json evaluate_points(const io::SequenceReader& sequence,
         }
     });
     progress.finish();
-    eval::ConfusionMatrix total;
-    eval::ConfusionMatrix total_in_view;
+    PointsTotals totals;
+    totals.with_cameras = !sequence.info().cameras.empty();
     for (std::size_t f = 0; f < n; ++f) {
-        total.merge(all[f]);
-        total_in_view.merge(in_view[f]);
+        totals.all.merge(all[f]);
+        totals.in_view.merge(in_view[f]);
     }
-    const eval::SegmentationMetrics m = eval::segmentation_metrics(total);
+    return totals;
+}
+
+Json points_json(const PointsTotals& totals) {
+    const eval::SegmentationMetrics m = eval::segmentation_metrics(totals.all);
     Json out = {{"seg",
                  {{"miou", m.miou},
                   {"iou", class_iou_json(m.per_class, true)},
                   {"num_points", m.num_points}}}};
-    if (!sequence.info().cameras.empty()) {
-        const eval::SegmentationMetrics v = eval::segmentation_metrics(total_in_view);
+    if (totals.with_cameras) {
+        const eval::SegmentationMetrics v = eval::segmentation_metrics(totals.in_view);
         out["seg_camera"] = {{"miou", v.miou},
                              {"iou", class_iou_json(v.per_class, true)},
                              {"num_points", v.num_points}};
@@ -262,10 +273,26 @@ Json evaluate_points(const io::SequenceReader& sequence,
     return out;
 }
 
-Json evaluate_occupancy(std::size_t n,
-                        const std::filesystem::path& gt_dir,
-                        const std::filesystem::path& pred_dir,
-                        bool show_progress) {
+Json evaluate_points(const io::SequenceReader& sequence,
+                     const std::filesystem::path& gt_dir,
+                     const std::filesystem::path& pred_dir,
+                     bool show_progress) {
+    return points_json(accumulate_points(sequence, gt_dir, pred_dir, show_progress));
+}
+
+// Adds part into total, in call order (a reproducible floating-point sum).
+void merge_occupancy(const eval::OccupancyAccumulator& part, eval::OccupancyAccumulator& total) {
+    total.confusion.merge(part.confusion);
+    for (std::size_t c = 0; c < core::kNumClasses; ++c)
+        total.unknown_misses[c] += part.unknown_misses[c];
+    total.flow_error_sum += part.flow_error_sum;
+    total.flow_voxels += part.flow_voxels;
+}
+
+eval::OccupancyAccumulator accumulate_occupancy_frames(std::size_t n,
+                                                       const std::filesystem::path& gt_dir,
+                                                       const std::filesystem::path& pred_dir,
+                                                       bool show_progress) {
     std::vector<eval::OccupancyAccumulator> per_frame(n);
     ProgressBar progress("eval occ", n, show_progress);
     for_frames(n, &progress, [&](std::size_t f) {
@@ -284,19 +311,25 @@ Json evaluate_occupancy(std::size_t n,
     });
     progress.finish();
     eval::OccupancyAccumulator total;
-    for (std::size_t f = 0; f < n; ++f) {
-        total.confusion.merge(per_frame[f].confusion);
-        for (std::size_t c = 0; c < core::kNumClasses; ++c)
-            total.unknown_misses[c] += per_frame[f].unknown_misses[c];
-        total.flow_error_sum += per_frame[f].flow_error_sum;  // frame order: reproducible sum
-        total.flow_voxels += per_frame[f].flow_voxels;
-    }
+    for (std::size_t f = 0; f < n; ++f)
+        merge_occupancy(per_frame[f], total);  // frame order: reproducible sum
+    return total;
+}
+
+Json occupancy_json(const eval::OccupancyAccumulator& total) {
     const eval::OccupancyMetrics m = eval::occupancy_metrics(total);
     return {{"occ",
              {{"miou", m.miou},
               {"iou", class_iou_json(m.per_class, false)},
               {"flow_epe", m.flow_epe},
               {"flow_voxels", m.flow_voxels}}}};
+}
+
+Json evaluate_occupancy(std::size_t n,
+                        const std::filesystem::path& gt_dir,
+                        const std::filesystem::path& pred_dir,
+                        bool show_progress) {
+    return occupancy_json(accumulate_occupancy_frames(n, gt_dir, pred_dir, show_progress));
 }
 
 // The assoc task: 2D mask tracks and their global ids against gt/masks (eval/association_metrics).
@@ -350,6 +383,29 @@ Json evaluate_association(const io::SequenceReader& sequence,
               {"long_tracks_switched", m.long_tracks_switched}}}};
 }
 
+// The document's head: its format, frame count and the conventions of every metric.
+Json metrics_header(std::size_t frames) {
+    return {
+        {"format", kMetricsFormat},
+        {"frames", frames},
+        {"conventions",
+         {{"det.iou",
+           "Waymo: Hungarian on 3D IoU (vehicle 0.7, others 0.5), 101 score cut-offs, "
+           "AP/APH with Waymo's interpolation (recall delta 0.05); L2 = all boxes with "
+           "points, L1 = boxes with more than 5 points"},
+          {"det.distance",
+           "nuScenes: greedy by score, BEV centre distance < threshold, calc_ap "
+           "(101 recall points, min_recall 0.1, min_precision 0.1), all boxes with points"},
+          {"det.range", "3D centre distance in the vehicle frame"},
+          {"track",
+           "CLEAR MOT with Waymo's matching (continuity + Hungarian on 3D IoU) at the "
+           "best-MOTA score cut-off; motp = mean IoU of matches; HOTA on 3D IoU"},
+          {"seg", "per-point IoU over classes present; seg_camera: points some camera sees"},
+          {"occ",
+           "Occ3D: camera-mask voxels, one confusion matrix, mean over occupied classes "
+           "present; flow_epe over moving occupied voxels (m/s)"}}}};
+}
+
 }  // namespace
 
 Json evaluate_run(const EvalOptions& options) {
@@ -381,25 +437,7 @@ Json evaluate_run(const EvalOptions& options) {
             throw io::InputError(
                 gt_dir, "no ground truth to evaluate (no boxes.json, points/, occupancy/)");
     }
-    Json metrics = {
-        {"format", kMetricsFormat},
-        {"frames", sequence.frame_count()},
-        {"conventions",
-         {{"det.iou",
-           "Waymo: Hungarian on 3D IoU (vehicle 0.7, others 0.5), 101 score cut-offs, "
-           "AP/APH with Waymo's interpolation (recall delta 0.05); L2 = all boxes with "
-           "points, L1 = boxes with more than 5 points"},
-          {"det.distance",
-           "nuScenes: greedy by score, BEV centre distance < threshold, calc_ap "
-           "(101 recall points, min_recall 0.1, min_precision 0.1), all boxes with points"},
-          {"det.range", "3D centre distance in the vehicle frame"},
-          {"track",
-           "CLEAR MOT with Waymo's matching (continuity + Hungarian on 3D IoU) at the "
-           "best-MOTA score cut-off; motp = mean IoU of matches; HOTA on 3D IoU"},
-          {"seg", "per-point IoU over classes present; seg_camera: points some camera sees"},
-          {"occ",
-           "Occ3D: camera-mask voxels, one confusion matrix, mean over occupied classes "
-           "present; flow_epe over moving occupied voxels (m/s)"}}}};
+    Json metrics = metrics_header(sequence.frame_count());
     const std::size_t n = sequence.frame_count();
     if (tasks.contains("det") || tasks.contains("track")) {
         const std::vector<core::Track> gt_tracks = io::read_boxes(gt_dir / "boxes.json", n);
@@ -504,6 +542,128 @@ std::string format_metrics_tables(const Json& metrics) {
         out += "\n";
     }
     return out;
+}
+
+namespace {
+
+// Appends a sequence's tracks to the pooled ones: frames after the frames pooled so far, ids
+// after the largest pooled id, so no box or track of two sequences can match or continue.
+void pool_tracks(std::vector<core::Track> tracks,
+                 std::size_t frame_offset,
+                 std::vector<core::Track>& pooled) {
+    std::uint32_t id_offset = 0;
+    for (const core::Track& t : pooled)
+        id_offset = std::max(id_offset, t.id);
+    for (core::Track& t : tracks) {
+        t.id += id_offset;
+        for (core::TrackBox& box : t.boxes)
+            box.frame += frame_offset;
+        pooled.push_back(std::move(t));
+    }
+}
+
+std::set<std::string> dataset_tasks(std::span<const SequenceEvalInput> sequences,
+                                    const std::set<std::string>& asked) {
+    for (const std::string& task : asked) {
+        if (task == "assoc")
+            throw std::invalid_argument("--tasks: assoc is scored per sequence (zopp eval --gt)");
+        if (!kEvalTasks.contains(task))
+            throw std::invalid_argument("--tasks: unknown task '" + task +
+                                        "' (tasks: det, track, seg, occ)");
+    }
+    if (!asked.empty()) return asked;
+    std::set<std::string> tasks{"det", "track", "seg", "occ"};
+    for (const SequenceEvalInput& s : sequences) {
+        const std::filesystem::path gt = s.gt_sequence / "gt";
+        if (!std::filesystem::exists(gt / "boxes.json")) tasks.erase("det"), tasks.erase("track");
+        if (!std::filesystem::exists(gt / "points")) tasks.erase("seg");
+        if (!std::filesystem::exists(gt / "occupancy")) tasks.erase("occ");
+    }
+    if (tasks.empty())
+        throw io::InputError(sequences.front().gt_sequence / "gt",
+                             "no task has ground truth in every sequence (boxes.json, points/, "
+                             "occupancy/)");
+    return tasks;
+}
+
+// The pooled inputs of the box tasks: all boxes, and those in the cameras' field of view.
+struct PooledBoxes {
+    std::vector<core::Track> gt, pred, gt_camera, pred_camera;
+    std::size_t frames = 0, camera_frames = 0;
+    bool any_cameras = false;
+};
+
+}  // namespace
+
+Json evaluate_dataset(std::span<const SequenceEvalInput> sequences, const EvalOptions& options) {
+    if (sequences.empty()) throw std::invalid_argument("no sequences to evaluate");
+    const std::set<std::string> tasks = dataset_tasks(sequences, options.tasks);
+    const bool det = tasks.contains("det"), track = tasks.contains("track");
+    PooledBoxes boxes;
+    PointsTotals seg;
+    eval::OccupancyAccumulator occ;
+    std::size_t frames = 0;
+    Json per_sequence = Json::object();
+    for (const SequenceEvalInput& input : sequences) {
+        const io::SequenceReader sequence(input.gt_sequence);
+        const std::filesystem::path gt_dir = input.gt_sequence / "gt";
+        if (!std::filesystem::is_directory(input.pred_run))
+            throw io::InputError(input.pred_run, "not a folder (expected a run folder)");
+        check_run_matches_sequence(input.pred_run, input.gt_sequence);
+        const std::size_t n = sequence.frame_count();
+        const auto& cameras = sequence.info().cameras;
+        Json doc = {{"frames", n}};
+        if (det || track) {
+            std::vector<core::Track> gt = io::read_boxes(gt_dir / "boxes.json", n);
+            std::vector<core::Track> pred = io::read_boxes(input.pred_run / "boxes.json", n);
+            doc.update(evaluate_boxes(gt, pred, n, det, track, options.waymo_strict, {}, ""));
+            if (!cameras.empty()) {
+                doc.update(evaluate_boxes(gt, pred, n, det, track, options.waymo_strict, cameras,
+                                          "_camera"));
+                pool_tracks(eval::tracks_in_camera_fov(gt, cameras), boxes.camera_frames,
+                            boxes.gt_camera);
+                pool_tracks(eval::tracks_in_camera_fov(pred, cameras), boxes.camera_frames,
+                            boxes.pred_camera);
+                boxes.camera_frames += n;
+                boxes.any_cameras = true;
+            }
+            pool_tracks(std::move(gt), frames, boxes.gt);
+            pool_tracks(std::move(pred), frames, boxes.pred);
+        }
+        if (tasks.contains("seg")) {
+            const PointsTotals part =
+                accumulate_points(sequence, gt_dir, input.pred_run, options.show_progress);
+            doc.update(points_json(part));
+            seg.all.merge(part.all);
+            seg.in_view.merge(part.in_view);
+            seg.with_cameras = seg.with_cameras || part.with_cameras;
+        }
+        if (tasks.contains("occ")) {
+            const eval::OccupancyAccumulator part =
+                accumulate_occupancy_frames(n, gt_dir, input.pred_run, options.show_progress);
+            doc.update(occupancy_json(part));
+            merge_occupancy(part, occ);
+        }
+        per_sequence[input.name] = doc;
+        frames += n;
+    }
+    Json metrics = metrics_header(frames);
+    metrics["conventions"]["pooling"] =
+        "all sequences pooled before each metric: detections and tracks (frames and ids kept "
+        "apart) into one AP/APH, MOTA and HOTA computation, points and voxels into one confusion "
+        "matrix, as the Waymo, nuScenes and Occ3D tools do";
+    if (det || track) {
+        metrics.update(
+            evaluate_boxes(boxes.gt, boxes.pred, frames, det, track, options.waymo_strict, {}, ""));
+        if (boxes.any_cameras) {
+            metrics.update(evaluate_boxes(boxes.gt_camera, boxes.pred_camera, boxes.camera_frames,
+                                          det, track, options.waymo_strict, {}, "_camera"));
+        }
+    }
+    if (tasks.contains("seg")) metrics.update(points_json(seg));
+    if (tasks.contains("occ")) metrics.update(occupancy_json(occ));
+    metrics["sequences"] = per_sequence;
+    return metrics;
 }
 
 }  // namespace zopp::pipeline

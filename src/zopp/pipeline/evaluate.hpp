@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <set>
+#include <span>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -31,6 +32,25 @@ struct EvalOptions {
 /// Throws io::InputError naming the file for bad or missing input, std::invalid_argument for an
 /// unknown task name.
 [[nodiscard]] nlohmann::json evaluate_run(const EvalOptions& options);
+
+/// One sequence of a dataset evaluation.
+struct SequenceEvalInput {
+    std::string name;
+    std::filesystem::path gt_sequence;
+    std::filesystem::path pred_run;
+};
+
+/// A dataset's metrics as the official tools compute them: the detections of every sequence
+/// pooled (frames and track ids made disjoint) before AP/APH, distance AP, MOTA/HOTA, and one
+/// confusion matrix for seg and occupancy IoU; never a mean of per-sequence numbers. The
+/// document is zopp-metrics/1 over all frames, plus "sequences": each sequence's own metrics.
+/// Tasks: options.tasks, or those whose ground truth every sequence has (assoc is per-sequence
+/// only). Throws as evaluate_run does.
+[[nodiscard]] nlohmann::json evaluate_dataset(std::span<const SequenceEvalInput> sequences,
+                                              const EvalOptions& options);
+
+/// The per-sequence table of an evaluate_dataset document and its `worst` lowest sequences.
+[[nodiscard]] std::string format_sequence_tables(const nlohmann::json& metrics, std::size_t worst);
 
 /// Readable tables of a metrics document, for the terminal.
 [[nodiscard]] std::string format_metrics_tables(const nlohmann::json& metrics);

@@ -1,0 +1,284 @@
+// SPDX-License-Identifier: MIT
+// zopp batch on the real binary (issue 21): four short synthetic sequences, one corrupt, with
+// names a shell would misread. The local executor finishes the three good ones and fails the
+// bad one with its error line; pooled metrics equal one zopp eval over the joined sequences;
+// kill -9 of the driver then --resume redoes nothing finished; and on a real one-node Slurm
+// (started here from slurm-wlm and munge, skipped where it cannot start) an array task killed
+// with scancel is resumed and the outputs are byte-identical to the local executor's.
+#include <signal.h>
+#include <sys/stat.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "concatenate.hpp"
+#include "support/run_zopp.hpp"
+#include "support/temp_dir.hpp"
+#include "zopp/batch/job_status.hpp"
+#include "zopp/batch/process.hpp"
+#include "zopp/batch/shell_quote.hpp"
+#include "zopp/io/atomic_file.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using zopp::batch::JobState;
+using zopp::batch::read_job_status;
+using zopp::batch::shell_quote;
+using zopp::test::run_zopp;
+using Json = nlohmann::json;
+
+// Names a shell would run or split if the sbatch script did not quote them.
+const std::vector<std::string> kNames = {"s 1", "it's \"two\"", "$(touch PWNED)", "bad `touch PWNED2`"};
+constexpr std::size_t kBad = 3;
+
+std::string q(const fs::path& path) {
+    return shell_quote(path.string());
+}
+
+bool wait_for(const std::function<bool()>& condition, double seconds) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (std::chrono::steady_clock::now() < end) {
+        if (condition()) return true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    return condition();
+}
+
+// Every file under a run folder but run.json (timings, thread count), with its bytes.
+std::map<std::string, std::string> run_files(const fs::path& run) {
+    std::map<std::string, std::string> files;
+    for (const auto& entry : fs::recursive_directory_iterator(run)) {
+        if (!entry.is_regular_file() || entry.path().filename() == "run.json") continue;
+        files[fs::relative(entry.path(), run).string()] = zopp::io::read_file_text(entry.path());
+    }
+    return files;
+}
+
+bool any_pwned(const fs::path& dir) {
+    for (const auto& entry : fs::recursive_directory_iterator(dir))
+        if (entry.path().filename().string().rfind("PWNED", 0) == 0) return true;
+    return fs::exists("PWNED") || fs::exists("PWNED2");
+}
+
+class BatchCli : public ::testing::Test {
+  protected:
+    static void SetUpTestSuite() {
+        dir_ = new zopp::test::TempDir();
+        const fs::path scenario = *dir_ / "tiny.yaml";
+        // Few rays and pixels, a coarse grid: each sequence runs in seconds.
+        zopp::io::write_text_atomic(scenario,
+                                    "name: tiny\nlidar: {beams: 16, azimuth_steps: 600}\n"
+                                    "cameras: {width_px: 96, height_px: 60}\n"
+                                    "occupancy: {voxel_m: 1.6}\n");
+        Json sequences = Json::array();
+        for (std::size_t i = 0; i < kNames.size(); ++i) {
+            const fs::path seq = *dir_ / ("seq" + std::to_string(i));
+            const auto synth = run_zopp(*dir_, "synth --out " + q(seq) + " --frames 2 --seed " +
+                                                   std::to_string(i + 1) + " --scenario " + q(scenario));
+            ASSERT_EQ(synth.status, 0) << synth.err;
+            sequences.push_back({{"path", seq.string()}, {"name", kNames[i]}});
+        }
+        // The corrupt one: a LiDAR file cut mid-record.
+        const fs::path lidar = *dir_ / "seq3" / "frames" / "000001" / "lidar_TOP.bin";
+        fs::resize_file(lidar, fs::file_size(lidar) - 3);
+        zopp::io::write_text_atomic(manifest(),
+                                    Json{{"format", "zopp-batch/1"},
+                                         // the tiny world's occupancy truth has 1.6 m voxels
+                                         {"set", {"occupancy.voxel_m=1.6"}},
+                                         {"sequences", sequences}}
+                                        .dump(2));
+        const auto local = run_zopp(*dir_, "batch " + q(manifest()) + " --out " + q(local_out()) +
+                                               " --jobs 2 --threads 1");
+        local_status_ = local.status;
+        local_err_ = local.err + local.out;
+    }
+    static void TearDownTestSuite() {
+        delete dir_;
+        dir_ = nullptr;
+    }
+    static fs::path manifest() { return *dir_ / "manifest.json"; }
+    static fs::path local_out() { return *dir_ / "local"; }
+    static zopp::test::TempDir* dir_;
+    static int local_status_;
+    static std::string local_err_;
+};
+zopp::test::TempDir* BatchCli::dir_ = nullptr;
+int BatchCli::local_status_ = -1;
+std::string BatchCli::local_err_;
+
+TEST_F(BatchCli, LocalFinishesTheGoodAndFailsTheBadWithItsErrorLine) {
+    EXPECT_EQ(local_status_, 1) << local_err_;  // one sequence failed
+    EXPECT_THAT(local_err_, HasSubstr("1 of 4 sequences failed"));
+    const Json status = Json::parse(zopp::io::read_file_text(local_out() / "status.json"));
+    EXPECT_EQ(status["counts"]["done"], 3);
+    EXPECT_EQ(status["counts"]["failed"], 1);
+    for (std::size_t i = 0; i < kNames.size(); ++i) {
+        const Json& s = status["sequences"][kNames[i]];
+        if (i == kBad) {
+            EXPECT_EQ(s["state"], "failed");
+            EXPECT_THAT(s["error"].get<std::string>(), HasSubstr("lidar_TOP.bin"));
+            EXPECT_FALSE(s["stage"].get<std::string>().empty());  // where it failed
+        } else {
+            EXPECT_EQ(s["state"], "done") << kNames[i] << ": " << s["error"];
+            EXPECT_EQ(s["frames"], 2);
+            EXPECT_GT(s["peak_rss_bytes"].get<double>(), 1e6);
+            EXPECT_TRUE(s["stage_seconds"].contains("occupancy"));
+            EXPECT_TRUE(fs::exists(local_out() / "runs" / kNames[i] / "boxes.json"));
+        }
+    }
+    const auto table = run_zopp(*dir_, "batch --status --out " + q(local_out()));
+    EXPECT_EQ(table.status, 0) << table.err;
+    EXPECT_THAT(table.out, HasSubstr("3 done, 1 failed"));
+    EXPECT_FALSE(any_pwned(dir_->path()));
+}
+
+TEST_F(BatchCli, PooledMetricsEqualOneEvalOfTheJoinedSequences) {
+    const fs::path pooled = *dir_ / "pooled.json";
+    const auto eval = run_zopp(*dir_, "eval --gt-manifest " + q(manifest()) + " --pred " +
+                                          q(local_out()) + " --json " + q(pooled));
+    ASSERT_EQ(eval.status, 0) << eval.err;
+    EXPECT_THAT(eval.err, HasSubstr("left out " + kNames[kBad] + ": its job failed"));
+    EXPECT_THAT(eval.out, HasSubstr("Pooled over 3 sequences (6 frames)"));
+    EXPECT_THAT(eval.out, HasSubstr("Worst 3 by mean L2 APH"));
+    std::vector<fs::path> sequences, runs;
+    for (std::size_t i = 0; i < kBad; ++i) {
+        sequences.push_back(*dir_ / ("seq" + std::to_string(i)));
+        runs.push_back(local_out() / "runs" / kNames[i]);
+    }
+    const fs::path joined = *dir_ / "joined", joined_run = *dir_ / "joined_run";
+    zopp::test::concatenate_sequences(sequences, runs, joined, joined_run);
+    const fs::path single = *dir_ / "single.json";
+    const auto one = run_zopp(*dir_, "eval --gt " + q(joined) + " --pred " + q(joined_run) +
+                                         " --tasks det,track,seg,occ --json " + q(single));
+    ASSERT_EQ(one.status, 0) << one.err;
+    const Json a = Json::parse(zopp::io::read_file_text(pooled));
+    const Json b = Json::parse(zopp::io::read_file_text(single));
+    for (const char* key : {"det", "det_camera", "track", "track_camera", "seg", "seg_camera", "occ"}) {
+        ASSERT_TRUE(b.contains(key)) << key;
+        EXPECT_EQ(a[key], b[key]) << key;
+    }
+    EXPECT_EQ(a["frames"], 6);
+    EXPECT_EQ(a["sequences"].size(), 3u);
+    // A mean of per-sequence numbers is not what was computed (the sequences differ).
+    EXPECT_TRUE(a["sequences"][kNames[0]]["det"] != a["sequences"][kNames[1]]["det"]);
+}
+
+TEST_F(BatchCli, KillingTheDriverThenResumeRedoesNothingFinished) {
+    const fs::path out = *dir_ / "killed";
+    const int driver = zopp::batch::spawn_logged(
+        {ZOPP_EXE, "batch", manifest().string(), "--out", out.string(), "--jobs", "1"},
+        *dir_ / "killed.log");
+    // Kill it once the first sequence is done and the second is running.
+    const bool reached = wait_for([&] {
+        return read_job_status(out, kNames[0]).state == JobState::done &&
+               read_job_status(out, kNames[1]).state == JobState::running;
+    }, 300);
+    kill(driver, SIGKILL);
+    while (!zopp::batch::poll_child(driver)) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ASSERT_TRUE(reached) << zopp::io::read_file_text(*dir_ / "killed.log");
+    const auto first_mtime = fs::last_write_time(out / "runs" / kNames[0] / "boxes.json");
+    const auto resumed = run_zopp(*dir_, "batch --resume --out " + q(out) + " --jobs 1");
+    EXPECT_EQ(resumed.status, 1) << resumed.err;  // the bad one fails again
+    for (std::size_t i = 0; i < kBad; ++i) {
+        const auto s = read_job_status(out, kNames[i]);
+        EXPECT_EQ(s.state, JobState::done) << kNames[i] << ": " << s.error;
+    }
+    // The finished one was not rerun; the one running at the kill was waited for, not restarted.
+    EXPECT_EQ(read_job_status(out, kNames[0]).attempts, 1);
+    EXPECT_EQ(read_job_status(out, kNames[1]).attempts, 1);
+    EXPECT_EQ(fs::last_write_time(out / "runs" / kNames[0] / "boxes.json"), first_mtime);
+    for (std::size_t i = 0; i < kBad; ++i)
+        EXPECT_EQ(run_files(out / "runs" / kNames[i]), run_files(local_out() / "runs" / kNames[i]));
+}
+
+// A one-node Slurm cluster on localhost for the test's life (tests/batch/slurm_cluster.sh).
+class SlurmCluster {
+  public:
+    explicit SlurmCluster(const fs::path& dir) : dir_(dir) {
+        const std::string script = std::string(ZOPP_SOURCE_DIR) + "/tests/batch/slurm_cluster.sh";
+        const auto r = zopp::batch::run_command({"bash", script, "start", dir.string()});
+        started_ = r.exit_status == 0;
+        why_ = r.err;
+        if (started_) setenv("SLURM_CONF", (dir / "slurm.conf").c_str(), 1);
+    }
+    ~SlurmCluster() {
+        const std::string script = std::string(ZOPP_SOURCE_DIR) + "/tests/batch/slurm_cluster.sh";
+        (void)zopp::batch::run_command({"bash", script, "stop", dir_.string()});
+        unsetenv("SLURM_CONF");
+    }
+    [[nodiscard]] bool started() const { return started_; }
+    [[nodiscard]] const std::string& why() const { return why_; }
+
+  private:
+    fs::path dir_;
+    bool started_ = false;
+    std::string why_;
+};
+
+TEST_F(BatchCli, SlurmArrayWithAKilledTaskResumesToTheLocalBytes) {
+    SlurmCluster cluster(*dir_ / "cluster");
+    if (!cluster.started()) {
+        // CI sets ZOPP_REQUIRE_SLURM (.ci/run): there the test must run, not skip.
+        if (std::getenv("ZOPP_REQUIRE_SLURM") != nullptr)
+            FAIL() << "ZOPP_REQUIRE_SLURM is set but no local Slurm started: " << cluster.why();
+        GTEST_SKIP() << "no local Slurm: " << cluster.why();
+    }
+    // A folder name a shell would misread, written into the sbatch script.
+    const fs::path out = *dir_ / "slurm out $(touch PWNED) 'q'";
+    const std::vector<std::string> slurm = {"--executor", "slurm", "--cpus-per-task", "1",
+                                            "--mem", "300M", "--time", "10", "--poll", "0.3"};
+    std::vector<std::string> argv = {ZOPP_EXE, "batch", manifest().string(), "--out", out.string()};
+    argv.insert(argv.end(), slurm.begin(), slurm.end());
+    const int driver = zopp::batch::spawn_logged(argv, *dir_ / "slurm.log");
+    // scancel the task of a good sequence while it runs.
+    std::string cancelled;
+    wait_for([&] {
+        if (!fs::exists(out / "slurm" / "last_job_id")) return false;
+        for (std::size_t i = 0; i < kBad && cancelled.empty(); ++i) {
+            if (read_job_status(out, kNames[i]).state != JobState::running) continue;
+            std::string id = zopp::io::read_file_text(out / "slurm" / "last_job_id");
+            id.erase(id.find_last_not_of("\n") + 1);
+            (void)zopp::batch::run_command({"scancel", id + "_" + std::to_string(i)});
+            cancelled = kNames[i];
+        }
+        return !cancelled.empty();
+    }, 300);
+    const bool ended = wait_for([&] { return zopp::batch::poll_child(driver).has_value(); }, 600);
+    if (!ended) kill(driver, SIGKILL);
+    ASSERT_TRUE(ended) << zopp::io::read_file_text(*dir_ / "slurm.log");
+    ASSERT_FALSE(cancelled.empty()) << zopp::io::read_file_text(*dir_ / "slurm.log");
+    const auto killed = read_job_status(out, cancelled);
+    EXPECT_EQ(killed.state, JobState::failed);
+    EXPECT_THAT(killed.error, HasSubstr("CANCELLED"));
+
+    std::string resume = "batch --resume --out " + q(out);
+    for (const std::string& arg : slurm)
+        resume += " " + arg;
+    const auto resumed = run_zopp(*dir_, resume);
+    EXPECT_EQ(resumed.status, 1) << resumed.err;  // the bad one fails again
+    for (std::size_t i = 0; i < kNames.size(); ++i) {
+        const auto s = read_job_status(out, kNames[i]);
+        if (i == kBad) {
+            EXPECT_EQ(s.state, JobState::failed);
+            EXPECT_THAT(s.error, HasSubstr("lidar_TOP.bin"));
+            continue;
+        }
+        EXPECT_EQ(s.state, JobState::done) << kNames[i] << ": " << s.error;
+        EXPECT_EQ(s.attempts, kNames[i] == cancelled ? 2 : 1) << kNames[i];
+        EXPECT_EQ(run_files(out / "runs" / kNames[i]), run_files(local_out() / "runs" / kNames[i]))
+            << kNames[i];
+    }
+    EXPECT_FALSE(any_pwned(dir_->path()));
+}
+
+}  // namespace
