@@ -64,6 +64,19 @@ std::map<std::string, std::string> run_files(const fs::path& run) {
     return files;
 }
 
+// The files that differ between two run folders (run.json aside), or are only in one.
+std::vector<std::string> differing_files(const fs::path& a, const fs::path& b) {
+    const auto files_a = run_files(a), files_b = run_files(b);
+    std::vector<std::string> differ;
+    for (const auto& [name, bytes] : files_a) {
+        const auto other = files_b.find(name);
+        if (other == files_b.end() || other->second != bytes) differ.push_back(name);
+    }
+    for (const auto& [name, bytes] : files_b)
+        if (!files_a.contains(name)) differ.push_back(name + " (only in the second)");
+    return differ;
+}
+
 bool any_pwned(const fs::path& dir) {
     for (const auto& entry : fs::recursive_directory_iterator(dir))
         if (entry.path().filename().string().rfind("PWNED", 0) == 0) return true;
@@ -198,7 +211,9 @@ TEST_F(BatchCli, KillingTheDriverThenResumeRedoesNothingFinished) {
     EXPECT_EQ(read_job_status(out, kNames[1]).attempts, 1);
     EXPECT_EQ(fs::last_write_time(out / "runs" / kNames[0] / "boxes.json"), first_mtime);
     for (std::size_t i = 0; i < kBad; ++i)
-        EXPECT_EQ(run_files(out / "runs" / kNames[i]), run_files(local_out() / "runs" / kNames[i]));
+        EXPECT_THAT(differing_files(out / "runs" / kNames[i], local_out() / "runs" / kNames[i]),
+                    ::testing::IsEmpty())
+            << kNames[i];
 }
 
 // A one-node Slurm cluster on localhost for the test's life (tests/batch/slurm_cluster.sh).
@@ -275,8 +290,9 @@ TEST_F(BatchCli, SlurmArrayWithAKilledTaskResumesToTheLocalBytes) {
         }
         EXPECT_EQ(s.state, JobState::done) << kNames[i] << ": " << s.error;
         EXPECT_EQ(s.attempts, kNames[i] == cancelled ? 2 : 1) << kNames[i];
-        EXPECT_EQ(run_files(out / "runs" / kNames[i]), run_files(local_out() / "runs" / kNames[i]))
-            << kNames[i];
+        EXPECT_THAT(differing_files(out / "runs" / kNames[i], local_out() / "runs" / kNames[i]),
+                    ::testing::IsEmpty())
+            << kNames[i] << (kNames[i] == cancelled ? " (the cancelled one)" : "");
     }
     EXPECT_FALSE(any_pwned(dir_->path()));
 }

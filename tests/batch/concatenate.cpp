@@ -59,9 +59,11 @@ void concatenate_sequences(const std::vector<fs::path>& sequences,
             pose.timestamp_s += shift;
             poses.push_back(pose);
         }
-        for (std::size_t f = 0; f < n; ++f)
+        for (std::size_t f = 0; f < n; ++f) {
+            fs::create_directories(io::frame_folder(joined_sequence, f + offset));
             fs::copy(io::frame_folder(sequences[s], f), io::frame_folder(joined_sequence, f + offset),
                      fs::copy_options::recursive);
+        }
         const fs::path gt = sequences[s] / "gt";
         append_tracks(gt / "boxes.json", n, offset, gt_tracks);
         append_tracks(runs[s] / "boxes.json", n, offset, pred_tracks);

@@ -34,6 +34,23 @@ std::string one_line(std::string text) {
     return text;
 }
 
+// A writer killed mid-write leaves its temporary (io::write_file_atomic: ".NAME.tmp-PID-N"
+// beside NAME). The job holds its lock, so any such file in its run folder is a leftover: remove
+// it, so a resumed run's folder holds what an uninterrupted one would.
+void remove_stale_temporaries(const fs::path& run_dir) {
+    if (!fs::is_directory(run_dir)) return;
+    std::vector<fs::path> stale;
+    for (const fs::directory_entry& entry : fs::recursive_directory_iterator(run_dir)) {
+        const std::string name = entry.path().filename().string();
+        if (entry.is_regular_file() && name.starts_with('.') && name.find(".tmp-") != std::string::npos)
+            stale.push_back(entry.path());
+    }
+    for (const fs::path& path : stale) {
+        std::fprintf(stderr, "batch: removing %s (left by a killed writer)\n", path.c_str());
+        fs::remove(path);
+    }
+}
+
 // The job's steps; status is updated (and written) as each one ends.
 void run_steps(const Manifest& manifest,
                const BatchJob& job,
@@ -65,6 +82,7 @@ void run_steps(const Manifest& manifest,
         pipeline::resolve_config(pipeline::default_run_config(), config_file, manifest.overrides);
     run.sequence = sequence;
     run.out = job_run(job, options.out);
+    remove_stale_temporaries(run.out);
     run.threads = options.threads;
     status.stage = std::string(order.front()->name());
     write_job_status(options.out, job.name, status);

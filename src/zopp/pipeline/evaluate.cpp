@@ -289,10 +289,12 @@ void merge_occupancy(const eval::OccupancyAccumulator& part, eval::OccupancyAccu
     total.flow_voxels += part.flow_voxels;
 }
 
-eval::OccupancyAccumulator accumulate_occupancy_frames(std::size_t n,
-                                                       const std::filesystem::path& gt_dir,
-                                                       const std::filesystem::path& pred_dir,
-                                                       bool show_progress) {
+// Each frame's accumulator: summed in frame order by the caller (a reproducible sum, the same
+// for one sequence and for a dataset pooled frame after frame).
+std::vector<eval::OccupancyAccumulator> occupancy_per_frame(std::size_t n,
+                                                            const std::filesystem::path& gt_dir,
+                                                            const std::filesystem::path& pred_dir,
+                                                            bool show_progress) {
     std::vector<eval::OccupancyAccumulator> per_frame(n);
     ProgressBar progress("eval occ", n, show_progress);
     for_frames(n, &progress, [&](std::size_t f) {
@@ -310,10 +312,7 @@ eval::OccupancyAccumulator accumulate_occupancy_frames(std::size_t n,
         eval::accumulate_occupancy(gt, pred, per_frame[f]);
     });
     progress.finish();
-    eval::OccupancyAccumulator total;
-    for (std::size_t f = 0; f < n; ++f)
-        merge_occupancy(per_frame[f], total);  // frame order: reproducible sum
-    return total;
+    return per_frame;
 }
 
 Json occupancy_json(const eval::OccupancyAccumulator& total) {
@@ -329,7 +328,10 @@ Json evaluate_occupancy(std::size_t n,
                         const std::filesystem::path& gt_dir,
                         const std::filesystem::path& pred_dir,
                         bool show_progress) {
-    return occupancy_json(accumulate_occupancy_frames(n, gt_dir, pred_dir, show_progress));
+    eval::OccupancyAccumulator total;
+    for (const auto& frame : occupancy_per_frame(n, gt_dir, pred_dir, show_progress))
+        merge_occupancy(frame, total);  // frame order: reproducible sum
+    return occupancy_json(total);
 }
 
 // The assoc task: 2D mask tracks and their global ids against gt/masks (eval/association_metrics).
@@ -639,10 +641,13 @@ Json evaluate_dataset(std::span<const SequenceEvalInput> sequences, const EvalOp
             seg.with_cameras = seg.with_cameras || part.with_cameras;
         }
         if (tasks.contains("occ")) {
-            const eval::OccupancyAccumulator part =
-                accumulate_occupancy_frames(n, gt_dir, input.pred_run, options.show_progress);
+            eval::OccupancyAccumulator part;
+            for (const auto& frame :
+                 occupancy_per_frame(n, gt_dir, input.pred_run, options.show_progress)) {
+                merge_occupancy(frame, part);
+                merge_occupancy(frame, occ);  // frame after frame, as over the joined sequence
+            }
             doc.update(occupancy_json(part));
-            merge_occupancy(part, occ);
         }
         per_sequence[input.name] = doc;
         frames += n;
