@@ -42,7 +42,8 @@ int run_batch_command(BatchArguments args) {
     if (args.status) return print_status(args.options.out);
     if (!args.job.empty()) return run_one_job(args);
     if (!args.max_memory.empty())
-        args.options.local.max_memory_bytes = batch::parse_memory_size(args.max_memory, "--max-memory");
+        args.options.local.max_memory_bytes =
+            batch::parse_memory_size(args.max_memory, "--max-memory");
     args.options.local.job_memory_bytes = batch::parse_memory_size(args.job_memory, "--job-memory");
     args.options.terminal = pipeline::ProgressBar::stderr_is_terminal();
     const auto statuses = batch::run_batch(args.options);
@@ -51,7 +52,8 @@ int run_batch_command(BatchArguments args) {
     fmt::print("status in {}; logs in {}\n", (args.options.out / "status.json").string(),
                (args.options.out / "logs").string());
     if (counts.failed > 0) {
-        fmt::print(stderr, "zopp: error: {} of {} sequences failed (zopp batch --resume reruns them)\n",
+        fmt::print(stderr,
+                   "zopp: error: {} of {} sequences failed (zopp batch --resume reruns them)\n",
                    counts.failed, statuses.size());
         return kExitBadInput;
     }
@@ -100,7 +102,9 @@ CommandRunner add_batch_command(CLI::App& app) {
         ->check(CLI::IsMember({"local", "slurm"}));
     command->add_flag("--resume", o.resume, "run only the sequences not done (MANIFEST optional)");
     command->add_flag("--status", args->status, "print the per-sequence table and exit");
-    command->add_option("--threads", o.local.threads, "threads per job (local; slurm: --cpus-per-task)")
+    command
+        ->add_option("--threads", o.local.threads,
+                     "threads per job (local; slurm: --cpus-per-task)")
         ->check(CLI::Range(1, 1024));
     command->add_option("--jobs", o.local.jobs, "local: jobs at once (0 = cores / --threads)")
         ->check(CLI::Range(0, 4096));
@@ -114,7 +118,8 @@ CommandRunner add_batch_command(CLI::App& app) {
     command->add_option("--partition", o.slurm.partition, "slurm: partition");
     command->add_option("--gres", o.slurm.gres, "slurm: generic resources, e.g. gpu:1");
     command->add_option("--account", o.slurm.account, "slurm: account to charge");
-    command->add_option("--poll", o.slurm.poll_s, "slurm: seconds between squeue calls (default 10)")
+    command
+        ->add_option("--poll", o.slurm.poll_s, "slurm: seconds between squeue calls (default 10)")
         ->check(CLI::Range(0.1, 3600.0));
     command->add_option("--job", args->job, "internal: run this one job of OUT here")
         ->group("");  // what the executors start; hidden from --help

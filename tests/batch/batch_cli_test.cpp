@@ -5,14 +5,13 @@
 // kill -9 of the driver then --resume redoes nothing finished; and on a real one-node Slurm
 // (started here from slurm-wlm and munge, skipped where it cannot start) an array task killed
 // with scancel is resumed and the outputs are byte-identical to the local executor's.
-#include <signal.h>
-#include <sys/stat.h>
-
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <signal.h>
 #include <string>
+#include <sys/stat.h>
 #include <thread>
 
 #include <gmock/gmock.h>
@@ -38,7 +37,8 @@ using zopp::test::run_zopp;
 using Json = nlohmann::json;
 
 // Names a shell would run or split if the sbatch script did not quote them.
-const std::vector<std::string> kNames = {"s 1", "it's \"two\"", "$(touch PWNED)", "bad `touch PWNED2`"};
+const std::vector<std::string> kNames = {"s 1", "it's \"two\"", "$(touch PWNED)",
+                                         "bad `touch PWNED2`"};
 constexpr std::size_t kBad = 3;
 
 std::string q(const fs::path& path) {
@@ -96,8 +96,9 @@ class BatchCli : public ::testing::Test {
         Json sequences = Json::array();
         for (std::size_t i = 0; i < kNames.size(); ++i) {
             const fs::path seq = *dir_ / ("seq" + std::to_string(i));
-            const auto synth = run_zopp(*dir_, "synth --out " + q(seq) + " --frames 2 --seed " +
-                                                   std::to_string(i + 1) + " --scenario " + q(scenario));
+            const auto synth =
+                run_zopp(*dir_, "synth --out " + q(seq) + " --frames 2 --seed " +
+                                    std::to_string(i + 1) + " --scenario " + q(scenario));
             ASSERT_EQ(synth.status, 0) << synth.err;
             sequences.push_back({{"path", seq.string()}, {"name", kNames[i]}});
         }
@@ -110,8 +111,8 @@ class BatchCli : public ::testing::Test {
                                          {"set", {"occupancy.voxel_m=1.6"}},
                                          {"sequences", sequences}}
                                         .dump(2));
-        const auto local = run_zopp(*dir_, "batch " + q(manifest()) + " --out " + q(local_out()) +
-                                               " --jobs 2 --threads 1");
+        const auto local = run_zopp(
+            *dir_, "batch " + q(manifest()) + " --out " + q(local_out()) + " --jobs 2 --threads 1");
         local_status_ = local.status;
         local_err_ = local.err + local.out;
     }
@@ -176,7 +177,8 @@ TEST_F(BatchCli, PooledMetricsEqualOneEvalOfTheJoinedSequences) {
     ASSERT_EQ(one.status, 0) << one.err;
     const Json a = Json::parse(zopp::io::read_file_text(pooled));
     const Json b = Json::parse(zopp::io::read_file_text(single));
-    for (const char* key : {"det", "det_camera", "track", "track_camera", "seg", "seg_camera", "occ"}) {
+    for (const char* key :
+         {"det", "det_camera", "track", "track_camera", "seg", "seg_camera", "occ"}) {
         ASSERT_TRUE(b.contains(key)) << key;
         EXPECT_EQ(a[key], b[key]) << key;
     }
@@ -192,12 +194,15 @@ TEST_F(BatchCli, KillingTheDriverThenResumeRedoesNothingFinished) {
         {ZOPP_EXE, "batch", manifest().string(), "--out", out.string(), "--jobs", "1"},
         *dir_ / "killed.log");
     // Kill it once the first sequence is done and the second is running.
-    const bool reached = wait_for([&] {
-        return read_job_status(out, kNames[0]).state == JobState::done &&
-               read_job_status(out, kNames[1]).state == JobState::running;
-    }, 300);
+    const bool reached = wait_for(
+        [&] {
+            return read_job_status(out, kNames[0]).state == JobState::done &&
+                   read_job_status(out, kNames[1]).state == JobState::running;
+        },
+        300);
     kill(driver, SIGKILL);
-    while (!zopp::batch::poll_child(driver)) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    while (!zopp::batch::poll_child(driver))
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
     ASSERT_TRUE(reached) << zopp::io::read_file_text(*dir_ / "killed.log");
     const auto first_mtime = fs::last_write_time(out / "runs" / kNames[0] / "boxes.json");
     const auto resumed = run_zopp(*dir_, "batch --resume --out " + q(out) + " --jobs 1");
@@ -251,23 +256,26 @@ TEST_F(BatchCli, SlurmArrayWithAKilledTaskResumesToTheLocalBytes) {
     // A folder name a shell would misread, written into the sbatch script.
     const fs::path out = *dir_ / "slurm out $(touch PWNED) 'q'";
     const std::vector<std::string> slurm = {"--executor", "slurm", "--cpus-per-task", "1",
-                                            "--mem", "300M", "--time", "10", "--poll", "0.3"};
+                                            "--mem",      "300M",  "--time",          "10",
+                                            "--poll",     "0.3"};
     std::vector<std::string> argv = {ZOPP_EXE, "batch", manifest().string(), "--out", out.string()};
     argv.insert(argv.end(), slurm.begin(), slurm.end());
     const int driver = zopp::batch::spawn_logged(argv, *dir_ / "slurm.log");
     // scancel the task of a good sequence while it runs.
     std::string cancelled;
-    wait_for([&] {
-        if (!fs::exists(out / "slurm" / "last_job_id")) return false;
-        for (std::size_t i = 0; i < kBad && cancelled.empty(); ++i) {
-            if (read_job_status(out, kNames[i]).state != JobState::running) continue;
-            std::string id = zopp::io::read_file_text(out / "slurm" / "last_job_id");
-            id.erase(id.find_last_not_of("\n") + 1);
-            (void)zopp::batch::run_command({"scancel", id + "_" + std::to_string(i)});
-            cancelled = kNames[i];
-        }
-        return !cancelled.empty();
-    }, 300);
+    wait_for(
+        [&] {
+            if (!fs::exists(out / "slurm" / "last_job_id")) return false;
+            for (std::size_t i = 0; i < kBad && cancelled.empty(); ++i) {
+                if (read_job_status(out, kNames[i]).state != JobState::running) continue;
+                std::string id = zopp::io::read_file_text(out / "slurm" / "last_job_id");
+                id.erase(id.find_last_not_of("\n") + 1);
+                (void)zopp::batch::run_command({"scancel", id + "_" + std::to_string(i)});
+                cancelled = kNames[i];
+            }
+            return !cancelled.empty();
+        },
+        300);
     const bool ended = wait_for([&] { return zopp::batch::poll_child(driver).has_value(); }, 600);
     if (!ended) kill(driver, SIGKILL);
     ASSERT_TRUE(ended) << zopp::io::read_file_text(*dir_ / "slurm.log");

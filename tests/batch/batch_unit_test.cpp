@@ -19,8 +19,9 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using namespace zopp::batch;
 
-const std::vector<std::string> kNasty = {"plain", "two words", "it's", "\"dq\"", "$(touch X)",
-                                         "`id`", "a\\b", "$HOME", "'", "''", "; rm -rf /", "*"};
+const std::vector<std::string> kNasty = {"plain",      "two words", "it's",       "\"dq\"",
+                                         "$(touch X)", "`id`",      "a\\b",       "$HOME",
+                                         "'",          "''",        "; rm -rf /", "*"};
 
 TEST(ShellQuote, BashReadsBackExactlyTheText) {
     for (const std::string& text : kNasty) {
@@ -42,9 +43,10 @@ TEST(SbatchScript, NamesAndPathsAreDataForTheShell) {
     // Run the script's head (up to the exec) in bash and print what it assigned.
     const std::string head = script.substr(0, script.find("exec "));
     for (std::size_t i = 0; i < kNasty.size(); ++i) {
-        const CommandResult r = run_command(
-            {"bash", "-c", "SLURM_ARRAY_TASK_ID=" + std::to_string(i) + "\nmkdir() { :; }\n" +
-                               head + "printf '%s|%s|%s' \"$zopp\" \"$out\" \"$name\""});
+        const CommandResult r =
+            run_command({"bash", "-c",
+                         "SLURM_ARRAY_TASK_ID=" + std::to_string(i) + "\nmkdir() { :; }\n" + head +
+                             "printf '%s|%s|%s' \"$zopp\" \"$out\" \"$name\""});
         EXPECT_EQ(r.out, "/bin/z z|/o $(x) 'q'|" + kNasty[i]) << r.err;
     }
     options.partition = "gpu;rm";
@@ -55,7 +57,7 @@ TEST(MemoryModel, FitsPeakAgainstFramesAndKeepsAMargin) {
     EXPECT_EQ(estimate_job_bytes(fit_memory_model({}), 100, 777), 777u);  // nothing measured
     const std::vector<MemorySample> flat = {{50, 1000}, {50, 1200}};
     const MemoryModel one = fit_memory_model(flat);
-    EXPECT_EQ(one.per_frame_bytes, 0.0);  // one length: no slope
+    EXPECT_EQ(one.per_frame_bytes, 0.0);                 // one length: no slope
     EXPECT_EQ(estimate_job_bytes(one, 1000, 0), 1500u);  // 1.25 x the largest
     const std::vector<MemorySample> linear = {{100, 2000}, {200, 3000}, {300, 4000}};
     const MemoryModel m = fit_memory_model(linear);

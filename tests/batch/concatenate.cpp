@@ -28,8 +28,11 @@ void append_tracks(const fs::path& file,
 }
 
 // Copies folder/NNNNNN.ext (one file per frame) renumbered by offset.
-void copy_frame_files(const fs::path& from, const fs::path& to, std::size_t frames,
-                      std::size_t offset, const char* extension) {
+void copy_frame_files(const fs::path& from,
+                      const fs::path& to,
+                      std::size_t frames,
+                      std::size_t offset,
+                      const char* extension) {
     if (!fs::exists(from)) return;
     fs::create_directories(to);
     for (std::size_t f = 0; f < frames; ++f)
@@ -51,9 +54,9 @@ void concatenate_sequences(const std::vector<fs::path>& sequences,
         const io::SequenceReader reader(sequences[s]);
         const std::size_t n = reader.frame_count();
         if (s == 0) info = reader.info();
-        const double shift = poses.empty() ? 0.0
-                                           : poses.back().timestamp_s + 0.1 -
-                                                 reader.poses().front().timestamp_s;
+        const double shift =
+            poses.empty() ? 0.0
+                          : poses.back().timestamp_s + 0.1 - reader.poses().front().timestamp_s;
         for (core::FramePose pose : reader.poses()) {
             pose.index += offset;
             pose.timestamp_s += shift;
@@ -61,8 +64,8 @@ void concatenate_sequences(const std::vector<fs::path>& sequences,
         }
         for (std::size_t f = 0; f < n; ++f) {
             fs::create_directories(io::frame_folder(joined_sequence, f + offset));
-            fs::copy(io::frame_folder(sequences[s], f), io::frame_folder(joined_sequence, f + offset),
-                     fs::copy_options::recursive);
+            fs::copy(io::frame_folder(sequences[s], f),
+                     io::frame_folder(joined_sequence, f + offset), fs::copy_options::recursive);
         }
         const fs::path gt = sequences[s] / "gt";
         append_tracks(gt / "boxes.json", n, offset, gt_tracks);

@@ -20,6 +20,8 @@ check core '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|op
 check core '#include "zopp/(io|pipeline|synth|vision|associate|lift|boxes|completion|occupancy|eval|render)/' \
   "core must not depend on higher layers"
 check io '#include "zopp/(pipeline)/' "io must not depend on the pipeline"
+check io '#include "zopp/batch/' "io must not depend on batch (it sits above the pipeline)"
+check pipeline '#include "zopp/batch/' "the pipeline must not depend on batch (it sits above it)"
 check synth '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|opencv2|yaml-cpp)' \
   "synth must stay pure: the pipeline's synth_writer does its I/O"
 check synth '#include "zopp/(io|pipeline)/' "synth depends on core only"

@@ -33,11 +33,13 @@ std::vector<std::string> jobs_to_run(const Manifest& manifest, const fs::path& o
 
 std::vector<NamedStatus> run_batch(const BatchOptions& options) {
     if (options.executor != "local" && options.executor != "slurm")
-        throw std::invalid_argument("--executor: expected local or slurm, got '" + options.executor + "'");
+        throw std::invalid_argument("--executor: expected local or slurm, got '" +
+                                    options.executor + "'");
     const fs::path out = fs::absolute(options.out).lexically_normal();
     Manifest manifest;
     if (options.manifest.empty()) {
-        if (!options.resume) throw std::invalid_argument("zopp batch needs MANIFEST (or --resume, --status)");
+        if (!options.resume)
+            throw std::invalid_argument("zopp batch needs MANIFEST (or --resume, --status)");
         manifest = read_batch_record(out);  // --resume alone: the batch as it was submitted
     } else {
         manifest = read_manifest(options.manifest);

@@ -17,8 +17,8 @@
 namespace zopp::batch {
 
 struct LocalOptions {
-    int jobs = 0;     ///< at once; 0 = cores / threads
-    int threads = 1;  ///< per job
+    int jobs = 0;                        ///< at once; 0 = cores / threads
+    int threads = 1;                     ///< per job
     std::uint64_t max_memory_bytes = 0;  ///< 0 = 80% of this machine's memory
     /// A job's estimated peak until one has been measured (then: memory_model.hpp).
     std::uint64_t job_memory_bytes = 2ull << 30;

@@ -34,7 +34,8 @@ void write_batch_record(const std::filesystem::path& out, const Manifest& manife
 Manifest read_batch_record(const std::filesystem::path& out) {
     const std::filesystem::path file = record_file(out);
     if (!std::filesystem::exists(file))
-        throw io::InputError(out, "not a batch folder (no batch.json): run zopp batch MANIFEST --out it first");
+        throw io::InputError(
+            out, "not a batch folder (no batch.json): run zopp batch MANIFEST --out it first");
     const Json document = io::load_json_file(file, kRecordFormat);
     const io::JsonField root = io::root_field(file, document);
     Manifest manifest;

@@ -11,7 +11,8 @@ DatasetInputs dataset_inputs(const std::filesystem::path& manifest_file,
                              const std::filesystem::path& pred) {
     namespace fs = std::filesystem;
     const Manifest manifest = read_manifest(manifest_file);
-    if (!fs::is_directory(pred)) throw io::InputError(pred, "not a folder (expected a batch folder)");
+    if (!fs::is_directory(pred))
+        throw io::InputError(pred, "not a folder (expected a batch folder)");
     const bool batch_folder = fs::is_directory(pred / "runs");
     DatasetInputs inputs;
     for (const BatchJob& job : manifest.jobs) {
@@ -28,7 +29,8 @@ DatasetInputs dataset_inputs(const std::filesystem::path& manifest_file,
         }
     }
     if (inputs.sequences.empty())
-        throw io::InputError(pred, "no sequence of " + manifest.file.string() + " has a finished run");
+        throw io::InputError(pred,
+                             "no sequence of " + manifest.file.string() + " has a finished run");
     return inputs;
 }
 

@@ -37,6 +37,8 @@ void run_slurm(const Manifest& manifest,
 
 /// Marks a job that ended without finishing its record (killed, node lost) as failed, unless
 /// another process holds its lock (it runs elsewhere). reason: one line.
-void mark_died(const std::filesystem::path& out, const std::string& name, const std::string& reason);
+void mark_died(const std::filesystem::path& out,
+               const std::string& name,
+               const std::string& reason);
 
 }  // namespace zopp::batch

@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "zopp/batch/job.hpp"
 
-#include <sys/resource.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include "zopp/batch/batch_record.hpp"
 #include "zopp/batch/job_status.hpp"
@@ -42,7 +41,8 @@ void remove_stale_temporaries(const fs::path& run_dir) {
     std::vector<fs::path> stale;
     for (const fs::directory_entry& entry : fs::recursive_directory_iterator(run_dir)) {
         const std::string name = entry.path().filename().string();
-        if (entry.is_regular_file() && name.starts_with('.') && name.find(".tmp-") != std::string::npos)
+        if (entry.is_regular_file() && name.starts_with('.') &&
+            name.find(".tmp-") != std::string::npos)
             stale.push_back(entry.path());
     }
     for (const fs::path& path : stale) {
@@ -153,7 +153,8 @@ int run_job(const JobOptions& options) {
         std::fprintf(stderr, "zopp: error: %s\n", status.error.c_str());
         exit_status = 1;
     }
-    status.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    status.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     status.finished_unix_s = unix_now_s();
     status.peak_rss_bytes = peak_rss_bytes();
     write_job_status(options.out, job.name, status);

@@ -21,10 +21,14 @@ JobState parse_state(const std::string& text) {
 
 const char* state_name(JobState state) {
     switch (state) {
-        case JobState::pending: return "pending";
-        case JobState::running: return "running";
-        case JobState::done: return "done";
-        case JobState::failed: return "failed";
+        case JobState::pending:
+            return "pending";
+        case JobState::running:
+            return "running";
+        case JobState::done:
+            return "done";
+        case JobState::failed:
+            return "failed";
     }
     return "pending";
 }

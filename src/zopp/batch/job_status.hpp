@@ -18,18 +18,18 @@ enum class JobState { pending, running, done, failed };
 
 struct JobStatus {
     JobState state = JobState::pending;
-    std::string stage;         ///< the stage running, or the one that failed ("convert", ...)
-    int attempts = 0;          ///< how many times the job was started
-    std::string host;          ///< where the last attempt ran
+    std::string stage;  ///< the stage running, or the one that failed ("convert", ...)
+    int attempts = 0;   ///< how many times the job was started
+    std::string host;   ///< where the last attempt ran
     int pid = 0;
-    double started_unix_s = 0;   ///< last attempt
-    double finished_unix_s = 0;  ///< last attempt, 0 while running
-    double seconds = 0;          ///< wall time of the last attempt
-    std::map<std::string, double> stage_seconds;  ///< of the stages this attempt ran
+    double started_unix_s = 0;                                  ///< last attempt
+    double finished_unix_s = 0;                                 ///< last attempt, 0 while running
+    double seconds = 0;                                         ///< wall time of the last attempt
+    std::map<std::string, double> stage_seconds;                ///< of the stages this attempt ran
     std::map<std::string, std::uint64_t> stage_peak_rss_bytes;  ///< peak RSS once each stage ended
-    std::uint64_t peak_rss_bytes = 0;  ///< of the last attempt's process
-    std::uint64_t frames = 0;          ///< of the sequence, once known
-    std::string error;                 ///< one line, when failed
+    std::uint64_t peak_rss_bytes = 0;                           ///< of the last attempt's process
+    std::uint64_t frames = 0;                                   ///< of the sequence, once known
+    std::string error;                                          ///< one line, when failed
 };
 
 [[nodiscard]] std::filesystem::path job_status_file(const std::filesystem::path& out,

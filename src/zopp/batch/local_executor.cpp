@@ -1,13 +1,12 @@
 // SPDX-License-Identifier: MIT
 // The local executor: up to N jobs at once, each a child `zopp batch --job`, started only while
 // the running jobs' memory estimates plus the next one's stay under --max-memory.
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <deque>
 #include <map>
 #include <thread>
+#include <unistd.h>
 
 #include "zopp/batch/executors.hpp"
 #include "zopp/batch/job.hpp"

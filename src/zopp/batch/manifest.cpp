@@ -53,7 +53,8 @@ std::vector<BatchJob> convert_jobs(const io::JsonField& convert,
     const auto input = convert.optional("input");
     const auto folder = convert.optional("folder");
     if (input.has_value() == folder.has_value())
-        convert.fail("give exactly one of 'input' (one file or folder) and 'folder' (one job per entry)");
+        convert.fail(
+            "give exactly one of 'input' (one file or folder) and 'folder' (one job per entry)");
     std::vector<BatchJob> jobs;
     if (input) {
         const fs::path path = resolve(base, input->nonempty_string());
@@ -72,7 +73,8 @@ std::vector<BatchJob> convert_jobs(const io::JsonField& convert,
             entries.push_back(entry.path());
     }
     std::sort(entries.begin(), entries.end());  // directory order is not reproducible
-    if (entries.empty()) folder->fail("no entry of " + dir.string() + " ends with '" + suffix + "'");
+    if (entries.empty())
+        folder->fail("no entry of " + dir.string() + " ends with '" + suffix + "'");
     for (const fs::path& path : entries)
         jobs.push_back({default_name(path), {}, ConvertSource{dataset, path}});
     return jobs;
@@ -101,7 +103,8 @@ std::string job_name_problem(const std::string& name) {
     if (name.empty() || name == "." || name == "..") return "is not a file name";
     for (const char c : name) {
         if (c == '/') return "contains '/'";
-        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return "contains a control character";
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+            return "contains a control character";
     }
     if (name.size() > 200) return "is longer than 200 characters";
     return {};

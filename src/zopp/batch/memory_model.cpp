@@ -56,8 +56,8 @@ std::uint64_t parse_memory_size(const std::string& text, const char* option) {
     if (suffix == "G" || suffix == "g") unit = 1024.0 * 1024 * 1024;
     if (suffix == "T" || suffix == "t") unit = 1024.0 * 1024 * 1024 * 1024;
     if (used == 0 || !(value > 0) || !std::isfinite(value) || (!suffix.empty() && unit == 1))
-        throw std::invalid_argument(std::string(option) + ": expected a size such as 16G or 512M, got '" +
-                                    text + "'");
+        throw std::invalid_argument(std::string(option) +
+                                    ": expected a size such as 16G or 512M, got '" + text + "'");
     return static_cast<std::uint64_t>(value * unit);
 }
 

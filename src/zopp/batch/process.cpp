@@ -1,16 +1,15 @@
 // SPDX-License-Identifier: MIT
 #include "zopp/batch/process.hpp"
 
+#include <cerrno>
+#include <cstring>
 #include <fcntl.h>
+#include <fstream>
 #include <spawn.h>
+#include <stdexcept>
 #include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <cerrno>
-#include <cstring>
-#include <fstream>
-#include <stdexcept>
 
 extern char** environ;
 
@@ -52,8 +51,7 @@ int spawn_logged(const std::vector<std::string>& argv, const std::filesystem::pa
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND,
-                                     0644);
+    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
     posix_spawn_file_actions_adddup2(&actions, 1, 2);
     pid_t pid = 0;
     std::vector<char*> args = c_argv(argv);
@@ -113,7 +111,8 @@ std::string last_line(const std::filesystem::path& file) {
         // A progress bar redraws with \r: its last state is what counts.
         const std::size_t cr = line.find_last_of('\r', line.size() >= 2 ? line.size() - 2 : 0);
         if (cr != std::string::npos && cr + 1 < line.size()) line = line.substr(cr + 1);
-        while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+        while (!line.empty() && (line.back() == '\r' || line.back() == ' '))
+            line.pop_back();
         if (!line.empty()) last = line;
     }
     return last.size() > 400 ? last.substr(0, 400) : last;

@@ -30,7 +30,8 @@ std::string first_line(const std::string& text) {
 // #SBATCH lines, which sbatch, not a shell, reads).
 void check_token(const std::string& value, const char* option) {
     for (const char c : value) {
-        const bool ok = std::isalnum(static_cast<unsigned char>(c)) || std::string(":-_.,=+").find(c) != std::string::npos;
+        const bool ok = std::isalnum(static_cast<unsigned char>(c)) ||
+                        std::string(":-_.,=+").find(c) != std::string::npos;
         if (!ok)
             throw std::invalid_argument(std::string(option) + ": '" + value +
                                         "' has a character Slurm does not take there");
@@ -46,7 +47,9 @@ std::string array_list(const std::vector<std::size_t>& indices) {
 
 // The task ids (array indices) of job_id still in the queue, with their states.
 // unsplit: some line names a range of tasks ("[2-3]"), so which ones are queued is unknown.
-std::map<std::size_t, std::string> queued_tasks(const std::string& job_id, bool& ok, bool& unsplit) {
+std::map<std::size_t, std::string> queued_tasks(const std::string& job_id,
+                                                bool& ok,
+                                                bool& unsplit) {
     const CommandResult r = run_command({"squeue", "-h", "-r", "-j", job_id, "-o", "%K %T"});
     std::map<std::size_t, std::string> tasks;
     // squeue fails for a job id the controller has forgotten: nothing of it is queued then.
@@ -85,7 +88,8 @@ std::string submit(const fs::path& script,
                    const std::vector<std::size_t>& indices) {
     std::vector<std::string> command = {"sbatch", "--parsable", "--array=" + array_list(indices)};
     // Slurm's own messages (CANCELLED, TIME LIMIT) go here; the job's output to logs/NAME.log.
-    command.push_back("--output=" + slurm_filename_escape((out / "logs" / "slurm-%A_%a.out").string()));
+    command.push_back("--output=" +
+                      slurm_filename_escape((out / "logs" / "slurm-%A_%a.out").string()));
     command.push_back(script.string());
     const CommandResult r = run_command(command);
     if (r.exit_status != 0)
@@ -123,7 +127,8 @@ std::string sbatch_script(const std::vector<std::string>& job_names,
     s += ")\n";
     s += "name=${names[$SLURM_ARRAY_TASK_ID]}\n";
     s += "mkdir -p \"$out/logs\"\n";
-    s += "exec \"$zopp\" batch --out \"$out\" --job \"$name\" --threads \"${SLURM_CPUS_PER_TASK:-1}\" "
+    s += "exec \"$zopp\" batch --out \"$out\" --job \"$name\" --threads "
+         "\"${SLURM_CPUS_PER_TASK:-1}\" "
          ">>\"$out/logs/$name.log\" 2>&1\n";
     return s;
 }

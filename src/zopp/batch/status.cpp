@@ -34,16 +34,25 @@ StateCounts count_states(const std::vector<NamedStatus>& statuses) {
     StateCounts counts;
     for (const NamedStatus& s : statuses) {
         switch (s.status.state) {
-            case JobState::pending: ++counts.pending; break;
-            case JobState::running: ++counts.running; break;
-            case JobState::done: ++counts.done; break;
-            case JobState::failed: ++counts.failed; break;
+            case JobState::pending:
+                ++counts.pending;
+                break;
+            case JobState::running:
+                ++counts.running;
+                break;
+            case JobState::done:
+                ++counts.done;
+                break;
+            case JobState::failed:
+                ++counts.failed;
+                break;
         }
     }
     return counts;
 }
 
-void write_batch_status(const std::filesystem::path& out, const std::vector<NamedStatus>& statuses) {
+void write_batch_status(const std::filesystem::path& out,
+                        const std::vector<NamedStatus>& statuses) {
     nlohmann::json sequences = nlohmann::json::object();
     for (const NamedStatus& s : statuses) {
         const JobStatus& j = s.status;
@@ -61,14 +70,12 @@ void write_batch_status(const std::filesystem::path& out, const std::vector<Name
                              {"error", j.error}};
     }
     const StateCounts c = count_states(statuses);
-    io::write_json_atomic(out / "status.json",
-                          {{"format", "zopp-batch-status/1"},
-                           {"counts",
-                            {{"pending", c.pending},
-                             {"running", c.running},
-                             {"done", c.done},
-                             {"failed", c.failed}}},
-                           {"sequences", sequences}});
+    io::write_json_atomic(
+        out / "status.json",
+        {{"format", "zopp-batch-status/1"},
+         {"counts",
+          {{"pending", c.pending}, {"running", c.running}, {"done", c.done}, {"failed", c.failed}}},
+         {"sequences", sequences}});
 }
 
 std::string format_status_table(const std::vector<NamedStatus>& statuses) {
@@ -87,7 +94,8 @@ std::string format_status_table(const std::vector<NamedStatus>& statuses) {
         out += line;
     }
     const StateCounts c = count_states(statuses);
-    std::snprintf(line, sizeof(line), "%zu sequences: %zu done, %zu failed, %zu running, %zu pending\n",
+    std::snprintf(line, sizeof(line),
+                  "%zu sequences: %zu done, %zu failed, %zu running, %zu pending\n",
                   statuses.size(), c.done, c.failed, c.running, c.pending);
     return out + line;
 }
@@ -99,8 +107,9 @@ std::string progress_line(const StateCounts& counts, std::size_t total, double e
     std::string bar(static_cast<std::size_t>(filled), '#');
     bar.resize(kWidth, '.');
     char line[200];
-    std::snprintf(line, sizeof(line), "batch [%s] %zu/%zu  done %zu  failed %zu  running %zu  ETA %s",
-                  bar.c_str(), finished, total, counts.done, counts.failed, counts.running,
+    std::snprintf(line, sizeof(line),
+                  "batch [%s] %zu/%zu  done %zu  failed %zu  running %zu  ETA %s", bar.c_str(),
+                  finished, total, counts.done, counts.failed, counts.running,
                   eta_s < 0 ? "?" : duration_text(eta_s).c_str());
     return line;
 }

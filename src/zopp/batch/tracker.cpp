@@ -20,7 +20,9 @@ std::string fingerprint(const std::vector<NamedStatus>& statuses) {
 }  // namespace
 
 BatchTracker::BatchTracker(const Manifest& manifest, std::filesystem::path out, bool terminal)
-    : manifest_(manifest), out_(std::move(out)), terminal_(terminal),
+    : manifest_(manifest),
+      out_(std::move(out)),
+      terminal_(terminal),
       start_(std::chrono::steady_clock::now()) {
     update();
     const StateCounts c = count_states(statuses_);
@@ -39,9 +41,11 @@ const std::vector<NamedStatus>& BatchTracker::update() {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     const std::size_t finished = c.done + c.failed;
-    const std::size_t finished_now = finished > finished_at_start_ ? finished - finished_at_start_ : 0;
+    const std::size_t finished_now =
+        finished > finished_at_start_ ? finished - finished_at_start_ : 0;
     const double remaining = static_cast<double>(c.pending + c.running);
-    const double eta = finished_now == 0 ? -1.0 : remaining * elapsed / static_cast<double>(finished_now);
+    const double eta =
+        finished_now == 0 ? -1.0 : remaining * elapsed / static_cast<double>(finished_now);
     const std::string line = progress_line(c, statuses_.size(), eta);
     if (terminal_) {
         std::fprintf(stderr, "\r%s\x1b[K", line.c_str());
