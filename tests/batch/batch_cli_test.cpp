@@ -5,6 +5,7 @@
 // kill -9 of the driver then --resume redoes nothing finished; and on a real one-node Slurm
 // (started here from slurm-wlm and munge, skipped where it cannot start) an array task killed
 // with scancel is resumed and the outputs are byte-identical to the local executor's.
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -219,6 +220,34 @@ TEST_F(BatchCli, KillingTheDriverThenResumeRedoesNothingFinished) {
         EXPECT_THAT(differing_files(out / "runs" / kNames[i], local_out() / "runs" / kNames[i]),
                     ::testing::IsEmpty())
             << kNames[i];
+}
+
+TEST_F(BatchCli, MemoryLimitSerialisesJobsAndRefusesWhatCannotFit) {
+    // Two jobs of 100 MiB (the estimate before any is measured; after, 1.25 x the ~80 MiB
+    // measured) never fit together under 150 MiB: one at a time, although --jobs 2.
+    const fs::path out = *dir_ / "memory";
+    const auto run = run_zopp(*dir_, "batch " + q(manifest()) + " --out " + q(out) +
+                                         " --jobs 2 --max-memory 150M --job-memory 100M");
+    EXPECT_EQ(run.status, 1) << run.err;  // the bad one
+    std::vector<std::pair<double, double>> spans;
+    for (std::size_t i = 0; i < kBad; ++i) {
+        const auto s = read_job_status(out, kNames[i]);
+        ASSERT_EQ(s.state, JobState::done) << kNames[i] << ": " << s.error;
+        spans.emplace_back(s.started_unix_s, s.finished_unix_s);
+    }
+    std::sort(spans.begin(), spans.end());
+    for (std::size_t i = 1; i < spans.size(); ++i)
+        EXPECT_LE(spans[i - 1].second, spans[i].first);
+    // Alone above the limit: not started, and the record says so with both numbers.
+    const fs::path small = *dir_ / "small";
+    const auto refused = run_zopp(*dir_, "batch " + q(manifest()) + " --out " + q(small) +
+                                             " --max-memory 50M --job-memory 100M");
+    EXPECT_EQ(refused.status, 1);
+    const auto s = read_job_status(small, kNames[0]);
+    EXPECT_EQ(s.state, JobState::failed);
+    EXPECT_THAT(s.error, HasSubstr("not started: its estimated peak memory 100 MiB exceeds "
+                                   "--max-memory 50 MiB"));
+    EXPECT_EQ(s.attempts, 0);
 }
 
 // A one-node Slurm cluster on localhost for the test's life (tests/batch/slurm_cluster.sh).
