@@ -99,3 +99,8 @@ zopp_add_test(export_tests
 target_compile_definitions(export_tests PRIVATE ZOPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 zopp_add_test(export_cli_tests SOURCES apps/export_cli_test.cpp DEPS zopp::io)
 add_dependencies(export_cli_tests zopp)
+zopp_add_test(batch_tests
+  SOURCES batch/batch_cli_test.cpp batch/concatenate.cpp batch/batch_unit_test.cpp
+  DEPS zopp::batch zopp::io)
+target_compile_definitions(batch_tests PRIVATE ZOPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(batch_tests zopp)

@@ -34,5 +34,7 @@ CommandRunner add_convert_command(CLI::App& app);
 
 /// zopp export RUN --to FORMAT --out DIR: a run's labels in other tools' formats.
 CommandRunner add_export_command(CLI::App& app);
+/// zopp batch MANIFEST --out DIR [--executor local|slurm] [--resume] [--status]: many sequences.
+CommandRunner add_batch_command(CLI::App& app);
 
 }  // namespace zopp::cli
