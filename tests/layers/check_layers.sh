@@ -2,7 +2,8 @@
 # The layering rules of docs/architecture.md, checked on every test run:
 #  - core is pure: no I/O, logging or format libraries;
 #  - dependencies point downward: core includes no other zopp layer, io no pipeline;
-#  - synth (a stage-like library) is pure too: core only, no I/O.
+#  - synth (a stage-like library) is pure too: core only, no I/O;
+#  - ground (the ground model) is pure and depends on core only.
 set -u
 root="$1"
 status=0
@@ -28,6 +29,10 @@ for stage in vision associate; do
     "$stage must stay pure: its pipeline stage does the I/O"
   check $stage '#include "zopp/(io|pipeline|eval|synth|render)/' "$stage depends on core only"
 done
+check ground '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|opencv2|yaml-cpp)' \
+  "ground must stay pure: its callers do the I/O"
+check ground '#include "zopp/(io|pipeline|eval|synth|render|vision|associate|lift|boxes|completion|occupancy)/' \
+  "ground depends on core only"
 check lift '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|opencv2|yaml-cpp)' \
   "lift must stay pure: the pipeline's lift stage does its I/O"
 check lift '#include "zopp/(io|pipeline)/' "lift depends on core only"

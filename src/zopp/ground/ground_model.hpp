@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: MIT
+// A local ground surface from one frame's LiDAR (or several frames fused into one frame), valid at
+// every range. Paper 3.3 places a box's bottom on the ground its lowest parts stand on; LiDAR
+// rarely sees that ground next to an object (the object shadows it) and the cells around it hold
+// walls, hedges or parked cars. The model (docs/lift.md "Ground model"):
+//  1. per cell, the lowest return that belongs to no object (a ground candidate);
+//  2. pits (a candidate far below all its neighbours: multipath, noise) are dropped;
+//  3. a slope-limited lower envelope: E(c) = min over cells d of z(d) + max_slope * |c - d|.
+//     Terrain whose grade stays under max_slope is its own envelope, so its cells are kept;
+//     a wall's, hedge's or car's lowest return lies above the cone from the road beside it and
+//     is rejected (z(c) - E(c) > inlier_tol_m);
+//  4. every cell, observed or not, gets the least-squares plane of the kept cells in the
+//     smallest window around it that holds enough of them (windows double), its grade clamped
+//     to max_slope: a smooth fill into shadows and beyond the last ring.
+// Heights are in the frame of the input points (the vehicle frame for one frame's LiDAR).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "zopp/core/labels.hpp"
+#include "zopp/core/point_cloud.hpp"
+
+namespace zopp::ground {
+
+struct GroundConfig {
+    /// Cell side. Small enough that a road's grade changes a cell's height by less than
+    /// inlier_tol_m (0.15 grade x 1 m = 0.15 m), large enough that a mid-range ring of a 32-beam
+    /// sensor (0.3-0.5 m apart at 15-20 m) puts a return in most cells.
+    double cell_m = 1.0;
+    /// Returns farther than this (horizontally, from the frame origin) are ignored: beyond the
+    /// longest-range automotive LiDARs (AV2's VLP-32C pair reach 200 m).
+    double max_range_m = 250.0;
+    /// Steepest ground grade (rise over run) the surface follows: public roads stay under
+    /// 10-15 % (ramps and steep urban streets reach about 15 %); the vehicle frame adds the
+    /// body's pitch against the road (a few degrees). A wall or hedge is far steeper.
+    double max_slope = 0.15;
+    /// A candidate this far above the envelope is not ground: road roughness, LiDAR range noise
+    /// (2-3 cm) and a kerb's step (0.10-0.15 m) stay under it; a hedge's or car's lowest return
+    /// (0.3 m and more) does not.
+    double inlier_tol_m = 0.15;
+    /// Kept cells a window needs to fit a plane (3 fix a plane; 6 tolerate one bad cell).
+    std::size_t fit_min_cells = 6;
+};
+
+struct GroundModel {
+    double cell_m = 1.0;
+    double x0_m = 0.0;  ///< corner of cell (0, 0)
+    double y0_m = 0.0;
+    std::size_t nx = 0;  ///< cells along x
+    std::size_t ny = 0;
+    std::vector<float> height_m;     ///< nx * ny (row y-major), finite wherever a cell exists
+    std::vector<std::uint8_t> kept;  ///< 1 where the cell held an accepted ground return
+    std::vector<float> candidate_m;  ///< the cell's lowest return (NaN where none)
+
+    [[nodiscard]] bool empty() const { return height_m.empty(); }
+    /// The ground height under (x, y), bilinear between cell centres; outside the grid, the
+    /// nearest edge's height. 0 when the model is empty (no ground return at all).
+    [[nodiscard]] double ground_height_m(double x_m, double y_m) const;
+    /// z minus the ground height under (x, y).
+    [[nodiscard]] double height_above_ground_m(double x_m, double y_m, double z_m) const {
+        return z_m - ground_height_m(x_m, y_m);
+    }
+    /// Number of cells that held accepted ground returns.
+    [[nodiscard]] std::size_t kept_cells() const;
+};
+
+/// Builds the ground from points; exclude (empty, or one per point) marks points that are never
+/// ground candidates (object points). Non-finite points are skipped.
+[[nodiscard]] GroundModel build_ground_model(std::span<const core::PointXYZI> points,
+                                             const GroundConfig& config,
+                                             std::span<const std::uint8_t> exclude = {});
+
+/// The same with labels (empty, or one per point): points with an instance id or a thing class
+/// are excluded.
+[[nodiscard]] GroundModel build_ground_model(std::span<const core::PointXYZI> points,
+                                             std::span<const core::PointLabel> labels,
+                                             const GroundConfig& config);
+
+}  // namespace zopp::ground

@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: MIT
+// The steps of build_ground_model (ground_model.hpp) on a grid of per-cell heights (NaN = empty),
+// exposed for their tests.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace zopp::ground {
+
+/// Drops (sets NaN) each candidate more than `depth_m` below the median of its non-empty 8
+/// neighbours, where it has at least 3: an isolated pit (multipath, a return below the road).
+void drop_pits(std::vector<float>& z, std::size_t nx, std::size_t ny, double depth_m);
+
+/// The slope-limited lower envelope: min over non-empty cells d of z(d) + slope * dist(c, d),
+/// with the 8-neighbour chamfer distance in cells times cell_m (exact for that metric: two
+/// raster passes; it exceeds the Euclidean distance by at most 8 %). +inf where no cell is set.
+[[nodiscard]] std::vector<float> lower_envelope(std::span<const float> z,
+                                                std::size_t nx,
+                                                std::size_t ny,
+                                                double slope_per_cell_m);
+
+/// Fills every cell from the least-squares plane z = a + b x + c y of the kept cells (z finite
+/// where keep is 1) in the smallest square window (half-width 1, 2, 4, ... cells) holding at
+/// least min_cells of them; the plane's grade is clamped to max_grade (rise per cell). Cells no
+/// window reaches stay NaN only when no cell is kept.
+[[nodiscard]] std::vector<float> fill_planes(std::span<const float> z,
+                                             std::span<const std::uint8_t> keep,
+                                             std::size_t nx,
+                                             std::size_t ny,
+                                             std::size_t min_cells,
+                                             double max_grade);
+
+}  // namespace zopp::ground
