@@ -164,6 +164,7 @@ TEST(Lift, ParallaxFilterCleansFarWallPointsFromANearCarsMask) {
     const std::vector<LiftCamera> cameras = {scene.lift_camera()};
     LiftConfig config;
     config.dbscan_filter = false;  // the filter alone
+    config.ground_filter = false;
     config.parallax_filter = false;
     const LiftResult before = lift_points(scene.points, cameras, config);
     config.parallax_filter = true;
@@ -211,6 +212,10 @@ TEST(Lift, DbscanKeepsTheCarAndThreadCountDoesNotMatter) {
     // The wall points left in the mask's rim form a cluster of their own, 10 m behind the car:
     // keeping the largest cluster only drops them.
     config.dbscan_keep = ClusterKeep::kLargest;
+    // The scene holds no ground return (a car face before a wall): the car's own rim points,
+    // outside its mask, would be the only ground the model sees. The ground filter's tests are
+    // GroundFilter* below.
+    config.ground_filter = false;
     LiftResult one;
     LiftResult two;
     {
@@ -238,7 +243,8 @@ TEST(Lift, DbscanKeepsTheCarAndThreadCountDoesNotMatter) {
 
 // A far car (60 m) as a LiDAR sees it: returns 0.2 m apart along a ring, rings 0.35 m apart.
 // Within a fixed 0.3 m radius each return has 2 neighbours, fewer than DBSCAN's 5: all noise.
-// The range-scaled radius (0.015 x 60 m = 0.9 m) keeps the car whole.
+// The radius read from the points' own spacing (2 x their median 4th-neighbour distance, 0.4 m)
+// keeps the car whole, as does the sensor-specific range-scaled one (0.015 x 60 m = 0.9 m).
 // One 320 x 200 front camera whose whole image is the mask (id 1) of one track of class_id and
 // global id global_id.
 struct WholeImageMask {
@@ -270,10 +276,14 @@ TEST(Lift, DbscanRadiusGrowsWithRangeSoFarCarsSurvive) {
     const std::vector<LiftCamera> cameras = car.cameras();
     LiftConfig config;
     config.parallax_filter = false;
-    ASSERT_DOUBLE_EQ(config.dbscan_eps_per_m, 0.015);
+    ASSERT_DOUBLE_EQ(config.dbscan_eps_spacing, 2.0);
+    const LiftResult spaced = lift_points(points, cameras, config);
+    EXPECT_EQ(spaced.counts.thing_points, points.size());
+    EXPECT_EQ(spaced.counts.dbscan_removed, 0U);
+    config.dbscan_eps_spacing = 0.0;
+    config.dbscan_eps_per_m = 0.015;
     const LiftResult scaled = lift_points(points, cameras, config);
     EXPECT_EQ(scaled.counts.thing_points, points.size());
-    EXPECT_EQ(scaled.counts.dbscan_removed, 0U);
     config.dbscan_eps_per_m = 0.0;  // the paper's fixed radius
     const LiftResult fixed = lift_points(points, cameras, config);
     EXPECT_EQ(fixed.counts.thing_points, 0U);

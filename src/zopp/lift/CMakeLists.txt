@@ -1,6 +1,6 @@
 # zopp::lift: 2D mask tracks to per-point labels (paper section 3.2): projection of every LiDAR
-# point into every camera, the parallax occlusion filter (Algorithm 1), DBSCAN noise filtering.
-# Pure: core, Eigen and TBB only.
+# point into every camera, the parallax occlusion filter (Algorithm 1), the ground filter (the
+# ground model of zopp::ground), DBSCAN noise filtering. Pure: core, ground, Eigen and TBB only.
 zopp_add_library(lift
-  SOURCES projection.cpp parallax_filter.cpp dbscan.cpp lift.cpp
-  DEPS zopp::core TBB::tbb)
+  SOURCES projection.cpp parallax_filter.cpp dbscan.cpp neighbourhood.cpp lift.cpp
+  DEPS zopp::ground zopp::core TBB::tbb)

@@ -11,6 +11,8 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include "zopp/lift/neighbourhood.hpp"
+
 namespace zopp::lift {
 namespace {
 
@@ -66,9 +68,12 @@ struct LiftWorkspace::Buffers {
     std::vector<std::uint32_t> instance_start;
     std::vector<std::uint32_t> instance_points;
     std::vector<std::uint8_t> dbscan_removed;
+    std::vector<std::uint8_t> ground_exclude;
     struct Cluster {
         std::vector<Eigen::Vector3f> xyz;
         std::vector<std::uint32_t> sizes;
+        std::vector<float> knn_scratch;
+        std::vector<float> knn_samples;
         DbscanResult result;
         DbscanWorkspace workspace;
     };
@@ -163,6 +168,80 @@ void filter_camera(const LiftCamera& camera,
         cam.stats.points_removed += stats.points_removed;
         for (std::uint32_t s = begin; s < end; ++s)
             if (cam.mask_removed[s - begin] != 0) cam.removed[cam.by_mask[s]] = 1;
+    }
+}
+
+// Instance points less than the clearance above the ground lose their instance label (they fall
+// back to their stuff label). The ground model sees only the points outside every instance, so
+// that a car's lowest returns are not taken for the road. Returns the number removed.
+std::size_t remove_ground(std::span<const core::PointXYZI> points,
+                          const LiftConfig& config,
+                          LiftWorkspace::Buffers& ws) {
+    const std::size_t n = points.size();
+    ws.ground_exclude.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+        ws.ground_exclude[i] = ws.instance[i] != kNone || ws.skip[i] != 0 ? 1 : 0;
+    const ground::GroundModel model =
+        ground::build_ground_model(points, config.ground, ws.ground_exclude);
+    if (model.empty()) return 0;
+    std::size_t removed = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (ws.instance[i] == kNone) continue;
+        const core::PointXYZI& p = points[i];
+        if (model.height_above_ground_m(p.x, p.y, p.z) < config.ground_clearance_m) {
+            ws.instance[i] = kNone;
+            ++removed;
+        }
+    }
+    return removed;
+}
+
+// The samples the k-distance of an instance is read from (neighbourhood.hpp): 256 keep the
+// median's sampling error near 3 % (1 / sqrt(256) / 2) at 256 x n distance evaluations.
+constexpr std::size_t kKnnSamples = 256;
+
+// DBSCAN of one instance's points (slots [begin, end) of ws.instance_points); marks the points
+// it drops in ws.dbscan_removed.
+void dbscan_instance(std::span<const core::PointXYZI> points,
+                     const LiftConfig& config,
+                     std::uint32_t begin,
+                     std::uint32_t end,
+                     LiftWorkspace::Buffers& ws) {
+    LiftWorkspace::Buffers::Cluster& cl = ws.cluster.local();
+    cl.xyz.clear();
+    double range_sum_m = 0.0;
+    for (std::uint32_t s = begin; s < end; ++s) {
+        const core::PointXYZI& p = points[ws.instance_points[s]];
+        cl.xyz.emplace_back(p.x, p.y, p.z);
+        range_sum_m += std::sqrt(static_cast<double>(p.x) * p.x +
+                                 static_cast<double>(p.y) * p.y);  // hypot is slow
+    }
+    DbscanConfig dbscan_config = config.dbscan;
+    const double spacing_m = config.dbscan_eps_spacing > 0.0
+                                 ? median_k_distance_m(cl.xyz, config.dbscan.min_points - 1,
+                                                       kKnnSamples, cl.knn_scratch, cl.knn_samples)
+                                 : 0.0;
+    dbscan_config.eps_m =
+        std::max({dbscan_config.eps_m, config.dbscan_eps_spacing * spacing_m,
+                  config.dbscan_eps_per_m * range_sum_m / static_cast<double>(end - begin)});
+    dbscan(cl.xyz, dbscan_config, cl.result, cl.workspace);
+    std::int32_t keep = kNone;  // kNone with kAll: every cluster
+    if (config.dbscan_keep == ClusterKeep::kLargest) {
+        cl.sizes.assign(static_cast<std::size_t>(cl.result.num_clusters), 0U);
+        for (const std::int32_t label : cl.result.labels)
+            if (label >= 0) ++cl.sizes[static_cast<std::size_t>(label)];
+        std::uint32_t best = 0;
+        for (std::size_t label = 0; label < cl.sizes.size(); ++label) {
+            if (cl.sizes[label] > best) {
+                best = cl.sizes[label];
+                keep = static_cast<std::int32_t>(label);
+            }
+        }
+    }
+    for (std::uint32_t s = begin; s < end; ++s) {
+        const std::int32_t label = cl.result.labels[s - begin];
+        const bool kept = label >= 0 && (keep == kNone || label == keep);
+        if (!kept) ws.dbscan_removed[ws.instance_points[s]] = 1;
     }
 }
 
@@ -299,7 +378,9 @@ void lift_points(std::span<const core::PointXYZI> points,
         }
     }
 
-    // DBSCAN per instance, over the points of all cameras with that global id.
+    // The ground under the masks, then DBSCAN per instance, over the points of all cameras with
+    // that global id.
+    if (config.ground_filter) counts.ground_removed = remove_ground(points, config, ws);
     const std::size_t num_instances = ws.instance_ids.size();
     bucket_by_key(ws.instance, num_instances, ws.instance_start, ws.instance_points);
     ws.dbscan_removed.assign(n, 0U);
@@ -311,38 +392,7 @@ void lift_points(std::span<const core::PointXYZI> points,
             // An instance with fewer points than a DBSCAN core needs would be all noise: a far
             // cyclist's 4 returns are the cyclist, so they are kept (nothing to tell apart).
             if (config.dbscan_keep_small && end - begin < config.dbscan.min_points) return;
-            LiftWorkspace::Buffers::Cluster& cl = ws.cluster.local();
-            cl.xyz.clear();
-            double range_sum_m = 0.0;
-            for (std::uint32_t s = begin; s < end; ++s) {
-                const core::PointXYZI& p = points[ws.instance_points[s]];
-                cl.xyz.emplace_back(p.x, p.y, p.z);
-                range_sum_m += std::sqrt(static_cast<double>(p.x) * p.x +
-                                         static_cast<double>(p.y) * p.y);  // hypot is slow
-            }
-            DbscanConfig dbscan_config = config.dbscan;
-            dbscan_config.eps_m =
-                std::max(dbscan_config.eps_m,
-                         config.dbscan_eps_per_m * range_sum_m / static_cast<double>(end - begin));
-            dbscan(cl.xyz, dbscan_config, cl.result, cl.workspace);
-            std::int32_t keep = kNone;  // kNone with kAll: every cluster
-            if (config.dbscan_keep == ClusterKeep::kLargest) {
-                cl.sizes.assign(static_cast<std::size_t>(cl.result.num_clusters), 0U);
-                for (const std::int32_t label : cl.result.labels)
-                    if (label >= 0) ++cl.sizes[static_cast<std::size_t>(label)];
-                std::uint32_t best = 0;
-                for (std::size_t label = 0; label < cl.sizes.size(); ++label) {
-                    if (cl.sizes[label] > best) {
-                        best = cl.sizes[label];
-                        keep = static_cast<std::int32_t>(label);
-                    }
-                }
-            }
-            for (std::uint32_t s = begin; s < end; ++s) {
-                const std::int32_t label = cl.result.labels[s - begin];
-                const bool kept = label >= 0 && (keep == kNone || label == keep);
-                if (!kept) ws.dbscan_removed[ws.instance_points[s]] = 1;
-            }
+            dbscan_instance(points, config, begin, end, ws);
         });
     }
 

@@ -4,7 +4,8 @@
 // parallax occlusion filter (Algorithm 1) removes far points from each thing mask, near to far;
 // the labels of all cameras are combined (the same global id seen by two cameras is one object,
 // "we could directly combine the object points together with the same instance ID"); each
-// instance's points are cleaned with DBSCAN in 3D. Things take their track's class and global
+// instance's points near the ground (zopp::ground) lose the label; the rest are cleaned with
+// DBSCAN in 3D. Things take their track's class and global
 // id, stuff the class of the 2D semantic mask; points no camera sees stay unlabeled.
 #pragma once
 
@@ -16,6 +17,7 @@
 #include "zopp/core/mask_tracks.hpp"
 #include "zopp/core/point_cloud.hpp"
 #include "zopp/core/sequence.hpp"
+#include "zopp/ground/ground_model.hpp"
 #include "zopp/lift/dbscan.hpp"
 #include "zopp/lift/parallax_filter.hpp"
 #include "zopp/lift/projection.hpp"
@@ -33,13 +35,18 @@ struct LiftConfig {
     ParallaxFilterConfig parallax;
     bool dbscan_filter = true;  ///< DBSCAN noise filtering of each instance's points
     DbscanConfig dbscan;
-    /// The radius grows with range: an instance's DBSCAN uses max(dbscan.eps_m, this times the
-    /// mean horizontal distance of its points from the vehicle origin). A LiDAR's returns
-    /// spread with range (a 64-beam sensor's rings are 0.3 degrees, 0.27 m apart at 50 m), so a
-    /// fixed 0.3 m radius calls every point of a far car noise. 0.015 rad, about three times the
-    /// vertical beam spacing of a Waymo-like top LiDAR, measured best of 0, 0.01 and 0.015 on the
-    /// synth default drive (docs/lift.md); 0 keeps the radius fixed, as the paper's DBSCAN.
-    double dbscan_eps_per_m = 0.015;
+    /// The radius follows the instance's own point spacing: an instance's DBSCAN uses
+    /// max(dbscan.eps_m, dbscan_eps_per_m x its mean range, this times the median distance from
+    /// its points to their (min_points - 1)-th nearest neighbour; neighbourhood.hpp). That
+    /// k-distance is the sensor's sampling step on the object (ring spacing x range, more on
+    /// oblique surfaces), whatever the LiDAR; twice it because adjacent rings on a surface
+    /// inclined 60 degrees to the beam lie twice as far apart as on one facing it (1 / cos 60).
+    /// 0: off.
+    double dbscan_eps_spacing = 2.0;
+    /// The radius grown in proportion to range (metres per metre of mean horizontal range), a
+    /// sensor-specific constant (about 3 x the vertical beam spacing of the sensor in radians).
+    /// 0 (the default): off, the spacing term above adapts to any sensor.
+    double dbscan_eps_per_m = 0.0;
     ClusterKeep dbscan_keep = ClusterKeep::kAll;
     /// Instances with fewer points than dbscan.min_points skip DBSCAN (kept whole) rather than
     /// being all noise. Off by default (DBSCAN's definition: every such instance is removed):
@@ -47,6 +54,14 @@ struct LiftConfig {
     /// frames where the car is hidden, and those wrecked the boxes stage (ideal 2D, default
     /// drive: vehicle AP 87.6 -> 70.4; docs/lift.md).
     bool dbscan_keep_small = false;
+    /// Points of an instance less than ground_clearance_m above the ground model (built from the
+    /// frame's points outside every instance) lose the instance label before DBSCAN: a mask's
+    /// lower edge bleeds onto the road (issue 17: 136 of 159 stray points of a box-hull run).
+    bool ground_filter = true;
+    /// The ground model's own tolerance (ground.inlier_tol_m, a kerb's step) plus the LiDAR's
+    /// range noise (2-3 cm) rounded up: closer than that a return is not told from the ground.
+    double ground_clearance_m = 0.2;
+    ground::GroundConfig ground;
 };
 
 /// One camera's masks for the frame.
@@ -64,6 +79,7 @@ struct LiftCounts {
     std::size_t labeled = 0;           ///< points given a class (things and stuff)
     std::size_t thing_points = 0;      ///< points given an instance id
     std::size_t parallax_removed = 0;  ///< points removed from a thing mask of some camera
+    std::size_t ground_removed = 0;    ///< instance points within the clearance of the ground
     std::size_t dbscan_removed = 0;    ///< points whose instance label DBSCAN dropped
     std::size_t instances = 0;         ///< distinct instance ids with points
     ParallaxFilterStats parallax;      ///< summed over cameras and masks

@@ -93,6 +93,7 @@ void LiftStage::run(StageContext& context) const {
         total.thing_points += c.thing_points;
         total.parallax_removed += c.parallax_removed;
         total.dbscan_removed += c.dbscan_removed;
+        total.ground_removed += c.ground_removed;
         total.instances += c.instances;
         total.parallax.windows_split += c.parallax.windows_split;
         total.parallax.rect_many_near += c.parallax.rect_many_near;
@@ -110,6 +111,7 @@ void LiftStage::run(StageContext& context) const {
     count("points_things", total.thing_points);
     count("points_parallax_removed", total.parallax_removed);
     count("points_dbscan_removed", total.dbscan_removed);
+    count("points_ground_removed", total.ground_removed);
     count("instances_per_frame_sum", total.instances);
     count("parallax_windows_split", total.parallax.windows_split);
     count("parallax_rect_many_near", total.parallax.rect_many_near);
@@ -120,12 +122,23 @@ void LiftStage::run(StageContext& context) const {
 
 nlohmann::json lift_default_config() {
     const lift::LiftConfig d;
-    return {{"parallax_filter", d.parallax_filter},     {"kernel_px", d.parallax.kernel_px},
-            {"step_h_px", d.parallax.step_h_px},        {"step_v_px", d.parallax.step_v_px},
-            {"depth_ratio", d.parallax.depth_ratio},    {"dbscan_filter", d.dbscan_filter},
-            {"dbscan_eps_m", d.dbscan.eps_m},           {"dbscan_eps_per_m", d.dbscan_eps_per_m},
-            {"dbscan_min_points", d.dbscan.min_points}, {"dbscan_keep", keep_name(d.dbscan_keep)},
-            {"dbscan_keep_small", d.dbscan_keep_small}};
+    return {{"parallax_filter", d.parallax_filter},
+            {"kernel_px", d.parallax.kernel_px},
+            {"step_h_px", d.parallax.step_h_px},
+            {"step_v_px", d.parallax.step_v_px},
+            {"depth_ratio", d.parallax.depth_ratio},
+            {"dbscan_filter", d.dbscan_filter},
+            {"dbscan_eps_m", d.dbscan.eps_m},
+            {"dbscan_eps_per_m", d.dbscan_eps_per_m},
+            {"dbscan_min_points", d.dbscan.min_points},
+            {"dbscan_keep", keep_name(d.dbscan_keep)},
+            {"dbscan_keep_small", d.dbscan_keep_small},
+            {"dbscan_eps_spacing", d.dbscan_eps_spacing},
+            {"ground_filter", d.ground_filter},
+            {"ground_clearance_m", d.ground_clearance_m},
+            {"ground_cell_m", d.ground.cell_m},
+            {"ground_max_slope", d.ground.max_slope},
+            {"ground_inlier_tol_m", d.ground.inlier_tol_m}};
 }
 
 lift::LiftConfig lift_config_from_json(const nlohmann::json& s) {
@@ -155,6 +168,21 @@ lift::LiftConfig lift_config_from_json(const nlohmann::json& s) {
         throw std::invalid_argument("lift.dbscan_eps_per_m: must be zero or positive");
     }
     c.dbscan_keep_small = s.at("dbscan_keep_small").get<bool>();
+    auto non_negative = [&](const char* key) {
+        const double value = s.at(key).get<double>();
+        if (!(value >= 0.0)) {
+            throw std::invalid_argument(std::string("lift.") + key + ": must be zero or positive");
+        }
+        return value;
+    };
+    c.dbscan_eps_spacing = non_negative("dbscan_eps_spacing");
+    c.ground_filter = s.at("ground_filter").get<bool>();
+    c.ground_clearance_m = non_negative("ground_clearance_m");
+    c.ground.cell_m = non_negative("ground_cell_m");
+    if (!(c.ground.cell_m > 0.0))
+        throw std::invalid_argument("lift.ground_cell_m: must be positive");
+    c.ground.max_slope = non_negative("ground_max_slope");
+    c.ground.inlier_tol_m = non_negative("ground_inlier_tol_m");
     const std::string keep = s.at("dbscan_keep").get<std::string>();
     if (keep == "largest") {
         c.dbscan_keep = lift::ClusterKeep::kLargest;
