@@ -71,6 +71,10 @@ zopp_add_test(ground_tests SOURCES ground/ground_model_test.cpp ground/pose_leve
 zopp_add_test(lift_tests SOURCES lift/lift_test.cpp lift/lift_ground_test.cpp DEPS zopp::lift)
 zopp_add_test(lift_stage_tests SOURCES lift/lift_stage_test.cpp DEPS zopp::pipeline)
 add_dependencies(lift_stage_tests zopp)
+add_test(NAME lift_box_hull_nuscenes_keyframe
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/lift/box_hull_e2e.sh" "$<TARGET_FILE:zopp>"
+                 "${ZOPP_SHARED_DATA}" "${PROJECT_SOURCE_DIR}/scripts")
+set_tests_properties(lift_box_hull_nuscenes_keyframe PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 zopp_add_test(boxes_tests
   SOURCES boxes/boxes_test.cpp boxes/boxes_stage_test.cpp boxes/motion_accuracy_test.cpp
   DEPS zopp::boxes zopp::pipeline)

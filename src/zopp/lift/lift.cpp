@@ -218,8 +218,9 @@ void dbscan_instance(std::span<const core::PointXYZI> points,
     }
     DbscanConfig dbscan_config = config.dbscan;
     const double spacing_m = config.dbscan_eps_spacing > 0.0
-                                 ? median_k_distance_m(cl.xyz, config.dbscan.min_points - 1,
-                                                       kKnnSamples, cl.knn_scratch, cl.knn_samples)
+                                 ? k_distance_quantile_m(cl.xyz, config.dbscan.min_points - 1,
+                                                         config.dbscan_eps_quantile, kKnnSamples,
+                                                         cl.knn_scratch, cl.knn_samples)
                                  : 0.0;
     dbscan_config.eps_m =
         std::max({dbscan_config.eps_m, config.dbscan_eps_spacing * spacing_m,

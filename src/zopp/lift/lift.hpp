@@ -36,13 +36,19 @@ struct LiftConfig {
     bool dbscan_filter = true;  ///< DBSCAN noise filtering of each instance's points
     DbscanConfig dbscan;
     /// The radius follows the instance's own point spacing: an instance's DBSCAN uses
-    /// max(dbscan.eps_m, dbscan_eps_per_m x its mean range, this times the median distance from
-    /// its points to their (min_points - 1)-th nearest neighbour; neighbourhood.hpp). That
+    /// max(dbscan.eps_m, dbscan_eps_per_m x its mean range, this times the dbscan_eps_quantile
+    /// of the distances from its points to their (min_points - 1)-th nearest neighbour;
+    /// neighbourhood.hpp). That
     /// k-distance is the sensor's sampling step on the object (ring spacing x range, more on
     /// oblique surfaces), whatever the LiDAR; twice it because adjacent rings on a surface
     /// inclined 60 degrees to the beam lie twice as far apart as on one facing it (1 / cos 60).
     /// 0: off.
     double dbscan_eps_spacing = 2.0;
+    /// Which quantile of the k-distances measures the object's spacing: the median, so that up
+    /// to half of a mask's points may bleed onto sparser background. A lower quantile (0.25)
+    /// sheds more of that bleed and more of the object (nuScenes box-hull keyframe: stray points
+    /// 291 -> 192, object points kept 538 -> 451 of 601; docs/lift.md).
+    double dbscan_eps_quantile = 0.5;
     /// The radius grown in proportion to range (metres per metre of mean horizontal range), a
     /// sensor-specific constant (about 3 x the vertical beam spacing of the sensor in radians).
     /// 0 (the default): off, the spacing term above adapts to any sensor.

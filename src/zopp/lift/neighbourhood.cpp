@@ -6,11 +6,12 @@
 
 namespace zopp::lift {
 
-double median_k_distance_m(std::span<const Eigen::Vector3f> points,
-                           std::size_t k,
-                           std::size_t max_samples,
-                           std::vector<float>& scratch,
-                           std::vector<float>& samples) {
+double k_distance_quantile_m(std::span<const Eigen::Vector3f> points,
+                             std::size_t k,
+                             double q,
+                             std::size_t max_samples,
+                             std::vector<float>& scratch,
+                             std::vector<float>& samples) {
     const std::size_t n = points.size();
     if (k == 0 || n <= k || max_samples == 0) return 0.0;
     const std::size_t step = (n + max_samples - 1) / max_samples;
@@ -23,7 +24,9 @@ double median_k_distance_m(std::span<const Eigen::Vector3f> points,
         std::nth_element(scratch.begin(), kth, scratch.end());
         samples.push_back(*kth);
     }
-    const auto mid = samples.begin() + static_cast<std::ptrdiff_t>(samples.size() / 2);
+    const auto rank = static_cast<std::size_t>(
+        std::clamp(q, 0.0, 1.0) * static_cast<double>(samples.size() - 1) + 0.5);
+    const auto mid = samples.begin() + static_cast<std::ptrdiff_t>(rank);
     std::nth_element(samples.begin(), mid, samples.end());
     return std::sqrt(static_cast<double>(*mid));
 }

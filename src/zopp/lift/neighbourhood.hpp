@@ -16,13 +16,15 @@
 
 namespace zopp::lift {
 
-/// The median, over up to max_samples points taken evenly by index, of the distance to the k-th
-/// nearest other point; 0 when there are at most k points. `scratch` is reused (no allocation
-/// once grown). Deterministic: the samples depend on the point count only.
-[[nodiscard]] double median_k_distance_m(std::span<const Eigen::Vector3f> points,
-                                         std::size_t k,
-                                         std::size_t max_samples,
-                                         std::vector<float>& scratch,
-                                         std::vector<float>& samples);
+/// The quantile q (0.5: the median), over up to max_samples points taken evenly by index, of
+/// the distance to the k-th nearest other point; 0 when there are at most k points. `scratch`
+/// and `samples` are reused (no allocation once grown). Deterministic: the samples depend on the
+/// point count only.
+[[nodiscard]] double k_distance_quantile_m(std::span<const Eigen::Vector3f> points,
+                                           std::size_t k,
+                                           double q,
+                                           std::size_t max_samples,
+                                           std::vector<float>& scratch,
+                                           std::vector<float>& samples);
 
 }  // namespace zopp::lift

@@ -134,6 +134,7 @@ nlohmann::json lift_default_config() {
             {"dbscan_keep", keep_name(d.dbscan_keep)},
             {"dbscan_keep_small", d.dbscan_keep_small},
             {"dbscan_eps_spacing", d.dbscan_eps_spacing},
+            {"dbscan_eps_quantile", d.dbscan_eps_quantile},
             {"ground_filter", d.ground_filter},
             {"ground_clearance_m", d.ground_clearance_m},
             {"ground_cell_m", d.ground.cell_m},
@@ -176,6 +177,10 @@ lift::LiftConfig lift_config_from_json(const nlohmann::json& s) {
         return value;
     };
     c.dbscan_eps_spacing = non_negative("dbscan_eps_spacing");
+    c.dbscan_eps_quantile = non_negative("dbscan_eps_quantile");
+    if (c.dbscan_eps_quantile > 1.0) {
+        throw std::invalid_argument("lift.dbscan_eps_quantile: must lie in [0, 1]");
+    }
     c.ground_filter = s.at("ground_filter").get<bool>();
     c.ground_clearance_m = non_negative("ground_clearance_m");
     c.ground.cell_m = non_negative("ground_cell_m");
