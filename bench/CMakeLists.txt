@@ -40,3 +40,5 @@ zopp_add_benchmark(boxes_bench SOURCES boxes_bench.cpp DEPS zopp::boxes
                    SMOKE_FILTER "BM_InterpretBoxes/10/")
 zopp_add_benchmark(occupancy_bench SOURCES occupancy_bench.cpp DEPS zopp::occupancy
                    SMOKE_FILTER "BM_ReconstructSequence/3/")
+zopp_add_benchmark(ground_bench SOURCES ground_bench.cpp DEPS zopp::ground
+                   SMOKE_FILTER "BM_GroundModel/40")
