@@ -42,3 +42,5 @@ zopp_add_benchmark(occupancy_bench SOURCES occupancy_bench.cpp DEPS zopp::occupa
                    SMOKE_FILTER "BM_ReconstructSequence/3/")
 zopp_add_benchmark(export_bench SOURCES export_bench.cpp DEPS zopp::exporters
                    SMOKE_FILTER "BM_ExportAll/2$")
+zopp_add_benchmark(ground_bench SOURCES ground_bench.cpp DEPS zopp::ground
+                   SMOKE_FILTER "BM_GroundModel/40")

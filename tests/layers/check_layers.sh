@@ -7,6 +7,7 @@
 #    point-file format; each converter (waymo, nuscenes, av2, kitti, generic) includes no other;
 #    only waymo includes protobuf; nothing above io includes a converter or a point-file format,
 #    and no library above io links one (CMake DEPS).
+#  - ground (the ground model) is pure and depends on core only.
 set -u
 root="$1"
 status=0
@@ -34,6 +35,10 @@ for stage in vision associate; do
     "$stage must stay pure: its pipeline stage does the I/O"
   check $stage '#include "zopp/(io|pipeline|eval|synth|render)/' "$stage depends on core only"
 done
+check ground '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|opencv2|yaml-cpp)' \
+  "ground must stay pure: its callers do the I/O"
+check ground '#include "zopp/(io|pipeline|eval|synth|render|vision|associate|lift|boxes|completion|occupancy)/' \
+  "ground depends on core only"
 check lift '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|opencv2|yaml-cpp)' \
   "lift must stay pure: the pipeline's lift stage does its I/O"
 check lift '#include "zopp/(io|pipeline)/' "lift depends on core only"
