@@ -4,10 +4,12 @@
 // of the synthetic drive's size (145,863 points per frame, 80 tracks) in a temporary folder;
 // with ZOPP_EXPORT_BENCH_SEQUENCE=SEQ set, BM_ExportSequence exports SEQ's gt/ (a run-folder
 // layout: boxes.json, points/) instead, e.g. a 200-frame `zopp synth` drive.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <vector>
 #include <unistd.h>
 
 #include <benchmark/benchmark.h>
@@ -75,13 +77,22 @@ void make_sequence(const fs::path& dir, std::size_t frames) {
     io::write_boxes(dir / "gt" / "boxes.json", tracks);
 }
 
+// ZOPP_EXPORT_BENCH_FORMATS=kitti,mcap narrows the export to those formats (default: all).
 void export_all(benchmark::State& state, const fs::path& sequence, const fs::path& scratch) {
     const io::exports::ExportRun run = io::exports::load_export_run(sequence / "gt", sequence);
+    const char* formats = std::getenv("ZOPP_EXPORT_BENCH_FORMATS");
+    std::vector<std::string> names;
+    std::string list = formats != nullptr ? formats : "all";
+    for (std::size_t start = 0; start <= list.size();) {
+        const std::size_t end = std::min(list.find(',', start), list.size());
+        if (end > start) names.push_back(list.substr(start, end - start));
+        start = end + 1;
+    }
     for (auto _ : state) {
         state.PauseTiming();
         fs::remove_all(scratch / "out");
         state.ResumeTiming();
-        io::exports::export_run(run, {"all"}, {}, scratch / "out");
+        io::exports::export_run(run, names, {}, scratch / "out");
     }
     state.counters["frames"] = static_cast<double>(run.info.frame_count);
     fs::remove_all(scratch / "out");

@@ -170,7 +170,8 @@ TEST(NuscenesSeq11, TracksPointLabelsAndPoses) {
     std::set<std::string> thing_tokens;
     for (const auto& frame : frames["frames"]) {
         for (const auto& box : frame["boxes"]) {
-            if (box["category16"].get<int>() != 1) thing_tokens.insert(box["instance_token"]);
+            // Every box category is a thing class, barrier (1) included.
+            thing_tokens.insert(box["instance_token"].get<std::string>());
         }
     }
     EXPECT_EQ(tracks.size(), thing_tokens.size());

@@ -19,5 +19,5 @@ target_compile_features(zopp_waymo_objects_proto PUBLIC cxx_std_20)
 zopp_add_library(exporters
   SOURCES export.cpp export_run.cpp kitti_camera.cpp kitti_export.cpp nuscenes_export.cpp
           waymo_export.cpp openpcdet_export.cpp openlabel_export.cpp prelabel_export.cpp
-          cvat_export.cpp point_labels_export.cpp mcap_writer.cpp mcap_export.cpp
+          cvat_export.cpp point_labels_export.cpp mcap_writer.cpp mcap_export.cpp export_file.cpp
   DEPS zopp::io zopp_waymo_objects_proto TBB::tbb ZLIB::ZLIB)

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "zopp/io/export/export_file.hpp"
 #include "zopp/core/angle.hpp"
 #include "zopp/io/export/export_util.hpp"
 #include "zopp/io/export/kitti_camera.hpp"
@@ -91,7 +92,7 @@ void write_cvat(const ExportRun& run,
     for (const auto& [id, boxes] : tracks)
         xml += tracklet_xml(boxes);
     xml += "</tracklets>\n</boost_serialization>\n";
-    write_text_atomic(out / "tracklet_labels.xml", xml);
+    write_export_text(out / "tracklet_labels.xml", xml);
     for_each_frame(run.info.frame_count, progress, [&](std::size_t f) {
         write_velodyne_scan(run, f, out / "velodyne_points" / "data" / format_text("%010zu.bin", f));
     });

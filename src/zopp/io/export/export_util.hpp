@@ -15,6 +15,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "zopp/io/export/export_file.hpp"
 #include "zopp/core/point_cloud.hpp"
 #include "zopp/core/se3.hpp"
 #include "zopp/io/atomic_file.hpp"
@@ -36,13 +37,6 @@ template <typename T>
 void append_bytes(std::vector<std::uint8_t>& out, const T& value) {
     const auto* p = reinterpret_cast<const std::uint8_t*>(&value);
     out.insert(out.end(), p, p + sizeof(T));
-}
-
-/// A vector of plain records written atomically.
-template <typename T>
-void write_records(const std::filesystem::path& path, const std::vector<T>& records) {
-    write_file_atomic(path, std::span(reinterpret_cast<const std::uint8_t*>(records.data()),
-                                      records.size() * sizeof(T)));
 }
 
 /// The points moved by T_to_vehicle (float32 x, y, z, intensity records).

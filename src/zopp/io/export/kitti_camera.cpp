@@ -11,6 +11,7 @@
 #include "zopp/core/angle.hpp"
 #include "zopp/core/box.hpp"
 #include "zopp/io/error.hpp"
+#include "zopp/io/export/export_file.hpp"
 #include "zopp/io/export/export_util.hpp"
 #include "zopp/io/kitti/kitti_convert.hpp"
 
@@ -84,7 +85,7 @@ void write_velodyne_scan(const ExportRun& run,
     }
     const core::PointCloud points =
         transform_cloud(T_velo_vehicle(), cloud != nullptr ? *cloud : run.read_points(frame));
-    write_records(path, points.points);
+    write_export_records(path, points.points);
     const std::lock_guard lock(run.scans->mutex);
     run.scans->first.emplace(frame, path);
 }

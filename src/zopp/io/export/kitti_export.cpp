@@ -6,6 +6,7 @@
 #include <numbers>
 #include <string>
 
+#include "zopp/io/export/export_file.hpp"
 #include "zopp/io/export/export_util.hpp"
 #include "zopp/io/export/kitti_camera.hpp"
 #include "zopp/io/export/writers.hpp"
@@ -54,8 +55,8 @@ void write_kitti_object(const ExportRun& run,
             labels += kitti_fields(b.box, object, b.class_id, format_text("%.2f", object.truncated)) +
                       format_text(" %.4f\n", b.score);
         }
-        write_text_atomic(root / "label_2" / (stem + ".txt"), labels);
-        write_text_atomic(root / "calib" / (stem + ".txt"), calib);
+        write_export_text(root / "label_2" / (stem + ".txt"), labels);
+        write_export_text(root / "calib" / (stem + ".txt"), calib);
         write_velodyne_scan(run, f, root / "velodyne" / (stem + ".bin"));
     });
 }
@@ -66,7 +67,7 @@ void write_kitti_tracking(const ExportRun& run,
                           const ExportProgress& progress) {
     const KittiCamera camera = kitti_camera(run, options.camera);
     const Out root = out / "training";
-    write_text_atomic(root / "calib" / (std::string(kSequenceId) + ".txt"),
+    write_export_text(root / "calib" / (std::string(kSequenceId) + ".txt"),
                       kitti_calib(camera, /*tracking=*/true));
     std::string labels;
     std::string oxts;
@@ -82,8 +83,8 @@ void write_kitti_tracking(const ExportRun& run,
         }
         oxts += oxts_line(T_origin * run.poses[f].T_world_vehicle * T_vehicle_velo);
     }
-    write_text_atomic(root / "label_02" / (std::string(kSequenceId) + ".txt"), labels);
-    write_text_atomic(root / "oxts" / (std::string(kSequenceId) + ".txt"), oxts);
+    write_export_text(root / "label_02" / (std::string(kSequenceId) + ".txt"), labels);
+    write_export_text(root / "oxts" / (std::string(kSequenceId) + ".txt"), oxts);
     for_each_frame(run.info.frame_count, progress, [&](std::size_t f) {
         write_velodyne_scan(run, f, root / "velodyne" / kSequenceId / (frame_stem(f) + ".bin"));
     });

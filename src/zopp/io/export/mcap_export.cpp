@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "zopp/io/atomic_file.hpp"
+#include "zopp/io/export/export_file.hpp"
 #include "zopp/io/export/export_util.hpp"
 #include "zopp/io/export/mcap_writer.hpp"
 #include "zopp/io/export/writers.hpp"
@@ -134,7 +134,7 @@ void write_mcap(const ExportRun& run,
         writer.add_message(boxes, times[f], messages[f][0]);
         writer.add_message(lidar, times[f], messages[f][1]);
     }
-    write_file_atomic(out / "run.mcap", writer.finish());
+    write_export_file(out / "run.mcap", writer.finish());
 }
 
 }  // namespace zopp::io::exports

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "zopp/io/export/export_file.hpp"
 #include "zopp/io/export/export_util.hpp"
 #include "zopp/io/export/kitti_camera.hpp"
 #include "zopp/io/export/writers.hpp"
@@ -170,7 +171,7 @@ void write_mmdet3d(const ExportRun& run, const Out& out, const ExportProgress& p
              {"images", Json::object()},
              {"instances", instances}});
     }
-    write_json_atomic(out / "derived" / "info.json",
+    write_export_json(out / "derived" / "info.json",
                       {{"metainfo", {{"categories", categories}, {"dataset", "nuscenes"}}},
                        {"data_list", data_list}});
     for_each_frame(run.info.frame_count, progress, [&](std::size_t f) {
@@ -184,9 +185,9 @@ void write_nuscenes(const ExportRun& run,
                     const ExportOptions&,
                     const Out& out,
                     const ExportProgress& progress) {
-    write_json_atomic(out / "results_detection.json", results_document(run, false));
-    write_json_atomic(out / "results_tracking.json", results_document(run, true));
-    write_json_atomic(out / "samples.json", samples_document(run));
+    write_export_json(out / "results_detection.json", results_document(run, false));
+    write_export_json(out / "results_tracking.json", results_document(run, true));
+    write_export_json(out / "samples.json", samples_document(run));
     write_mmdet3d(run, out / "mmdet3d", progress);
 }
 

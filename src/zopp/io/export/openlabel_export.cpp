@@ -8,6 +8,7 @@
 #include <map>
 #include <string>
 
+#include "zopp/io/export/export_file.hpp"
 #include "zopp/io/export/writers.hpp"
 #include "zopp/io/json_fields.hpp"
 
@@ -122,7 +123,7 @@ void write_openlabel(const ExportRun& run,
           {"objects", objects},
           {"frames", frames},
           {"frame_intervals", Json::array({Json{{"frame_start", 0}, {"frame_end", last}}})}}}};
-    write_json_atomic(out / "openlabel.json", document);
+    write_export_json(out / "openlabel.json", document);
     if (progress) progress(1.0);
 }
 

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <string>
 
+#include "zopp/io/export/export_file.hpp"
 #include "zopp/io/export/export_util.hpp"
 #include "zopp/io/export/writers.hpp"
 #include "zopp/io/npy.hpp"
@@ -25,8 +26,8 @@ void write_openpcdet(const ExportRun& run,
     std::string train_ids, val_ids;
     for (std::size_t f = 0; f < n; ++f)
         (f < n - val ? train_ids : val_ids) += frame_stem(f) + "\n";
-    write_text_atomic(out / "ImageSets" / "train.txt", train_ids);
-    write_text_atomic(out / "ImageSets" / "val.txt", val_ids);
+    write_export_text(out / "ImageSets" / "train.txt", train_ids);
+    write_export_text(out / "ImageSets" / "val.txt", val_ids);
     for_each_frame(n, progress, [&](std::size_t f) {
         std::string labels;
         for (const ExportBox& b : run.frames[f]) {
@@ -35,14 +36,14 @@ void write_openpcdet(const ExportRun& run,
                                   b.box.size.y(), b.box.size.z(), b.box.heading_rad) +
                       std::string(core::class_name(b.class_id)) + "\n";
         }
-        write_text_atomic(out / "labels" / (frame_stem(f) + ".txt"), labels);
+        write_export_text(out / "labels" / (frame_stem(f) + ".txt"), labels);
         const core::PointCloud cloud = run.read_points(f);
         const NpyArray header{"<f4", {cloud.size(), 4}, {}};
         const std::string preamble = npy_preamble(header);
         std::vector<std::uint8_t> bytes(preamble.begin(), preamble.end());
         const auto* data = reinterpret_cast<const std::uint8_t*>(cloud.points.data());
         bytes.insert(bytes.end(), data, data + cloud.size() * sizeof(core::PointXYZI));
-        write_file_atomic(out / "points" / (frame_stem(f) + ".npy"), bytes);
+        write_export_file(out / "points" / (frame_stem(f) + ".npy"), bytes);
     });
 }
 

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "zopp/io/export/export_file.hpp"
 #include "zopp/io/export/export_util.hpp"
 #include "zopp/io/export/kitti_camera.hpp"
 #include "zopp/io/export/writers.hpp"
@@ -118,9 +119,9 @@ void write_semantickitti(const ExportRun& run,
     const core::SE3 T_origin = (run.poses.front().T_world_vehicle * T_vehicle_velo).inverse();
     for (const core::FramePose& pose : run.poses)
         poses += pose_row(T_origin * pose.T_world_vehicle * T_vehicle_velo);
-    write_text_atomic(root / "poses.txt", poses);
+    write_export_text(root / "poses.txt", poses);
     const std::string identity = "1 0 0 0 0 1 0 0 0 0 1 0";
-    write_text_atomic(root / "calib.txt", "P0: " + identity + "\nP1: " + identity + "\nP2: " +
+    write_export_text(root / "calib.txt", "P0: " + identity + "\nP1: " + identity + "\nP2: " +
                                               identity + "\nP3: " + identity + "\nTr: " +
                                               identity + "\n");
     for_each_frame(run.info.frame_count, progress, [&](std::size_t f) {
@@ -142,7 +143,7 @@ void write_semantickitti(const ExportRun& run,
             if (label.instance_id > 0xFFFFU) label.instance_id = 0;  // no box: no instance
             out_labels[i] = semantickitti_label(label, it != moving.end() && it->second);
         }
-        write_records(root / "labels" / (frame_stem(f) + ".label"), out_labels);
+        write_export_records(root / "labels" / (frame_stem(f) + ".label"), out_labels);
         write_velodyne_scan(run, f, root / "velodyne" / (frame_stem(f) + ".bin"), &cloud);
     });
 }
@@ -159,7 +160,7 @@ void write_lidarseg(const ExportRun& run,
         std::vector<std::uint8_t> bytes(labels.size());
         for (std::size_t i = 0; i < labels.size(); ++i)
             bytes[i] = lidarseg_label(labels[i]);
-        write_file_atomic(out / "lidarseg" / (sample_token(run.info.name, f) + "_lidarseg.bin"),
+        write_export_file(out / "lidarseg" / (sample_token(run.info.name, f) + "_lidarseg.bin"),
                           bytes);
     });
 }

@@ -8,6 +8,7 @@
 #include <map>
 #include <string>
 
+#include "zopp/io/export/export_file.hpp"
 #include "zopp/io/export/export_util.hpp"
 #include "zopp/io/export/writers.hpp"
 #include "zopp/io/json_fields.hpp"
@@ -53,7 +54,7 @@ void write_xtreme1(const ExportRun& run,
         Json objects = Json::array();
         for (const ExportBox& b : run.frames[f])
             objects.push_back(xtreme1_object(b));
-        write_json_atomic(out / "result" / (frame_stem(f) + ".json"),
+        write_export_json(out / "result" / (frame_stem(f) + ".json"),
                           {{"version", "Xtreme1 V0.6"},
                            {"sourceName", "zopp"},
                            {"sourceType", "MODEL"},
@@ -105,9 +106,9 @@ void write_segments(const ExportRun& run,
         categories.push_back({{"id", segments_category(entry.first)},
                               {"name", std::string(core::class_name(entry.first))}});
     }
-    write_json_atomic(out / "label.json", {{"format_version", "0.2"}, {"frames", label_frames}});
-    write_json_atomic(out / "sample.json", {{"frames", sample_frames}});
-    write_json_atomic(out / "task_attributes.json",
+    write_export_json(out / "label.json", {{"format_version", "0.2"}, {"frames", label_frames}});
+    write_export_json(out / "sample.json", {{"frames", sample_frames}});
+    write_export_json(out / "task_attributes.json",
                       {{"format_version", "0.1"}, {"categories", categories}});
     if (progress) progress(1.0);
 }

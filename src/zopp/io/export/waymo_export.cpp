@@ -9,8 +9,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "zopp/io/export/export_file.hpp"
 #include "zopp/io/export/waymo_objects.pb.h"
-#include "zopp/io/atomic_file.hpp"
 #include "zopp/io/export/writers.hpp"
 
 namespace zopp::io::exports {
@@ -79,7 +79,7 @@ void write_waymo(const ExportRun& run,
     if (!objects.SerializeToString(&bytes)) {
         throw std::runtime_error((out / "objects.bin").string() + ": cannot serialize");
     }
-    write_text_atomic(out / "objects.bin", bytes);
+    write_export_text(out / "objects.bin", bytes);
     if (progress) progress(1.0);
 }
 
