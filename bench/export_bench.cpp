@@ -9,8 +9,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
-#include <vector>
 #include <unistd.h>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
@@ -53,9 +53,11 @@ void make_sequence(const fs::path& dir, std::size_t frames) {
         cloud.points.resize(kPoints);
         std::vector<core::PointLabel> labels(kPoints);
         for (std::size_t i = 0; i < kPoints; ++i) {
-            const double a = 0.001 * static_cast<double>(i), r = 3.0 + std::fmod(0.37 * static_cast<double>(i), 60.0);
-            cloud.points[i] = {static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a)),
-                               static_cast<float>(std::fmod(0.01 * static_cast<double>(i), 3.0) - 1.0), 0.5F};
+            const double a = 0.001 * static_cast<double>(i),
+                         r = 3.0 + std::fmod(0.37 * static_cast<double>(i), 60.0);
+            cloud.points[i] = {
+                static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a)),
+                static_cast<float>(std::fmod(0.01 * static_cast<double>(i), 3.0) - 1.0), 0.5F};
             labels[i] = {static_cast<std::uint16_t>(i % core::kNumClasses), 0,
                          static_cast<std::uint32_t>(i % (kTracks + 1))};
         }
@@ -99,7 +101,8 @@ void export_all(benchmark::State& state, const fs::path& sequence, const fs::pat
 }
 
 void BM_ExportAll(benchmark::State& state) {
-    const fs::path dir = fs::temp_directory_path() / ("zopp-export-bench-" + std::to_string(::getpid()));
+    const fs::path dir =
+        fs::temp_directory_path() / ("zopp-export-bench-" + std::to_string(::getpid()));
     make_sequence(dir / "seq", static_cast<std::size_t>(state.range(0)));
     export_all(state, dir / "seq", dir);
     fs::remove_all(dir);
@@ -112,7 +115,8 @@ void BM_ExportSequence(benchmark::State& state) {
         state.SkipWithError("set ZOPP_EXPORT_BENCH_SEQUENCE to a sequence with gt/ (zopp synth)");
         return;
     }
-    const fs::path dir = fs::temp_directory_path() / ("zopp-export-bench-" + std::to_string(::getpid()));
+    const fs::path dir =
+        fs::temp_directory_path() / ("zopp-export-bench-" + std::to_string(::getpid()));
     export_all(state, sequence, dir);
     fs::remove_all(dir);
 }

@@ -58,14 +58,14 @@ std::vector<std::string> split_formats(const std::string& text) {
 
 int run_export(const ExportArguments& args) {
     const auto start = std::chrono::steady_clock::now();
-    const io::exports::ExportRun run = io::exports::load_export_run(args.run, resolve_sequence(args));
+    const io::exports::ExportRun run =
+        io::exports::load_export_run(args.run, resolve_sequence(args));
     pipeline::ProgressBar bar("export", 1000);
-    io::exports::export_run(run, split_formats(args.to), args.options, args.out,
-                            [&bar](double fraction) {
-                                const auto target = static_cast<std::size_t>(
-                                    std::clamp(fraction, 0.0, 1.0) * 1000.0);
-                                if (target > bar.done()) bar.advance(target - bar.done());
-                            });
+    io::exports::export_run(
+        run, split_formats(args.to), args.options, args.out, [&bar](double fraction) {
+            const auto target = static_cast<std::size_t>(std::clamp(fraction, 0.0, 1.0) * 1000.0);
+            if (target > bar.done()) bar.advance(target - bar.done());
+        });
     bar.finish();
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -116,8 +116,9 @@ CommandRunner add_export_command(CLI::App& app) {
                         "the sequence folder (default: the one run.json records)");
     command->add_option("--camera", args->options.camera,
                         "KITTI's camera 2 (default: the sequence's first camera)");
-    command->add_option("--mcap-max-points", args->options.mcap_max_points,
-                        "LiDAR points per frame in MCAP, every k-th kept (0 = all)")
+    command
+        ->add_option("--mcap-max-points", args->options.mcap_max_points,
+                     "LiDAR points per frame in MCAP, every k-th kept (0 = all)")
         ->capture_default_str();
     return [args] { return run_export(*args); };
 }

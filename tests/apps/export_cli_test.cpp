@@ -19,8 +19,8 @@ namespace zopp {
 namespace {
 
 namespace fs = std::filesystem;
-using ::testing::HasSubstr;
 using test::run_zopp;
+using ::testing::HasSubstr;
 
 constexpr int kFrames = 6;
 
@@ -28,8 +28,8 @@ class ExportCli : public ::testing::Test {
   protected:
     static void SetUpTestSuite() {
         dir_ = new test::TempDir();
-        const auto synth = run_zopp(*dir_, "synth --out " + path("seq") + " --frames " +
-                                               std::to_string(kFrames));
+        const auto synth =
+            run_zopp(*dir_, "synth --out " + path("seq") + " --frames " + std::to_string(kFrames));
         ASSERT_EQ(synth.status, 0) << synth.err;
         // The truth as a run's boxes: a prediction that is exactly right.
         fs::create_directories(*dir_ / "run");
@@ -60,8 +60,9 @@ TEST_F(ExportCli, KittiTrackingReadBackScoresApOne) {
     const auto exported = run_zopp(*dir_, "export " + path("run") + " --sequence " + path("seq") +
                                               " --to kitti-tracking,mcap --out " + path("e1"));
     ASSERT_EQ(exported.status, 0) << exported.err;
-    const auto converted = run_zopp(*dir_, "convert --from kitti " + path("e1/kitti-tracking/training") +
-                                               " --out " + path("k"));
+    const auto converted =
+        run_zopp(*dir_, "convert --from kitti " + path("e1/kitti-tracking/training") + " --out " +
+                            path("k"));
     ASSERT_EQ(converted.status, 0) << converted.err;
     EXPECT_EQ(io::read_boxes(*dir_ / "k" / "0000" / "gt" / "boxes.json").size(),
               io::read_boxes(*dir_ / "run" / "boxes.json").size());
@@ -70,7 +71,8 @@ TEST_F(ExportCli, KittiTrackingReadBackScoresApOne) {
     ASSERT_EQ(eval.status, 0) << eval.err;
     expect_perfect(*dir_ / "k.json", 3);
 
-    const test::McapSummary mcap = test::read_mcap(io::read_file_bytes(*dir_ / "e1" / "mcap" / "run.mcap"));
+    const test::McapSummary mcap =
+        test::read_mcap(io::read_file_bytes(*dir_ / "e1" / "mcap" / "run.mcap"));
     std::set<std::string> names;
     for (const auto& [id, name] : mcap.schemas)
         names.insert(name);
@@ -95,8 +97,8 @@ TEST_F(ExportCli, NuscenesReadBackScoresApOne) {
     });
     ASSERT_FALSE(tracks.empty());
     io::write_boxes(*dir_ / "run_nu" / "boxes.json", tracks);
-    const auto exported = run_zopp(*dir_, "export " + path("run_nu") + " --sequence " + path("seq") +
-                                              " --to nuscenes --out " + path("e2"));
+    const auto exported = run_zopp(*dir_, "export " + path("run_nu") + " --sequence " +
+                                              path("seq") + " --to nuscenes --out " + path("e2"));
     ASSERT_EQ(exported.status, 0) << exported.err;
     const auto converted =
         run_zopp(*dir_, "convert --from nuscenes " + path("e2/mmdet3d") + " --out " + path("n"));
@@ -114,11 +116,13 @@ TEST_F(ExportCli, BadInputFailsWithOneLineAndNoOutput) {
                                           " --to waymo --out " + path("full"));
     EXPECT_EQ(busy.status, 1);
     EXPECT_THAT(busy.err, HasSubstr("refusing to overwrite"));
-    const auto unknown = run_zopp(*dir_, "export " + path("run") + " --to kitty --out " + path("u"));
+    const auto unknown =
+        run_zopp(*dir_, "export " + path("run") + " --to kitty --out " + path("u"));
     EXPECT_EQ(unknown.status, 2);
     EXPECT_THAT(unknown.err, HasSubstr("unknown format 'kitty'"));
     // No run.json and no --sequence: the error names run.json and says what to do.
-    const auto no_sequence = run_zopp(*dir_, "export " + path("run") + " --to waymo --out " + path("v"));
+    const auto no_sequence =
+        run_zopp(*dir_, "export " + path("run") + " --to waymo --out " + path("v"));
     EXPECT_EQ(no_sequence.status, 1);
     EXPECT_THAT(no_sequence.err, HasSubstr("--sequence"));
     // No per-point labels in the run: the per-point formats say so, and nothing is left behind.

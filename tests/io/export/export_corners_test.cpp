@@ -97,7 +97,8 @@ class ExportCorners : public ::testing::Test {
             }
             io::write_point_labels(*dir_ / "run" / "points" / (io::frame_stem(f) + ".bin"), labels);
         }
-        run_ = new io::exports::ExportRun(io::exports::load_export_run(*dir_ / "run", *dir_ / "seq"));
+        run_ =
+            new io::exports::ExportRun(io::exports::load_export_run(*dir_ / "run", *dir_ / "seq"));
         io::exports::export_run(*run_, {"all"}, {}, *dir_ / "out");
     }
     static void TearDownTestSuite() {
@@ -163,7 +164,8 @@ TEST_F(ExportCorners, KittiLabelLineHasAlphaAnd2dBox) {
     const Eigen::Vector3d c = camera.T_vehicle_camera.inverse() * known_box().center;
     double h, w, l, x, y, z, ry;
     file >> h >> w >> l >> x >> y >> z >> ry;
-    EXPECT_NEAR(std::remainder(alpha - (ry - std::atan2(c.x(), c.z())), 2 * std::numbers::pi), 0.0, 1e-5);
+    EXPECT_NEAR(std::remainder(alpha - (ry - std::atan2(c.x(), c.z())), 2 * std::numbers::pi), 0.0,
+                1e-5);
     EXPECT_NEAR(l, 4.6, 1e-6);
     EXPECT_NEAR(w, 1.9, 1e-6);
     EXPECT_NEAR(h, 1.7, 1e-6);
@@ -213,7 +215,8 @@ TEST_F(ExportCorners, NuscenesMmdet3dInfoReadBackByZoppsNuscenesReader) {
 }
 
 TEST_F(ExportCorners, WaymoObjectsReadByPythonProtobuf) {
-    if (!fs::exists("/usr/bin/python3") || std::system("/usr/bin/python3 -c 'import google.protobuf' 2>/dev/null") != 0 ||
+    if (!fs::exists("/usr/bin/python3") ||
+        std::system("/usr/bin/python3 -c 'import google.protobuf' 2>/dev/null") != 0 ||
         std::system("protoc --version >/dev/null 2>&1") != 0) {
         GTEST_SKIP() << "needs /usr/bin/python3 with python3-protobuf and protoc";
     }
@@ -234,13 +237,14 @@ TEST_F(ExportCorners, WaymoObjectsReadByPythonProtobuf) {
         "o.ParseFromString(open(sys.argv[2], 'rb').read())\n"
         "assert m.DESCRIPTOR.package == 'waymo.open_dataset'\n"
         "out = [dict(context=x.context_name, ts=x.frame_timestamp_micros, score=x.score,\n"
-        "            type=x.object.type, id=x.object.id, b=[x.object.box.center_x, x.object.box.center_y,\n"
+        "            type=x.object.type, id=x.object.id, b=[x.object.box.center_x, "
+        "x.object.box.center_y,\n"
         "            x.object.box.center_z, x.object.box.length, x.object.box.width,\n"
         "            x.object.box.height, x.object.box.heading]) for x in o.objects]\n"
         "print(json.dumps(out))\n");
     const fs::path result = *dir_ / "waymo.json";
-    ASSERT_EQ(std::system(("/usr/bin/python3 " + (py / "read.py").string() + " " + py.string() + " " +
-                           (out("waymo") / "objects.bin").string() + " > " + result.string())
+    ASSERT_EQ(std::system(("/usr/bin/python3 " + (py / "read.py").string() + " " + py.string() +
+                           " " + (out("waymo") / "objects.bin").string() + " > " + result.string())
                               .c_str()),
               0);
     const io::Json objects = io::load_json_file(result, "");
@@ -248,7 +252,8 @@ TEST_F(ExportCorners, WaymoObjectsReadByPythonProtobuf) {
     const auto b = objects[0]["b"].get<std::vector<double>>();
     expect_corners(expected_, corners_of({b[0], b[1], b[2]}, {b[3], b[4], b[5]}, b[6]), "waymo");
     EXPECT_EQ(objects[0]["context"], "test_drive");
-    EXPECT_EQ(objects[0]["ts"].get<long long>(), std::llround(run_->poses[kFrame].timestamp_s * 1e6));
+    EXPECT_EQ(objects[0]["ts"].get<long long>(),
+              std::llround(run_->poses[kFrame].timestamp_s * 1e6));
     EXPECT_EQ(objects[0]["type"], 1);  // TYPE_VEHICLE
     EXPECT_EQ(objects[0]["id"], "7");
     EXPECT_NEAR(objects[0]["score"].get<double>(), 0.875, 1e-6);
@@ -262,7 +267,8 @@ TEST_F(ExportCorners, OpenPcdetLabels) {
     expect_corners(expected_, corners_of({x, y, z}, {dx, dy, dz}, yaw), "openpcdet");
     EXPECT_EQ(name, "car");
     // Points: a (N, 4) float32 .npy of the frame's points.
-    const std::vector<std::uint8_t> npy = io::read_file_bytes(out("openpcdet") / "points" / "000001.npy");
+    const std::vector<std::uint8_t> npy =
+        io::read_file_bytes(out("openpcdet") / "points" / "000001.npy");
     const std::string header(npy.begin(), npy.begin() + 128);
     EXPECT_NE(header.find("'descr': '<f4'"), std::string::npos);
     const std::size_t n = run_->read_points(kFrame).size();
@@ -281,9 +287,10 @@ TEST_F(ExportCorners, OpenLabelCuboid) {
     ASSERT_EQ(v.size(), 10U);
     const Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
     const Eigen::Vector3d forward = q * Eigen::Vector3d::UnitX();
-    expect_corners(expected_, corners_of({v[0], v[1], v[2]}, {v[7], v[8], v[9]},
-                                         std::atan2(forward.y(), forward.x())),
-                   "openlabel");
+    expect_corners(
+        expected_,
+        corners_of({v[0], v[1], v[2]}, {v[7], v[8], v[9]}, std::atan2(forward.y(), forward.x())),
+        "openlabel");
     EXPECT_EQ(doc["objects"]["7"]["type"], "car");
 }
 
@@ -293,9 +300,10 @@ TEST_F(ExportCorners, Xtreme1Result) {
     EXPECT_EQ(o["type"], "3D_BOX");
     EXPECT_EQ(o["trackName"], "7");
     const io::Json& c = o["contour"];
-    expect_corners(expected_,
-                   corners_of(xyz(c["center3D"]), xyz(c["size3D"]), c["rotation3D"]["z"].get<double>()),
-                   "xtreme1");
+    expect_corners(
+        expected_,
+        corners_of(xyz(c["center3D"]), xyz(c["size3D"]), c["rotation3D"]["z"].get<double>()),
+        "xtreme1");
 }
 
 TEST_F(ExportCorners, SegmentsCuboidInTheWorldFrame) {
@@ -303,7 +311,8 @@ TEST_F(ExportCorners, SegmentsCuboidInTheWorldFrame) {
     ASSERT_EQ(doc["frames"].size(), 3U);
     const io::Json& a = doc["frames"][kFrame]["annotations"][0];
     EXPECT_EQ(a["track_id"], kTrack);
-    const Corners world = corners_of(xyz(a["position"]), xyz(a["dimensions"]), a["yaw"].get<double>());
+    const Corners world =
+        corners_of(xyz(a["position"]), xyz(a["dimensions"]), a["yaw"].get<double>());
     expect_corners(to_world(expected_, T_world_vehicle_), world, "segments");
 }
 
@@ -311,7 +320,8 @@ TEST_F(ExportCorners, SegmentsCuboidInTheWorldFrame) {
 std::vector<double> xml_values(const std::string& xml, const std::string& tag) {
     std::vector<double> values;
     const std::regex pattern("<" + tag + ">([^<]*)</" + tag + ">");
-    for (auto it = std::sregex_iterator(xml.begin(), xml.end(), pattern); it != std::sregex_iterator(); ++it)
+    for (auto it = std::sregex_iterator(xml.begin(), xml.end(), pattern);
+         it != std::sregex_iterator(); ++it)
         values.push_back(std::stod((*it)[1].str()));
     return values;
 }
@@ -320,8 +330,10 @@ TEST_F(ExportCorners, CvatKittiRawTracklet) {
     const std::string xml = io::read_file_text(out("cvat") / "tracklet_labels.xml");
     EXPECT_NE(xml.find("<objectType>Car</objectType>"), std::string::npos);
     EXPECT_EQ(xml_values(xml, "first_frame"), std::vector<double>{1.0});
-    const double h = xml_values(xml, "h")[0], w = xml_values(xml, "w")[0], l = xml_values(xml, "l")[0];
-    const double tx = xml_values(xml, "tx")[0], ty = xml_values(xml, "ty")[0], tz = xml_values(xml, "tz")[0];
+    const double h = xml_values(xml, "h")[0], w = xml_values(xml, "w")[0],
+                 l = xml_values(xml, "l")[0];
+    const double tx = xml_values(xml, "tx")[0], ty = xml_values(xml, "ty")[0],
+                 tz = xml_values(xml, "tz")[0];
     const double rz = xml_values(xml, "rz")[0];
     // KITTI raw: (tx, ty, tz) is the bottom centre in the Velodyne frame, 1.73 m above zopp's.
     expect_corners(expected_, corners_of({tx, ty, tz + h / 2 + 1.73}, {l, w, h}, rz), "cvat");
@@ -334,8 +346,8 @@ TEST_F(ExportCorners, McapSceneUpdateCube) {
     const std::size_t at = text.find("\"cubes\":[{");
     ASSERT_NE(at, std::string::npos);
     const std::size_t start = text.rfind("{\"deletions\"", at);
-    const io::Json scene = io::Json::parse(text.substr(start, text.find("\x05", at) - start), nullptr, false,
-                                           false);
+    const io::Json scene =
+        io::Json::parse(text.substr(start, text.find("\x05", at) - start), nullptr, false, false);
     ASSERT_FALSE(scene.is_discarded());
     const io::Json& cube = scene["entities"][0]["cubes"][0];
     const io::Json& p = cube["pose"]["position"];
@@ -343,7 +355,8 @@ TEST_F(ExportCorners, McapSceneUpdateCube) {
     const Eigen::Quaterniond q(o["w"].get<double>(), o["x"].get<double>(), o["y"].get<double>(),
                                o["z"].get<double>());
     const Eigen::Vector3d forward = q * Eigen::Vector3d::UnitX();
-    expect_corners(expected_, corners_of(xyz(p), xyz(cube["size"]), std::atan2(forward.y(), forward.x())),
+    expect_corners(expected_,
+                   corners_of(xyz(p), xyz(cube["size"]), std::atan2(forward.y(), forward.x())),
                    "mcap");
 }
 
@@ -364,8 +377,9 @@ TEST_F(ExportCorners, PerPointLabels) {
             EXPECT_EQ(values[i] & 0xFFFF, 40U);
         }
     }
-    const std::vector<std::uint8_t> seg = io::read_file_bytes(
-        out("lidarseg") / "lidarseg" / (io::exports::sample_token(run_->info.name, 1) + "_lidarseg.bin"));
+    const std::vector<std::uint8_t> seg =
+        io::read_file_bytes(out("lidarseg") / "lidarseg" /
+                            (io::exports::sample_token(run_->info.name, 1) + "_lidarseg.bin"));
     ASSERT_EQ(seg.size(), labels.size());
     for (std::size_t i = 0; i < labels.size(); ++i) {
         if (labels[i].class_id == static_cast<std::uint16_t>(core::ClassId::kCar)) {

@@ -15,7 +15,8 @@ namespace {
 
 TEST(Mcap, WriterOutputReadsBackRecordByRecord) {
     io::exports::McapWriter writer("", "test");
-    const auto scene = writer.add_channel(writer.add_schema("foxglove.SceneUpdate", "{}"), "/boxes");
+    const auto scene =
+        writer.add_channel(writer.add_schema("foxglove.SceneUpdate", "{}"), "/boxes");
     const auto cloud = writer.add_channel(writer.add_schema("foxglove.PointCloud", "{}"), "/lidar");
     for (std::uint64_t t = 0; t < 5; ++t) {
         writer.add_message(scene, t * 100, "{\"entities\":[]}");

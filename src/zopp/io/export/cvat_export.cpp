@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "zopp/io/export/export_file.hpp"
 #include "zopp/core/angle.hpp"
+#include "zopp/io/export/export_file.hpp"
 #include "zopp/io/export/export_util.hpp"
 #include "zopp/io/export/kitti_camera.hpp"
 #include "zopp/io/export/writers.hpp"
@@ -57,19 +57,21 @@ std::string tracklet_xml(const std::vector<ExportBox>& boxes) {
         const std::size_t gap = boxes[i + 1].frame - boxes[i].frame;
         for (std::size_t k = 1; k < gap; ++k, ++count) {
             const double t = static_cast<double>(k) / static_cast<double>(gap);
-            const double dyaw = core::wrap_angle_rad(boxes[i + 1].box.heading_rad - boxes[i].box.heading_rad);
+            const double dyaw =
+                core::wrap_angle_rad(boxes[i + 1].box.heading_rad - boxes[i].box.heading_rad);
             poses += pose_xml((1 - t) * bottom(boxes[i]) + t * bottom(boxes[i + 1]),
                               core::wrap_angle_rad(boxes[i].box.heading_rad + t * dyaw), 1);
         }
     }
-    return format_text("  <item class_id=\"1\" tracking_level=\"0\" version=\"1\">\n"
-                       "    <objectType>%s</objectType>\n"
-                       "    <h>%.6f</h><w>%.6f</w><l>%.6f</l>\n"
-                       "    <first_frame>%zu</first_frame>\n"
-                       "    <poses class_id=\"2\" tracking_level=\"0\" version=\"0\">\n"
-                       "      <count>%zu</count><item_version>2</item_version>\n",
-                       kitti_type(boxes.front().class_id).c_str(), height, median(w), median(l),
-                       boxes.front().frame, count) +
+    return format_text(
+               "  <item class_id=\"1\" tracking_level=\"0\" version=\"1\">\n"
+               "    <objectType>%s</objectType>\n"
+               "    <h>%.6f</h><w>%.6f</w><l>%.6f</l>\n"
+               "    <first_frame>%zu</first_frame>\n"
+               "    <poses class_id=\"2\" tracking_level=\"0\" version=\"0\">\n"
+               "      <count>%zu</count><item_version>2</item_version>\n",
+               kitti_type(boxes.front().class_id).c_str(), height, median(w), median(l),
+               boxes.front().frame, count) +
            poses + "    </poses>\n    <finished>1</finished>\n  </item>\n";
 }
 
@@ -94,7 +96,8 @@ void write_cvat(const ExportRun& run,
     xml += "</tracklets>\n</boost_serialization>\n";
     write_export_text(out / "tracklet_labels.xml", xml);
     for_each_frame(run.info.frame_count, progress, [&](std::size_t f) {
-        write_velodyne_scan(run, f, out / "velodyne_points" / "data" / format_text("%010zu.bin", f));
+        write_velodyne_scan(run, f,
+                            out / "velodyne_points" / "data" / format_text("%010zu.bin", f));
     });
 }
 

@@ -54,8 +54,8 @@ class Staging {
         const std::filesystem::path parent =
             out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
         std::filesystem::create_directories(parent);
-        path_ = parent / ("." + out.filename().string() + ".exporting-" +
-                          std::to_string(::getpid()));
+        path_ =
+            parent / ("." + out.filename().string() + ".exporting-" + std::to_string(::getpid()));
         std::filesystem::remove_all(path_);
         std::filesystem::create_directory(path_);
     }

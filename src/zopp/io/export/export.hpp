@@ -15,7 +15,9 @@ namespace zopp::io::exports {
 struct ExportFormat {
     std::string name;
     std::string summary;  ///< one line for --help
-    void (*write)(const ExportRun&, const ExportOptions&, const std::filesystem::path&,
+    void (*write)(const ExportRun&,
+                  const ExportOptions&,
+                  const std::filesystem::path&,
                   const ExportProgress&);
 };
 

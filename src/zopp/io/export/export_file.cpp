@@ -19,7 +19,7 @@ void write_export_file(const std::filesystem::path& path, std::span<const std::u
         throw std::runtime_error(path.string() + ": " + what + ": " + std::strerror(errno));
     };
     const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "wb"),
-                                                                &std::fclose);
+                                                               &std::fclose);
     if (!file) fail("cannot create");
     if (!bytes.empty() && std::fwrite(bytes.data(), 1, bytes.size(), file.get()) != bytes.size()) {
         fail("cannot write");
@@ -28,7 +28,8 @@ void write_export_file(const std::filesystem::path& path, std::span<const std::u
 }
 
 void write_export_text(const std::filesystem::path& path, std::string_view text) {
-    write_export_file(path, std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+    write_export_file(path,
+                      std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
 }
 
 void write_export_json(const std::filesystem::path& path, const nlohmann::json& document) {

@@ -2,8 +2,8 @@
 // File writes inside an export's staging folder (export.cpp). The folder is what makes an export
 // atomic: it is renamed onto DIR only once every file is written, and removed if anything fails.
 // So its files are written directly, with no temporary file and no fsync each: at a few
-// thousand files per 200-frame export, per-file fsync made a 200-frame `--to all` take 55 s instead of a few
-// (docs/exports.md); the export is as durable as `cp`'s output.
+// thousand files per 200-frame export, per-file fsync made a 200-frame `--to all` take 55 s instead
+// of a few (docs/exports.md); the export is as durable as `cp`'s output.
 #pragma once
 
 #include <cstdint>

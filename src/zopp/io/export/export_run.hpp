@@ -87,7 +87,7 @@ struct ExportRun {
 
 /// Options some writers take.
 struct ExportOptions {
-    std::string camera;                 ///< KITTI's camera 2 (empty: the sequence's first camera)
+    std::string camera;                   ///< KITTI's camera 2 (empty: the sequence's first camera)
     std::size_t mcap_max_points = 32768;  ///< points per frame in MCAP (0 = all), strided
 };
 

@@ -15,11 +15,11 @@
 
 #include <tbb/parallel_for.h>
 
-#include "zopp/io/export/export_file.hpp"
 #include "zopp/core/point_cloud.hpp"
 #include "zopp/core/se3.hpp"
 #include "zopp/io/atomic_file.hpp"
 #include "zopp/io/error.hpp"
+#include "zopp/io/export/export_file.hpp"
 #include "zopp/io/export/export_run.hpp"
 
 namespace zopp::io::exports {

@@ -58,8 +58,8 @@ void project_box(const std::array<Eigen::Vector3d, 8>& corners_camera,
     object.in_view = true;
     object.left = cu0, object.top = cv0, object.right = cu1, object.bottom = cv1;
     const double full = (u1 - u0) * (v1 - v0);
-    object.truncated = full > 0.0 ? std::clamp(1.0 - (cu1 - cu0) * (cv1 - cv0) / full, 0.0, 1.0)
-                                  : 0.0;
+    object.truncated =
+        full > 0.0 ? std::clamp(1.0 - (cu1 - cu0) * (cv1 - cv0) / full, 0.0, 1.0) : 0.0;
 }
 
 }  // namespace
@@ -166,7 +166,8 @@ std::string kitti_calib(const KittiCamera& camera, bool tracking) {
     const core::Intrinsics& K = camera.K;
     const std::vector<double> P = {K.fx, 0, K.cx, 0, 0, K.fy, K.cy, 0, 0, 0, 1, 0};
     const core::SE3 T = camera.T_camera_vehicle * T_velo_vehicle().inverse();
-    std::vector<double> Tr, I3 = {1, 0, 0, 0, 1, 0, 0, 0, 1}, I34 = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+    std::vector<double> Tr, I3 = {1, 0, 0, 0, 1, 0, 0, 0, 1},
+                            I34 = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
     for (int r = 0; r < 3; ++r) {
         for (int c = 0; c < 3; ++c)
             Tr.push_back(T.rotation()(r, c));

@@ -55,8 +55,8 @@ struct KittiObject {
 
 /// Writes a frame's points (every LiDAR; read from the sequence unless cloud is given) as a
 /// KITTI Velodyne .bin to path. The kitti, kitti-tracking, cvat, semantickitti and nuScenes
-/// mmdet3d scans of one frame are the same bytes: within one export, later calls for a frame hard-link the first
-/// file (a copy where the file system has no hard links).
+/// mmdet3d scans of one frame are the same bytes: within one export, later calls for a frame
+/// hard-link the first file (a copy where the file system has no hard links).
 void write_velodyne_scan(const ExportRun& run,
                          std::size_t frame,
                          const std::filesystem::path& path,

@@ -31,8 +31,8 @@ std::string oxts_line(const core::SE3& T) {
     const double yaw = std::atan2(R(1, 0), R(0, 0));
     const double pitch = std::atan2(-R(2, 0), std::hypot(R(0, 0), R(1, 0)));
     const double roll = std::atan2(R(2, 1), R(2, 2));
-    std::string line = format_text("%.17g %.17g %.17g %.17g %.17g %.17g", lat, lon, t.z(), roll,
-                                   pitch, yaw);
+    std::string line =
+        format_text("%.17g %.17g %.17g %.17g %.17g %.17g", lat, lon, t.z(), roll, pitch, yaw);
     for (int i = 0; i < 24; ++i)
         line += " 0";
     return line + "\n";
@@ -52,8 +52,9 @@ void write_kitti_object(const ExportRun& run,
         std::string labels;
         for (const ExportBox& b : run.frames[f]) {
             const KittiObject object = kitti_object(b.box, camera);
-            labels += kitti_fields(b.box, object, b.class_id, format_text("%.2f", object.truncated)) +
-                      format_text(" %.4f\n", b.score);
+            labels +=
+                kitti_fields(b.box, object, b.class_id, format_text("%.2f", object.truncated)) +
+                format_text(" %.4f\n", b.score);
         }
         write_export_text(root / "label_2" / (stem + ".txt"), labels);
         write_export_text(root / "calib" / (stem + ".txt"), calib);

@@ -32,12 +32,16 @@ std::string base64(const std::uint8_t* data, std::size_t n) {
     out.reserve((n + 2) / 3 * 4);
     std::size_t i = 0;
     for (; i + 2 < n; i += 3) {
-        const std::uint32_t v = (std::uint32_t{data[i]} << 16) | (std::uint32_t{data[i + 1]} << 8) | data[i + 2];
-        out += {kAlphabet[v >> 18], kAlphabet[(v >> 12) & 63], kAlphabet[(v >> 6) & 63], kAlphabet[v & 63]};
+        const std::uint32_t v =
+            (std::uint32_t{data[i]} << 16) | (std::uint32_t{data[i + 1]} << 8) | data[i + 2];
+        out += {kAlphabet[v >> 18], kAlphabet[(v >> 12) & 63], kAlphabet[(v >> 6) & 63],
+                kAlphabet[v & 63]};
     }
     if (i < n) {
-        const std::uint32_t v = (std::uint32_t{data[i]} << 16) | (i + 1 < n ? std::uint32_t{data[i + 1]} << 8 : 0U);
-        out += {kAlphabet[v >> 18], kAlphabet[(v >> 12) & 63], i + 1 < n ? kAlphabet[(v >> 6) & 63] : '=', '='};
+        const std::uint32_t v =
+            (std::uint32_t{data[i]} << 16) | (i + 1 < n ? std::uint32_t{data[i + 1]} << 8 : 0U);
+        out += {kAlphabet[v >> 18], kAlphabet[(v >> 12) & 63],
+                i + 1 < n ? kAlphabet[(v >> 6) & 63] : '=', '='};
     }
     return out;
 }
@@ -59,7 +63,8 @@ Json scene_update(const std::vector<ExportBox>& boxes, std::uint64_t ns) {
     for (const ExportBox& b : boxes) {
         const Eigen::Quaterniond q(Eigen::AngleAxisd(b.box.heading_rad, Eigen::Vector3d::UnitZ()));
         const Json pose = {{"position", vec3(b.box.center)}, {"orientation", quat(q)}};
-        const std::string name = std::string(core::class_name(b.class_id)) + " " + std::to_string(b.track_id);
+        const std::string name =
+            std::string(core::class_name(b.class_id)) + " " + std::to_string(b.track_id);
         const Json color = {{"r", 0.2}, {"g", 0.8}, {"b", 1.0}, {"a", 0.4}};
         const Eigen::Vector3d top = b.box.center + Eigen::Vector3d(0, 0, b.box.size.z() / 2 + 0.3);
         entities.push_back(
@@ -68,15 +73,26 @@ Json scene_update(const std::vector<ExportBox>& boxes, std::uint64_t ns) {
              {"id", "track-" + std::to_string(b.track_id)},
              {"lifetime", stamp(0)},
              {"frame_locked", false},
-             {"metadata", {{{"key", "class"}, {"value", std::string(core::class_name(b.class_id))}},
-                           {{"key", "score"}, {"value", format_text("%.3f", b.score)}}}},
-             {"cubes", Json::array({Json{{"pose", pose}, {"size", vec3(b.box.size)}, {"color", color}}})},
-             {"texts", Json::array({Json{{"pose", {{"position", vec3(top)}, {"orientation", quat(Eigen::Quaterniond::Identity())}}},
-                                         {"billboard", true}, {"font_size", 14.0}, {"scale_invariant", true},
-                                         {"color", {{"r", 1.0}, {"g", 1.0}, {"b", 1.0}, {"a", 1.0}}},
-                                         {"text", name}}})},
-             {"arrows", Json::array()}, {"spheres", Json::array()}, {"cylinders", Json::array()},
-             {"lines", Json::array()}, {"triangles", Json::array()}, {"models", Json::array()}});
+             {"metadata",
+              {{{"key", "class"}, {"value", std::string(core::class_name(b.class_id))}},
+               {{"key", "score"}, {"value", format_text("%.3f", b.score)}}}},
+             {"cubes",
+              Json::array({Json{{"pose", pose}, {"size", vec3(b.box.size)}, {"color", color}}})},
+             {"texts",
+              Json::array({Json{{"pose",
+                                 {{"position", vec3(top)},
+                                  {"orientation", quat(Eigen::Quaterniond::Identity())}}},
+                                {"billboard", true},
+                                {"font_size", 14.0},
+                                {"scale_invariant", true},
+                                {"color", {{"r", 1.0}, {"g", 1.0}, {"b", 1.0}, {"a", 1.0}}},
+                                {"text", name}}})},
+             {"arrows", Json::array()},
+             {"spheres", Json::array()},
+             {"cylinders", Json::array()},
+             {"lines", Json::array()},
+             {"triangles", Json::array()},
+             {"models", Json::array()}});
     }
     // Replace the previous frame's entities: delete all (type 1) at this time, then add.
     const Json delete_all = {{"timestamp", stamp(ns)}, {"type", 1}, {"id", ""}};
@@ -85,7 +101,8 @@ Json scene_update(const std::vector<ExportBox>& boxes, std::uint64_t ns) {
 
 Json point_cloud(const core::PointCloud& cloud, std::size_t max_points, std::uint64_t ns) {
     const std::size_t n = cloud.size();
-    const std::size_t stride = max_points == 0 || n <= max_points ? 1 : (n + max_points - 1) / max_points;
+    const std::size_t stride =
+        max_points == 0 || n <= max_points ? 1 : (n + max_points - 1) / max_points;
     std::vector<core::PointXYZI> kept;
     kept.reserve(n / stride + 1);
     for (std::size_t i = 0; i < n; i += stride)
@@ -96,10 +113,13 @@ Json point_cloud(const core::PointCloud& cloud, std::size_t max_points, std::uin
         fields.push_back({{"name", names[i]}, {"offset", 4 * i}, {"type", 7}});  // 7 = FLOAT32
     return {{"timestamp", stamp(ns)},
             {"frame_id", "vehicle"},
-            {"pose", {{"position", vec3(Eigen::Vector3d::Zero())}, {"orientation", quat(Eigen::Quaterniond::Identity())}}},
+            {"pose",
+             {{"position", vec3(Eigen::Vector3d::Zero())},
+              {"orientation", quat(Eigen::Quaterniond::Identity())}}},
             {"point_stride", sizeof(core::PointXYZI)},
             {"fields", fields},
-            {"data", base64(reinterpret_cast<const std::uint8_t*>(kept.data()), kept.size() * sizeof(core::PointXYZI))}};
+            {"data", base64(reinterpret_cast<const std::uint8_t*>(kept.data()),
+                            kept.size() * sizeof(core::PointXYZI))}};
 }
 
 Json frame_transform(const core::FramePose& pose, std::uint64_t ns) {
@@ -120,15 +140,19 @@ void write_mcap(const ExportRun& run,
     std::vector<std::array<std::string, 3>> messages(n);  // boxes, points, tf per frame
     std::vector<std::uint64_t> times(n);
     for_each_frame(n, progress, [&](std::size_t f) {
-        times[f] = static_cast<std::uint64_t>(std::llround(std::max(0.0, run.poses[f].timestamp_s) * 1e9));
+        times[f] =
+            static_cast<std::uint64_t>(std::llround(std::max(0.0, run.poses[f].timestamp_s) * 1e9));
         messages[f] = {scene_update(run.frames[f], times[f]).dump(),
                        point_cloud(run.read_points(f), options.mcap_max_points, times[f]).dump(),
                        frame_transform(run.poses[f], times[f]).dump()};
     });
     McapWriter writer("", "zopp export");
-    const std::uint16_t boxes = writer.add_channel(writer.add_schema("foxglove.SceneUpdate", kSceneSchema), "/boxes");
-    const std::uint16_t lidar = writer.add_channel(writer.add_schema("foxglove.PointCloud", kPointCloudSchema), "/lidar");
-    const std::uint16_t tf = writer.add_channel(writer.add_schema("foxglove.FrameTransform", kTransformSchema), "/tf");
+    const std::uint16_t boxes =
+        writer.add_channel(writer.add_schema("foxglove.SceneUpdate", kSceneSchema), "/boxes");
+    const std::uint16_t lidar =
+        writer.add_channel(writer.add_schema("foxglove.PointCloud", kPointCloudSchema), "/lidar");
+    const std::uint16_t tf =
+        writer.add_channel(writer.add_schema("foxglove.FrameTransform", kTransformSchema), "/tf");
     for (std::size_t f = 0; f < n; ++f) {
         writer.add_message(tf, times[f], messages[f][2]);
         writer.add_message(boxes, times[f], messages[f][0]);

@@ -84,7 +84,9 @@ std::uint16_t McapWriter::add_channel(std::uint16_t schema, std::string_view top
     return id;
 }
 
-void McapWriter::add_message(std::uint16_t channel, std::uint64_t log_time_ns, std::string_view data) {
+void McapWriter::add_message(std::uint16_t channel,
+                             std::uint64_t log_time_ns,
+                             std::string_view data) {
     bytes_.push_back(kMessage);
     put(bytes_, static_cast<std::uint64_t>(2 + 4 + 8 + 8 + data.size()));
     put(bytes_, channel);

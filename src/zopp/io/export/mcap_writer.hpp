@@ -2,7 +2,8 @@
 // A minimal MCAP writer (https://mcap.dev/spec): magic, header, schemas, channels and messages
 // in an unchunked data section, then a summary section (schemas, channels, statistics) with its
 // summary offsets, the footer and the closing magic. The footer's summary CRC is computed
-// (zlib's CRC-32, the spec's); the data section's is 0 (not computed). Written here because Debian packages no MCAP library and the container is small.
+// (zlib's CRC-32, the spec's); the data section's is 0 (not computed). Written here because Debian
+// packages no MCAP library and the container is small.
 #pragma once
 
 #include <cstdint>

@@ -24,23 +24,33 @@ constexpr double kMovingSpeedMps = 0.5;  // the threshold zopp's readers use for
 
 // mmdet3d's order of the ten detection classes (bbox_label_3d).
 constexpr const char* kDetectionNames[10] = {
-    "car",        "truck",      "trailer",    "bus",     "construction_vehicle",
-    "bicycle",    "motorcycle", "pedestrian", "traffic_cone", "barrier"};
+    "car",     "truck",      "trailer",    "bus",          "construction_vehicle",
+    "bicycle", "motorcycle", "pedestrian", "traffic_cone", "barrier"};
 
 std::optional<std::string> detection_name(ClassId id) {
     switch (id) {
-        case ClassId::kCar: return "car";
-        case ClassId::kTruck: return "truck";
-        case ClassId::kBus: return "bus";
-        case ClassId::kOtherVehicle: return "trailer";
+        case ClassId::kCar:
+            return "car";
+        case ClassId::kTruck:
+            return "truck";
+        case ClassId::kBus:
+            return "bus";
+        case ClassId::kOtherVehicle:
+            return "trailer";
         case ClassId::kBicycle:
-        case ClassId::kBicyclist: return "bicycle";  // nuScenes' bicycle box includes its rider
+        case ClassId::kBicyclist:
+            return "bicycle";  // nuScenes' bicycle box includes its rider
         case ClassId::kMotorcycle:
-        case ClassId::kMotorcyclist: return "motorcycle";
-        case ClassId::kPedestrian: return "pedestrian";
-        case ClassId::kConstructionCone: return "traffic_cone";
-        case ClassId::kBarrier: return "barrier";
-        default: return std::nullopt;  // sign, traffic_light, pole: no nuScenes class
+        case ClassId::kMotorcyclist:
+            return "motorcycle";
+        case ClassId::kPedestrian:
+            return "pedestrian";
+        case ClassId::kConstructionCone:
+            return "traffic_cone";
+        case ClassId::kBarrier:
+            return "barrier";
+        default:
+            return std::nullopt;  // sign, traffic_light, pole: no nuScenes class
     }
 }
 
@@ -54,9 +64,11 @@ bool is_tracking_name(const std::string& name) {
 std::string attribute_name(const ExportBox& b, const std::string& name) {
     const double speed = b.velocity_world_mps.head<2>().norm();
     const bool dynamic = b.motion == core::MotionState::kDynamic;
-    if (name == "pedestrian") return speed > kMovingSpeedMps ? "pedestrian.moving" : "pedestrian.standing";
+    if (name == "pedestrian")
+        return speed > kMovingSpeedMps ? "pedestrian.moving" : "pedestrian.standing";
     if (name == "bicycle" || name == "motorcycle") {
-        const bool rider = b.class_id == ClassId::kBicyclist || b.class_id == ClassId::kMotorcyclist;
+        const bool rider =
+            b.class_id == ClassId::kBicyclist || b.class_id == ClassId::kMotorcyclist;
         return rider ? "cycle.with_rider" : "cycle.without_rider";
     }
     if (name == "traffic_cone" || name == "barrier") return "";
@@ -83,8 +95,11 @@ std::string sample_token(const std::string& sequence_name, std::size_t frame) {
 
 namespace {
 
-Json result_box(const ExportBox& b, const core::FramePose& pose, const std::string& token,
-                const std::string& name, bool tracking) {
+Json result_box(const ExportBox& b,
+                const core::FramePose& pose,
+                const std::string& token,
+                const std::string& name,
+                bool tracking) {
     const WorldBox w = to_world(b, pose);
     // Upright in the global frame (nuScenes boxes have yaw only): the quaternion of w.yaw_rad.
     const double half = w.yaw_rad / 2.0;
@@ -117,8 +132,11 @@ Json results_document(const ExportRun& run, bool tracking) {
         }
         results[token] = std::move(boxes);
     }
-    const Json meta = {{"use_camera", false}, {"use_lidar", true}, {"use_radar", false},
-                       {"use_map", false},    {"use_external", false}};
+    const Json meta = {{"use_camera", false},
+                       {"use_lidar", true},
+                       {"use_radar", false},
+                       {"use_map", false},
+                       {"use_external", false}};
     return {{"meta", meta}, {"results", results}};
 }
 
@@ -153,23 +171,22 @@ void write_mmdet3d(const ExportRun& run, const Out& out, const ExportProgress& p
                 ++label;
             const core::Box3 box = core::transform_box(T_lidar_vehicle, b.box);
             const Eigen::Vector3d v = velocity_in_vehicle(b, run.poses[f]);
-            instances.push_back({{"bbox_3d", {box.center.x(), box.center.y(), box.center.z(),
-                                              box.size.x(), box.size.y(), box.size.z(),
-                                              box.heading_rad}},
+            instances.push_back({{"bbox_3d",
+                                  {box.center.x(), box.center.y(), box.center.z(), box.size.x(),
+                                   box.size.y(), box.size.z(), box.heading_rad}},
                                  {"bbox_label_3d", label},
                                  {"velocity", {v.x(), v.y()}},
                                  {"num_lidar_pts", b.num_points}});
         }
-        data_list.push_back(
-            {{"token", sample_token(run.info.name, f)},
-             {"timestamp", run.poses[f].timestamp_s},
-             {"ego2global", matrix_to_json(run.poses[f].T_world_vehicle.matrix())},
-             {"lidar_points",
-              {{"lidar_path", "samples/LIDAR_TOP/" + frame_stem(f) + ".bin"},
-               {"num_pts_feats", 4},
-               {"lidar2ego", matrix_to_json(T_vehicle_lidar.matrix())}}},
-             {"images", Json::object()},
-             {"instances", instances}});
+        data_list.push_back({{"token", sample_token(run.info.name, f)},
+                             {"timestamp", run.poses[f].timestamp_s},
+                             {"ego2global", matrix_to_json(run.poses[f].T_world_vehicle.matrix())},
+                             {"lidar_points",
+                              {{"lidar_path", "samples/LIDAR_TOP/" + frame_stem(f) + ".bin"},
+                               {"num_pts_feats", 4},
+                               {"lidar2ego", matrix_to_json(T_vehicle_lidar.matrix())}}},
+                             {"images", Json::object()},
+                             {"instances", instances}});
     }
     write_export_json(out / "derived" / "info.json",
                       {{"metainfo", {{"categories", categories}, {"dataset", "nuscenes"}}},

@@ -44,8 +44,10 @@ Json coordinate_systems(const core::SequenceInfo& info) {
                            {"children", Json::array()},
                            {"pose_wrt_parent", matrix4x4(c.T_vehicle_camera)}};
     }
-    systems[kWorldFrame] = {{"type", "scene_cs"}, {"parent", ""}, {"children", Json::array({kVehicleFrame})}};
-    systems[kVehicleFrame] = {{"type", "local_cs"}, {"parent", kWorldFrame}, {"children", children}};
+    systems[kWorldFrame] = {
+        {"type", "scene_cs"}, {"parent", ""}, {"children", Json::array({kVehicleFrame})}};
+    systems[kVehicleFrame] = {
+        {"type", "local_cs"}, {"parent", kWorldFrame}, {"children", children}};
     return systems;
 }
 
@@ -56,15 +58,15 @@ Json streams(const core::SequenceInfo& info) {
     for (const core::CameraSensor& c : info.cameras) {
         const core::Intrinsics& K = c.model.intrinsics();
         const core::Distortion& d = c.model.distortion();
-        out[c.name] = {
-            {"type", "camera"},
-            {"description", "zopp camera " + c.name + " (OpenCV axes)"},
-            {"stream_properties",
-             {{"intrinsics_pinhole",
-               {{"width_px", c.model.width_px()},
-                {"height_px", c.model.height_px()},
-                {"camera_matrix_3x4", {K.fx, 0.0, K.cx, 0.0, 0.0, K.fy, K.cy, 0.0, 0.0, 0.0, 1.0, 0.0}},
-                {"distortion_coeffs_1xN", {d.k1, d.k2, d.p1, d.p2, d.k3}}}}}}};
+        out[c.name] = {{"type", "camera"},
+                       {"description", "zopp camera " + c.name + " (OpenCV axes)"},
+                       {"stream_properties",
+                        {{"intrinsics_pinhole",
+                          {{"width_px", c.model.width_px()},
+                           {"height_px", c.model.height_px()},
+                           {"camera_matrix_3x4",
+                            {K.fx, 0.0, K.cx, 0.0, 0.0, K.fy, K.cy, 0.0, 0.0, 0.0, 1.0, 0.0}},
+                           {"distortion_coeffs_1xN", {d.k1, d.k2, d.p1, d.p2, d.k3}}}}}}};
     }
     return out;
 }
@@ -73,9 +75,9 @@ Json cuboid(const ExportBox& b) {
     const double half = b.box.heading_rad / 2.0;
     return {{"name", "box3d"},
             {"coordinate_system", kVehicleFrame},
-            {"val", {b.box.center.x(), b.box.center.y(), b.box.center.z(), 0.0, 0.0,
-                     std::sin(half), std::cos(half), b.box.size.x(), b.box.size.y(),
-                     b.box.size.z()}}};
+            {"val",
+             {b.box.center.x(), b.box.center.y(), b.box.center.z(), 0.0, 0.0, std::sin(half),
+              std::cos(half), b.box.size.x(), b.box.size.y(), b.box.size.z()}}};
 }
 
 }  // namespace
@@ -91,15 +93,18 @@ void write_openlabel(const ExportRun& run,
         Json frame_objects = Json::object();
         for (const ExportBox& b : run.frames[f]) {
             span.emplace(b.track_id, std::pair{f, f}).first->second.second = f;
-            objects[std::to_string(b.track_id)] = {{"name", std::string(core::class_name(b.class_id)) + "-" +
-                                                                std::to_string(b.track_id)},
-                                                   {"type", std::string(core::class_name(b.class_id))}};
+            objects[std::to_string(b.track_id)] = {
+                {"name",
+                 std::string(core::class_name(b.class_id)) + "-" + std::to_string(b.track_id)},
+                {"type", std::string(core::class_name(b.class_id))}};
             frame_objects[std::to_string(b.track_id)] = {
                 {"object_data",
                  {{"cuboid", Json::array({cuboid(b)})},
                   {"num", Json::array({Json{{"name", "score"}, {"val", b.score}}})},
-                  {"text", Json::array({Json{{"name", "motion"},
-                                             {"val", b.motion == core::MotionState::kDynamic ? "dynamic" : "static"}}})}}}};
+                  {"text", Json::array({Json{
+                               {"name", "motion"},
+                               {"val", b.motion == core::MotionState::kDynamic ? "dynamic"
+                                                                               : "static"}}})}}}};
         }
         Json transform = {{"src", kVehicleFrame},
                           {"dst", kWorldFrame},
@@ -117,7 +122,8 @@ void write_openlabel(const ExportRun& run,
     const std::size_t last = run.info.frame_count == 0 ? 0 : run.info.frame_count - 1;
     const Json document = {
         {"openlabel",
-         {{"metadata", {{"schema_version", "1.0.0"}, {"name", run.info.name}, {"annotator", "zopp"}}},
+         {{"metadata",
+           {{"schema_version", "1.0.0"}, {"name", run.info.name}, {"annotator", "zopp"}}},
           {"coordinate_systems", coordinate_systems(run.info)},
           {"streams", streams(run.info)},
           {"objects", objects},

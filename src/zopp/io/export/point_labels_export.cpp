@@ -121,9 +121,9 @@ void write_semantickitti(const ExportRun& run,
         poses += pose_row(T_origin * pose.T_world_vehicle * T_vehicle_velo);
     write_export_text(root / "poses.txt", poses);
     const std::string identity = "1 0 0 0 0 1 0 0 0 0 1 0";
-    write_export_text(root / "calib.txt", "P0: " + identity + "\nP1: " + identity + "\nP2: " +
-                                              identity + "\nP3: " + identity + "\nTr: " +
-                                              identity + "\n");
+    write_export_text(root / "calib.txt", "P0: " + identity + "\nP1: " + identity +
+                                              "\nP2: " + identity + "\nP3: " + identity +
+                                              "\nTr: " + identity + "\n");
     for_each_frame(run.info.frame_count, progress, [&](std::size_t f) {
         const core::PointCloud cloud = run.read_points(f);
         const std::vector<core::PointLabel> labels = run.read_labels(f, cloud.size());

@@ -54,11 +54,10 @@ void write_xtreme1(const ExportRun& run,
         Json objects = Json::array();
         for (const ExportBox& b : run.frames[f])
             objects.push_back(xtreme1_object(b));
-        write_export_json(out / "result" / (frame_stem(f) + ".json"),
-                          {{"version", "Xtreme1 V0.6"},
-                           {"sourceName", "zopp"},
-                           {"sourceType", "MODEL"},
-                           {"objects", objects}});
+        write_export_json(out / "result" / (frame_stem(f) + ".json"), {{"version", "Xtreme1 V0.6"},
+                                                                       {"sourceName", "zopp"},
+                                                                       {"sourceType", "MODEL"},
+                                                                       {"objects", objects}});
     });
 }
 
@@ -89,8 +88,8 @@ void write_segments(const ExportRun& run,
                                    {"is_keyframe", true}});
         }
         const std::string ns = std::to_string(std::llround(run.poses[f].timestamp_s * 1e9));
-        label_frames.push_back({{"format_version", "0.2"}, {"timestamp", ns},
-                                {"annotations", annotations}});
+        label_frames.push_back(
+            {{"format_version", "0.2"}, {"timestamp", ns}, {"annotations", annotations}});
         const Eigen::Quaterniond q(run.poses[f].T_world_vehicle.rotation());
         sample_frames.push_back(
             {{"name", frame_stem(f)},

@@ -69,7 +69,7 @@ void write_waymo(const ExportRun& run,
             box->set_height(b.box.size.z());
             // Waymo's range is [-pi, pi), zopp's (-pi, pi].
             box->set_heading(b.box.heading_rad >= std::numbers::pi ? -std::numbers::pi
-                                                                    : b.box.heading_rad);
+                                                                   : b.box.heading_rad);
             const Eigen::Vector3d v = velocity_in_vehicle(b, run.poses[f]);
             label->mutable_metadata()->set_speed_x(v.x());
             label->mutable_metadata()->set_speed_y(v.y());

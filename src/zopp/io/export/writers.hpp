@@ -13,27 +13,49 @@ namespace zopp::io::exports {
 
 using Out = std::filesystem::path;
 
-void write_kitti_object(const ExportRun& run, const ExportOptions& o, const Out& out,
+void write_kitti_object(const ExportRun& run,
+                        const ExportOptions& o,
+                        const Out& out,
                         const ExportProgress& progress);
-void write_kitti_tracking(const ExportRun& run, const ExportOptions& o, const Out& out,
+void write_kitti_tracking(const ExportRun& run,
+                          const ExportOptions& o,
+                          const Out& out,
                           const ExportProgress& progress);
-void write_nuscenes(const ExportRun& run, const ExportOptions& o, const Out& out,
+void write_nuscenes(const ExportRun& run,
+                    const ExportOptions& o,
+                    const Out& out,
                     const ExportProgress& progress);
-void write_waymo(const ExportRun& run, const ExportOptions& o, const Out& out,
+void write_waymo(const ExportRun& run,
+                 const ExportOptions& o,
+                 const Out& out,
                  const ExportProgress& progress);
-void write_openpcdet(const ExportRun& run, const ExportOptions& o, const Out& out,
+void write_openpcdet(const ExportRun& run,
+                     const ExportOptions& o,
+                     const Out& out,
                      const ExportProgress& progress);
-void write_openlabel(const ExportRun& run, const ExportOptions& o, const Out& out,
+void write_openlabel(const ExportRun& run,
+                     const ExportOptions& o,
+                     const Out& out,
                      const ExportProgress& progress);
-void write_xtreme1(const ExportRun& run, const ExportOptions& o, const Out& out,
+void write_xtreme1(const ExportRun& run,
+                   const ExportOptions& o,
+                   const Out& out,
                    const ExportProgress& progress);
-void write_cvat(const ExportRun& run, const ExportOptions& o, const Out& out,
+void write_cvat(const ExportRun& run,
+                const ExportOptions& o,
+                const Out& out,
                 const ExportProgress& progress);
-void write_segments(const ExportRun& run, const ExportOptions& o, const Out& out,
+void write_segments(const ExportRun& run,
+                    const ExportOptions& o,
+                    const Out& out,
                     const ExportProgress& progress);
-void write_semantickitti(const ExportRun& run, const ExportOptions& o, const Out& out,
+void write_semantickitti(const ExportRun& run,
+                         const ExportOptions& o,
+                         const Out& out,
                          const ExportProgress& progress);
-void write_lidarseg(const ExportRun& run, const ExportOptions& o, const Out& out,
+void write_lidarseg(const ExportRun& run,
+                    const ExportOptions& o,
+                    const Out& out,
                     const ExportProgress& progress);
 /// The nuScenes sample token zopp gives a frame: 32 hex digits of two FNV-1a hashes of
 /// "<sequence name>/<frame>" (stable across exports of the same sequence).
@@ -45,7 +67,9 @@ void write_lidarseg(const ExportRun& run, const ExportOptions& o, const Out& out
 /// A nuScenes-lidarseg value: the index of nuScenes' 32 general classes.
 [[nodiscard]] std::uint8_t lidarseg_label(const core::PointLabel& label);
 
-void write_mcap(const ExportRun& run, const ExportOptions& o, const Out& out,
+void write_mcap(const ExportRun& run,
+                const ExportOptions& o,
+                const Out& out,
                 const ExportProgress& progress);
 
 }  // namespace zopp::io::exports
