@@ -4,11 +4,13 @@
 // of the synthetic drive's size (145,863 points per frame, 80 tracks) in a temporary folder;
 // with ZOPP_EXPORT_BENCH_SEQUENCE=SEQ set, BM_ExportSequence exports SEQ's gt/ (a run-folder
 // layout: boxes.json, points/) instead, e.g. a 200-frame `zopp synth` drive.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <unistd.h>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
@@ -51,9 +53,11 @@ void make_sequence(const fs::path& dir, std::size_t frames) {
         cloud.points.resize(kPoints);
         std::vector<core::PointLabel> labels(kPoints);
         for (std::size_t i = 0; i < kPoints; ++i) {
-            const double a = 0.001 * static_cast<double>(i), r = 3.0 + std::fmod(0.37 * static_cast<double>(i), 60.0);
-            cloud.points[i] = {static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a)),
-                               static_cast<float>(std::fmod(0.01 * static_cast<double>(i), 3.0) - 1.0), 0.5F};
+            const double a = 0.001 * static_cast<double>(i),
+                         r = 3.0 + std::fmod(0.37 * static_cast<double>(i), 60.0);
+            cloud.points[i] = {
+                static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a)),
+                static_cast<float>(std::fmod(0.01 * static_cast<double>(i), 3.0) - 1.0), 0.5F};
             labels[i] = {static_cast<std::uint16_t>(i % core::kNumClasses), 0,
                          static_cast<std::uint32_t>(i % (kTracks + 1))};
         }
@@ -75,20 +79,30 @@ void make_sequence(const fs::path& dir, std::size_t frames) {
     io::write_boxes(dir / "gt" / "boxes.json", tracks);
 }
 
+// ZOPP_EXPORT_BENCH_FORMATS=kitti,mcap narrows the export to those formats (default: all).
 void export_all(benchmark::State& state, const fs::path& sequence, const fs::path& scratch) {
     const io::exports::ExportRun run = io::exports::load_export_run(sequence / "gt", sequence);
+    const char* formats = std::getenv("ZOPP_EXPORT_BENCH_FORMATS");
+    std::vector<std::string> names;
+    std::string list = formats != nullptr ? formats : "all";
+    for (std::size_t start = 0; start <= list.size();) {
+        const std::size_t end = std::min(list.find(',', start), list.size());
+        if (end > start) names.push_back(list.substr(start, end - start));
+        start = end + 1;
+    }
     for (auto _ : state) {
         state.PauseTiming();
         fs::remove_all(scratch / "out");
         state.ResumeTiming();
-        io::exports::export_run(run, {"all"}, {}, scratch / "out");
+        io::exports::export_run(run, names, {}, scratch / "out");
     }
     state.counters["frames"] = static_cast<double>(run.info.frame_count);
     fs::remove_all(scratch / "out");
 }
 
 void BM_ExportAll(benchmark::State& state) {
-    const fs::path dir = fs::temp_directory_path() / ("zopp-export-bench-" + std::to_string(::getpid()));
+    const fs::path dir =
+        fs::temp_directory_path() / ("zopp-export-bench-" + std::to_string(::getpid()));
     make_sequence(dir / "seq", static_cast<std::size_t>(state.range(0)));
     export_all(state, dir / "seq", dir);
     fs::remove_all(dir);
@@ -101,7 +115,8 @@ void BM_ExportSequence(benchmark::State& state) {
         state.SkipWithError("set ZOPP_EXPORT_BENCH_SEQUENCE to a sequence with gt/ (zopp synth)");
         return;
     }
-    const fs::path dir = fs::temp_directory_path() / ("zopp-export-bench-" + std::to_string(::getpid()));
+    const fs::path dir =
+        fs::temp_directory_path() / ("zopp-export-bench-" + std::to_string(::getpid()));
     export_all(state, sequence, dir);
     fs::remove_all(dir);
 }

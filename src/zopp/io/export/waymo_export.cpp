@@ -9,8 +9,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "zopp/io/export/export_file.hpp"
 #include "zopp/io/export/waymo_objects.pb.h"
-#include "zopp/io/atomic_file.hpp"
 #include "zopp/io/export/writers.hpp"
 
 namespace zopp::io::exports {
@@ -69,7 +69,7 @@ void write_waymo(const ExportRun& run,
             box->set_height(b.box.size.z());
             // Waymo's range is [-pi, pi), zopp's (-pi, pi].
             box->set_heading(b.box.heading_rad >= std::numbers::pi ? -std::numbers::pi
-                                                                    : b.box.heading_rad);
+                                                                   : b.box.heading_rad);
             const Eigen::Vector3d v = velocity_in_vehicle(b, run.poses[f]);
             label->mutable_metadata()->set_speed_x(v.x());
             label->mutable_metadata()->set_speed_y(v.y());
@@ -79,7 +79,7 @@ void write_waymo(const ExportRun& run,
     if (!objects.SerializeToString(&bytes)) {
         throw std::runtime_error((out / "objects.bin").string() + ": cannot serialize");
     }
-    write_text_atomic(out / "objects.bin", bytes);
+    write_export_text(out / "objects.bin", bytes);
     if (progress) progress(1.0);
 }
 
