@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "zopp/io/error.hpp"
 #include "zopp/pipeline/stages/associate_stage.hpp"
 #include "zopp/pipeline/stages/occupancy_stage.hpp"
 
