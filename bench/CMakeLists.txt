@@ -40,3 +40,7 @@ zopp_add_benchmark(boxes_bench SOURCES boxes_bench.cpp DEPS zopp::boxes
                    SMOKE_FILTER "BM_InterpretBoxes/10/")
 zopp_add_benchmark(occupancy_bench SOURCES occupancy_bench.cpp DEPS zopp::occupancy
                    SMOKE_FILTER "BM_ReconstructSequence/3/")
+# The box accuracy table of docs/boxes.md (scripts/boxes_real_bench.sh); not a Google Benchmark.
+add_executable(boxes_accuracy boxes_accuracy.cpp)
+target_link_libraries(boxes_accuracy PRIVATE zopp::eval zopp::io)
+zopp_target_options(boxes_accuracy)

@@ -12,6 +12,7 @@
 #include <tbb/global_control.h>
 
 #include "zopp/boxes/fps.hpp"
+#include "zopp/boxes/height.hpp"
 #include "zopp/boxes/interpret.hpp"
 #include "zopp/boxes/lshape.hpp"
 #include "zopp/boxes/motion.hpp"
@@ -385,8 +386,8 @@ TEST(Interpret, StaticExtensionFindsTheObjectWhereTheLidarSeesIt) {
 }
 
 // Only the rear and a strip of the side of a car parked along the road (the ego drives +x) are
-// seen: 1.0 m of its length, all of its 1.8 m width. The longer visible side is the width; the
-// road says which axis is the length.
+// seen: 1.0 m of its length, all of its 1.8 m width. The longer visible side is the width: the
+// rear, seen squarely from behind, shows its whole extent, and no car is 1.8 m long.
 TEST(Interpret, PartialViewOfAParkedCarTakesItsLengthAlongTheRoad) {
     const auto frames = frames_of(10, 2.0);
     TrackPoints t = car_track(frames, 40.0, -3.0, 0.0);
@@ -402,39 +403,39 @@ TEST(Interpret, PartialViewOfAParkedCarTakesItsLengthAlongTheRoad) {
     const core::TrackBox& b = r.tracks[0].boxes[0];
     EXPECT_NEAR(angle_gap_pi(b.box.heading_rad), 0.0, 0.05);  // along x, either way
     EXPECT_NEAR(b.box.size.y(), 1.8, 0.1);
-    BoxesConfig off;
-    off.static_axis_min_ratio = 0.0;
-    const core::TrackBox& w =
-        interpret_boxes(std::vector<TrackPoints>{t}, frames, off, *completer).tracks[0].boxes[0];
-    EXPECT_NEAR(angle_gap_pi(w.box.heading_rad), kPi / 2.0, 0.05);  // the old rule: across
 }
 
 // A truck beside the ego whose returns stop at the LiDAR's highest beam (2.4 m up, the roof
-// above it unseen): its height is the truck prior's, not the returns'. Where the highest beam
-// is unknown, or with the rule off, the returns' height stays.
+// above it unseen): no beam above its top, so its height is at least the returns' and otherwise
+// the class's (the prior truncated at the returns' top). Where the beams are unknown, the
+// returns' height stays.
 TEST(Interpret, TopCutOffByTheLidarTakesThePriorHeight) {
     auto frames = frames_of(12, 3.0);
     const TrackPoints t = box_track(
         frames, [](double time) { return Eigen::Vector2d(20.0 + 8.0 * time, -6.0); }, 7.6, 2.4, 2.4,
         core::ClassId::kTruck, 3);
-    for (std::size_t i = 0; i < frames.size(); ++i)
-        frames[i].top_elevation_rad =
-            top_beam_elevation(cloud_of(t.frames[i].points), frames[i].sensor_vehicle);
+    for (FrameContext& f : frames)  // beams from -20 to +2.4 degrees: none above 2.4 m at 6 m
+        f.lidars.push_back({core::SE3(), {-0.35, -0.2, -0.1, 0.0, 0.0419}});
     const auto completer = completion::make_completer({});
     const std::vector<TrackPoints> tracks{t};
-    const BoxesResult r = interpret_boxes(tracks, frames, {}, *completer);
+    BoxesConfig config;
+    config.learning.enabled = false;
+    const BoxesResult r = interpret_boxes(tracks, frames, config, *completer);
     ASSERT_EQ(r.tracks.size(), 1U);
     EXPECT_EQ(r.tracks[0].motion, core::MotionState::kDynamic);
-    const double prior =
-        completion::default_size_priors()[static_cast<std::size_t>(core::ClassId::kTruck)].height_m;
+    const completion::SizePrior prior = completion::with_spreads(
+        completion::default_size_priors()[static_cast<std::size_t>(core::ClassId::kTruck)]);
+    const double expected = expected_height(2.1, std::numeric_limits<double>::infinity(),
+                                            {prior.height_m, prior.height_sd_m});
+    EXPECT_GT(expected, 2.1 + 0.5);
     for (const core::TrackBox& b : r.tracks[0].boxes) {
-        EXPECT_NEAR(b.box.size.z(), prior, 1e-9);
-        EXPECT_NEAR(b.box.center.z(), 0.3 + 0.5 * prior, 0.05);  // bottom: the lowest return
+        EXPECT_NEAR(b.box.size.z(), expected, 0.05);
+        EXPECT_NEAR(b.box.center.z(), 0.3 + 0.5 * b.box.size.z(), 0.05);  // bottom: lowest return
     }
-    EXPECT_EQ(r.counts.clipped_top_fits, frames.size());
+    EXPECT_EQ(r.counts.clipped_top_fits, 1U);
     for (FrameContext& f : frames)
-        f.top_elevation_rad = std::numeric_limits<double>::quiet_NaN();
-    const BoxesResult unknown = interpret_boxes(tracks, frames, {}, *completer);
+        f.lidars.clear();
+    const BoxesResult unknown = interpret_boxes(tracks, frames, config, *completer);
     EXPECT_NEAR(unknown.tracks[0].boxes[0].box.size.z(), 2.4 - 0.3, 0.05);  // returns 0.3..2.4
 }
 

@@ -10,7 +10,9 @@
 
 #include <tbb/parallel_for.h>
 
+#include "zopp/boxes/axis_choice.hpp"
 #include "zopp/boxes/fps.hpp"
+#include "zopp/boxes/height.hpp"
 #include "zopp/boxes/quantile.hpp"
 #include "zopp/core/angle.hpp"
 #include "zopp/core/box.hpp"
@@ -70,6 +72,7 @@ struct Fit {
     bool few_points = false;
     bool collinear = false;
     bool completed = false;
+    bool axis_from_view = false;  ///< the length is not the longer side: the view said so
 };
 
 struct Scratch {
@@ -155,15 +158,16 @@ Fit fit_object(std::span<const Eigen::Vector3d> points,
         yaw =
             angle_gap(alt, *long_axis_hint, kPi) < angle_gap(yaw, *long_axis_hint, kPi) ? alt : yaw;
     } else {
-        const double longer = std::max(rect.extent1_m, rect.extent2_m);
-        const double shorter = std::min(rect.extent1_m, rect.extent2_m);
         const completion::SizePrior prior = config.priors[static_cast<std::size_t>(class_id)];
-        if (road_axis && elongated_class(prior) &&
-            longer < config.static_axis_min_ratio * shorter) {
-            // A partial view (a parked car's rear and a little of its side) has no clear long
-            // side: vehicles park along the street, so the axis nearer the road is the length.
-            const double alt = rect.yaw_rad + kPi / 2.0;
-            if (angle_gap(alt, *road_axis, kPi) < angle_gap(yaw, *road_axis, kPi)) yaw = alt;
+        if (elongated_class(prior) && !fit.few_points) {
+            // Which face the sensor sees decides (axis_choice.hpp): a 1.8 m face seen from
+            // behind is a width, whatever the other extent.
+            const completion::SizePrior p = completion::with_spreads(prior);
+            const AxisChoice choice =
+                choose_length_axis(rect, viewpoints,
+                                   {p.length_m, p.width_m, p.length_sd_m, p.width_sd_m}, road_axis);
+            yaw = choice.yaw_rad;
+            fit.axis_from_view = !choice.longer_is_length;
         } else if (rect.extent2_m > rect.extent1_m) {
             yaw = rect.yaw_rad + kPi / 2.0;
         }
@@ -194,7 +198,10 @@ Fit fit_object(std::span<const Eigen::Vector3d> points,
         fit.lo_y = std::min(fit.lo_y, q.y());
         fit.hi_y = std::max(fit.hi_y, q.y());
     }
-    completion::CompletionResult done = completer.complete({class_id, s.local, s.views});
+    const completion::SizePrior& prior = config.priors[static_cast<std::size_t>(class_id)];
+    completion::CompletionResult done = completer.complete(
+        {class_id, s.local, s.views,
+         prior.valid() ? std::optional<completion::SizePrior>(prior) : std::nullopt});
     fit.completed = done.completed_width || done.completed_length;
     double lo_x = fit.lo_x, hi_x = fit.hi_x, lo_y = fit.lo_y, hi_y = fit.hi_y;
     for (const Eigen::Vector3d& q : done.points) {
@@ -242,20 +249,43 @@ double box_bottom(double z_min,
     return z_min;
 }
 
-// True if the object's highest return (by elevation from the sensor) in this frame lies at the
-// LiDAR's highest beam: the object may go on above it.
-bool top_clipped(std::span<const Eigen::Vector3d> points_vehicle,
-                 const FrameContext& frame,
-                 const BoxesConfig& config) {
-    if (!(config.clipped_top_margin_rad > 0.0) || !std::isfinite(frame.top_elevation_rad) ||
-        points_vehicle.empty())
-        return false;
-    double highest = -std::numeric_limits<double>::infinity();
-    for (const Eigen::Vector3d& p : points_vehicle) {
-        const Eigen::Vector3d d = p - frame.sensor_vehicle;
-        highest = std::max(highest, std::atan2(d.z(), d.head<2>().norm()));
+// The height interval one view gives (height.hpp): at least the highest return above the
+// bottom; at most where the next beam above that return passes (the object would have returned
+// it). Without beam elevations, the returns alone (at most the highest return too), except for
+// a few-point view, which says nothing of the top.
+HeightInterval view_height(std::span<const Eigen::Vector3d> points_vehicle,
+                           double bottom_z,
+                           const FrameContext& frame,
+                           const BoxesConfig& config) {
+    HeightInterval h;
+    if (points_vehicle.empty()) return h;
+    const Eigen::Vector3d* top = &points_vehicle[0];
+    for (const Eigen::Vector3d& p : points_vehicle)
+        if (p.z() > top->z()) top = &p;
+    h.at_least_m = std::max(0.0, top->z() - bottom_z);
+    const bool beams = std::any_of(frame.lidars.begin(), frame.lidars.end(),
+                                   [](const LidarBeams& l) { return !l.elevations_rad.empty(); });
+    if (beams) {
+        const double ceiling = beam_ceiling_z(*top, frame.lidars, config.beams.gap_rad);
+        if (std::isfinite(ceiling)) h.at_most_m = std::max(h.at_least_m, ceiling - bottom_z);
+    } else if (points_vehicle.size() >= config.min_fit_points) {
+        h.at_most_m = h.at_least_m;
     }
-    return highest >= frame.top_elevation_rad - config.clipped_top_margin_rad;
+    return h;
+}
+
+// One height per object from its views' intervals and its class's height distribution.
+double object_height(std::span<const HeightInterval> views,
+                     core::ClassId class_id,
+                     const BoxesConfig& config,
+                     BoxesCounts& counts) {
+    const HeightInterval i = combine_intervals(views, config.anchor_quantile);
+    const completion::SizePrior raw = config.priors[static_cast<std::size_t>(class_id)];
+    const completion::SizePrior p = completion::with_spreads(raw);
+    const HeightPrior prior =
+        raw.height_m > 0.0 ? HeightPrior{p.height_m, p.height_sd_m} : HeightPrior{};
+    if (!std::isfinite(i.at_most_m) && prior.mean_m > i.at_least_m) ++counts.clipped_top_fits;
+    return std::max(config.min_size_m, expected_height(i.at_least_m, i.at_most_m, prior));
 }
 
 double score_of(std::size_t points, std::size_t frames, const BoxesConfig& config) {
@@ -366,6 +396,7 @@ void count_fit(const Fit& fit, BoxesCounts& c) {
     c.few_point_fits += fit.few_points ? 1 : 0;
     c.collinear_fits += fit.collinear ? 1 : 0;
     c.completed_fits += fit.completed ? 1 : 0;
+    c.axis_from_view += fit.axis_from_view ? 1 : 0;
 }
 
 // The multi-frame support filter of a static aggregate: points of voxels (world frame, side
@@ -431,6 +462,47 @@ std::size_t extension_min_returns(const BoxesConfig& config) {
     return std::max<std::size_t>(1, config.extend_min_points);
 }
 
+// The vertical extent of a static object: per observed frame its bottom (vehicle frame) from the
+// frame's own returns and ground, and the height interval of that view; one height from all
+// views; the world bottom (for the frames it is extended into) the median of the frames'.
+struct StaticVertical {
+    std::vector<double> bottom_vehicle;
+    std::vector<char> grounded;
+    double bottom_world = 0.0;
+    double height = 0.0;
+};
+StaticVertical static_vertical(const TrackPoints& track,
+                               std::span<const FrameContext> frames,
+                               const Fit& fit,
+                               const BoxesConfig& config,
+                               Scratch& s,
+                               BoxesCounts& counts) {
+    const double prior_height_m = config.priors[static_cast<std::size_t>(track.class_id)].height_m;
+    const double radius = 0.5 * std::max(fit.length_m, fit.width_m) + config.ground_window_m;
+    StaticVertical v;
+    std::vector<HeightInterval> views;
+    std::vector<double> world_bottoms;
+    for (const ObjectFrame& of : track.frames) {
+        const FrameContext& f = frames[of.frame];
+        const Eigen::Vector3d c_v =
+            f.T_world_vehicle.inverse() * Eigen::Vector3d(fit.center.x(), fit.center.y(), 0.0);
+        double z_min = std::numeric_limits<double>::infinity(), z_max = -z_min;
+        for (const Eigen::Vector3d& p : of.points) {
+            z_min = std::min(z_min, p.z());
+            z_max = std::max(z_max, p.z());
+        }
+        const std::optional<double> g = ground_near(f, c_v.head<2>(), radius, s);
+        const double bottom = box_bottom(z_min, z_max, g, prior_height_m, config);
+        v.bottom_vehicle.push_back(bottom);
+        v.grounded.push_back(g.has_value() ? 1 : 0);
+        views.push_back(view_height(of.points, bottom, f, config));
+        world_bottoms.push_back((f.T_world_vehicle * Eigen::Vector3d(c_v.x(), c_v.y(), bottom)).z());
+    }
+    v.height = object_height(views, track.class_id, config, counts);
+    v.bottom_world = quantile(world_bottoms, 0.5);
+    return v;
+}
+
 void process_static(const TrackPoints& track,
                     std::span<const std::vector<Eigen::Vector3d>> world,
                     std::span<const FrameContext> frames,
@@ -471,7 +543,14 @@ void process_static(const TrackPoints& track,
             b.push_back(q.y());
             z.push_back(p.z());
         }
-        const double t = all.size() >= 20 ? config.outlier_trim_fraction : 0.0;
+        // Trimmed only where each end's trim is a handful of points (>= 5): below that the
+        // extreme points are as likely a sparse face (the few returns of a car's side seen at
+        // a grazing angle) as a stray return, and the per-frame largest cluster and the support
+        // filter have already dropped the scattered ones.
+        const double t =
+            static_cast<double>(all.size()) * config.outlier_trim_fraction >= 5.0
+                ? config.outlier_trim_fraction
+                : 0.0;
         const double m = config.outlier_margin_m;
         const double a0 = quantile(a, t) - m, a1 = quantile(a, 1.0 - t) + m;
         const double b0 = quantile(b, t) - m, b1 = quantile(b, 1.0 - t) + m;
@@ -487,42 +566,23 @@ void process_static(const TrackPoints& track,
     const double road_axis = frames[track.frames[best_frame].frame].T_world_vehicle.yaw_rad();
     Fit fit =
         fit_object(inliers, views, track.class_id, std::nullopt, config, completer, s, road_axis);
-    const double prior_height_m = config.priors[static_cast<std::size_t>(track.class_id)].height_m;
     count_fit(fit, out.counts);
     apply_fallback_size(fit, track.class_id, config);
-    // Ground: the median over the frames of the local ground, in world z.
-    std::vector<double> grounds;
-    const double radius = 0.5 * std::max(fit.length_m, fit.width_m) + config.ground_window_m;
-    for (const ObjectFrame& of : track.frames) {
-        const FrameContext& f = frames[of.frame];
-        const Eigen::Vector3d c_v = f.T_world_vehicle.inverse() *
-                                    Eigen::Vector3d(fit.center.x(), fit.center.y(), fit.z_min);
-        if (const auto g = ground_near(f, c_v.head<2>(), radius, s))
-            grounds.push_back((f.T_world_vehicle * Eigen::Vector3d(c_v.x(), c_v.y(), *g)).z());
-    }
-    std::optional<double> ground;
-    if (!grounds.empty()) ground = quantile(grounds, 0.5);
-    const double bottom = box_bottom(fit.z_min, fit.z_max, ground, prior_height_m, config);
-    double height = std::max(config.min_size_m, fit.z_max - bottom);
-    // A top cut off in every frame (no view from far enough to see over it): the prior height.
-    bool clipped = prior_height_m > 0.0 && height < prior_height_m;
-    for (std::size_t j = 0; j < track.frames.size() && clipped; ++j)
-        clipped = top_clipped(track.frames[j].points, frames[track.frames[j].frame], config);
-    if (clipped) {
-        height = prior_height_m;
-        ++out.counts.clipped_top_fits;
-    }
+    const StaticVertical v = static_vertical(track, frames, fit, config, s, out.counts);
     core::Box3 box;
-    box.center = {fit.center.x(), fit.center.y(), bottom + 0.5 * height};
-    box.size = {fit.length_m, fit.width_m, height};
+    box.center = {fit.center.x(), fit.center.y(), v.bottom_world + 0.5 * v.height};
+    box.size = {fit.length_m, fit.width_m, v.height};
     box.heading_rad =
         static_heading(fit.yaw_rad, fit.center, frames[track.frames[best_frame].frame]);
     const double score = score_of(all.size(), track.frames.size(), config);
     std::size_t j = 0;  // the next observed frame
     for (std::size_t fi = 0; fi < frames.size(); ++fi) {
         if (j < track.frames.size() && track.frames[j].frame == fi) {
-            if (!ground) ++out.counts.no_ground_boxes;
+            if (!v.grounded[j]) ++out.counts.no_ground_boxes;
             emit_world_box(out, box, frames[fi], fi, track.frames[j].points.size(), score);
+            // z from the frame's own bottom: a pose's z error (nuScenes poses keep the road's
+            // pitch at z = 0) moves the world box, not the object in the frame.
+            out.track.boxes.back().box.center.z() = v.bottom_vehicle[j] + 0.5 * v.height;
             ++j;
             continue;
         }
@@ -701,7 +761,7 @@ void process_dynamic(const TrackPoints& track,
 
     // Initial fits per frame, in the vehicle frame, the long axis following the motion.
     std::vector<Fit> fits(n);
-    std::vector<double> lengths, widths, heights;
+    std::vector<double> lengths, widths;
     for (std::size_t j = 0; j < n; ++j) {
         const FrameContext& f = frames[track.frames[j].frame];
         const double ego_yaw = f.T_world_vehicle.yaw_rad();
@@ -727,7 +787,8 @@ void process_dynamic(const TrackPoints& track,
 
     // Refit with the anchor: the box keeps the visible faces and extends away from the sensor.
     std::vector<Eigen::Vector2d> centers(n);
-    std::vector<double> yaw_world(n), bottoms(n), tops(n);
+    std::vector<double> yaw_world(n), bottoms(n);
+    std::vector<HeightInterval> views;
     std::vector<bool> has_ground(n);
     for (std::size_t j = 0; j < n; ++j) {
         const FrameContext& f = frames[track.frames[j].frame];
@@ -745,15 +806,9 @@ void process_dynamic(const TrackPoints& track,
         const std::optional<double> g = ground_near(f, c_v, radius, s);
         has_ground[j] = g.has_value();
         bottoms[j] = box_bottom(fit.z_min, fit.z_max, g, prior_height_m, config);
-        tops[j] = fit.z_max;
-        double h = fit.z_max - bottoms[j];
-        if (prior_height_m > h && top_clipped(track.frames[j].points, f, config)) {
-            h = prior_height_m;
-            ++out.counts.clipped_top_fits;
-        }
-        heights.push_back(h);
+        views.push_back(view_height(track.frames[j].points, bottoms[j], f, config));
     }
-    const double height = std::max(config.min_size_m, quantile(heights, config.anchor_quantile));
+    const double height = object_height(views, track.class_id, config, out.counts);
     const SmoothedTrajectory smooth = smooth_trajectory(times, centers, config.smoothing);
     out.counts.smoothing_outliers += smooth.outliers_replaced;
     std::vector<core::Box3> world_boxes;  // per observed frame, for the extension
@@ -790,6 +845,62 @@ void process_dynamic(const TrackPoints& track,
         extend_dynamic(track, smooth, world_boxes, frames, config, s, out);
 }
 
+
+// Per frame, only the largest cluster is kept (BEV cells of cluster_gap_m joined by
+// 8-connectivity): mislabelled returns elsewhere in the scene (mask bleeding, wrong
+// associations) are scattered and small, the object itself is one dense blob. Empty frames go.
+TrackPoints clustered(const TrackPoints& track,
+                      std::span<const FrameContext> frames,
+                      const BoxesConfig& config,
+                      BoxesCounts& counts) {
+    Scratch s;
+    TrackPoints kept;
+    kept.id = track.id;
+    kept.class_id = track.class_id;
+    for (const ObjectFrame& f : track.frames) {
+        if (f.points.empty() || f.frame >= frames.size()) continue;
+        ObjectFrame g;
+        g.frame = f.frame;
+        largest_cluster(f.points, config.cluster_gap_m, g.points, s);
+        counts.outlier_points += f.points.size() - g.points.size();
+        if (!g.points.empty()) kept.frames.push_back(std::move(g));
+    }
+    return kept;
+}
+
+// One track: its motion state, then the static or the dynamic path.
+void interpret_track(const TrackPoints& kept,
+                     std::span<const FrameContext> frames,
+                     const BoxesConfig& config,
+                     const completion::PointCompleter& completer,
+                     TrackOut& out) {
+    out.track.id = kept.id;
+    out.track.class_id = kept.class_id;
+    if (kept.frames.empty()) return;
+    Scratch s;
+    std::vector<std::vector<Eigen::Vector3d>> world(kept.frames.size());
+    for (std::size_t j = 0; j < kept.frames.size(); ++j) {
+        const core::SE3& T = frames[kept.frames[j].frame].T_world_vehicle;
+        world[j].reserve(kept.frames[j].points.size());
+        for (const Eigen::Vector3d& p : kept.frames[j].points)
+            world[j].push_back(T * p);
+    }
+    const completion::SizePrior prior = config.priors[static_cast<std::size_t>(kept.class_id)];
+    const double view_slide_m = prior.valid() ? 0.5 * prior.length_m : 1.0;
+    const MotionEstimate motion = classify_motion(world, view_slide_m, config.motion);
+    out.track.motion = motion.state;
+    out.counts.tracks = 1;
+    out.counts.single_frame_tracks = motion.single_frame ? 1 : 0;
+    if (motion.state == core::MotionState::kStatic) {
+        out.counts.static_tracks = 1;
+        process_static(kept, world, frames, config, completer, s, out);
+    } else {
+        out.counts.dynamic_tracks = 1;
+        process_dynamic(kept, motion, world, frames, config, completer, s, out);
+    }
+    out.counts.boxes = out.track.boxes.size();
+}
+
 }  // namespace
 
 BoxesResult interpret_boxes(std::span<const TrackPoints> tracks,
@@ -797,49 +908,17 @@ BoxesResult interpret_boxes(std::span<const TrackPoints> tracks,
                             const BoxesConfig& config,
                             const completion::PointCompleter& completer) {
     std::vector<TrackOut> outs(tracks.size());
+    std::vector<TrackPoints> kept(tracks.size());
     tbb::parallel_for(std::size_t{0}, tracks.size(), [&](std::size_t t) {
-        const TrackPoints& track = tracks[t];
-        TrackOut& out = outs[t];
-        out.track.id = track.id;
-        out.track.class_id = track.class_id;
-        Scratch s;
-        // Drop empty frames; world points per frame.
-        TrackPoints kept;
-        kept.id = track.id;
-        kept.class_id = track.class_id;
-        // Per frame, only the largest cluster is kept (BEV cells of cluster_gap_m joined by
-        // 8-connectivity): mislabelled returns elsewhere in the scene (mask bleeding, wrong
-        // associations) are scattered and small, the object itself is one dense blob.
-        for (const ObjectFrame& f : track.frames) {
-            if (f.points.empty() || f.frame >= frames.size()) continue;
-            ObjectFrame g;
-            g.frame = f.frame;
-            largest_cluster(f.points, config.cluster_gap_m, g.points, s);
-            out.counts.outlier_points += f.points.size() - g.points.size();
-            if (!g.points.empty()) kept.frames.push_back(std::move(g));
-        }
-        if (kept.frames.empty()) return;
-        std::vector<std::vector<Eigen::Vector3d>> world(kept.frames.size());
-        for (std::size_t j = 0; j < kept.frames.size(); ++j) {
-            const core::SE3& T = frames[kept.frames[j].frame].T_world_vehicle;
-            world[j].reserve(kept.frames[j].points.size());
-            for (const Eigen::Vector3d& p : kept.frames[j].points)
-                world[j].push_back(T * p);
-        }
-        const completion::SizePrior prior = config.priors[static_cast<std::size_t>(track.class_id)];
-        const double view_slide_m = prior.valid() ? 0.5 * prior.length_m : 1.0;
-        const MotionEstimate motion = classify_motion(world, view_slide_m, config.motion);
-        out.track.motion = motion.state;
-        out.counts.tracks = 1;
-        out.counts.single_frame_tracks = motion.single_frame ? 1 : 0;
-        if (motion.state == core::MotionState::kStatic) {
-            out.counts.static_tracks = 1;
-            process_static(kept, world, frames, config, completer, s, out);
-        } else {
-            out.counts.dynamic_tracks = 1;
-            process_dynamic(kept, motion, world, frames, config, completer, s, out);
-        }
-        out.counts.boxes = out.track.boxes.size();
+        kept[t] = clustered(tracks[t], frames, config, outs[t].counts);
+    });
+    // The log's own size priors (learned_priors.hpp), the table where it has too few objects.
+    const LearnedPriors learned = learn_size_priors(kept, frames, config.priors, config.learning);
+    BoxesConfig local = config;
+    for (std::size_t c = 0; c < core::kNumClasses; ++c)
+        if (config.priors[c].valid()) local.priors[c] = learned[c].prior;
+    tbb::parallel_for(std::size_t{0}, tracks.size(), [&](std::size_t t) {
+        interpret_track(kept[t], frames, local, completer, outs[t]);
     });
     BoxesResult result;
     for (TrackOut& o : outs) {
@@ -861,8 +940,10 @@ BoxesResult interpret_boxes(std::span<const TrackPoints> tracks,
         c.unsupported_points += d.unsupported_points;
         c.extended_boxes += d.extended_boxes;
         c.clipped_top_fits += d.clipped_top_fits;
+        c.axis_from_view += d.axis_from_view;
         result.tracks.push_back(std::move(o.track));
     }
+    result.priors = learned;
     return result;
 }
 

@@ -23,7 +23,9 @@
 
 #include <Eigen/Core>
 
+#include "zopp/boxes/beams.hpp"
 #include "zopp/boxes/ground.hpp"
+#include "zopp/boxes/learned_priors.hpp"
 #include "zopp/boxes/lshape.hpp"
 #include "zopp/boxes/motion.hpp"
 #include "zopp/boxes/obstacles.hpp"
@@ -39,6 +41,8 @@ struct BoxesConfig {
     MotionConfig motion;
     SmoothingConfig smoothing;
     GroundConfig ground;
+    BeamConfig beams;
+    LearnedPriorConfig learning;
     std::size_t fps_points = 256;               ///< FPS sample size per fit (paper silent)
     std::size_t initial_fit_max_points = 4096;  ///< stride-subsample for the initial static fit
     /// Static aggregates: only points in voxels of this side seen in at least
@@ -62,16 +66,6 @@ struct BoxesConfig {
     /// Both extensions count the returns within this of the box's footprint (its faces pass
     /// through the returns that made it).
     double extend_margin_m = 0.2;
-    /// A static vehicle whose aggregate's longer side is less than this times the shorter one
-    /// (a partial view: a car seen whole from the side is 2.4 times longer than wide) takes the
-    /// length along the road (the ego's heading nearby) rather than along the longer side;
-    /// 0 turns it off.
-    double static_axis_min_ratio = 2.0;
-    /// An object whose highest return in a frame lies within this of the LiDAR's highest beam
-    /// (FrameContext::top_elevation_rad) has its top cut off there (a truck's roof above a roof
-    /// LiDAR's field of view): its height is at least its class prior's. 0.3 degrees, about one
-    /// beam spacing; 0 turns it off.
-    double clipped_top_margin_rad = 0.3 * std::numbers::pi / 180.0;
     /// Dynamic elongated objects (vehicles) take their direction of travel from the motion
     /// estimate's ICP steps rather than from their centroids (process_dynamic says why).
     bool direction_from_icp = true;
@@ -119,9 +113,10 @@ struct FrameContext {
     GroundGrid ground;  ///< may be empty: bottoms then come from the points only
     /// The frame's returns for the static extension; may be empty (no extension into it).
     ObstacleIndex obstacles;
-    /// Elevation (from sensor_vehicle) of the LiDAR's highest beam, NaN if unknown: an object
-    /// whose highest return is at it may be taller than its returns show.
-    double top_elevation_rad = std::numeric_limits<double>::quiet_NaN();
+    /// The rig's LiDARs and their beam elevations (estimated from the frame's returns): the
+    /// next beam above an object's highest return bounds its top (beams.hpp). Empty or without
+    /// elevations: heights come from the returns alone.
+    std::vector<LidarBeams> lidars;
 };
 
 /// Counts for run.json; the degenerate cases are the documented fallbacks.
@@ -140,12 +135,14 @@ struct BoxesCounts {
     std::size_t outlier_points = 0;          ///< dropped: outside the frame's largest cluster
     std::size_t unsupported_points = 0;      ///< static: dropped, seen in too few frames
     std::size_t extended_boxes = 0;    ///< boxes in frames without track points (both extensions)
-    std::size_t clipped_top_fits = 0;  ///< heights raised to the prior (top cut off)
+    std::size_t clipped_top_fits = 0;  ///< no beam above the top: height from the prior, at least
+    std::size_t axis_from_view = 0;    ///< length axis not the longer side (the view decided)
 };
 
 struct BoxesResult {
     std::vector<core::Track> tracks;  ///< in input order, boxes in each frame's vehicle frame
     BoxesCounts counts;
+    LearnedPriors priors;  ///< the size priors used, per class (learned from the log or the table)
 };
 
 /// frames: indexed by frame number (every TrackPoints frame must be < frames.size()).

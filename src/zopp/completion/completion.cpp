@@ -13,16 +13,31 @@ std::array<SizePrior, core::kNumClasses> default_size_priors() {
     const auto set = [&](ClassId c, double l, double w, double h) {
         p[static_cast<std::size_t>(c)] = {l, w, h};
     };
-    set(ClassId::kCar, 4.6, 1.9, 1.6);
-    set(ClassId::kTruck, 8.0, 2.5, 3.2);
-    set(ClassId::kBus, 11.5, 2.6, 3.2);
-    set(ClassId::kOtherVehicle, 6.0, 2.4, 3.0);
-    set(ClassId::kMotorcyclist, 2.1, 0.8, 1.7);
-    set(ClassId::kBicyclist, 1.8, 0.7, 1.7);
-    set(ClassId::kPedestrian, 0.8, 0.6, 1.75);
-    set(ClassId::kBicycle, 1.8, 0.6, 1.1);
-    set(ClassId::kMotorcycle, 2.1, 0.8, 1.3);
+    // Lyft Level 5 class means (mmdetection3d, configs/regnet/
+    // hv_pointpillars_regnet-400mf_secfpn_sbn-all_2x8_2x_lyft-3d.py, anchor sizes w, l, h).
+    set(ClassId::kCar, 4.75, 1.92, 1.71);
+    set(ClassId::kTruck, 10.24, 2.84, 3.44);
+    set(ClassId::kBus, 12.70, 2.92, 3.42);
+    set(ClassId::kOtherVehicle, 8.17, 2.75, 3.20);
+    set(ClassId::kPedestrian, 0.80, 0.76, 1.76);
+    set(ClassId::kBicycle, 1.76, 0.63, 1.44);
+    set(ClassId::kMotorcycle, 2.35, 0.96, 1.59);
+    // A motorcyclist's box encloses rider and machine: Lyft's motorcycle (its boxes include
+    // the rider); a bicyclist's: Waymo's cyclist mean (mmdetection3d,
+    // configs/_base_/models/hv_pointpillars_secfpn_waymo.py).
+    set(ClassId::kMotorcyclist, 2.35, 0.96, 1.59);
+    set(ClassId::kBicyclist, 1.81, 0.84, 1.77);
     // Signs, traffic lights, poles and cones: no completion (thin or round, seen whole).
+    return p;
+}
+
+SizePrior with_spreads(SizePrior p) {
+    const auto fill = [](double& sd, double size) {
+        if (!(sd > 0.0)) sd = kDefaultSpreadFraction * size;
+    };
+    fill(p.length_sd_m, p.length_m);
+    fill(p.width_sd_m, p.width_m);
+    fill(p.height_sd_m, p.height_m);
     return p;
 }
 
@@ -43,7 +58,8 @@ class GeometricCompleter final : public PointCompleter {
         CompletionResult out;
         out.points.assign(request.points.begin(), request.points.end());
         if (request.points.empty()) return out;
-        const SizePrior prior = config_.priors[static_cast<std::size_t>(request.class_id)];
+        const SizePrior prior =
+            request.prior.value_or(config_.priors[static_cast<std::size_t>(request.class_id)]);
         // Along y (across the long axis): the centre line.
         if (config_.mirror_long_axis) {
             const std::optional<double> axis = mirror_axis(request, 1, prior.width_m);

@@ -26,15 +26,32 @@
 
 namespace zopp::completion {
 
-/// Typical size of a class (length along the heading, width, height), in metres.
+/// Typical size of a class (length along the heading, width, height) and its spread (standard
+/// deviations), in metres. A spread of 0 means "unknown": users take kDefaultSpreadFraction of
+/// the size.
 struct SizePrior {
     double length_m = 0.0;
     double width_m = 0.0;
     double height_m = 0.0;
+    double length_sd_m = 0.0;
+    double width_sd_m = 0.0;
+    double height_sd_m = 0.0;
     [[nodiscard]] bool valid() const { return length_m > 0.0 && width_m > 0.0; }
 };
 
-/// Defaults: typical dimensions of Waymo-labelled objects (the dataset's class means, rounded).
+/// The spread assumed where none is known, as a fraction of the size. No published spread was
+/// found for the table below; a tenth is about the difference between a compact and a large
+/// car's length (4.2 against 4.9 m), and only orders the evidence: the learned log priors
+/// (boxes/learned_priors.hpp) carry measured spreads.
+inline constexpr double kDefaultSpreadFraction = 0.1;
+
+/// A prior with every unknown spread filled in (kDefaultSpreadFraction of its size).
+[[nodiscard]] SizePrior with_spreads(SizePrior prior);
+
+/// Defaults: published class mean sizes (docs/boxes.md, "Size priors", gives each source):
+/// mmdetection3d's Lyft Level 5 class mean sizes for the vehicle classes, pedestrians, bicycles
+/// and motorcycles, its Waymo cyclist mean for bicyclists. Used where a log has too few
+/// well-observed objects of a class to learn its own.
 [[nodiscard]] std::array<SizePrior, core::kNumClasses> default_size_priors();
 
 struct CompletionConfig {
@@ -53,6 +70,9 @@ struct CompletionRequest {
     core::ClassId class_id = core::ClassId::kUnlabeled;
     std::span<const Eigen::Vector3d> points;
     std::span<const Eigen::Vector2d> viewpoints;
+    /// The class's size in this log when known (learned from its well-observed objects); the
+    /// completer's configured prior otherwise.
+    std::optional<SizePrior> prior{};
 };
 
 struct CompletionResult {

@@ -34,6 +34,29 @@ Json section_of(const Json& config, const char* name) {
     return config.is_object() && config.contains(name) ? config.at(name) : Json::object();
 }
 
+// Where the per-point labels come from (boxes.labels): "run", the lift stage's RUN/points; or
+// "truth", the sequence's truth labels SEQ/gt/points (lidarseg, or the points inside the truth
+// boxes: formats.md), which measures the boxes stage alone (docs/boxes.md).
+std::filesystem::path labels_dir(const StageContext& context) {
+    std::string labels = "run";
+    read(section_of(context.config, "boxes"), "labels", labels);
+    if (labels == "truth") {
+        const std::filesystem::path dir = context.sequence.path() / "gt" / "points";
+        if (!std::filesystem::is_directory(dir))
+            throw io::InputError(dir,
+                                 "missing: boxes.labels=truth reads the sequence's truth point "
+                                 "labels (this sequence has none)");
+        return dir;
+    }
+    if (labels != "run") bad("boxes.labels", "unknown source '" + labels + "' (run or truth)");
+    const std::filesystem::path dir = context.run_dir / "points";
+    if (!std::filesystem::is_directory(dir))
+        throw io::InputError(dir,
+                             "missing: the boxes stage reads the lift stage's "
+                             "per-point labels (run the lift stage first)");
+    return dir;
+}
+
 class BoxesStage final : public Stage {
   public:
     std::string_view name() const override { return "boxes"; }
@@ -50,11 +73,7 @@ class BoxesStage final : public Stage {
 void BoxesStage::run(StageContext& context) const {
     const io::SequenceReader& sequence = context.sequence;
     const core::SequenceInfo& info = sequence.info();
-    const std::filesystem::path points_dir = context.run_dir / "points";
-    if (!std::filesystem::is_directory(points_dir))
-        throw io::InputError(points_dir,
-                             "missing: the boxes stage reads the lift stage's "
-                             "per-point labels (run the lift stage first)");
+    const std::filesystem::path points_dir = labels_dir(context);
     const boxes::BoxesConfig config = boxes_config_from(context.config);
     const completion::CompletionConfig completion_config = completion_config_from(context.config);
     std::unique_ptr<completion::PointCompleter> completer;
@@ -81,11 +100,13 @@ void BoxesStage::run(StageContext& context) const {
     ProgressBar progress("boxes: read", n, context.show_progress);
     for_frames(n, &progress, [&](std::size_t i) {
         std::vector<core::PointXYZI> cloud;
-        std::size_t top_points = 0;  // the first LiDAR's (the roof one) come first
+        boxes::FrameContext& f = frames[i];
         for (std::size_t l = 0; l < info.lidars.size(); ++l) {
             const core::PointCloud c = sequence.read_lidar(i, l);
             cloud.insert(cloud.end(), c.points.begin(), c.points.end());
-            if (l == 0) top_points = cloud.size();
+            // Each LiDAR's beam elevations from its own returns (boxes/beams.hpp).
+            const core::SE3& T = info.lidars[l].T_vehicle_lidar;
+            f.lidars.push_back({T, boxes::estimate_beam_elevations(c.points, T, config.beams)});
         }
         const std::filesystem::path label_file = points_dir / (io::frame_stem(i) + ".bin");
         if (!std::filesystem::exists(label_file))
@@ -104,13 +125,10 @@ void BoxesStage::run(StageContext& context) const {
             ++it->second[l.class_id];
             ++d.labeled_points;
         }
-        boxes::FrameContext& f = frames[i];
         f.T_world_vehicle = sequence.poses()[i].T_world_vehicle;
         f.timestamp_s = sequence.poses()[i].timestamp_s;
         f.sensor_vehicle = sensor;
         f.ground = boxes::build_ground_grid(cloud, labels, config.ground);
-        f.top_elevation_rad =
-            boxes::top_beam_elevation(std::span(cloud.data(), top_points), sensor);
         // Every return counts, labelled or not: restricted to returns of no instance the
         // extensions measured worse (ideal 2D: vehicle AP 86.1 against 87.2), the labels of other
         // tracks being wrong in the very frames the extension fills.
@@ -192,6 +210,23 @@ void BoxesStage::run(StageContext& context) const {
     counts["unsupported_points"] = static_cast<double>(c.unsupported_points);
     counts["extended_boxes"] = static_cast<double>(c.extended_boxes);
     counts["clipped_top_fits"] = static_cast<double>(c.clipped_top_fits);
+    counts["axis_from_view"] = static_cast<double>(c.axis_from_view);
+    // What was learned of the log's sizes (boxes/learned_priors.hpp): per class with a prior,
+    // the well-observed objects, whether the prior is the log's (1) or the table's (0), and the
+    // prior in use.
+    for (std::size_t k = 1; k < core::kNumClasses; ++k) {
+        const boxes::LearnedClass& l = result.priors[k];
+        if (!l.prior.valid()) continue;
+        const std::string key = "prior." + std::string(core::class_name(static_cast<core::ClassId>(k)));
+        counts[key + ".objects"] = static_cast<double>(l.objects);
+        counts[key + ".learned"] = l.learned ? 1.0 : 0.0;
+        counts[key + ".length_m"] = l.prior.length_m;
+        counts[key + ".width_m"] = l.prior.width_m;
+        counts[key + ".height_m"] = l.prior.height_m;
+        counts[key + ".length_sd_m"] = l.prior.length_sd_m;
+        counts[key + ".width_sd_m"] = l.prior.width_sd_m;
+        counts[key + ".height_sd_m"] = l.prior.height_sd_m;
+    }
 }
 
 }  // namespace
@@ -202,20 +237,21 @@ std::unique_ptr<Stage> make_boxes_stage() {
 
 Json boxes_config_json(const boxes::BoxesConfig& c) {
     return {
+        {"labels", "run"},
         {"criterion", std::string(boxes::criterion_name(c.lshape.criterion))},
         {"angle_step_deg", c.lshape.angle_step_rad * kDegPerRad},
         {"closeness_d0_m", c.lshape.closeness_d0_m},
         {"fps_points", c.fps_points},
         {"initial_fit_max_points", c.initial_fit_max_points},
         {"support_voxel_m", c.support_voxel_m},
-        {"static_axis_min_ratio", c.static_axis_min_ratio},
         {"static_extend", c.static_extend},
         {"extend_margin_m", c.extend_margin_m},
         {"dynamic_extend_frames", c.dynamic_extend_frames},
         {"dynamic_extend_score", c.dynamic_extend_score},
         {"dynamic_search_margin_m", c.dynamic_search_margin_m},
         {"direction_from_icp", c.direction_from_icp},
-        {"clipped_top_margin_deg", c.clipped_top_margin_rad * kDegPerRad},
+        {"learn_priors", c.learning.enabled},
+        {"learn_min_objects", c.learning.min_objects},
         {"extend_min_points", c.extend_min_points},
         {"extend_clearance_m", c.extend_clearance_m},
         {"support_min_frames", c.support_min_frames},
@@ -286,16 +322,14 @@ boxes::BoxesConfig boxes_config_from(const Json& config) {
     if (c.fps_points < 4) bad("boxes.fps_points", "must be at least 4");
     read(s, "initial_fit_max_points", c.initial_fit_max_points);
     read(s, "support_voxel_m", c.support_voxel_m);
-    read(s, "static_axis_min_ratio", c.static_axis_min_ratio);
     read(s, "static_extend", c.static_extend);
     read(s, "extend_margin_m", c.extend_margin_m);
     read(s, "dynamic_extend_frames", c.dynamic_extend_frames);
     read(s, "dynamic_extend_score", c.dynamic_extend_score);
     read(s, "dynamic_search_margin_m", c.dynamic_search_margin_m);
     read(s, "direction_from_icp", c.direction_from_icp);
-    double clipped_deg = c.clipped_top_margin_rad * kDegPerRad;
-    read(s, "clipped_top_margin_deg", clipped_deg);
-    c.clipped_top_margin_rad = clipped_deg / kDegPerRad;
+    read(s, "learn_priors", c.learning.enabled);
+    read(s, "learn_min_objects", c.learning.min_objects);
     read(s, "extend_min_points", c.extend_min_points);
     read(s, "extend_clearance_m", c.extend_clearance_m);
     read(s, "support_min_frames", c.support_min_frames);

@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: MIT
+// Which side of a fitted rectangle is an elongated object's length, from the viewpoint and the
+// class's size distribution (docs/boxes.md, "Long axis"). A face the sensor sees squarely shows
+// its whole extent (the face is its own silhouette); the extent that runs away from the sensor
+// is hidden behind that face. So a 1.8 m face seen from behind is a width: a car's length is
+// never 1.8 m, and a face seen squarely is not a part of a longer one. Each hypothesis ("axis 1
+// is the length", "axis 2 is the length") is scored by how far the extents fall from the sizes
+// it expects, in class standard deviations: an extent above the size always counts (no view
+// shows more than the object), an extent below it counts in proportion to how squarely its face
+// was seen. Where the road's direction is known (static vehicles park along the street) it adds
+// a small term that only decides between hypotheses the extents cannot tell apart. Pure.
+#pragma once
+
+#include <optional>
+#include <span>
+
+#include <Eigen/Core>
+
+#include "zopp/boxes/lshape.hpp"
+
+namespace zopp::boxes {
+
+/// A class's size distribution: means and standard deviations (m) of length and width.
+struct FootprintPrior {
+    double length_m = 0.0, width_m = 0.0;
+    double length_sd_m = 0.0, width_sd_m = 0.0;
+};
+
+struct AxisChoice {
+    double yaw_rad = 0.0;       ///< the chosen length axis (mod pi)
+    double cost_axis1 = 0.0;    ///< the "axis 1 is the length" hypothesis' cost
+    double cost_axis2 = 0.0;    ///< the "axis 2 is the length" hypothesis' cost
+    bool longer_is_length = true;  ///< the choice agrees with "the longer side is the length"
+};
+
+/// The road's term, at a right angle to the road: worth half a standard deviation squared, so
+/// that it never outweighs an extent that is a standard deviation off.
+inline constexpr double kRoadAxisCost = 0.5;
+
+/// viewpoints: sensor positions (same frame as rect) that saw the points.
+[[nodiscard]] AxisChoice choose_length_axis(const Rect2& rect,
+                                            std::span<const Eigen::Vector2d> viewpoints,
+                                            const FootprintPrior& prior,
+                                            std::optional<double> road_axis_rad);
+
+}  // namespace zopp::boxes
