@@ -27,9 +27,9 @@ void print_group(const std::string& group, const zopp::eval::GroupAccuracy& acc)
         std::printf(
             "| %s | %zu | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %+.2f | %+.2f | %+.2f | "
             "%+.2f | %+.2f | %+.1f | %.1f%% |\n",
-            kBuckets[b], a.num_gt, 100 * a.ap3d_07, 100 * a.ap3d_05, 100 * a.bev_07,
-            100 * a.bev_05, 100 * a.recall_1m, 100 * a.recall_2m, e.length_m, e.width_m,
-            e.height_m, e.bottom_m, e.top_m, e.yaw_deg, 100 * a.yaw_over_30);
+            kBuckets[b], a.num_gt, 100 * a.ap3d_07, 100 * a.ap3d_05, 100 * a.bev_07, 100 * a.bev_05,
+            100 * a.recall_1m, 100 * a.recall_2m, e.length_m, e.width_m, e.height_m, e.bottom_m,
+            e.top_m, e.yaw_deg, 100 * a.yaw_over_30);
     }
 }
 

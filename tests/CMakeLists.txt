@@ -72,7 +72,8 @@ zopp_add_test(lift_stage_tests SOURCES lift/lift_stage_test.cpp DEPS zopp::pipel
 add_dependencies(lift_stage_tests zopp)
 zopp_add_test(boxes_tests
   SOURCES boxes/boxes_test.cpp boxes/boxes_stage_test.cpp boxes/motion_accuracy_test.cpp
-          boxes/sparse_beam_test.cpp
-  DEPS zopp::boxes zopp::pipeline)
+          boxes/sparse_beam_test.cpp boxes/boxes_accuracy_test.cpp
+  DEPS zopp::boxes zopp::pipeline zopp::eval)
+add_dependencies(boxes_tests zopp)
 zopp_add_test(occupancy_tests SOURCES occupancy/occupancy_test.cpp DEPS zopp::pipeline zopp::occupancy)
 add_dependencies(occupancy_tests zopp)

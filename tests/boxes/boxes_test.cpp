@@ -170,7 +170,9 @@ TEST(Completion, MirrorsAboutTheLongAxisToThePriorWidth) {
         hi = std::max(hi, p.y());
     }
     EXPECT_NEAR(lo, -0.9, 1e-9);
-    EXPECT_NEAR(hi - lo, 0.95 * 1.9, 1e-6);
+    const double w =
+        completion::default_size_priors()[static_cast<std::size_t>(core::ClassId::kCar)].width_m;
+    EXPECT_NEAR(hi - lo, 0.95 * w, 1e-6);
     // Disabled: the input comes back unchanged.
     config.enabled = false;
     const auto off =

@@ -55,8 +55,8 @@ AxisChoice choose_length_axis(const Rect2& rect,
     }
     const bool axis2 = c.cost_axis2 < c.cost_axis1;
     c.yaw_rad = axis2 ? rect.yaw_rad + 0.5 * std::numbers::pi : rect.yaw_rad;
-    c.longer_is_length = axis2 == (rect.extent2_m > rect.extent1_m) ||
-                         rect.extent1_m == rect.extent2_m;
+    c.longer_is_length =
+        axis2 == (rect.extent2_m > rect.extent1_m) || rect.extent1_m == rect.extent2_m;
     return c;
 }
 

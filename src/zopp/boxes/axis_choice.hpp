@@ -27,9 +27,9 @@ struct FootprintPrior {
 };
 
 struct AxisChoice {
-    double yaw_rad = 0.0;       ///< the chosen length axis (mod pi)
-    double cost_axis1 = 0.0;    ///< the "axis 1 is the length" hypothesis' cost
-    double cost_axis2 = 0.0;    ///< the "axis 2 is the length" hypothesis' cost
+    double yaw_rad = 0.0;          ///< the chosen length axis (mod pi)
+    double cost_axis1 = 0.0;       ///< the "axis 1 is the length" hypothesis' cost
+    double cost_axis2 = 0.0;       ///< the "axis 2 is the length" hypothesis' cost
     bool longer_is_length = true;  ///< the choice agrees with "the longer side is the length"
 };
 

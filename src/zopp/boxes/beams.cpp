@@ -55,8 +55,8 @@ double beam_ceiling_z(const Eigen::Vector3d& p_vehicle,
         const double r = q.head<2>().norm();
         const double e = std::atan2(q.z(), r);
         // The next beam clearly above p's: p itself lies on a beam within its spread.
-        const auto it = std::upper_bound(l.elevations_rad.begin(), l.elevations_rad.end(),
-                                         e + gap_rad);
+        const auto it =
+            std::upper_bound(l.elevations_rad.begin(), l.elevations_rad.end(), e + gap_rad);
         if (it == l.elevations_rad.end()) continue;  // p is at or above this LiDAR's top beam
         const Eigen::Vector3d over(q.x(), q.y(), r * std::tan(*it));
         ceiling = std::min(ceiling, (l.T_vehicle_lidar * over).z());

@@ -82,7 +82,6 @@ struct Scratch {
     std::vector<Eigen::Vector2d> bev;
     std::vector<Eigen::Vector3d> local;
     std::vector<Eigen::Vector2d> views;
-    std::vector<float> ground;
     std::vector<std::pair<long, long>> cells;
     std::vector<std::pair<long, long>> unique_cells;
     std::vector<std::pair<std::array<long, 3>, std::size_t>> voxel_frames;
@@ -163,9 +162,8 @@ Fit fit_object(std::span<const Eigen::Vector3d> points,
             // Which face the sensor sees decides (axis_choice.hpp): a 1.8 m face seen from
             // behind is a width, whatever the other extent.
             const completion::SizePrior p = completion::with_spreads(prior);
-            const AxisChoice choice =
-                choose_length_axis(rect, viewpoints,
-                                   {p.length_m, p.width_m, p.length_sd_m, p.width_sd_m}, road_axis);
+            const AxisChoice choice = choose_length_axis(
+                rect, viewpoints, {p.length_m, p.width_m, p.length_sd_m, p.width_sd_m}, road_axis);
             yaw = choice.yaw_rad;
             fit.axis_from_view = !choice.longer_is_length;
         } else if (rect.extent2_m > rect.extent1_m) {
@@ -225,14 +223,13 @@ Fit fit_object(std::span<const Eigen::Vector3d> points,
     return fit;
 }
 
-/// Ground height (frame F = vehicle frame of `frame`) around a footprint, if any.
+/// Ground height (vehicle frame of `frame`) under a footprint's centre, if the frame has a
+/// ground model. The model (zopp::ground) is valid at every range: cells the object shadows, or
+/// that hold walls and hedges, take the plane of the road around them.
 std::optional<double> ground_near(const FrameContext& frame,
-                                  const Eigen::Vector2d& center_vehicle,
-                                  double radius_m,
-                                  Scratch& s) {
-    return frame.ground.median_height(center_vehicle.x() - radius_m, center_vehicle.y() - radius_m,
-                                      center_vehicle.x() + radius_m, center_vehicle.y() + radius_m,
-                                      s.ground);
+                                  const Eigen::Vector2d& center_vehicle) {
+    if (frame.ground.empty()) return std::nullopt;
+    return frame.ground.ground_height_m(center_vehicle.x(), center_vehicle.y());
 }
 
 // The bottom goes down to the ground when the lowest point is near it, or when the object is
@@ -475,10 +472,8 @@ StaticVertical static_vertical(const TrackPoints& track,
                                std::span<const FrameContext> frames,
                                const Fit& fit,
                                const BoxesConfig& config,
-                               Scratch& s,
                                BoxesCounts& counts) {
     const double prior_height_m = config.priors[static_cast<std::size_t>(track.class_id)].height_m;
-    const double radius = 0.5 * std::max(fit.length_m, fit.width_m) + config.ground_window_m;
     StaticVertical v;
     std::vector<HeightInterval> views;
     std::vector<double> world_bottoms;
@@ -491,12 +486,13 @@ StaticVertical static_vertical(const TrackPoints& track,
             z_min = std::min(z_min, p.z());
             z_max = std::max(z_max, p.z());
         }
-        const std::optional<double> g = ground_near(f, c_v.head<2>(), radius, s);
+        const std::optional<double> g = ground_near(f, c_v.head<2>());
         const double bottom = box_bottom(z_min, z_max, g, prior_height_m, config);
         v.bottom_vehicle.push_back(bottom);
         v.grounded.push_back(g.has_value() ? 1 : 0);
         views.push_back(view_height(of.points, bottom, f, config));
-        world_bottoms.push_back((f.T_world_vehicle * Eigen::Vector3d(c_v.x(), c_v.y(), bottom)).z());
+        world_bottoms.push_back(
+            (f.T_world_vehicle * Eigen::Vector3d(c_v.x(), c_v.y(), bottom)).z());
     }
     v.height = object_height(views, track.class_id, config, counts);
     v.bottom_world = quantile(world_bottoms, 0.5);
@@ -547,10 +543,9 @@ void process_static(const TrackPoints& track,
         // extreme points are as likely a sparse face (the few returns of a car's side seen at
         // a grazing angle) as a stray return, and the per-frame largest cluster and the support
         // filter have already dropped the scattered ones.
-        const double t =
-            static_cast<double>(all.size()) * config.outlier_trim_fraction >= 5.0
-                ? config.outlier_trim_fraction
-                : 0.0;
+        const double t = static_cast<double>(all.size()) * config.outlier_trim_fraction >= 5.0
+                             ? config.outlier_trim_fraction
+                             : 0.0;
         const double m = config.outlier_margin_m;
         const double a0 = quantile(a, t) - m, a1 = quantile(a, 1.0 - t) + m;
         const double b0 = quantile(b, t) - m, b1 = quantile(b, 1.0 - t) + m;
@@ -568,7 +563,7 @@ void process_static(const TrackPoints& track,
         fit_object(inliers, views, track.class_id, std::nullopt, config, completer, s, road_axis);
     count_fit(fit, out.counts);
     apply_fallback_size(fit, track.class_id, config);
-    const StaticVertical v = static_vertical(track, frames, fit, config, s, out.counts);
+    const StaticVertical v = static_vertical(track, frames, fit, config, out.counts);
     core::Box3 box;
     box.center = {fit.center.x(), fit.center.y(), v.bottom_world + 0.5 * v.height};
     box.size = {fit.length_m, fit.width_m, v.height};
@@ -801,9 +796,7 @@ void process_dynamic(const TrackPoints& track,
         const Eigen::Vector3d c_w = f.T_world_vehicle * Eigen::Vector3d(c_v.x(), c_v.y(), 0.0);
         centers[j] = c_w.head<2>();
         yaw_world[j] = fit.yaw_rad + f.T_world_vehicle.yaw_rad();
-        const double radius =
-            0.5 * std::max(anchor.length_m, anchor.width_m) + config.ground_window_m;
-        const std::optional<double> g = ground_near(f, c_v, radius, s);
+        const std::optional<double> g = ground_near(f, c_v);
         has_ground[j] = g.has_value();
         bottoms[j] = box_bottom(fit.z_min, fit.z_max, g, prior_height_m, config);
         views.push_back(view_height(track.frames[j].points, bottoms[j], f, config));
@@ -844,7 +837,6 @@ void process_dynamic(const TrackPoints& track,
     if (config.dynamic_extend_frames > 0)
         extend_dynamic(track, smooth, world_boxes, frames, config, s, out);
 }
-
 
 // Per frame, only the largest cluster is kept (BEV cells of cluster_gap_m joined by
 // 8-connectivity): mislabelled returns elsewhere in the scene (mask bleeding, wrong

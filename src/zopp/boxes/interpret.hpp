@@ -24,7 +24,6 @@
 #include <Eigen/Core>
 
 #include "zopp/boxes/beams.hpp"
-#include "zopp/boxes/ground.hpp"
 #include "zopp/boxes/learned_priors.hpp"
 #include "zopp/boxes/lshape.hpp"
 #include "zopp/boxes/motion.hpp"
@@ -33,6 +32,7 @@
 #include "zopp/completion/completion.hpp"
 #include "zopp/core/labels.hpp"
 #include "zopp/core/se3.hpp"
+#include "zopp/ground/ground_model.hpp"
 
 namespace zopp::boxes {
 
@@ -40,7 +40,7 @@ struct BoxesConfig {
     LShapeConfig lshape;
     MotionConfig motion;
     SmoothingConfig smoothing;
-    GroundConfig ground;
+    ground::GroundConfig ground;  ///< the ground model under the boxes (zopp::ground)
     BeamConfig beams;
     LearnedPriorConfig learning;
     std::size_t fps_points = 256;               ///< FPS sample size per fit (paper silent)
@@ -82,7 +82,6 @@ struct BoxesConfig {
     std::size_t min_fit_points = 4;      ///< fewer points: the size-prior fallback
     double min_size_m = 0.05;            ///< floor of every box dimension
     double ground_snap_m = 0.5;          ///< the bottom goes down to the ground if within this
-    double ground_window_m = 1.5;        ///< ground is looked up this far around the footprint
     double heading_min_speed_mps = 1.0;  ///< slower: heading kept from the nearest moving frame
     /// A dynamic fit's yaw stays within this of the motion (15 degrees).
     double max_yaw_from_motion_rad = 15.0 * std::numbers::pi / 180.0;
@@ -110,7 +109,9 @@ struct FrameContext {
     core::SE3 T_world_vehicle;
     double timestamp_s = 0.0;
     Eigen::Vector3d sensor_vehicle = Eigen::Vector3d::Zero();
-    GroundGrid ground;  ///< may be empty: bottoms then come from the points only
+    /// The local ground (zopp::ground, this frame's vehicle frame); may be empty: bottoms then
+    /// come from the points only.
+    ground::GroundModel ground;
     /// The frame's returns for the static extension; may be empty (no extension into it).
     ObstacleIndex obstacles;
     /// The rig's LiDARs and their beam elevations (estimated from the frame's returns): the

@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: MIT
-// Size priors learned from the log itself (label-free): the well-observed objects of a class
-// (dense, near, seen at a corner so that both faces show whole) give that log's size
-// distribution of the class, which completion, anchors and the long-axis choice then use. A
-// fixed table (completion::default_size_priors) is the fallback where a log has too few such
-// objects: one table cannot hold for every dataset (nuScenes' large vehicles, 5 m vans, KITTI's
-// narrow cars). Pure.
+// Size priors learned from the log itself (label-free): the well-observed objects of an
+// elongated class (vehicles, riders: dense, near, seen at a corner so that both faces show
+// whole) give that log's footprint distribution of the class (length and width, with spread;
+// the height stays the table's, see learned_priors.cpp), which completion, anchors and the
+// long-axis choice then use. A fixed table (completion::default_size_priors) is the prior that
+// the log's objects move (a normal-normal update, learned_priors.cpp), and all there is where a
+// log has none: one table cannot hold for every dataset (nuScenes' large vehicles, 5 m vans,
+// KITTI's narrow cars). Pure.
 #pragma once
 
 #include <array>
@@ -31,15 +33,16 @@ struct LearnedPriorConfig {
     /// normal and the line of sight; 0.1 is 18 degrees off the face): an end-on or side-on view
     /// hides the extent that runs away from the sensor.
     double min_squareness = 0.1;
-    /// A class is learned from at least this many objects (a median of three resists one
-    /// occluded or merged object); fewer: the table.
+    /// The objects' own spread is used from this many objects on (a median absolute deviation
+    /// of three resists one occluded or merged object); fewer: the table's spread. The mean
+    /// moves from the table's toward the objects' with every object (learned_priors.cpp).
     std::size_t min_objects = 3;
 };
 
 /// What was learned for one class (for run.json).
 struct LearnedClass {
     std::size_t objects = 0;        ///< well-observed objects of the class in the log
-    bool learned = false;           ///< objects >= min_objects: prior is the log's
+    bool learned = false;           ///< at least one object: the prior moved toward the log's
     completion::SizePrior prior{};  ///< the prior in use (learned, or the table's with spreads)
 };
 

@@ -32,8 +32,12 @@ std::array<SizePrior, core::kNumClasses> default_size_priors() {
 }
 
 SizePrior with_spreads(SizePrior p) {
-    const auto fill = [](double& sd, double size) {
-        if (!(sd > 0.0)) sd = kDefaultSpreadFraction * size;
+    // Trucks, buses and other vehicles span box vans to articulated buses and semi-trailers
+    // (5 to 18 m): three times a car's relative spread.
+    const double fraction =
+        p.length_m > 6.0 ? 3.0 * kDefaultSpreadFraction : kDefaultSpreadFraction;
+    const auto fill = [fraction](double& sd, double size) {
+        if (!(sd > 0.0)) sd = fraction * size;
     };
     fill(p.length_sd_m, p.length_m);
     fill(p.width_sd_m, p.width_m);

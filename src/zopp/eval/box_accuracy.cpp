@@ -52,6 +52,21 @@ EvalBox eval_box(const core::TrackBox& b, bool bev) {
     return e;
 }
 
+// The bucket of the truth box nearest a prediction (BEV centre, within 2 m), or kAllBuckets when
+// none is that near: a bucket's AP leaves out the predictions of another bucket's objects.
+std::size_t prediction_bucket(const FrameSet& s, const core::TrackBox& p) {
+    double best = 2.0;
+    std::size_t bucket = kAllBuckets;
+    for (const core::TrackBox& g : s.truth) {
+        const double d = (g.box.center.head<2>() - p.box.center.head<2>()).norm();
+        if (d < best) {
+            best = d;
+            bucket = point_bucket(g.num_points);
+        }
+    }
+    return bucket;
+}
+
 double average_precision(const std::map<std::size_t, FrameSet>& frames,
                          std::size_t bucket,
                          double iou,
@@ -65,8 +80,11 @@ double average_precision(const std::map<std::size_t, FrameSet>& frames,
         }
         for (const core::TrackBox& b : s.none)
             fb.ignore.push_back(eval_box(b, bev));
-        for (const core::TrackBox& b : s.pred)
-            fb.pred.push_back(eval_box(b, bev));
+        for (const core::TrackBox& b : s.pred) {
+            const std::size_t pb = prediction_bucket(s, b);
+            if (bucket == kAllBuckets || pb == bucket || pb == kAllBuckets)
+                fb.pred.push_back(eval_box(b, bev));
+        }
         all.push_back(std::move(fb));
     }
     DetectionConfig config;

@@ -25,7 +25,10 @@ struct BoxErrors {
 
 struct BucketAccuracy {
     std::size_t num_gt = 0;
-    double ap3d_07 = 0.0, ap3d_05 = 0.0;  ///< Waymo AP (L2: every truth box with points)
+    /// Waymo AP over every truth box with points; a bucket's AP counts the truth boxes of the
+    /// bucket, those of the others as don't care, and leaves out the predictions whose nearest
+    /// truth box (within 2 m) is another bucket's.
+    double ap3d_07 = 0.0, ap3d_05 = 0.0;
     double bev_07 = 0.0, bev_05 = 0.0;
     double recall_1m = 0.0, recall_2m = 0.0;  ///< BEV centre distance, one-to-one per frame
     std::size_t matched = 0;                  ///< truth boxes with a prediction within 2 m

@@ -128,7 +128,7 @@ void BoxesStage::run(StageContext& context) const {
         f.T_world_vehicle = sequence.poses()[i].T_world_vehicle;
         f.timestamp_s = sequence.poses()[i].timestamp_s;
         f.sensor_vehicle = sensor;
-        f.ground = boxes::build_ground_grid(cloud, labels, config.ground);
+        f.ground = ground::build_ground_model(cloud, labels, config.ground);
         // Every return counts, labelled or not: restricted to returns of no instance the
         // extensions measured worse (ideal 2D: vehicle AP 86.1 against 87.2), the labels of other
         // tracks being wrong in the very frames the extension fills.
@@ -217,7 +217,8 @@ void BoxesStage::run(StageContext& context) const {
     for (std::size_t k = 1; k < core::kNumClasses; ++k) {
         const boxes::LearnedClass& l = result.priors[k];
         if (!l.prior.valid()) continue;
-        const std::string key = "prior." + std::string(core::class_name(static_cast<core::ClassId>(k)));
+        const std::string key =
+            "prior." + std::string(core::class_name(static_cast<core::ClassId>(k)));
         counts[key + ".objects"] = static_cast<double>(l.objects);
         counts[key + ".learned"] = l.learned ? 1.0 : 0.0;
         counts[key + ".length_m"] = l.prior.length_m;
@@ -262,8 +263,9 @@ Json boxes_config_json(const boxes::BoxesConfig& c) {
         {"min_fit_points", c.min_fit_points},
         {"min_size_m", c.min_size_m},
         {"ground_snap_m", c.ground_snap_m},
-        {"ground_window_m", c.ground_window_m},
         {"ground_cell_m", c.ground.cell_m},
+        {"ground_max_slope", c.ground.max_slope},
+        {"ground_inlier_tol_m", c.ground.inlier_tol_m},
         {"heading_min_speed_mps", c.heading_min_speed_mps},
         {"max_yaw_from_motion_deg", c.max_yaw_from_motion_rad * kDegPerRad},
         {"score_points_scale", c.score_points_scale},
@@ -346,9 +348,12 @@ boxes::BoxesConfig boxes_config_from(const Json& config) {
     read(s, "min_size_m", c.min_size_m);
     if (!(c.min_size_m > 0.0)) bad("boxes.min_size_m", "must be positive");
     read(s, "ground_snap_m", c.ground_snap_m);
-    read(s, "ground_window_m", c.ground_window_m);
     read(s, "ground_cell_m", c.ground.cell_m);
     if (!(c.ground.cell_m >= 0.1)) bad("boxes.ground_cell_m", "must be at least 0.1");
+    read(s, "ground_max_slope", c.ground.max_slope);
+    read(s, "ground_inlier_tol_m", c.ground.inlier_tol_m);
+    if (!(c.ground.max_slope >= 0.0 && c.ground.inlier_tol_m >= 0.0))
+        bad("boxes.ground_max_slope", "ground slope and tolerance must be >= 0");
     read(s, "heading_min_speed_mps", c.heading_min_speed_mps);
     double max_yaw_deg = c.max_yaw_from_motion_rad * kDegPerRad;
     read(s, "max_yaw_from_motion_deg", max_yaw_deg);
