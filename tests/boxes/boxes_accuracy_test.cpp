@@ -82,7 +82,9 @@ void check_real(const std::string& dataset, const std::filesystem::path& sample,
     const auto pred = io::read_boxes(dir / "run" / "boxes.json");
     const eval::BucketAccuracy v = eval::box_accuracy(truth, pred, "vehicle")[eval::kAllBuckets];
     const eval::BucketAccuracy p = eval::box_accuracy(truth, pred, "pedestrian")[eval::kAllBuckets];
-    if (f.ap3d_07 >= 0.0) EXPECT_GE(v.ap3d_07, f.ap3d_07);
+    if (f.ap3d_07 >= 0.0) {
+        EXPECT_GE(v.ap3d_07, f.ap3d_07);
+    }
     EXPECT_GE(v.ap3d_05, f.ap3d_05);
     EXPECT_GE(p.ap3d_05, f.ped_ap3d_05);
     EXPECT_LE(std::abs(v.median.height_m), f.max_abs_height_m);
