@@ -10,6 +10,7 @@ ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 BUILD="${1:-${ROOT}/build}"
 WORK="${2:-$(mktemp -d)}"
 shift $(( $# >= 2 ? 2 : $# ))
+EXTRA=("$@")  # --set KEY=VALUE ... for every run
 DATA="${ROOT}/../shared/data"
 ZOPP="${BUILD}/bin/zopp"
 ACC="${BUILD}/bin/boxes_accuracy"
@@ -20,9 +21,9 @@ run_one() {  # name dataset source-folder
   [[ -f "${WORK}/${name}/sequence.json" ]] || "${ZOPP}" convert --from "${from}" "${src}" --out "${WORK}/${name}" >/dev/null
   rm -rf "${WORK}/${name}-run"
   "${ZOPP}" run "${WORK}/${name}" --out "${WORK}/${name}-run" --from boxes --until boxes \
-    --set boxes.labels=truth "$@" >/dev/null
+    --set boxes.labels=truth "${EXTRA[@]}" >/dev/null
   echo "## ${name}"
   "${ACC}" "${WORK}/${name}/gt/boxes.json" "${WORK}/${name}-run/boxes.json" vehicle pedestrian
 }
-run_one nuscenes-seq11 nuscenes "${DATA}/nuscenes/seq11_lidarseg_boxes_surroundocc" "$@"
-run_one av2 av2 "${DATA}/argoverse2/sensor_val_7fab2350" "$@"
+run_one nuscenes-seq11 nuscenes "${DATA}/nuscenes/seq11_lidarseg_boxes_surroundocc"
+run_one av2 av2 "${DATA}/argoverse2/sensor_val_7fab2350"
