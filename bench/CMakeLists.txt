@@ -44,3 +44,7 @@ zopp_add_benchmark(export_bench SOURCES export_bench.cpp DEPS zopp::exporters
                    SMOKE_FILTER "BM_ExportAll/2$")
 zopp_add_benchmark(ground_bench SOURCES ground_bench.cpp DEPS zopp::ground
                    SMOKE_FILTER "BM_GroundModel/40")
+# The box accuracy table of docs/boxes.md (scripts/boxes_real_bench.sh); not a Google Benchmark.
+add_executable(boxes_accuracy boxes_accuracy.cpp)
+target_link_libraries(boxes_accuracy PRIVATE zopp::eval zopp::io)
+zopp_target_options(boxes_accuracy)

@@ -82,7 +82,9 @@ add_test(NAME lift_box_hull_nuscenes_keyframe
 set_tests_properties(lift_box_hull_nuscenes_keyframe PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 zopp_add_test(boxes_tests
   SOURCES boxes/boxes_test.cpp boxes/boxes_stage_test.cpp boxes/motion_accuracy_test.cpp
-  DEPS zopp::boxes zopp::pipeline)
+          boxes/sparse_beam_test.cpp boxes/boxes_accuracy_test.cpp
+  DEPS zopp::boxes zopp::pipeline zopp::eval)
+add_dependencies(boxes_tests zopp)
 zopp_add_test(occupancy_tests SOURCES occupancy/occupancy_test.cpp DEPS zopp::pipeline zopp::occupancy)
 add_dependencies(occupancy_tests zopp)
 
