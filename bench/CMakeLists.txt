@@ -24,6 +24,8 @@ zopp_add_benchmark(eval_run_bench SOURCES eval_run_bench.cpp DEPS zopp::pipeline
 zopp_add_benchmark(synth_bench SOURCES synth_bench.cpp DEPS zopp::synth)
 zopp_add_benchmark(vision_bench SOURCES vision_bench.cpp DEPS zopp::vision zopp::associate
                    SMOKE_FILTER "BM_Associate/20/|BM_OracleCamera/5")
+zopp_add_benchmark(vision_torch_bench SOURCES vision_torch_bench.cpp DEPS zopp::vision zopp::io
+                   SMOKE_FILTER "BM_SelectDetections|BM_RenderMasks")
 zopp_add_benchmark(convert_bench SOURCES convert_bench.cpp DEPS zopp::io)
 target_include_directories(convert_bench PRIVATE "${PROJECT_SOURCE_DIR}/tests")
 zopp_add_benchmark(lift_bench SOURCES lift_bench.cpp DEPS zopp::lift

@@ -63,6 +63,7 @@ add_dependencies(convert_tests zopp)
 
 zopp_add_test(vision_tests
   SOURCES vision/oracle_test.cpp vision/association_test.cpp vision/mask_io_test.cpp
+          vision/mask_tracker_test.cpp vision/vision_prep_test.cpp
   DEPS zopp::vision zopp::associate zopp::io)
 zopp_add_test(vision_cli_tests SOURCES apps/vision_cli_test.cpp DEPS zopp::io)
 add_dependencies(vision_cli_tests zopp)
@@ -74,3 +75,34 @@ zopp_add_test(boxes_tests
   DEPS zopp::boxes zopp::pipeline)
 zopp_add_test(occupancy_tests SOURCES occupancy/occupancy_test.cpp DEPS zopp::pipeline zopp::occupancy)
 add_dependencies(occupancy_tests zopp)
+
+# The torch backend: stand-in models generated at test time by Debian's python3-torch (nothing
+# binary is committed), then the tests that load them through the plugin. Only these tests link
+# zopp::nn (no libtorch: the plugin is opened with dlopen).
+if(TARGET zopp_nn_torch)
+  set(ZOPP_TEST_MODELS "${CMAKE_BINARY_DIR}/test_models")
+  add_test(NAME nn_make_models
+           COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/nn/make_models.py"
+                   "${ZOPP_TEST_MODELS}" --size 256 --mask-size 128)
+  set_tests_properties(nn_make_models PROPERTIES FIXTURES_SETUP nn_models LABELS unit)
+  add_executable(nn_tests nn/nn_test.cpp)
+  target_link_libraries(nn_tests PRIVATE zopp::nn GTest::gtest_main)
+  target_compile_definitions(nn_tests PRIVATE ZOPP_TEST_MODELS="${ZOPP_TEST_MODELS}")
+  zopp_target_options(nn_tests)
+  add_dependencies(nn_tests zopp_nn_torch)
+  gtest_discover_tests(nn_tests DISCOVERY_MODE PRE_TEST
+                       PROPERTIES LABELS unit FIXTURES_REQUIRED nn_models)
+  add_executable(vision_torch_cli_tests apps/vision_torch_cli_test.cpp)
+  target_link_libraries(vision_torch_cli_tests PRIVATE zopp::io zopp_test_support GTest::gtest_main)
+  target_compile_definitions(vision_torch_cli_tests PRIVATE ZOPP_TEST_MODELS="${ZOPP_TEST_MODELS}"
+                             ZOPP_SHARED_DATA="${ZOPP_SHARED_DATA}" ZOPP_EXE="$<TARGET_FILE:zopp>")
+  zopp_target_options(vision_torch_cli_tests)
+  add_dependencies(vision_torch_cli_tests zopp)
+  gtest_discover_tests(vision_torch_cli_tests DISCOVERY_MODE PRE_TEST
+                       PROPERTIES LABELS unit FIXTURES_REQUIRED nn_models)
+endif()
+# libtorch stays out of the zopp binary (its start-up and its 288 libraries): only the plugin
+# links it, and no test executable but through dlopen.
+add_test(NAME zopp_does_not_link_libtorch
+         COMMAND bash -c "! ldd '$<TARGET_FILE:zopp>' '$<TARGET_FILE:vision_tests>' | grep -q libtorch")
+set_tests_properties(zopp_does_not_link_libtorch PROPERTIES LABELS unit)

@@ -32,4 +32,7 @@ CommandRunner add_demo_command(CLI::App& app);
 /// zopp convert --from DATASET INPUT --out DIR: a dataset's files to a sequence folder.
 CommandRunner add_convert_command(CLI::App& app);
 
+/// zopp models check FILE...: load model files, check their contracts, time a forward pass.
+CommandRunner add_models_command(CLI::App& app);
+
 }  // namespace zopp::cli

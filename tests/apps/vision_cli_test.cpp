@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 // The vision and associate stages end to end through the zopp binary: oracle run on a synth
 // sequence, SAM-Track import of a fixture made here, the assoc eval task, and bad input.
+#include <algorithm>
 #include <map>
+#include <set>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -220,6 +222,157 @@ TEST_F(VisionCli, SameOutputWithOneOrTwoThreads) {
                       zopp::io::read_file_bytes(zopp::io::semantic_mask_path(two, camera.name, f)));
         }
     }
+}
+
+// The import path's fixes (issue 18): synonyms, --set prompts, re-import fingerprints, absent
+// cameras, frames beyond the sequence, wrong naming, ids without pixels.
+class VisionImportCli : public VisionCli {
+  protected:
+    static zopp::test::CliResult import(const fs::path& fixture, const fs::path& run,
+                                        const std::string& extra = "") {
+        return run_zopp(*dir_, "run " + seq().string() + " --out " + run.string() +
+                                   " --until vision --set vision.backend=import --set "
+                                   "vision.import_path=" + fixture.string() + extra);
+    }
+    static std::string front() {
+        return zopp::io::SequenceReader(seq()).info().cameras.front().name;
+    }
+};
+
+TEST_F(VisionImportCli, DatasetNamesAndPhrasesArePrompts) {
+    const fs::path fixture = *dir_ / "samtrack_synonyms";
+    write_samtrack_fixture(fixture);
+    const zopp::io::SequenceReader sequence(seq());
+    const std::map<std::string, std::string> synonyms{{"car", "cars"},
+                                                      {"pedestrian", "a pedestrian"},
+                                                      {"construction cone", "traffic_cone"},
+                                                      {"other vehicle", "construction_vehicle"},
+                                                      {"bicycle", "the bike"}};
+    for (const auto& camera : sequence.info().cameras) {
+        const fs::path path = zopp::io::samtrack_objects_path(fixture, camera.name);
+        Json objects = Json::parse(zopp::io::read_file_text(path));
+        for (auto& [id, prompt] : objects.items())
+            if (synonyms.count(prompt.get<std::string>())) prompt = synonyms.at(prompt.get<std::string>());
+        zopp::io::write_text_atomic(path, objects.dump());
+    }
+    const auto r = import(fixture, *dir_ / "run_synonyms");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto gt = zopp::io::read_mask_tracks(seq() / "gt" / "masks" / "tracks.json", sequence.info());
+    const auto got = zopp::io::read_mask_tracks(*dir_ / "run_synonyms" / "masks" / "vision_tracks.json",
+                                                sequence.info());
+    std::multiset<int> gt_classes;
+    std::multiset<int> got_classes;
+    for (const auto& list : gt.cameras)
+        for (const auto& t : list) gt_classes.insert(static_cast<int>(t.class_id));
+    for (const auto& list : got.cameras)
+        for (const auto& t : list) got_classes.insert(static_cast<int>(t.class_id));
+    EXPECT_EQ(got_classes, gt_classes);
+    // The rest keeps the clear error.
+    const fs::path path = zopp::io::samtrack_objects_path(fixture, front());
+    Json objects = Json::parse(zopp::io::read_file_text(path));
+    if (objects.empty()) GTEST_SKIP() << "no objects in " << front();
+    objects.begin().value() = "bus stop";
+    zopp::io::write_text_atomic(path, objects.dump());
+    const auto bad = import(fixture, *dir_ / "run_synonyms_bad");
+    EXPECT_EQ(bad.status, 1);
+    EXPECT_NE(bad.err.find("prompt \"bus stop\" maps to no class"), std::string::npos) << bad.err;
+}
+
+TEST_F(VisionImportCli, PromptsCanBeSetOnTheCommandLine) {
+    const fs::path run = *dir_ / "run_set_prompt";
+    const auto r = run_zopp(*dir_, "run " + seq().string() + " --out " + run.string() +
+                                       " --until vision --set prompts.person=pedestrian");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const zopp::io::SequenceReader sequence(seq());
+    const auto got = zopp::io::read_mask_tracks(run / "masks" / "vision_tracks.json", sequence.info());
+    std::size_t tracks = 0;
+    for (const auto& list : got.cameras)
+        for (const auto& t : list) {
+            EXPECT_EQ(t.prompt, "person");
+            EXPECT_EQ(t.class_id, zopp::core::ClassId::kPedestrian);
+            ++tracks;
+        }
+    EXPECT_GT(tracks, 0u);
+}
+
+TEST_F(VisionImportCli, ReplacedMasksAreImportedAgain) {
+    const fs::path fixture = *dir_ / "samtrack_replaced";
+    write_samtrack_fixture(fixture);
+    const fs::path run = *dir_ / "run_replaced";
+    ASSERT_EQ(import(fixture, run).status, 0);
+    const auto kept = import(fixture, run);
+    EXPECT_NE(kept.err.find("vision     kept from the last run"), std::string::npos) << kept.err;
+    // Frame 0 of the first camera emptied: the stage must run again and show it.
+    const fs::path mask = zopp::io::samtrack_frame_path(fixture, front(), 0);
+    zopp::core::Image16 ids = zopp::io::read_samtrack_mask(mask);
+    std::fill(ids.pixels.begin(), ids.pixels.end(), 0);
+    zopp::io::write_samtrack_mask(mask, ids);
+    const auto again = import(fixture, run);
+    ASSERT_EQ(again.status, 0) << again.err;
+    EXPECT_EQ(again.err.find("vision     kept"), std::string::npos) << again.err;
+    const auto out = zopp::io::read_png16(zopp::io::instance_mask_path(run / "masks", front(), 0));
+    EXPECT_TRUE(std::all_of(out.pixels.begin(), out.pixels.end(), [](auto p) { return p == 0; }));
+}
+
+TEST_F(VisionImportCli, AnAbsentCameraFolderIsNoDetections) {
+    const fs::path fixture = *dir_ / "samtrack_absent";
+    write_samtrack_fixture(fixture);
+    fs::remove_all(fixture / front());
+    const fs::path run = *dir_ / "run_absent";
+    const auto r = import(fixture, run);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.err.find("note: " + (fixture / front()).string() + ": no folder"), std::string::npos) << r.err;
+    const Json record = Json::parse(zopp::io::read_file_text(run / "run.json"));
+    EXPECT_EQ(record["stages"]["vision"]["counts"]["import_cameras_absent"], 1.0);
+    const auto out = zopp::io::read_png16(zopp::io::instance_mask_path(run / "masks", front(), 0));
+    EXPECT_TRUE(std::all_of(out.pixels.begin(), out.pixels.end(), [](auto p) { return p == 0; }));
+}
+
+TEST_F(VisionImportCli, MasksBeyondTheSequenceAreRefused) {
+    const fs::path fixture = *dir_ / "samtrack_beyond";
+    write_samtrack_fixture(fixture);
+    const std::size_t n = zopp::io::SequenceReader(seq()).frame_count();
+    for (std::size_t f = n; f < n + 3; ++f)
+        fs::copy_file(zopp::io::samtrack_frame_path(fixture, front(), 0),
+                      zopp::io::samtrack_frame_path(fixture, front(), f));
+    const auto r = import(fixture, *dir_ / "run_beyond");
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find("holds 3 mask(s) beyond the sequence's " + std::to_string(n) +
+                         " frames (up to index " + std::to_string(n + 2) + ")"),
+              std::string::npos) << r.err;
+}
+
+TEST_F(VisionImportCli, WrongNamingSaysWhatWasFound) {
+    const fs::path fixture = *dir_ / "samtrack_naming";
+    write_samtrack_fixture(fixture);
+    const std::size_t n = zopp::io::SequenceReader(seq()).frame_count();
+    for (std::size_t f = n; f-- > 0;) {  // 6 digits, from 1
+        char name[16];
+        std::snprintf(name, sizeof(name), "%06zu.png", f + 1);
+        fs::rename(zopp::io::samtrack_frame_path(fixture, front(), f), fixture / front() / name);
+    }
+    const auto r = import(fixture, *dir_ / "run_naming");
+    EXPECT_EQ(r.status, 1);
+    char expected[160];
+    std::snprintf(expected, sizeof(expected), "00000.png: missing; the folder holds %zu PNG(s) named 000001.png .. %06zu.png", n, n);
+    EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
+}
+
+TEST_F(VisionImportCli, AnIdWithoutPixelsIsNoTrack) {
+    const fs::path fixture = *dir_ / "samtrack_empty_id";
+    write_samtrack_fixture(fixture);
+    const fs::path path = zopp::io::samtrack_objects_path(fixture, front());
+    Json objects = Json::parse(zopp::io::read_file_text(path));
+    objects["250"] = "car";
+    zopp::io::write_text_atomic(path, objects.dump());
+    const fs::path run = *dir_ / "run_empty_id";
+    const auto r = import(fixture, run);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const zopp::io::SequenceReader sequence(seq());
+    const auto got = zopp::io::read_mask_tracks(run / "masks" / "vision_tracks.json", sequence.info());
+    EXPECT_EQ(got.find(0, 250), nullptr);
+    const Json record = Json::parse(zopp::io::read_file_text(run / "run.json"));
+    EXPECT_GE(record["stages"]["vision"]["counts"]["import_ids_without_pixels"].get<double>(), 1.0);
 }
 
 }  // namespace

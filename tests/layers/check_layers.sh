@@ -39,5 +39,15 @@ done
 check occupancy '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|opencv2|yaml-cpp)' \
   "occupancy must stay pure: the pipeline's occupancy stage does its I/O"
 check occupancy '#include "zopp/(io|pipeline|synth)/' "occupancy depends on core only"
+# libtorch stays inside the plugin (src/zopp/nn/torch_plugin.cpp): nothing else includes it, so
+# nothing else links it (its 288 libraries and ~0.8 s start-up, docs/vision.md).
+torch_hits=$(grep -rlE '#include <(torch|ATen|c10)/' "$root/src" "$root/apps" \
+               --include='*.hpp' --include='*.cpp' | grep -v 'src/zopp/nn/torch_plugin.cpp' || true)
+if [[ -n "$torch_hits" ]]; then
+  echo "layer violation: only src/zopp/nn/torch_plugin.cpp may include libtorch headers"
+  echo "$torch_hits"
+  status=1
+fi
+check nn '#include "zopp/(io|pipeline|eval|synth|render|vision)/' "nn depends on nothing of zopp"
 if [[ $status -eq 0 ]]; then echo "layers ok"; fi
 exit $status

@@ -12,6 +12,7 @@ zopp_add_library(pipeline
           render_run.cpp synth_scenario.cpp synth_writer.cpp demo.cpp
           # The stage adapters, one per line, in pipeline order.
           stages/vision_stage.cpp
+          stages/vision_stage_torch.cpp
           stages/associate_stage.cpp
           stages/lift_stage.cpp
           stages/boxes_stage.cpp
@@ -19,6 +20,7 @@ zopp_add_library(pipeline
   DEPS zopp::io zopp::eval zopp::render zopp::synth zopp::core yaml-cpp fmt::fmt TBB::tbb
        # The stage libraries, one per line, in pipeline order.
        zopp::vision
+       zopp::nn
        zopp::associate
        zopp::lift
        zopp::boxes

@@ -209,8 +209,18 @@ Json resolve_config(const Json& defaults,
                                               override_.value_text + "': " + error.msg);
         }
         Json* slot = &config;
+        const Json* default_slot = &defaults;
         for (std::size_t i = 0; i < override_.key_path.size(); ++i) {
             const std::string& key = override_.key_path[i];
+            // A section whose default is an empty map (prompts: text -> class) is open: --set
+            // adds entries, as a config file can (prompts.person=pedestrian).
+            const bool open_map = default_slot && default_slot->is_object() &&
+                                  default_slot->empty() && slot->is_object() &&
+                                  i + 1 == override_.key_path.size();
+            if (open_map && !slot->contains(key)) (*slot)[key] = nullptr;
+            default_slot = default_slot && default_slot->is_object() && default_slot->contains(key)
+                               ? &(*default_slot)[key]
+                               : nullptr;
             if (!slot->is_object() || !slot->contains(key)) {
                 const std::vector<std::string> prefix(
                     override_.key_path.begin(),

@@ -33,6 +33,7 @@ std::vector<std::string> chain_fingerprints(std::span<const Stage* const> stages
     for (const Stage* stage : stages) {
         std::uint64_t hash = fnv1a64(upstream);
         hash = fnv1a64(stage->name(), hash);
+        hash = fnv1a64(stage->input_fingerprint(config), hash);  // "" leaves the hash as it is
         for (const std::string& section : stage->config_sections()) {
             hash = fnv1a64(section, hash);
             hash = fnv1a64(config.contains(section) ? config[section].dump() : "null", hash);

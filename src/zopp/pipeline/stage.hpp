@@ -39,6 +39,13 @@ class Stage {
     /// struct (the paper's values are defined once, there). A stage may read sections another
     /// stage owns (list them in config_sections) but defines only its own.
     [[nodiscard]] virtual nlohmann::json default_config() const = 0;
+    /// What the stage reads from outside the sequence and the run folder (imported masks, model
+    /// files), as text that changes when those files do (sizes, mtimes): part of its
+    /// fingerprint, so replaced inputs are never "kept from the last run". Default: nothing.
+    [[nodiscard]] virtual std::string input_fingerprint(const nlohmann::json& config) const {
+        (void)config;
+        return {};
+    }
     /// The files (relative to the run folder) that must exist for the stage to count as done.
     [[nodiscard]] virtual std::vector<std::filesystem::path> outputs(
         const core::SequenceInfo& info) const = 0;

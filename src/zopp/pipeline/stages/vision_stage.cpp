@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cctype>
 #include <optional>
+#include <cstdio>
 #include <set>
 
 #include "zopp/io/error.hpp"
@@ -13,6 +14,8 @@
 #include "zopp/io/sequence_io.hpp"
 #include "zopp/pipeline/for_frames.hpp"
 #include "zopp/pipeline/progress.hpp"
+#include "zopp/pipeline/stages/vision_stage_torch.hpp"
+#include "zopp/vision/prompt_synonyms.hpp"
 
 namespace zopp::pipeline {
 namespace {
@@ -29,8 +32,26 @@ Json vision_defaults() {
     Json profiles = Json::object();
     for (const std::string_view name : vision::builtin_profile_names())
         profiles[std::string(name)] = noise_profile_to_json(*vision::builtin_profile(name));
-    return {{"backend", "auto"}, {"profile", "samtrack"},   {"seed", 1},
-            {"import_path", ""}, {"import_format", "auto"}, {"profiles", profiles}};
+    Json defaults = {{"backend", "auto"}, {"profile", "samtrack"},   {"seed", 1},
+                     {"import_path", ""}, {"import_format", "auto"}, {"profiles", profiles}};
+    defaults.update(torch_vision_defaults());
+    return defaults;
+}
+
+// Every file under dir (sorted), as path:size:mtime lines: the import's fingerprint.
+std::string folder_stamp(const std::filesystem::path& dir) {
+    std::error_code error;
+    if (!std::filesystem::is_directory(dir, error)) return "";
+    std::vector<std::string> stamps;
+    for (auto it = std::filesystem::recursive_directory_iterator(dir, error);
+         !error && it != std::filesystem::recursive_directory_iterator(); it.increment(error)) {
+        if (it->is_regular_file(error)) stamps.push_back(file_stamp(it->path()));
+    }
+    std::sort(stamps.begin(), stamps.end());
+    std::string text;
+    for (const std::string& stamp : stamps)
+        text += stamp + "\n";
+    return text;
 }
 
 // for_frames, with a failed write (a full disk, a folder removed under us) an InputError that
@@ -110,12 +131,62 @@ core::ClassId class_of_prompt(const std::vector<vision::Prompt>& prompts,
                               const std::filesystem::path& file) {
     for (const vision::Prompt& p : prompts)
         if (lower(p.text) == lower(prompt)) return p.class_id;
-    std::string name = lower(prompt);
-    std::replace(name.begin(), name.end(), ' ', '_');
-    if (const auto id = core::class_from_name(name); id && core::is_thing(*id)) return *id;
+    const std::string normal = vision::normalise_prompt(prompt);
+    for (const vision::Prompt& p : prompts)
+        if (vision::normalise_prompt(p.text) == normal) return p.class_id;
+    // Taxonomy names and dataset synonyms ("traffic_cone", "a pedestrian", "person").
+    if (const auto id = vision::class_of_phrase(prompt); id && core::is_thing(*id)) return *id;
     throw io::InputError(file, "prompt \"" + prompt +
                                    "\" maps to no class: add it to the config's prompts: "
                                    "(prompt: class)");
+}
+
+// The PNG names in a folder (the semantic ones excluded), sorted.
+std::vector<std::string> png_names(const std::filesystem::path& folder) {
+    std::vector<std::string> names;
+    for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+        const std::string name = entry.path().filename().string();
+        if (entry.path().extension() == ".png" && name.find("_semantic") == std::string::npos)
+            names.push_back(name);
+    }
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+// Masks are paired with frames by index: a folder holding more frames than the sequence (a
+// 12 Hz SAM-Track video for 2 Hz keyframes) or named otherwise is refused, saying what it holds.
+void check_frame_files(const std::filesystem::path& folder,
+                       std::size_t frame_count,
+                       std::size_t digits,
+                       const std::filesystem::path& first_missing) {
+    const std::vector<std::string> names = png_names(folder);
+    std::size_t beyond = 0;
+    std::size_t last = 0;
+    for (const std::string& name : names) {
+        const std::string stem = name.substr(0, name.size() - 4);
+        if (stem.size() != digits || !std::all_of(stem.begin(), stem.end(), [](char ch) { return ch >= '0' && ch <= '9'; })) continue;
+        const std::size_t index = std::stoul(stem);
+        if (index >= frame_count) {
+            ++beyond;
+            last = std::max(last, index);
+        }
+    }
+    if (beyond) {
+        throw io::InputError(folder, "holds " + std::to_string(beyond) +
+                                         " mask(s) beyond the sequence's " +
+                                         std::to_string(frame_count) + " frames (up to index " +
+                                         std::to_string(last) +
+                                         "): masks are paired with frames by index, so run the "
+                                         "2D model on the sequence's own frames (frames/NNNNNN/"
+                                         "<CAMERA>.*), not on a video of another rate");
+    }
+    if (first_missing.empty()) return;
+    std::string found = std::to_string(names.size()) + " PNG(s)";
+    if (!names.empty()) found += " named " + names.front() + " .. " + names.back();
+    throw io::InputError(first_missing,
+                         "missing; the folder holds " + found + ", expected " +
+                             first_missing.filename().string() + " .. (" +
+                             std::to_string(digits) + " digits, from 0, one per frame)");
 }
 
 // Import of zopp's own masks layout (DIR/tracks.json + DIR/<CAMERA>/NNNNNN.png).
@@ -124,6 +195,9 @@ void import_zopp(StageContext& context,
                  const std::filesystem::path& masks_out) {
     const core::SequenceInfo& info = context.sequence.info();
     const core::MaskTrackTable table = io::read_mask_tracks(dir / "tracks.json", info);
+    for (const core::CameraSensor& camera : info.cameras)
+        if (std::filesystem::is_directory(dir / camera.name))
+            check_frame_files(dir / camera.name, info.frame_count, 6, {});
     ProgressBar progress("vision", info.frame_count * info.cameras.size(), context.show_progress);
     for (std::size_t c = 0; c < info.cameras.size(); ++c) {
         for_frames_writing(info.frame_count, &progress, [&](std::size_t f) {
@@ -152,12 +226,28 @@ void import_samtrack(StageContext& context,
     core::MaskTrackTable table;
     table.cameras.resize(info.cameras.size());
     ProgressBar progress("vision", info.frame_count * info.cameras.size(), context.show_progress);
+    double absent = 0;
+    double dropped = 0;
     for (std::size_t c = 0; c < info.cameras.size(); ++c) {
         const core::CameraSensor& camera = info.cameras[c];
         if (!std::filesystem::is_directory(dir / camera.name)) {
-            throw io::InputError(dir / camera.name,
-                                 "missing: SAM-Track results are expected for every camera");
+            // No folder: no detections in that camera (SAM-Track found nothing there).
+            std::fprintf(stderr, "note: %s: no folder, so camera %s has no 2D detections\n",
+                         (dir / camera.name).c_str(), camera.name.c_str());
+            ++absent;
+            for_frames_writing(info.frame_count, &progress, [&](std::size_t f) {
+                const int w = camera.model.width_px();
+                const int h = camera.model.height_px();
+                const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+                write_frame_masks(masks_out, camera, f,
+                                  core::Image16{w, h, std::vector<std::uint16_t>(n, 0)},
+                                  core::Image8{w, h, 1, std::vector<std::uint8_t>(n, 0)});
+            });
+            continue;
         }
+        const std::filesystem::path first = io::samtrack_frame_path(dir, camera.name, 0);
+        check_frame_files(dir / camera.name, info.frame_count, 5,
+                          std::filesystem::exists(first) ? std::filesystem::path() : first);
         const std::filesystem::path objects_path = io::samtrack_objects_path(dir, camera.name);
         for (const io::SamTrackObject& object : io::read_samtrack_objects(objects_path)) {
             core::MaskTrack track;
@@ -168,8 +258,11 @@ void import_samtrack(StageContext& context,
             track.embedding = object.embedding;
             table.cameras[c].push_back(std::move(track));
         }
+        std::vector<std::vector<std::uint8_t>> seen(info.frame_count,
+                                                    std::vector<std::uint8_t>(256, 0));
         for_frames_writing(info.frame_count, &progress, [&](std::size_t f) {
             const std::filesystem::path path = io::samtrack_frame_path(dir, camera.name, f);
+            if (!std::filesystem::exists(path)) check_frame_files(dir / camera.name, info.frame_count, 5, path);
             core::Image16 ids = io::read_samtrack_mask(path);
             if (ids.width_px != camera.model.width_px() ||
                 ids.height_px != camera.model.height_px()) {
@@ -188,13 +281,30 @@ void import_samtrack(StageContext& context,
                     throw io::InputError(path, "pixel id " + std::to_string(ids.pixels[p]) +
                                                    " is not in " + objects_path.string());
                 }
+                seen[f][static_cast<std::size_t>(ids.pixels[p]) & 0xFFU] = 1;
                 // SAM-Track segments things only: the semantic mask is the tracks' classes.
                 semantic.pixels[p] = static_cast<std::uint8_t>(track->class_id);
             }
             write_frame_masks(masks_out, camera, f, ids, semantic);
         });
+        // An id of objects.json that no frame shows is no track.
+        std::vector<core::MaskTrack>& list = table.cameras[c];
+        const auto before = list.size();
+        list.erase(std::remove_if(list.begin(), list.end(),
+                                  [&](const core::MaskTrack& t) {
+                                      return std::none_of(seen.begin(), seen.end(),
+                                                          [&](const auto& s) { return s[t.id] != 0; });
+                                  }),
+                   list.end());
+        dropped += static_cast<double>(before - list.size());
     }
     progress.finish();
+    if (absent == static_cast<double>(info.cameras.size())) {
+        throw io::InputError(dir, "holds no folder for any camera of the sequence (" +
+                                      info.cameras.front().name + ", ...): not SAM-Track output");
+    }
+    context.counts["import_cameras_absent"] = absent;
+    context.counts["import_ids_without_pixels"] = dropped;
     io::write_mask_tracks(masks_out / "vision_tracks.json", info, table);
 }
 
@@ -206,6 +316,16 @@ class VisionStage final : public Stage {
     }
     [[nodiscard]] Json default_config() const override {
         return {{"vision", vision_defaults()}, {"prompts", Json::object()}};
+    }
+    // The files read from outside the sequence: the imported folder or the model files.
+    [[nodiscard]] std::string input_fingerprint(const Json& config) const override {
+        if (!config.contains("vision")) return {};
+        const Json& v = config["vision"];
+        const std::string backend = v.value("backend", "auto");
+        if (backend == "import") return folder_stamp(v.value("import_path", ""));
+        if (backend == "torch")
+            return file_stamp(v.value("detector", "")) + "\n" + file_stamp(v.value("segmenter", ""));
+        return {};
     }
     [[nodiscard]] std::vector<std::filesystem::path> outputs(
         const core::SequenceInfo& info) const override {
@@ -283,9 +403,11 @@ class VisionStage final : public Stage {
                 throw io::InputError("config", "vision.import_format: unknown format '" + format +
                                                    "' (auto, zopp, samtrack)");
             }
+        } else if (used == "torch") {
+            run_torch_vision(context, torch_vision_config(section), prompts, masks_out);
         } else {
             throw io::InputError("config", "vision.backend: unknown backend '" + backend +
-                                               "' (auto, oracle, import)");
+                                               "' (auto, oracle, import, torch)");
         }
         const core::MaskTrackTable table =
             io::read_mask_tracks(masks_out / "vision_tracks.json", context.sequence.info());
@@ -309,7 +431,7 @@ std::vector<vision::Prompt> prompts_from_config(const Json& config) {
             throw io::InputError("config", "prompts." + text + ": expected a class name");
         }
         const std::string name = value.get<std::string>();
-        const auto id = core::class_from_name(name);
+        const auto id = vision::class_of_phrase(name);
         if (!id || *id == core::ClassId::kUnlabeled) {
             throw io::InputError(
                 "config", "prompts." + text + ": \"" + name + "\" is not a class of the taxonomy");

@@ -1,0 +1,134 @@
+// SPDX-License-Identifier: MIT
+// zopp's own per-image work in vision.backend=torch, apart from the networks' forward passes
+// (the target: under 30 ms per 1920 x 1280 image per core): JPEG decode, letterbox
+// (resize + normalise) into a 1024 input, detection selection over 900 raw boxes, the tracker's
+// bookkeeping for 20 tracks on SAM's 256 x 256 mask grid, and mask upsampling to the camera.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "zopp/io/image_io.hpp"
+#include "zopp/vision/detections.hpp"
+#include "zopp/vision/letterbox.hpp"
+#include "zopp/vision/mask_render.hpp"
+#include "zopp/vision/mask_tracker.hpp"
+
+namespace {
+
+constexpr int kW = 1920;
+constexpr int kH = 1280;
+constexpr int kS = 1024;
+constexpr int kM = 256;
+constexpr int kTracks = 20;
+
+zopp::core::Image8 test_image() {
+    zopp::core::Image8 image{kW, kH, 3, std::vector<std::uint8_t>(static_cast<std::size_t>(kW * kH * 3))};
+    for (std::size_t i = 0; i < image.pixels.size(); ++i)
+        image.pixels[i] = static_cast<std::uint8_t>((i * 2654435761U) >> 24);
+    return image;
+}
+
+// kTracks square objects on the grid, each a logit mask (what the decoder would return).
+std::vector<zopp::vision::TrackMask> test_tracks() {
+    std::vector<zopp::vision::TrackMask> tracks;
+    for (int k = 0; k < kTracks; ++k) {
+        const float x0 = static_cast<float>(10 + (k % 5) * 48);
+        const float y0 = static_cast<float>(20 + (k / 5) * 40);
+        std::vector<float> logits(kM * kM, -5.0F);
+        for (int y = static_cast<int>(y0); y < static_cast<int>(y0) + 30; ++y)
+            for (int x = static_cast<int>(x0); x < static_cast<int>(x0) + 36; ++x)
+                logits[static_cast<std::size_t>(y * kM + x)] = 5.0F;
+        tracks.push_back({static_cast<std::uint16_t>(k + 1), 0, logits, {x0, y0, x0 + 36, y0 + 30}});
+    }
+    return tracks;
+}
+
+void BM_DecodeJpeg(benchmark::State& state) {
+    const std::filesystem::path path = std::filesystem::temp_directory_path() / "zopp_vision_bench.jpg";
+    zopp::io::write_image8(path, test_image());
+    for (auto _ : state)
+        benchmark::DoNotOptimize(zopp::io::read_image8(path));
+    std::filesystem::remove(path);
+}
+BENCHMARK(BM_DecodeJpeg)->Unit(benchmark::kMillisecond);
+
+void BM_Letterbox(benchmark::State& state) {
+    const zopp::core::Image8 image = test_image();
+    const auto transform = zopp::vision::make_image_transform(kW, kH, kS);
+    std::vector<float> out(3 * kS * kS);
+    std::vector<float> scratch;
+    for (auto _ : state) {
+        zopp::vision::fill_input(image, transform, out, scratch);
+        benchmark::DoNotOptimize(out.data());
+    }
+}
+BENCHMARK(BM_Letterbox)->Unit(benchmark::kMillisecond);
+
+void BM_SelectDetections(benchmark::State& state) {
+    std::vector<float> boxes;
+    std::vector<float> scores;
+    std::vector<std::int64_t> labels;
+    for (int i = 0; i < 900; ++i) {
+        const auto x = static_cast<float>((i * 37) % 900);
+        const auto y = static_cast<float>((i * 53) % 500);
+        boxes.insert(boxes.end(), {x, y, x + 60, y + 40});
+        scores.push_back(static_cast<float>((i * 7919) % 1000) / 1000.0F);
+        labels.push_back(i % 5);
+    }
+    for (auto _ : state)
+        benchmark::DoNotOptimize(zopp::vision::select_detections(boxes, scores, scores, labels,
+                                                                 kS / 1920.0, kW, kH, {}));
+}
+BENCHMARK(BM_SelectDetections)->Unit(benchmark::kMillisecond);
+
+// A prompter answering with the prepared masks (the decoder's cost is the network's).
+class Replay final : public zopp::vision::MaskPrompter {
+  public:
+    explicit Replay(const std::vector<zopp::vision::TrackMask>& tracks) : tracks_(tracks) {
+        embedding_.assign(static_cast<std::size_t>(256 * 64 * 64), 0.5F);
+    }
+    std::vector<std::vector<float>> decode(const std::vector<zopp::vision::BoxF>& boxes,
+                                           const std::vector<const std::vector<float>*>&) override {
+        std::vector<std::vector<float>> out;
+        for (std::size_t k = 0; k < boxes.size(); ++k)
+            out.push_back(tracks_[k % tracks_.size()].logits);
+        return out;
+    }
+    std::vector<float> appearance(const std::vector<std::uint8_t>& mask) override {
+        return zopp::vision::pooled_feature(embedding_, 256, 64, 64, mask, kM);
+    }
+
+  private:
+    const std::vector<zopp::vision::TrackMask>& tracks_;
+    std::vector<float> embedding_;
+};
+
+void BM_TrackerStep(benchmark::State& state) {
+    const auto tracks = test_tracks();
+    std::vector<zopp::vision::Detection2D> detections;
+    for (const auto& t : tracks)
+        detections.push_back({t.box, 0.9F, 0});
+    Replay prompter(tracks);
+    const auto tracker = zopp::vision::make_mask_tracker({}, kM, kM * kM * 0.66);
+    (void)tracker->step(prompter, &detections);
+    std::size_t frame = 1;
+    for (auto _ : state) {
+        // One detection frame in ten, as SAM-Track's sam_gap.
+        benchmark::DoNotOptimize(tracker->step(prompter, frame++ % 10 == 0 ? &detections : nullptr));
+    }
+}
+BENCHMARK(BM_TrackerStep)->Unit(benchmark::kMillisecond);
+
+void BM_RenderMasks(benchmark::State& state) {
+    const auto tracks = test_tracks();
+    zopp::core::Image16 out{kW, kH, {}};
+    std::vector<float> best;
+    const double grid_per_px = static_cast<double>(kM) / kW;
+    for (auto _ : state) {
+        zopp::vision::render_instances(tracks, kM, grid_per_px, out, best);
+        benchmark::DoNotOptimize(out.pixels.data());
+    }
+}
+BENCHMARK(BM_RenderMasks)->Unit(benchmark::kMillisecond);
+
+}  // namespace

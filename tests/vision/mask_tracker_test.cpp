@@ -1,0 +1,224 @@
+// SPDX-License-Identifier: MIT
+// The mask tracker alone (no model): synthetic shapes with known ids on a grid, a stand-in
+// prompter that segments like SAM (the object covering most of the box, its cells inside the
+// box), and appearance from each object's own colour.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+
+#include "zopp/vision/mask_render.hpp"
+#include "zopp/vision/mask_tracker.hpp"
+
+namespace {
+
+using zopp::vision::BoxF;
+using zopp::vision::Detection2D;
+using zopp::vision::TrackMask;
+
+constexpr int kM = 64;
+
+struct Shape {
+    int id;        // truth id (> 0)
+    float x, y;    // top-left, cells
+    float w, h;
+    int depth;     // smaller = in front
+};
+
+// A frame's truth: per cell the id of the front-most shape.
+std::vector<int> truth_map(const std::vector<Shape>& shapes) {
+    std::vector<int> ids(kM * kM, 0);
+    std::vector<int> depth(kM * kM, 1 << 30);
+    for (const Shape& s : shapes)
+        for (int y = 0; y < kM; ++y)
+            for (int x = 0; x < kM; ++x)
+                if (x + 0.5F >= s.x && x + 0.5F < s.x + s.w && y + 0.5F >= s.y && y + 0.5F < s.y + s.h &&
+                    s.depth < depth[static_cast<std::size_t>(y * kM + x)]) {
+                    depth[static_cast<std::size_t>(y * kM + x)] = s.depth;
+                    ids[static_cast<std::size_t>(y * kM + x)] = s.id;
+                }
+    return ids;
+}
+
+class TruthPrompter final : public zopp::vision::MaskPrompter {
+  public:
+    explicit TruthPrompter(std::vector<int> ids) : ids_(std::move(ids)) {}
+    std::vector<std::vector<float>> decode(const std::vector<BoxF>& boxes,
+                                           const std::vector<const std::vector<float>*>&) override {
+        std::vector<std::vector<float>> out;
+        for (const BoxF& b : boxes) {
+            std::map<int, int> count;
+            for_box(b, [&](std::size_t c) { if (ids_[c]) ++count[ids_[c]]; });
+            int best = 0;
+            int most = 0;
+            for (const auto& [id, n] : count)
+                if (n > most) { most = n; best = id; }
+            std::vector<float> logits(kM * kM, -1.0F);
+            for_box(b, [&](std::size_t c) { if (best && ids_[c] == best) logits[c] = 1.0F; });
+            out.push_back(std::move(logits));
+        }
+        return out;
+    }
+    std::vector<float> appearance(const std::vector<std::uint8_t>& mask) override {
+        std::map<int, int> count;
+        for (std::size_t c = 0; c < mask.size(); ++c)
+            if (mask[c] && ids_[c]) ++count[ids_[c]];
+        if (count.empty()) return {};
+        const int id = std::max_element(count.begin(), count.end(), [](auto a, auto b) {
+                           return a.second < b.second;
+                       })->first;
+        std::vector<float> look(8, 0.0F);
+        look[static_cast<std::size_t>(id % 8)] = 1.0F;  // each object its own colour
+        return look;
+    }
+
+  private:
+    template <typename F>
+    void for_box(const BoxF& b, const F& f) const {
+        for (int y = std::max(0, static_cast<int>(b.y0)); y < std::min(kM, static_cast<int>(std::ceil(b.y1))); ++y)
+            for (int x = std::max(0, static_cast<int>(b.x0)); x < std::min(kM, static_cast<int>(std::ceil(b.x1))); ++x)
+                if (x + 0.5F >= b.x0 && x + 0.5F < b.x1 && y + 0.5F >= b.y0 && y + 0.5F < b.y1)
+                    f(static_cast<std::size_t>(y * kM + x));
+    }
+    std::vector<int> ids_;
+};
+
+// Detections from the truth: each visible shape's box, except those listed as missed.
+std::vector<Detection2D> detect(const std::vector<Shape>& shapes, const std::set<int>& missed = {}) {
+    std::vector<Detection2D> out;
+    for (const Shape& s : shapes)
+        if (!missed.count(s.id)) out.push_back({{s.x, s.y, s.x + s.w, s.y + s.h}, 0.9F, 0});
+    return out;
+}
+
+struct Run {
+    std::map<int, std::set<std::uint16_t>> ids_of_truth;  // truth id -> track ids seen on it
+    std::map<int, int> frames_seen;                        // truth id -> frames with a track
+    int id_switches = 0;
+};
+
+// Runs the tracker over frames of shapes; scores every track by its majority truth id.
+Run run(const std::vector<std::vector<Shape>>& frames,
+        const std::map<std::size_t, std::set<int>>& missed = {}) {
+    zopp::vision::TrackerConfig config;
+    config.detect_every = 3;
+    const auto tracker = zopp::vision::make_mask_tracker(config, kM, kM * kM);
+    Run result;
+    std::map<int, std::uint16_t> last;
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+        const std::vector<int> ids = truth_map(frames[f]);
+        TruthPrompter prompter(ids);
+        const auto it = missed.find(f);
+        const std::vector<Detection2D> dets = detect(frames[f], it == missed.end() ? std::set<int>{} : it->second);
+        const std::vector<TrackMask> tracks = tracker->step(prompter, tracker->detects(f) ? &dets : nullptr);
+        for (const TrackMask& t : tracks) {
+            std::map<int, int> count;
+            for (std::size_t c = 0; c < t.logits.size(); ++c)
+                if (t.logits[c] > 0 && ids[c]) ++count[ids[c]];
+            if (count.empty()) continue;
+            const int truth = std::max_element(count.begin(), count.end(), [](auto a, auto b) {
+                                  return a.second < b.second;
+                              })->first;
+            result.ids_of_truth[truth].insert(t.id);
+            ++result.frames_seen[truth];
+            if (last.count(truth) && last[truth] != t.id) ++result.id_switches;
+            last[truth] = t.id;
+        }
+    }
+    return result;
+}
+
+TEST(MaskTracker, ShapesThatNeverOverlapKeepTheirIds) {
+    std::vector<std::vector<Shape>> frames;
+    for (int f = 0; f < 20; ++f) {
+        const auto t = static_cast<float>(f);
+        frames.push_back({{1, 2 + t, 5, 8, 6, 0}, {2, 50 - t, 20, 6, 10, 0}, {3, 10, 40 + t * 0.5F, 12, 5, 0}});
+    }
+    const Run r = run(frames);
+    EXPECT_EQ(r.id_switches, 0);
+    for (int id = 1; id <= 3; ++id) {
+        EXPECT_EQ(r.ids_of_truth.at(id).size(), 1u) << "shape " << id;
+        EXPECT_EQ(r.frames_seen.at(id), 20) << "shape " << id;
+    }
+}
+
+TEST(MaskTracker, AReprompetRecoversAMissedDetection) {
+    // Shape 2 is missed by the detector at every detection frame after the first: the re-prompt
+    // with its last box and mask carries it through all frames under one id.
+    std::vector<std::vector<Shape>> frames;
+    std::map<std::size_t, std::set<int>> missed;
+    for (int f = 0; f < 12; ++f) {
+        const auto t = static_cast<float>(f);
+        frames.push_back({{1, 2 + t, 5, 8, 6, 0}, {2, 40, 30 - t, 8, 8, 0}});
+        if (f > 0) missed[static_cast<std::size_t>(f)] = {2};
+    }
+    // Without the first frame's detection it would never exist; with it, it is never lost.
+    zopp::vision::TrackerConfig config;
+    const Run r = run(frames, missed);
+    EXPECT_EQ(r.ids_of_truth.at(2).size(), 1u);
+    EXPECT_GE(r.frames_seen.at(2), 6);  // unconfirmed for 2 detection frames (0, 3) ends at 6
+    EXPECT_EQ(r.id_switches, 0);
+}
+
+TEST(MaskTracker, OcclusionShorterThanLostFramesKeepsTheId) {
+    // Shape 2 passes behind shape 1 (fully hidden for 3 frames) and comes out the other side.
+    std::vector<std::vector<Shape>> frames;
+    for (int f = 0; f < 18; ++f) {
+        const auto t = static_cast<float>(f);
+        frames.push_back({{1, 24, 10, 16, 16, 0}, {2, 8 + 2 * t, 14, 6, 6, 1}});
+    }
+    const Run r = run(frames);
+    EXPECT_EQ(r.ids_of_truth.at(1).size(), 1u);
+    EXPECT_EQ(r.frames_seen.at(1), 18);
+    EXPECT_GE(r.frames_seen.at(2), 12);
+}
+
+TEST(MaskTracker, CrossingShapesAreBothTrackedAfterwards) {
+    std::vector<std::vector<Shape>> frames;
+    for (int f = 0; f < 24; ++f) {
+        const auto t = static_cast<float>(f);
+        frames.push_back({{1, 4 + 2 * t, 20, 8, 8, 0}, {2, 52 - 2 * t, 22, 8, 8, 1}});
+    }
+    const Run r = run(frames);
+    EXPECT_GE(r.frames_seen.at(1), 20);
+    EXPECT_GE(r.frames_seen.at(2), 16);
+}
+
+TEST(MaskRender, PixelsGoToTheLargestLogit) {
+    std::vector<float> a(kM * kM, -1.0F);
+    std::vector<float> b(kM * kM, -1.0F);
+    for (int y = 0; y < 10; ++y)
+        for (int x = 0; x < 10; ++x) {
+            a[static_cast<std::size_t>(y * kM + x)] = 2.0F;
+            if (x >= 5) b[static_cast<std::size_t>(y * kM + x)] = 3.0F;
+        }
+    const std::vector<TrackMask> tracks{{7, 0, a, {0, 0, 10, 10}}, {9, 0, b, {5, 0, 10, 10}}};
+    zopp::core::Image16 out{kM * 2, kM * 2, {}};
+    std::vector<float> best;
+    zopp::vision::render_instances(tracks, kM, 0.5, out, best);
+    EXPECT_EQ(out.pixels[static_cast<std::size_t>(4 * out.width_px + 4)], 7);    // cell (2, 2)
+    EXPECT_EQ(out.pixels[static_cast<std::size_t>(4 * out.width_px + 16)], 9);   // cell (8, 2)
+    EXPECT_EQ(out.pixels[static_cast<std::size_t>(40 * out.width_px + 40)], 0);  // outside
+    const auto owner = zopp::vision::owner_map({&a, &b}, a.size());
+    EXPECT_EQ(owner[2], 1);
+    EXPECT_EQ(owner[7], 2);
+}
+
+TEST(MaskRender, PooledFeatureIsTheMaskedMean) {
+    // Two channels: channel 0 is 1 in the left half, channel 1 is 1 in the right half.
+    std::vector<float> embedding(2 * 4 * 4, 0.0F);
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 4; ++x)
+            embedding[static_cast<std::size_t>((x < 2 ? 0 : 16) + y * 4 + x)] = 1.0F;
+    std::vector<std::uint8_t> left(8 * 8, 0);
+    for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 4; ++x)
+            left[static_cast<std::size_t>(y * 8 + x)] = 1;
+    const auto f = zopp::vision::pooled_feature(embedding, 2, 4, 4, left, 8);
+    ASSERT_EQ(f.size(), 2u);
+    EXPECT_FLOAT_EQ(f[0], 1.0F);
+    EXPECT_FLOAT_EQ(f[1], 0.0F);
+    EXPECT_TRUE(zopp::vision::pooled_feature(embedding, 2, 4, 4, std::vector<std::uint8_t>(64, 0), 8).empty());
+}
+
+}  // namespace
