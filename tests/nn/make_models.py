@@ -9,7 +9,7 @@ writes OUTDIR/detector.pt and OUTDIR/segmenter.pt, the known-answer stand-ins:
   - the detector boxes the connected regions of saturated colour (chroma = max - min of RGB
     above 0.25), 8-connected, found by iterated 3x3 max-pooling of pixel labels;
   - the segmenter's encoder is the image average-pooled to the mask grid (plus its chroma), its
-    decoder keeps the cells inside the box whose colour differs from the box's border ring,
+    decoder keeps the cells inside the box whose colour differs from the ring just outside the box,
     and adds the previous mask (when given) as a weak prior;
 and one module per contract violation the tests expect zopp to name (bad_*.pt).
 """
@@ -29,7 +29,7 @@ class SaturationDetector(torch.nn.Module):
         self.prompts = prompts
         self.max_detections = max_detections
         self.min_chroma = 0.25
-        self.min_area = 4
+        self.min_area = 2
 
     def components(self, mask: torch.Tensor) -> torch.Tensor:
         s = mask.shape[-1]
@@ -49,25 +49,25 @@ class SaturationDetector(torch.nn.Module):
     def detect(self, image: torch.Tensor) -> Dict[str, torch.Tensor]:
         b = image.shape[0]
         chroma = image.max(dim=1).values - image.min(dim=1).values
-        labels = self.components(chroma > self.min_chroma)
+        # Components on a half-resolution grid (4x fewer cells, half the propagation steps).
+        coarse = F.max_pool2d((chroma > self.min_chroma).float().unsqueeze(1), 2).squeeze(1) > 0.5
+        labels = self.components(coarse)
         n = self.max_detections
         boxes = torch.zeros(b, n, 4)
         scores = torch.zeros(b, n)
         prompt = torch.full((b, n), -1, dtype=torch.int64)
         for i in range(b):
-            k = 0
-            values: List[float] = torch.unique(labels[i]).tolist()
-            for value in values:
-                if value == 0.0 or k >= n:
-                    continue
-                where = torch.nonzero(labels[i] == value)
+            values, counts = torch.unique(labels[i], return_counts=True)
+            keep = (values > 0) & (counts >= self.min_area)
+            values = values[keep]
+            counts = counts[keep]
+            order = torch.argsort(counts, descending=True)[:n]
+            for k in range(int(order.numel())):
+                where = torch.nonzero(labels[i] == values[order[k]])
                 ys, xs = where[:, 0], where[:, 1]
-                if ys.numel() < self.min_area:
-                    continue
-                boxes[i, k] = torch.stack([xs.min(), ys.min(), xs.max() + 1, ys.max() + 1]).float()
+                boxes[i, k] = 2.0 * torch.stack([xs.min(), ys.min(), xs.max() + 1, ys.max() + 1]).float()
                 scores[i, k] = 0.5 + 0.5 * min(1.0, float(ys.numel()) / 64.0)
                 prompt[i, k] = 0
-                k += 1
         return {"boxes": boxes, "scores": scores, "labels": prompt}
 
 
@@ -85,26 +85,27 @@ class BorderSegmenter(torch.nn.Module):
         chroma = pooled.max(dim=1, keepdim=True).values - pooled.min(dim=1, keepdim=True).values
         return {"embeddings": torch.cat([pooled, chroma], dim=1)}
 
+    def in_box(self, centres: torch.Tensor, box: torch.Tensor, grow: float) -> torch.Tensor:
+        inx = (centres >= box[0] - grow) & (centres < box[2] + grow)
+        iny = (centres >= box[1] - grow) & (centres < box[3] + grow)
+        return iny.view(-1, 1) & inx.view(1, -1)
+
     @torch.jit.export
     def decode(self, embeddings: torch.Tensor, boxes: torch.Tensor, mask_input: torch.Tensor,
                has_mask: torch.Tensor) -> Dict[str, torch.Tensor]:
         m = self.mask_size
         colour = embeddings[0, :3]
-        centres = (torch.arange(m, dtype=torch.float32) + 0.5) * (m / float(self.input_size))
+        centres = torch.arange(m, dtype=torch.float32) + 0.5  # grid cell centres
         grid = boxes * (m / float(self.input_size))
         masks = torch.full((boxes.shape[0], m, m), -10.0)
         scores = torch.zeros(boxes.shape[0])
         for k in range(boxes.shape[0]):
-            inx = (centres >= grid[k, 0]) & (centres < grid[k, 2])
-            iny = (centres >= grid[k, 1]) & (centres < grid[k, 3])
-            inside = iny.view(m, 1) & inx.view(1, m)
-            if int(inside.sum()) < 9:
+            inside = self.in_box(centres, grid[k], 0.0)
+            # The border: a two-cell ring just outside the box (the box may be tight).
+            outer = self.in_box(centres, grid[k], 2.0) & ~inside
+            if int(inside.sum()) == 0 or int(outer.sum()) == 0:
                 continue
-            where = torch.nonzero(inside)
-            ys, xs = where[:, 0], where[:, 1]
-            ring = inside & ~((ys.min() < torch.arange(m).view(m, 1)) & (torch.arange(m).view(m, 1) < ys.max())
-                              & (xs.min() < torch.arange(m).view(1, m)) & (torch.arange(m).view(1, m) < xs.max()))
-            border = colour[:, ring].median(dim=1).values
+            border = colour[:, outer].median(dim=1).values
             distance = (colour - border.view(3, 1, 1)).abs().sum(dim=0)
             logits = (distance - self.tolerance) * 40.0
             if float(has_mask[k]) > 0.5:
