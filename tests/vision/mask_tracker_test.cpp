@@ -4,6 +4,8 @@
 // box), and appearance from each object's own colour.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 
@@ -17,6 +19,8 @@ using zopp::vision::Detection2D;
 using zopp::vision::TrackMask;
 
 constexpr int kM = 64;
+
+float cx(int cell) { return static_cast<float>(cell) + 0.5F; }  // a cell's centre
 
 struct Shape {
     int id;        // truth id (> 0)
@@ -32,7 +36,7 @@ std::vector<int> truth_map(const std::vector<Shape>& shapes) {
     for (const Shape& s : shapes)
         for (int y = 0; y < kM; ++y)
             for (int x = 0; x < kM; ++x)
-                if (x + 0.5F >= s.x && x + 0.5F < s.x + s.w && y + 0.5F >= s.y && y + 0.5F < s.y + s.h &&
+                if (cx(x) >= s.x && cx(x) < s.x + s.w && cx(y) >= s.y && cx(y) < s.y + s.h &&
                     s.depth < depth[static_cast<std::size_t>(y * kM + x)]) {
                     depth[static_cast<std::size_t>(y * kM + x)] = s.depth;
                     ids[static_cast<std::size_t>(y * kM + x)] = s.id;
@@ -77,7 +81,7 @@ class TruthPrompter final : public zopp::vision::MaskPrompter {
     void for_box(const BoxF& b, const F& f) const {
         for (int y = std::max(0, static_cast<int>(b.y0)); y < std::min(kM, static_cast<int>(std::ceil(b.y1))); ++y)
             for (int x = std::max(0, static_cast<int>(b.x0)); x < std::min(kM, static_cast<int>(std::ceil(b.x1))); ++x)
-                if (x + 0.5F >= b.x0 && x + 0.5F < b.x1 && y + 0.5F >= b.y0 && y + 0.5F < b.y1)
+                if (cx(x) >= b.x0 && cx(x) < b.x1 && cx(y) >= b.y0 && cx(y) < b.y1)
                     f(static_cast<std::size_t>(y * kM + x));
     }
     std::vector<int> ids_;
@@ -91,19 +95,19 @@ std::vector<Detection2D> detect(const std::vector<Shape>& shapes, const std::set
     return out;
 }
 
-struct Run {
+struct TrackRun {
     std::map<int, std::set<std::uint16_t>> ids_of_truth;  // truth id -> track ids seen on it
     std::map<int, int> frames_seen;                        // truth id -> frames with a track
     int id_switches = 0;
 };
 
 // Runs the tracker over frames of shapes; scores every track by its majority truth id.
-Run run(const std::vector<std::vector<Shape>>& frames,
+TrackRun run_tracker(const std::vector<std::vector<Shape>>& frames,
         const std::map<std::size_t, std::set<int>>& missed = {}) {
     zopp::vision::TrackerConfig config;
     config.detect_every = 3;
     const auto tracker = zopp::vision::make_mask_tracker(config, kM, kM * kM);
-    Run result;
+    TrackRun result;
     std::map<int, std::uint16_t> last;
     for (std::size_t f = 0; f < frames.size(); ++f) {
         const std::vector<int> ids = truth_map(frames[f]);
@@ -134,7 +138,7 @@ TEST(MaskTracker, ShapesThatNeverOverlapKeepTheirIds) {
         const auto t = static_cast<float>(f);
         frames.push_back({{1, 2 + t, 5, 8, 6, 0}, {2, 50 - t, 20, 6, 10, 0}, {3, 10, 40 + t * 0.5F, 12, 5, 0}});
     }
-    const Run r = run(frames);
+    const TrackRun r = run_tracker(frames);
     EXPECT_EQ(r.id_switches, 0);
     for (int id = 1; id <= 3; ++id) {
         EXPECT_EQ(r.ids_of_truth.at(id).size(), 1u) << "shape " << id;
@@ -142,7 +146,7 @@ TEST(MaskTracker, ShapesThatNeverOverlapKeepTheirIds) {
     }
 }
 
-TEST(MaskTracker, AReprompetRecoversAMissedDetection) {
+TEST(MaskTracker, ARepromptRecoversAMissedDetection) {
     // Shape 2 is missed by the detector at every detection frame after the first: the re-prompt
     // with its last box and mask carries it through all frames under one id.
     std::vector<std::vector<Shape>> frames;
@@ -153,24 +157,24 @@ TEST(MaskTracker, AReprompetRecoversAMissedDetection) {
         if (f > 0) missed[static_cast<std::size_t>(f)] = {2};
     }
     // Without the first frame's detection it would never exist; with it, it is never lost.
-    zopp::vision::TrackerConfig config;
-    const Run r = run(frames, missed);
+    const TrackRun r = run_tracker(frames, missed);
     EXPECT_EQ(r.ids_of_truth.at(2).size(), 1u);
     EXPECT_GE(r.frames_seen.at(2), 6);  // unconfirmed for 2 detection frames (0, 3) ends at 6
     EXPECT_EQ(r.id_switches, 0);
 }
 
-TEST(MaskTracker, OcclusionShorterThanLostFramesKeepsTheId) {
-    // Shape 2 passes behind shape 1 (fully hidden for 3 frames) and comes out the other side.
+TEST(MaskTracker, AnOccludedShapeIsPickedUpAgainAndTheFrontOneKeepsItsId) {
+    // Shape 2 passes behind shape 1 (fully hidden for 3 frames) and comes out the other side:
+    // the front shape never changes id, the hidden one is tracked again once visible.
     std::vector<std::vector<Shape>> frames;
     for (int f = 0; f < 18; ++f) {
         const auto t = static_cast<float>(f);
-        frames.push_back({{1, 24, 10, 16, 16, 0}, {2, 8 + 2 * t, 14, 6, 6, 1}});
+        frames.push_back({{1, 24, 10, 10, 16, 0}, {2, 8 + 2 * t, 14, 6, 6, 1}});
     }
-    const Run r = run(frames);
+    const TrackRun r = run_tracker(frames);
     EXPECT_EQ(r.ids_of_truth.at(1).size(), 1u);
     EXPECT_EQ(r.frames_seen.at(1), 18);
-    EXPECT_GE(r.frames_seen.at(2), 12);
+    EXPECT_GE(r.frames_seen.at(2), 12);  // 18 frames, 3 hidden, at most 3 waiting for a detection
 }
 
 TEST(MaskTracker, CrossingShapesAreBothTrackedAfterwards) {
@@ -179,7 +183,7 @@ TEST(MaskTracker, CrossingShapesAreBothTrackedAfterwards) {
         const auto t = static_cast<float>(f);
         frames.push_back({{1, 4 + 2 * t, 20, 8, 8, 0}, {2, 52 - 2 * t, 22, 8, 8, 1}});
     }
-    const Run r = run(frames);
+    const TrackRun r = run_tracker(frames);
     EXPECT_GE(r.frames_seen.at(1), 20);
     EXPECT_GE(r.frames_seen.at(2), 16);
 }

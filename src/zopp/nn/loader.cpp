@@ -19,6 +19,10 @@ Runtime* open_plugin() {
             " is missing: this zopp was built without libtorch (install libtorch-dev, or point "
             "Torch_DIR at another libtorch, and rebuild; docs/vision.md)");
     }
+    // libtorch's OpenMP threads spin while they wait; beside zopp's TBB workers on a shared
+    // machine that spinning took a 2-thread vision run from 7 s to 29 s (measured, 2 loaded
+    // cores). Waiting passively unless the user chose otherwise; libgomp reads it when loaded.
+    setenv("OMP_WAIT_POLICY", "PASSIVE", 0);
     // RTLD_LOCAL: libtorch's symbols stay out of zopp's namespace.
     void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!handle) {
