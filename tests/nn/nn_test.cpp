@@ -94,7 +94,7 @@ TEST(NnContracts, EachViolationIsOneClearError) {
                                          "expected 3)"),
               std::string::npos)
         << detect("bad_rank.pt");
-    EXPECT_NE(detect("bad_missing.pt").find("missing output 'labels' (int64 [B=1, N]); it "
+    EXPECT_NE(detect("bad_missing.pt").find("missing output 'labels' (int64 [B=1, N=32]); it "
                                             "returned boxes, scores"),
               std::string::npos)
         << detect("bad_missing.pt");
@@ -122,8 +122,8 @@ TEST(NnContracts, EachViolationIsOneClearError) {
         const auto e = s.encode(red_square(s.spec().input_size, 4, 4, 20, 20));
         (void)s.decode(e[0], {0, 0, 30, 30}, std::vector<float>(m * m, 0.0F), {0.0F});
     });
-    EXPECT_NE(mask_size.find("segmenter decode: output 'masks' must be float32 [K=1, M=64, "
-                             "M=64], got float32 [1, 32, 32]"),
+    EXPECT_NE(mask_size.find("segmenter decode: output 'masks' must be float32 [K=1, M=128, "
+                             "M=128], got float32 [1, 64, 64]"),
               std::string::npos)
         << mask_size;
 }
