@@ -347,7 +347,7 @@ TEST_F(VisionImportCli, WrongNamingSaysWhatWasFound) {
     write_samtrack_fixture(fixture);
     const std::size_t n = zopp::io::SequenceReader(seq()).frame_count();
     for (std::size_t f = n; f-- > 0;) {  // 6 digits, from 1
-        char name[16];
+        char name[32];
         std::snprintf(name, sizeof(name), "%06zu.png", f + 1);
         fs::rename(zopp::io::samtrack_frame_path(fixture, front(), f), fixture / front() / name);
     }
