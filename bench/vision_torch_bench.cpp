@@ -3,9 +3,9 @@
 // (the target: under 30 ms per 1920 x 1280 image per core): JPEG decode, letterbox
 // (resize + normalise) into a 1024 input, detection selection over 900 raw boxes, the tracker's
 // bookkeeping for 20 tracks on SAM's 256 x 256 mask grid, and mask upsampling to the camera.
-#include <benchmark/benchmark.h>
-
 #include <cmath>
+
+#include <benchmark/benchmark.h>
 
 #include "zopp/io/image_io.hpp"
 #include "zopp/vision/detections.hpp"
@@ -22,7 +22,8 @@ constexpr int kM = 256;
 constexpr int kTracks = 20;
 
 zopp::core::Image8 test_image() {
-    zopp::core::Image8 image{kW, kH, 3, std::vector<std::uint8_t>(static_cast<std::size_t>(kW * kH * 3))};
+    zopp::core::Image8 image{kW, kH, 3,
+                             std::vector<std::uint8_t>(static_cast<std::size_t>(kW * kH * 3))};
     for (std::size_t i = 0; i < image.pixels.size(); ++i)
         image.pixels[i] = static_cast<std::uint8_t>((i * 2654435761U) >> 24);
     return image;
@@ -38,13 +39,15 @@ std::vector<zopp::vision::TrackMask> test_tracks() {
         for (int y = static_cast<int>(y0); y < static_cast<int>(y0) + 30; ++y)
             for (int x = static_cast<int>(x0); x < static_cast<int>(x0) + 36; ++x)
                 logits[static_cast<std::size_t>(y * kM + x)] = 5.0F;
-        tracks.push_back({static_cast<std::uint16_t>(k + 1), 0, logits, {x0, y0, x0 + 36, y0 + 30}});
+        tracks.push_back(
+            {static_cast<std::uint16_t>(k + 1), 0, logits, {x0, y0, x0 + 36, y0 + 30}});
     }
     return tracks;
 }
 
 void BM_DecodeJpeg(benchmark::State& state) {
-    const std::filesystem::path path = std::filesystem::temp_directory_path() / "zopp_vision_bench.jpg";
+    const std::filesystem::path path =
+        std::filesystem::temp_directory_path() / "zopp_vision_bench.jpg";
     zopp::io::write_image8(path, test_image());
     for (auto _ : state)
         benchmark::DoNotOptimize(zopp::io::read_image8(path));
@@ -114,7 +117,8 @@ void BM_TrackerStep(benchmark::State& state) {
     std::size_t frame = 1;
     for (auto _ : state) {
         // One detection frame in ten, as SAM-Track's sam_gap.
-        benchmark::DoNotOptimize(tracker->step(prompter, frame++ % 10 == 0 ? &detections : nullptr));
+        benchmark::DoNotOptimize(
+            tracker->step(prompter, frame++ % 10 == 0 ? &detections : nullptr));
     }
 }
 BENCHMARK(BM_TrackerStep)->Unit(benchmark::kMillisecond);

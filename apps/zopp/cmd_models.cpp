@@ -30,7 +30,8 @@ double ms_since(Clock::time_point start) {
 
 // A test image: mid grey with a saturated square in the middle (something to find).
 nn::HostTensor test_image(std::int64_t size) {
-    nn::HostTensor t{{1, 3, size, size}, std::vector<float>(static_cast<std::size_t>(3 * size * size), 0.5F)};
+    nn::HostTensor t{{1, 3, size, size},
+                     std::vector<float>(static_cast<std::size_t>(3 * size * size), 0.5F)};
     for (std::int64_t y = size / 3; y < 2 * size / 3; ++y)
         for (std::int64_t x = size / 3; x < 2 * size / 3; ++x) {
             t.values[static_cast<std::size_t>(y * size + x)] = 0.9F;
@@ -40,7 +41,8 @@ nn::HostTensor test_image(std::int64_t size) {
     return t;
 }
 
-std::string check_detector(nn::Runtime& runtime, const std::filesystem::path& file,
+std::string check_detector(nn::Runtime& runtime,
+                           const std::filesystem::path& file,
                            const std::string& device) {
     const nn::DetectorModel model(runtime, file, device);
     const nn::DetectorSpec& spec = model.spec();
@@ -54,13 +56,15 @@ std::string check_detector(nn::Runtime& runtime, const std::filesystem::path& fi
     std::size_t found = 0;
     for (const float s : raw[0].scores)
         found += s >= 0.25F ? 1 : 0;
-    return fmt::format("{} (input [1, 3, {}, {}], {} prompt(s): {}); forward {:.1f} ms: {} boxes, "
-                       "{} scoring >= 0.25 on the test image",
-                       nn::kDetectorContract, spec.input_size, spec.input_size,
-                       spec.prompts.size(), prompts, ms, raw[0].scores.size(), found);
+    return fmt::format(
+        "{} (input [1, 3, {}, {}], {} prompt(s): {}); forward {:.1f} ms: {} boxes, "
+        "{} scoring >= 0.25 on the test image",
+        nn::kDetectorContract, spec.input_size, spec.input_size, spec.prompts.size(), prompts, ms,
+        raw[0].scores.size(), found);
 }
 
-std::string check_segmenter(nn::Runtime& runtime, const std::filesystem::path& file,
+std::string check_segmenter(nn::Runtime& runtime,
+                            const std::filesystem::path& file,
                             const std::string& device) {
     const nn::SegmenterModel model(runtime, file, device);
     const nn::SegmenterSpec& spec = model.spec();
@@ -77,12 +81,12 @@ std::string check_segmenter(nn::Runtime& runtime, const std::filesystem::path& f
     for (const float v : masks.logits)
         inside += v > 0 ? 1 : 0;
     const std::vector<std::int64_t>& e = embeddings[0].shape;
-    return fmt::format("{} (input [1, 3, {}, {}], embeddings [{}, {}, {}], masks {}x{}); encode "
-                       "{:.1f} ms, decode one box {:.1f} ms: the test square's mask covers {:.0f}% "
-                       "of its box",
-                       nn::kSegmenterContract, spec.input_size, spec.input_size, e[0], e[1], e[2],
-                       m, m, encode_ms, decode_ms,
-                       100.0 * static_cast<double>(inside) / (static_cast<double>(m * m) / 9.0));
+    return fmt::format(
+        "{} (input [1, 3, {}, {}], embeddings [{}, {}, {}], masks {}x{}); encode "
+        "{:.1f} ms, decode one box {:.1f} ms: the test square's mask covers {:.0f}% "
+        "of its box",
+        nn::kSegmenterContract, spec.input_size, spec.input_size, e[0], e[1], e[2], m, m, encode_ms,
+        decode_ms, 100.0 * static_cast<double>(inside) / (static_cast<double>(m * m) / 9.0));
 }
 
 int run_models_check(const ModelsArguments& args) {
@@ -138,7 +142,8 @@ CommandRunner add_models_command(CLI::App& app) {
         "Example: zopp models check models/gdino_swint.pt models/mobile_sam.pt --threads 4");
     auto args = std::make_shared<ModelsArguments>();
     check->add_option("FILE", args->files, "model files")->required()->check(CLI::ExistingFile);
-    check->add_option("--device", args->device, "cpu or cuda")->check(CLI::IsMember({"cpu", "cuda"}));
+    check->add_option("--device", args->device, "cpu or cuda")
+        ->check(CLI::IsMember({"cpu", "cuda"}));
     return [args] { return run_models_check(*args); };
 }
 

@@ -228,11 +228,13 @@ TEST_F(VisionCli, SameOutputWithOneOrTwoThreads) {
 // cameras, frames beyond the sequence, wrong naming, ids without pixels.
 class VisionImportCli : public VisionCli {
   protected:
-    static zopp::test::CliResult import(const fs::path& fixture, const fs::path& run,
+    static zopp::test::CliResult import(const fs::path& fixture,
+                                        const fs::path& run,
                                         const std::string& extra = "") {
         return run_zopp(*dir_, "run " + seq().string() + " --out " + run.string() +
                                    " --until vision --set vision.backend=import --set "
-                                   "vision.import_path=" + fixture.string() + extra);
+                                   "vision.import_path=" +
+                                   fixture.string() + extra);
     }
     static std::string front() {
         return zopp::io::SequenceReader(seq()).info().cameras.front().name;
@@ -252,20 +254,24 @@ TEST_F(VisionImportCli, DatasetNamesAndPhrasesArePrompts) {
         const fs::path path = zopp::io::samtrack_objects_path(fixture, camera.name);
         Json objects = Json::parse(zopp::io::read_file_text(path));
         for (auto& [id, prompt] : objects.items())
-            if (synonyms.count(prompt.get<std::string>())) prompt = synonyms.at(prompt.get<std::string>());
+            if (synonyms.count(prompt.get<std::string>()))
+                prompt = synonyms.at(prompt.get<std::string>());
         zopp::io::write_text_atomic(path, objects.dump());
     }
     const auto r = import(fixture, *dir_ / "run_synonyms");
     ASSERT_EQ(r.status, 0) << r.err;
-    const auto gt = zopp::io::read_mask_tracks(seq() / "gt" / "masks" / "tracks.json", sequence.info());
-    const auto got = zopp::io::read_mask_tracks(*dir_ / "run_synonyms" / "masks" / "vision_tracks.json",
-                                                sequence.info());
+    const auto gt =
+        zopp::io::read_mask_tracks(seq() / "gt" / "masks" / "tracks.json", sequence.info());
+    const auto got = zopp::io::read_mask_tracks(
+        *dir_ / "run_synonyms" / "masks" / "vision_tracks.json", sequence.info());
     std::multiset<int> gt_classes;
     std::multiset<int> got_classes;
     for (const auto& list : gt.cameras)
-        for (const auto& t : list) gt_classes.insert(static_cast<int>(t.class_id));
+        for (const auto& t : list)
+            gt_classes.insert(static_cast<int>(t.class_id));
     for (const auto& list : got.cameras)
-        for (const auto& t : list) got_classes.insert(static_cast<int>(t.class_id));
+        for (const auto& t : list)
+            got_classes.insert(static_cast<int>(t.class_id));
     EXPECT_EQ(got_classes, gt_classes);
     // The rest keeps the clear error.
     const fs::path path = zopp::io::samtrack_objects_path(fixture, front());
@@ -284,7 +290,8 @@ TEST_F(VisionImportCli, PromptsCanBeSetOnTheCommandLine) {
                                        " --until vision --set prompts.person=pedestrian");
     ASSERT_EQ(r.status, 0) << r.err;
     const zopp::io::SequenceReader sequence(seq());
-    const auto got = zopp::io::read_mask_tracks(run / "masks" / "vision_tracks.json", sequence.info());
+    const auto got =
+        zopp::io::read_mask_tracks(run / "masks" / "vision_tracks.json", sequence.info());
     std::size_t tracks = 0;
     for (const auto& list : got.cameras)
         for (const auto& t : list) {
@@ -321,7 +328,9 @@ TEST_F(VisionImportCli, AnAbsentCameraFolderIsNoDetections) {
     const fs::path run = *dir_ / "run_absent";
     const auto r = import(fixture, run);
     ASSERT_EQ(r.status, 0) << r.err;
-    EXPECT_NE(r.err.find("note: " + (fixture / front()).string() + ": no folder"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("note: " + (fixture / front()).string() + ": no folder"),
+              std::string::npos)
+        << r.err;
     const Json record = Json::parse(zopp::io::read_file_text(run / "run.json"));
     EXPECT_EQ(record["stages"]["vision"]["counts"]["import_cameras_absent"], 1.0);
     const auto out = zopp::io::read_png16(zopp::io::instance_mask_path(run / "masks", front(), 0));
@@ -339,7 +348,8 @@ TEST_F(VisionImportCli, MasksBeyondTheSequenceAreRefused) {
     EXPECT_EQ(r.status, 1);
     EXPECT_NE(r.err.find("holds 3 mask(s) beyond the sequence's " + std::to_string(n) +
                          " frames (up to index " + std::to_string(n + 2) + ")"),
-              std::string::npos) << r.err;
+              std::string::npos)
+        << r.err;
 }
 
 TEST_F(VisionImportCli, WrongNamingSaysWhatWasFound) {
@@ -354,7 +364,9 @@ TEST_F(VisionImportCli, WrongNamingSaysWhatWasFound) {
     const auto r = import(fixture, *dir_ / "run_naming");
     EXPECT_EQ(r.status, 1);
     char expected[160];
-    std::snprintf(expected, sizeof(expected), "00000.png: missing; the folder holds %zu PNG(s) named 000001.png .. %06zu.png", n, n);
+    std::snprintf(expected, sizeof(expected),
+                  "00000.png: missing; the folder holds %zu PNG(s) named 000001.png .. %06zu.png",
+                  n, n);
     EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
 }
 
@@ -369,7 +381,8 @@ TEST_F(VisionImportCli, AnIdWithoutPixelsIsNoTrack) {
     const auto r = import(fixture, run);
     ASSERT_EQ(r.status, 0) << r.err;
     const zopp::io::SequenceReader sequence(seq());
-    const auto got = zopp::io::read_mask_tracks(run / "masks" / "vision_tracks.json", sequence.info());
+    const auto got =
+        zopp::io::read_mask_tracks(run / "masks" / "vision_tracks.json", sequence.info());
     EXPECT_EQ(got.find(0, 250), nullptr);
     const Json record = Json::parse(zopp::io::read_file_text(run / "run.json"));
     EXPECT_GE(record["stages"]["vision"]["counts"]["import_ids_without_pixels"].get<double>(), 1.0);

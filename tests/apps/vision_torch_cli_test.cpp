@@ -22,7 +22,8 @@ const fs::path kKeyframe =
     fs::path(ZOPP_SHARED_DATA) / "nuscenes" / "scene-0061_keyframe_mmdet3d_demo";
 
 std::string torch_settings() {
-    return " --set vision.backend=torch --set vision.detector=" + (kModels / "detector.pt").string() +
+    return " --set vision.backend=torch --set vision.detector=" +
+           (kModels / "detector.pt").string() +
            " --set vision.segmenter=" + (kModels / "segmenter.pt").string() +
            " --set vision.tracker.detect_every=3";
 }
@@ -51,7 +52,8 @@ zopp::test::TempDir* VisionTorchCli::dir_ = nullptr;
 
 TEST_F(VisionTorchCli, EveryStageRunsAndTheMasksAreScored) {
     const fs::path run = *dir_ / "run";
-    const auto r = run_zopp(*dir_, "run " + seq().string() + " --out " + run.string() + torch_settings());
+    const auto r =
+        run_zopp(*dir_, "run " + seq().string() + " --out " + run.string() + torch_settings());
     ASSERT_EQ(r.status, 0) << r.err;
     const Json record = Json::parse(zopp::io::read_file_text(run / "run.json"));
     for (const char* stage : {"vision", "associate", "lift", "boxes", "occupancy"})
@@ -84,39 +86,51 @@ TEST_F(VisionTorchCli, EveryStageRunsAndTheMasksAreScored) {
 TEST_F(VisionTorchCli, SameOutputsWithOneOrTwoThreads) {
     const fs::path one = *dir_ / "one";
     const fs::path two = *dir_ / "two";
-    ASSERT_EQ(run_zopp(*dir_, "run " + seq().string() + " --out " + one.string() + torch_settings() +
-                                  " --until vision --threads 1").status, 0);
-    ASSERT_EQ(run_zopp(*dir_, "run " + seq().string() + " --out " + two.string() + torch_settings() +
-                                  " --until vision --threads 2").status, 0);
+    ASSERT_EQ(run_zopp(*dir_, "run " + seq().string() + " --out " + one.string() +
+                                  torch_settings() + " --until vision --threads 1")
+                  .status,
+              0);
+    ASSERT_EQ(run_zopp(*dir_, "run " + seq().string() + " --out " + two.string() +
+                                  torch_settings() + " --until vision --threads 2")
+                  .status,
+              0);
     EXPECT_EQ(zopp::io::read_file_text(one / "masks" / "vision_tracks.json"),
               zopp::io::read_file_text(two / "masks" / "vision_tracks.json"));
     const zopp::io::SequenceReader sequence(seq());
     for (const auto& camera : sequence.info().cameras)
         for (std::size_t f = 0; f < sequence.frame_count(); ++f)
-            EXPECT_EQ(zopp::io::read_file_bytes(zopp::io::instance_mask_path(one / "masks", camera.name, f)),
-                      zopp::io::read_file_bytes(zopp::io::instance_mask_path(two / "masks", camera.name, f)));
+            EXPECT_EQ(zopp::io::read_file_bytes(
+                          zopp::io::instance_mask_path(one / "masks", camera.name, f)),
+                      zopp::io::read_file_bytes(
+                          zopp::io::instance_mask_path(two / "masks", camera.name, f)));
 }
 
 TEST_F(VisionTorchCli, MissingOrBadModelsAreOneClearError) {
-    const auto r = run_zopp(*dir_, "run " + seq().string() + " --out " + (*dir_ / "bad").string() +
-                                       " --set vision.backend=torch --set vision.detector=" +
-                                       (kModels / "bad_rank.pt").string() + " --set vision.segmenter=" +
-                                       (kModels / "segmenter.pt").string());
+    const auto r =
+        run_zopp(*dir_, "run " + seq().string() + " --out " + (*dir_ / "bad").string() +
+                            " --set vision.backend=torch --set vision.detector=" +
+                            (kModels / "bad_rank.pt").string() +
+                            " --set vision.segmenter=" + (kModels / "segmenter.pt").string());
     EXPECT_EQ(r.status, 1);
     EXPECT_NE(r.err.find("bad_rank.pt: detector forward: output 'boxes' must be float32"),
-              std::string::npos) << r.err;
-    const auto none = run_zopp(*dir_, "run " + seq().string() + " --out " + (*dir_ / "none").string() +
-                                          " --set vision.backend=torch");
+              std::string::npos)
+        << r.err;
+    const auto none =
+        run_zopp(*dir_, "run " + seq().string() + " --out " + (*dir_ / "none").string() +
+                            " --set vision.backend=torch");
     EXPECT_EQ(none.status, 1);
-    EXPECT_NE(none.err.find("needs vision.detector and vision.segmenter"), std::string::npos) << none.err;
+    EXPECT_NE(none.err.find("needs vision.detector and vision.segmenter"), std::string::npos)
+        << none.err;
 }
 
 TEST_F(VisionTorchCli, ModelsCheckReportsEachFile) {
     const auto ok = run_zopp(*dir_, "models check " + (kModels / "detector.pt").string() + " " +
                                         (kModels / "segmenter.pt").string());
     ASSERT_EQ(ok.status, 0) << ok.err;
-    EXPECT_NE(ok.out.find("detector.pt: ok, zopp-detector/1 (input [1, 3, 256, 256], 1 prompt(s): car)"),
-              std::string::npos) << ok.out;
+    EXPECT_NE(
+        ok.out.find("detector.pt: ok, zopp-detector/1 (input [1, 3, 256, 256], 1 prompt(s): car)"),
+        std::string::npos)
+        << ok.out;
     EXPECT_NE(ok.out.find("segmenter.pt: ok, zopp-segmenter/1"), std::string::npos) << ok.out;
     const auto bad = run_zopp(*dir_, "models check " + (kModels / "bad_missing.pt").string() + " " +
                                          (kModels / "detector.pt").string());
@@ -128,11 +142,11 @@ TEST_F(VisionTorchCli, ModelsCheckReportsEachFile) {
 TEST(VisionTorchNuScenes, EveryStageRunsOnTheRealKeyframe) {
     if (!fs::exists(kKeyframe)) GTEST_SKIP() << "no nuScenes sample at " << kKeyframe;
     zopp::test::TempDir dir;
-    const auto c = run_zopp(dir, "convert --from nuscenes " + kKeyframe.string() + " --out " +
-                                     (dir / "seq").string());
+    const auto c = run_zopp(
+        dir, "convert --from nuscenes " + kKeyframe.string() + " --out " + (dir / "seq").string());
     ASSERT_EQ(c.status, 0) << c.err;
-    const auto r = run_zopp(dir, "run " + (dir / "seq").string() + " --out " + (dir / "run").string() +
-                                     torch_settings());
+    const auto r = run_zopp(dir, "run " + (dir / "seq").string() + " --out " +
+                                     (dir / "run").string() + torch_settings());
     ASSERT_EQ(r.status, 0) << r.err;
     std::printf("%s", r.err.c_str());
     const Json record = Json::parse(zopp::io::read_file_text(dir / "run" / "run.json"));
@@ -140,7 +154,8 @@ TEST(VisionTorchNuScenes, EveryStageRunsOnTheRealKeyframe) {
         EXPECT_TRUE(record["stages"].contains(stage)) << stage;
     const zopp::io::SequenceReader sequence(dir / "seq");
     EXPECT_EQ(sequence.info().cameras.size(), 6u);
-    const auto table = zopp::io::read_mask_tracks(dir / "run" / "masks" / "vision_tracks.json", sequence.info());
+    const auto table =
+        zopp::io::read_mask_tracks(dir / "run" / "masks" / "vision_tracks.json", sequence.info());
     EXPECT_EQ(table.cameras.size(), 6u);
 }
 

@@ -13,9 +13,13 @@ namespace fs = std::filesystem;
 using zopp::nn::HostTensor;
 using zopp::nn::ModelError;
 
-fs::path model(const std::string& name) { return fs::path(ZOPP_TEST_MODELS) / name; }
+fs::path model(const std::string& name) {
+    return fs::path(ZOPP_TEST_MODELS) / name;
+}
 
-zopp::nn::Runtime& runtime() { return zopp::nn::torch_runtime(); }
+zopp::nn::Runtime& runtime() {
+    return zopp::nn::torch_runtime();
+}
 
 // A grey image with a red rectangle at rows [y0, y1), columns [x0, x1).
 HostTensor red_square(std::int64_t s, int x0, int y0, int x1, int y1) {
@@ -69,8 +73,8 @@ TEST(NnSegmenter, KeepsThePixelsThatDifferFromTheBorder) {
     const auto embeddings = segmenter.encode(red_square(s, 40, 20, 72, 40));
     ASSERT_EQ(embeddings.size(), 1u);
     EXPECT_EQ(embeddings[0].shape[1], static_cast<std::int64_t>(m));
-    const auto masks = segmenter.decode(embeddings[0], {30, 10, 90, 50},
-                                        std::vector<float>(m * m, 0.0F), {0.0F});
+    const auto masks =
+        segmenter.decode(embeddings[0], {30, 10, 90, 50}, std::vector<float>(m * m, 0.0F), {0.0F});
     const double cell = static_cast<double>(s) / static_cast<double>(m);
     for (std::size_t y = 0; y < m; ++y) {
         for (std::size_t x = 0; x < m; ++x) {
@@ -89,17 +93,20 @@ TEST(NnContracts, EachViolationIsOneClearError) {
             (void)d.detect(red_square(d.spec().input_size, 4, 4, 20, 20));
         });
     };
-    EXPECT_NE(detect("bad_rank.pt").find("bad_rank.pt: detector forward: output 'boxes' must be "
-                                         "float32 [B=1, N, 4], got float32 [32, 4] (rank 2, "
-                                         "expected 3)"),
+    EXPECT_NE(detect("bad_rank.pt")
+                  .find("bad_rank.pt: detector forward: output 'boxes' must be "
+                        "float32 [B=1, N, 4], got float32 [32, 4] (rank 2, "
+                        "expected 3)"),
               std::string::npos)
         << detect("bad_rank.pt");
-    EXPECT_NE(detect("bad_missing.pt").find("missing output 'labels' (int64 [B=1, N=32]); it "
-                                            "returned boxes, scores"),
+    EXPECT_NE(detect("bad_missing.pt")
+                  .find("missing output 'labels' (int64 [B=1, N=32]); it "
+                        "returned boxes, scores"),
               std::string::npos)
         << detect("bad_missing.pt");
-    EXPECT_NE(detect("bad_dtype.pt").find("output 'labels' must be int64 [B=1, N=32], got "
-                                          "float32 [1, 32] (dtype float32, expected int64)"),
+    EXPECT_NE(detect("bad_dtype.pt")
+                  .find("output 'labels' must be int64 [B=1, N=32], got "
+                        "float32 [1, 32] (dtype float32, expected int64)"),
               std::string::npos)
         << detect("bad_dtype.pt");
     EXPECT_NE(detect("bad_cuda.pt").find("the module needs CUDA but runs on the CPU"),
@@ -111,8 +118,9 @@ TEST(NnContracts, EachViolationIsOneClearError) {
     EXPECT_NE(detect("not_a_model.pt").find("not a TorchScript module zopp can load"),
               std::string::npos)
         << detect("not_a_model.pt");
-    EXPECT_NE(detect("segmenter.pt").find("the module's contract is \"zopp-segmenter/1\", "
-                                          "expected \"zopp-detector/1\""),
+    EXPECT_NE(detect("segmenter.pt")
+                  .find("the module's contract is \"zopp-segmenter/1\", "
+                        "expected \"zopp-detector/1\""),
               std::string::npos)
         << detect("segmenter.pt");
     EXPECT_NE(detect("absent.pt").find("absent.pt: missing model file"), std::string::npos);
@@ -130,8 +138,8 @@ TEST(NnContracts, EachViolationIsOneClearError) {
 
 TEST(NnContracts, CudaOnACpuOnlyLibtorchIsOneClearError) {
     if (runtime().cuda_available()) GTEST_SKIP() << "this libtorch has CUDA";
-    const std::string error = error_of(
-        [] { const zopp::nn::DetectorModel d(runtime(), model("detector.pt"), "cuda"); });
+    const std::string error =
+        error_of([] { const zopp::nn::DetectorModel d(runtime(), model("detector.pt"), "cuda"); });
     EXPECT_NE(error.find("vision.device=cuda, but libtorch"), std::string::npos) << error;
     EXPECT_NE(error.find("has no usable CUDA device"), std::string::npos) << error;
 }

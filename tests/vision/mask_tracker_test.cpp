@@ -2,15 +2,16 @@
 // The mask tracker alone (no model): synthetic shapes with known ids on a grid, a stand-in
 // prompter that segments like SAM (the object covering most of the box, its cells inside the
 // box), and appearance from each object's own colour.
-#include <gtest/gtest.h>
+#include "zopp/vision/mask_tracker.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
 
+#include <gtest/gtest.h>
+
 #include "zopp/vision/mask_render.hpp"
-#include "zopp/vision/mask_tracker.hpp"
 
 namespace {
 
@@ -20,13 +21,15 @@ using zopp::vision::TrackMask;
 
 constexpr int kM = 64;
 
-float cx(int cell) { return static_cast<float>(cell) + 0.5F; }  // a cell's centre
+float cx(int cell) {
+    return static_cast<float>(cell) + 0.5F;
+}  // a cell's centre
 
 struct Shape {
-    int id;        // truth id (> 0)
-    float x, y;    // top-left, cells
+    int id;      // truth id (> 0)
+    float x, y;  // top-left, cells
     float w, h;
-    int depth;     // smaller = in front
+    int depth;  // smaller = in front
 };
 
 // A frame's truth: per cell the id of the front-most shape.
@@ -52,13 +55,20 @@ class TruthPrompter final : public zopp::vision::MaskPrompter {
         std::vector<std::vector<float>> out;
         for (const BoxF& b : boxes) {
             std::map<int, int> count;
-            for_box(b, [&](std::size_t c) { if (ids_[c]) ++count[ids_[c]]; });
+            for_box(b, [&](std::size_t c) {
+                if (ids_[c]) ++count[ids_[c]];
+            });
             int best = 0;
             int most = 0;
             for (const auto& [id, n] : count)
-                if (n > most) { most = n; best = id; }
+                if (n > most) {
+                    most = n;
+                    best = id;
+                }
             std::vector<float> logits(kM * kM, -1.0F);
-            for_box(b, [&](std::size_t c) { if (best && ids_[c] == best) logits[c] = 1.0F; });
+            for_box(b, [&](std::size_t c) {
+                if (best && ids_[c] == best) logits[c] = 1.0F;
+            });
             out.push_back(std::move(logits));
         }
         return out;
@@ -79,8 +89,10 @@ class TruthPrompter final : public zopp::vision::MaskPrompter {
   private:
     template <typename F>
     void for_box(const BoxF& b, const F& f) const {
-        for (int y = std::max(0, static_cast<int>(b.y0)); y < std::min(kM, static_cast<int>(std::ceil(b.y1))); ++y)
-            for (int x = std::max(0, static_cast<int>(b.x0)); x < std::min(kM, static_cast<int>(std::ceil(b.x1))); ++x)
+        for (int y = std::max(0, static_cast<int>(b.y0));
+             y < std::min(kM, static_cast<int>(std::ceil(b.y1))); ++y)
+            for (int x = std::max(0, static_cast<int>(b.x0));
+                 x < std::min(kM, static_cast<int>(std::ceil(b.x1))); ++x)
                 if (cx(x) >= b.x0 && cx(x) < b.x1 && cx(y) >= b.y0 && cx(y) < b.y1)
                     f(static_cast<std::size_t>(y * kM + x));
     }
@@ -88,7 +100,8 @@ class TruthPrompter final : public zopp::vision::MaskPrompter {
 };
 
 // Detections from the truth: each visible shape's box, except those listed as missed.
-std::vector<Detection2D> detect(const std::vector<Shape>& shapes, const std::set<int>& missed = {}) {
+std::vector<Detection2D> detect(const std::vector<Shape>& shapes,
+                                const std::set<int>& missed = {}) {
     std::vector<Detection2D> out;
     for (const Shape& s : shapes)
         if (!missed.count(s.id)) out.push_back({{s.x, s.y, s.x + s.w, s.y + s.h}, 0.9F, 0});
@@ -97,13 +110,13 @@ std::vector<Detection2D> detect(const std::vector<Shape>& shapes, const std::set
 
 struct TrackRun {
     std::map<int, std::set<std::uint16_t>> ids_of_truth;  // truth id -> track ids seen on it
-    std::map<int, int> frames_seen;                        // truth id -> frames with a track
+    std::map<int, int> frames_seen;                       // truth id -> frames with a track
     int id_switches = 0;
 };
 
 // Runs the tracker over frames of shapes; scores every track by its majority truth id.
 TrackRun run_tracker(const std::vector<std::vector<Shape>>& frames,
-        const std::map<std::size_t, std::set<int>>& missed = {}) {
+                     const std::map<std::size_t, std::set<int>>& missed = {}) {
     zopp::vision::TrackerConfig config;
     config.detect_every = 3;
     const auto tracker = zopp::vision::make_mask_tracker(config, kM, kM * kM);
@@ -113,8 +126,10 @@ TrackRun run_tracker(const std::vector<std::vector<Shape>>& frames,
         const std::vector<int> ids = truth_map(frames[f]);
         TruthPrompter prompter(ids);
         const auto it = missed.find(f);
-        const std::vector<Detection2D> dets = detect(frames[f], it == missed.end() ? std::set<int>{} : it->second);
-        const std::vector<TrackMask> tracks = tracker->step(prompter, tracker->detects(f) ? &dets : nullptr);
+        const std::vector<Detection2D> dets =
+            detect(frames[f], it == missed.end() ? std::set<int>{} : it->second);
+        const std::vector<TrackMask> tracks =
+            tracker->step(prompter, tracker->detects(f) ? &dets : nullptr);
         for (const TrackMask& t : tracks) {
             std::map<int, int> count;
             for (std::size_t c = 0; c < t.logits.size(); ++c)
@@ -136,7 +151,8 @@ TEST(MaskTracker, ShapesThatNeverOverlapKeepTheirIds) {
     std::vector<std::vector<Shape>> frames;
     for (int f = 0; f < 20; ++f) {
         const auto t = static_cast<float>(f);
-        frames.push_back({{1, 2 + t, 5, 8, 6, 0}, {2, 50 - t, 20, 6, 10, 0}, {3, 10, 40 + t * 0.5F, 12, 5, 0}});
+        frames.push_back(
+            {{1, 2 + t, 5, 8, 6, 0}, {2, 50 - t, 20, 6, 10, 0}, {3, 10, 40 + t * 0.5F, 12, 5, 0}});
     }
     const TrackRun r = run_tracker(frames);
     EXPECT_EQ(r.id_switches, 0);
@@ -222,7 +238,9 @@ TEST(MaskRender, PooledFeatureIsTheMaskedMean) {
     ASSERT_EQ(f.size(), 2u);
     EXPECT_FLOAT_EQ(f[0], 1.0F);
     EXPECT_FLOAT_EQ(f[1], 0.0F);
-    EXPECT_TRUE(zopp::vision::pooled_feature(embedding, 2, 4, 4, std::vector<std::uint8_t>(64, 0), 8).empty());
+    EXPECT_TRUE(
+        zopp::vision::pooled_feature(embedding, 2, 4, 4, std::vector<std::uint8_t>(64, 0), 8)
+            .empty());
 }
 
 }  // namespace

@@ -53,18 +53,18 @@ TEST(Letterbox, ShrinkingAveragesInsteadOfAliasing) {
 
 TEST(Detections, ThresholdsSizeAndPerPromptNms) {
     // Input frame at scale 0.5 of a 200 x 100 camera.
-    const std::vector<float> boxes{10, 10, 20, 20,   // 0: kept
-                                   11, 10, 21, 20,   // 1: same prompt, IoU 0.82 with 0: suppressed
-                                   11, 10, 21, 20,   // 2: other prompt: kept
-                                   30, 30, 40, 40,   // 3: below box threshold
-                                   0, 0, 100, 50,    // 4: the whole image: dropped (size)
-                                   50, 10, 60, 20,   // 5: label score below text threshold
-                                   60, 10, 70, 20};  // 6: padding (label -1)
+    const std::vector<float> boxes{10, 10, 20,  20,   // 0: kept
+                                   11, 10, 21,  20,   // 1: same prompt, IoU 0.82 with 0: suppressed
+                                   11, 10, 21,  20,   // 2: other prompt: kept
+                                   30, 30, 40,  40,   // 3: below box threshold
+                                   0,  0,  100, 50,   // 4: the whole image: dropped (size)
+                                   50, 10, 60,  20,   // 5: label score below text threshold
+                                   60, 10, 70,  20};  // 6: padding (label -1)
     const std::vector<float> scores{0.9F, 0.8F, 0.7F, 0.2F, 0.95F, 0.9F, 0.99F};
     const std::vector<float> label_scores{0.9F, 0.8F, 0.7F, 0.2F, 0.95F, 0.1F, 0.99F};
     const std::vector<std::int64_t> labels{0, 0, 1, 0, 0, 0, -1};
-    const auto kept = zopp::vision::select_detections(boxes, scores, label_scores, labels, 0.5,
-                                                      200, 100, {});
+    const auto kept =
+        zopp::vision::select_detections(boxes, scores, label_scores, labels, 0.5, 200, 100, {});
     ASSERT_EQ(kept.size(), 2u);
     EXPECT_EQ(kept[0].prompt, 0);
     EXPECT_FLOAT_EQ(kept[0].box.x0, 20.0F);  // camera pixels

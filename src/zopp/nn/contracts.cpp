@@ -112,8 +112,8 @@ ValuePtr expect_output(const Outputs& outputs, const std::string& method, const 
         } else if (info.dtype != spec.dtype) {
             how = " (dtype " + info.dtype + ", expected " + spec.dtype + ")";
         }
-        throw ContractError(method + ": output '" + spec.name + "' must be " +
-                            describe_spec(spec) + ", got " + describe(info) + how);
+        throw ContractError(method + ": output '" + spec.name + "' must be " + describe_spec(spec) +
+                            ", got " + describe(info) + how);
     }
     return it->second;
 }
@@ -130,8 +130,7 @@ std::int64_t check_detector_outputs(const Outputs& outputs,
     const ValuePtr labels =
         expect_output(outputs, method, {"labels", "int64", {batch, n}, {"B", "N"}});
     if (outputs.tensors.count("label_scores")) {
-        (void)expect_output(outputs, method,
-                            {"label_scores", "float32", {batch, n}, {"B", "N"}});
+        (void)expect_output(outputs, method, {"label_scores", "float32", {batch, n}, {"B", "N"}});
     }
     for (const float s : scores->floats()) {
         if (!(s >= -1e-4F && s <= 1.0001F)) {
@@ -153,19 +152,16 @@ std::int64_t check_detector_outputs(const Outputs& outputs,
 }
 
 std::vector<std::int64_t> check_encoder_outputs(const Outputs& outputs, std::int64_t batch) {
-    const ValuePtr embeddings = expect_output(
-        outputs, "segmenter encode",
-        {"embeddings", "float32", {batch, -1, -1, -1}, {"B", "C", "h", "w"}});
+    const ValuePtr embeddings =
+        expect_output(outputs, "segmenter encode",
+                      {"embeddings", "float32", {batch, -1, -1, -1}, {"B", "C", "h", "w"}});
     return embeddings->info().shape;
 }
 
 void check_decoder_outputs(const Outputs& outputs, std::int64_t k, const SegmenterSpec& spec) {
     const std::string method = "segmenter decode";
     (void)expect_output(outputs, method,
-                        {"masks",
-                         "float32",
-                         {k, spec.mask_size, spec.mask_size},
-                         {"K", "M", "M"}});
+                        {"masks", "float32", {k, spec.mask_size, spec.mask_size}, {"K", "M", "M"}});
     (void)expect_output(outputs, method, {"scores", "float32", {k}, {"K"}});
 }
 

@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "zopp/nn/loader.hpp"
 
-#include <dlfcn.h>
-
 #include <cstdlib>
+#include <dlfcn.h>
 #include <mutex>
 #include <stdexcept>
 #include <string>

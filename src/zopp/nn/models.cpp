@@ -25,12 +25,13 @@ auto guarded(const std::filesystem::path& path, const std::string& device, const
     }
 }
 
-void check_devices(const Module& module, const std::filesystem::path& path,
+void check_devices(const Module& module,
+                   const std::filesystem::path& path,
                    const std::string& device) {
     for (const std::string& d : module.devices()) {
         if (d.rfind(device, 0) != 0) {
-            throw ModelError(path, "the module holds tensors on " + d + " after loading for " +
-                                       device);
+            throw ModelError(path,
+                             "the module holds tensors on " + d + " after loading for " + device);
         }
     }
 }
@@ -56,7 +57,8 @@ std::unique_ptr<Module> load_module(Runtime& runtime,
     return module;
 }
 
-DetectorModel::DetectorModel(Runtime& runtime, std::filesystem::path path,
+DetectorModel::DetectorModel(Runtime& runtime,
+                             std::filesystem::path path,
                              const std::string& device)
     : path_(std::move(path)), device_(device), module_(load_module(runtime, path_, device)) {
     spec_ = guarded(path_, device_, [&] { return check_detector_module(*module_); });
@@ -85,7 +87,8 @@ std::vector<RawDetections> DetectorModel::detect(const HostTensor& batch) const 
     });
 }
 
-SegmenterModel::SegmenterModel(Runtime& runtime, std::filesystem::path path,
+SegmenterModel::SegmenterModel(Runtime& runtime,
+                               std::filesystem::path path,
                                const std::string& device)
     : path_(std::move(path)), device_(device), module_(load_module(runtime, path_, device)) {
     spec_ = guarded(path_, device_, [&] { return check_segmenter_module(*module_); });

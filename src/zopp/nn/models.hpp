@@ -22,9 +22,9 @@ namespace zopp::nn {
 
 /// One image's raw detections, as the module returned them (padding included).
 struct RawDetections {
-    std::vector<float> boxes_xyxy;  ///< N x 4, input pixels of the S x S frame
-    std::vector<float> scores;      ///< N, box confidence
-    std::vector<float> label_scores;  ///< N, the label's (prompt's) own score
+    std::vector<float> boxes_xyxy;     ///< N x 4, input pixels of the S x S frame
+    std::vector<float> scores;         ///< N, box confidence
+    std::vector<float> label_scores;   ///< N, the label's (prompt's) own score
     std::vector<std::int64_t> labels;  ///< N, prompt index or -1
 };
 
@@ -46,9 +46,9 @@ class DetectorModel {
 /// A segmenter's image embedding, kept where the module computed it, plus a host copy for the
 /// appearance features (mask-pooled embeddings).
 struct ImageEmbedding {
-    ValuePtr value;                      ///< [1, C, h, w]
-    std::vector<std::int64_t> shape;     ///< C, h, w
-    std::vector<float> host;             ///< C x h x w
+    ValuePtr value;                   ///< [1, C, h, w]
+    std::vector<std::int64_t> shape;  ///< C, h, w
+    std::vector<float> host;          ///< C x h x w
 };
 
 /// The decoder's answer for K boxes.

@@ -53,7 +53,7 @@ using Input = std::variant<HostTensor, ValuePtr>;
 /// What a method returned. The contracts (docs/vision.md) ask for Dict[str, Tensor]; anything
 /// else is described in `returned` ("Tuple", "Tensor", ...) so the check can say what came back.
 struct Outputs {
-    std::string returned;                    ///< "Dict" when a dict came back
+    std::string returned;                     ///< "Dict" when a dict came back
     std::map<std::string, ValuePtr> tensors;  ///< the dict's tensor entries
     std::vector<std::string> other_keys;      ///< dict entries that are not tensors
 };
@@ -64,7 +64,8 @@ class Module {
     virtual ~Module() = default;
     [[nodiscard]] virtual bool has_method(const std::string& name) const = 0;
     /// Attributes the contracts read (input_size, prompts, ...); nullopt if absent or another type.
-    [[nodiscard]] virtual std::optional<std::int64_t> int_attribute(const std::string& name) const = 0;
+    [[nodiscard]] virtual std::optional<std::int64_t> int_attribute(
+        const std::string& name) const = 0;
     [[nodiscard]] virtual std::optional<std::string> string_attribute(
         const std::string& name) const = 0;
     [[nodiscard]] virtual std::optional<std::vector<std::string>> strings_attribute(

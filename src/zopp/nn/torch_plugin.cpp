@@ -4,12 +4,11 @@
 // use, so no other part of zopp links libtorch.
 #include <ATen/Parallel.h>
 #include <c10/core/InferenceMode.h>
+#include <set>
+#include <stdexcept>
 #include <torch/cuda.h>
 #include <torch/script.h>
 #include <torch/version.h>
-
-#include <set>
-#include <stdexcept>
 
 #include "zopp/nn/runtime.hpp"
 
@@ -26,15 +25,24 @@ namespace {
 
 std::string dtype_name(const at::Tensor& t) {
     switch (t.scalar_type()) {
-        case at::kFloat: return "float32";
-        case at::kDouble: return "float64";
-        case at::kHalf: return "float16";
-        case at::kBFloat16: return "bfloat16";
-        case at::kLong: return "int64";
-        case at::kInt: return "int32";
-        case at::kBool: return "bool";
-        case at::kByte: return "uint8";
-        default: return std::string(c10::toString(t.scalar_type()));
+        case at::kFloat:
+            return "float32";
+        case at::kDouble:
+            return "float64";
+        case at::kHalf:
+            return "float16";
+        case at::kBFloat16:
+            return "bfloat16";
+        case at::kLong:
+            return "int64";
+        case at::kInt:
+            return "int32";
+        case at::kBool:
+            return "bool";
+        case at::kByte:
+            return "uint8";
+        default:
+            return std::string(c10::toString(t.scalar_type()));
     }
 }
 
@@ -70,7 +78,8 @@ class TorchModule final : public Module {
     [[nodiscard]] bool has_method(const std::string& name) const override {
         return module_.find_method(name).has_value();
     }
-    [[nodiscard]] std::optional<std::int64_t> int_attribute(const std::string& name) const override {
+    [[nodiscard]] std::optional<std::int64_t> int_attribute(
+        const std::string& name) const override {
         if (!module_.hasattr(name)) return std::nullopt;
         const c10::IValue value = module_.attr(name);
         if (!value.isInt()) return std::nullopt;
@@ -160,8 +169,8 @@ class TorchRuntime final : public Runtime {
     void set_threads(int threads) override { at::set_num_threads(threads); }
     [[nodiscard]] std::unique_ptr<Module> load(const std::filesystem::path& path,
                                                const std::string& device) override {
-        const torch::Device target = device == "cuda" ? torch::Device(torch::kCUDA, 0)
-                                                      : torch::Device(torch::kCPU);
+        const torch::Device target =
+            device == "cuda" ? torch::Device(torch::kCUDA, 0) : torch::Device(torch::kCPU);
         try {
             return std::make_unique<TorchModule>(torch::jit::load(path.string(), target), target);
         } catch (const c10::Error& error) {

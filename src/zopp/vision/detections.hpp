@@ -17,9 +17,7 @@ struct BoxF {
     float y0 = 0;
     float x1 = 0;
     float y1 = 0;
-    [[nodiscard]] float area() const {
-        return x1 > x0 && y1 > y0 ? (x1 - x0) * (y1 - y0) : 0.0F;
-    }
+    [[nodiscard]] float area() const { return x1 > x0 && y1 > y0 ? (x1 - x0) * (y1 - y0) : 0.0F; }
 };
 
 [[nodiscard]] float box_iou(const BoxF& a, const BoxF& b);
@@ -34,11 +32,11 @@ struct Detection2D {
 /// SAM-Track's defaults (its app's sliders: box 0.25, text 0.25, box size 0.5; NMS 0.8 as
 /// Grounded-SAM's demo).
 struct DetectionConfig {
-    double box_threshold = 0.25;   ///< a box is kept if its score reaches it
-    double text_threshold = 0.25;  ///< ... and its prompt's own score reaches this
-    double max_box_fraction = 0.5; ///< drop boxes larger than this fraction of the image
-    double nms_iou = 0.8;          ///< per prompt, a box overlapping a stronger one more is dropped
-    int max_detections = 100;      ///< per image, strongest first
+    double box_threshold = 0.25;    ///< a box is kept if its score reaches it
+    double text_threshold = 0.25;   ///< ... and its prompt's own score reaches this
+    double max_box_fraction = 0.5;  ///< drop boxes larger than this fraction of the image
+    double nms_iou = 0.8;      ///< per prompt, a box overlapping a stronger one more is dropped
+    int max_detections = 100;  ///< per image, strongest first
 };
 
 /// Raw detections of one image in input pixels -> kept detections in camera pixels (divided

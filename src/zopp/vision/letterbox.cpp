@@ -91,7 +91,8 @@ void fill_input(const core::Image8& rgb,
         for (std::size_t x = 0; x < static_cast<std::size_t>(out_w); ++x) {
             float acc[3] = {0.0F, 0.0F, 0.0F};
             for (std::size_t t = 0; t < static_cast<std::size_t>(transform.y.count[o]); ++t) {
-                const float* p = scratch.data() + ((first + t) * static_cast<std::size_t>(out_w) + x) * 3;
+                const float* p =
+                    scratch.data() + ((first + t) * static_cast<std::size_t>(out_w) + x) * 3;
                 for (std::size_t c = 0; c < 3; ++c)
                     acc[c] += w[t] * p[c];
             }

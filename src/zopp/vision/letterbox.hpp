@@ -14,9 +14,9 @@
 namespace zopp::vision {
 
 struct Letterbox {
-    int size = 0;          ///< S
-    double scale = 1.0;    ///< input pixels per camera pixel
-    int width_px = 0;      ///< the image's width inside the input, round(W * scale)
+    int size = 0;        ///< S
+    double scale = 1.0;  ///< input pixels per camera pixel
+    int width_px = 0;    ///< the image's width inside the input, round(W * scale)
     int height_px = 0;
 };
 
@@ -26,9 +26,9 @@ struct Letterbox {
 /// support widens with the shrink factor, as PIL's bilinear resize does (what SAM's and
 /// Grounding DINO's own preprocessing use), so a 1600 px image shrunk to 256 does not alias.
 struct ResampleAxis {
-    std::vector<int> first;       ///< per output pixel, the first source pixel
-    std::vector<int> count;       ///< per output pixel, the number of taps
-    std::vector<float> weights;   ///< taps, max_taps per output pixel
+    std::vector<int> first;      ///< per output pixel, the first source pixel
+    std::vector<int> count;      ///< per output pixel, the number of taps
+    std::vector<float> weights;  ///< taps, max_taps per output pixel
     int max_taps = 0;
 };
 [[nodiscard]] ResampleAxis make_resample_axis(int source_px, int target_px);

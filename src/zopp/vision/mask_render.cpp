@@ -29,21 +29,25 @@ void render_instances(const std::vector<TrackMask>& tracks,
                       double grid_per_px,
                       core::Image16& out,
                       std::vector<float>& best) {
-    const std::size_t n = static_cast<std::size_t>(out.width_px) * static_cast<std::size_t>(out.height_px);
+    const std::size_t n =
+        static_cast<std::size_t>(out.width_px) * static_cast<std::size_t>(out.height_px);
     out.pixels.assign(n, 0);
     best.assign(n, 0.0F);
     for (const TrackMask& t : tracks) {
         // The box grown by one cell: the bilinear support of its edge cells.
         const int x0 = std::max(0, static_cast<int>(std::floor((t.box.x0 - 1) / grid_per_px)));
         const int y0 = std::max(0, static_cast<int>(std::floor((t.box.y0 - 1) / grid_per_px)));
-        const int x1 = std::min(out.width_px, static_cast<int>(std::ceil((t.box.x1 + 1) / grid_per_px)));
-        const int y1 = std::min(out.height_px, static_cast<int>(std::ceil((t.box.y1 + 1) / grid_per_px)));
+        const int x1 =
+            std::min(out.width_px, static_cast<int>(std::ceil((t.box.x1 + 1) / grid_per_px)));
+        const int y1 =
+            std::min(out.height_px, static_cast<int>(std::ceil((t.box.y1 + 1) / grid_per_px)));
         for (int y = y0; y < y1; ++y) {
             const double gy = (y + 0.5) * grid_per_px - 0.5;
             for (int x = x0; x < x1; ++x) {
                 const float v = bilinear(t.logits, mask_size, (x + 0.5) * grid_per_px - 0.5, gy);
-                const std::size_t p = static_cast<std::size_t>(y) * static_cast<std::size_t>(out.width_px) +
-                                      static_cast<std::size_t>(x);
+                const std::size_t p =
+                    static_cast<std::size_t>(y) * static_cast<std::size_t>(out.width_px) +
+                    static_cast<std::size_t>(x);
                 if (v > best[p]) {
                     best[p] = v;
                     out.pixels[p] = t.id;

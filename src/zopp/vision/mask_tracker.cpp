@@ -150,7 +150,8 @@ class RedetectTracker final : public MaskTracker {
         const std::size_t rows = live_.size();
         const std::size_t cols = detections.size();
         std::vector<double> weights(rows * cols, 0.0);
-        std::vector<std::uint8_t> tracked(static_cast<std::size_t>(m_) * static_cast<std::size_t>(m_), 0);
+        std::vector<std::uint8_t> tracked(
+            static_cast<std::size_t>(m_) * static_cast<std::size_t>(m_), 0);
         for (std::size_t i = 0; i < rows; ++i) {
             const std::vector<std::uint8_t> bin = binary(live_[i].logits);
             for (std::size_t c = 0; c < tracked.size(); ++c)

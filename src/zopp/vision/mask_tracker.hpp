@@ -34,14 +34,14 @@ class MaskPrompter {
 
 /// SAM-Track's defaults where it has them (model_args.py segtracker_args).
 struct TrackerConfig {
-    int detect_every = 10;           ///< sam_gap: frames between detections (the first is one)
-    double min_area_fraction = 8e-5; ///< min_area 200 px of 1920 x 1280, as a fraction
-    double min_new_fraction = 0.8;   ///< min_new_obj_iou: share of a new mask outside the tracks
-    int max_tracks = 255;            ///< max_obj_num
-    double match_iou = 0.3;          ///< a detection continues a track if their masks overlap so
-    double appearance_weight = 0.3;  ///< similarity = (1 - w) IoU + w max(0, cosine)
-    int lost_frames = 5;             ///< a track with no pixels is re-prompted this many frames
-    double box_margin = 0.1;         ///< the re-prompt box grows by this fraction per side
+    int detect_every = 10;            ///< sam_gap: frames between detections (the first is one)
+    double min_area_fraction = 8e-5;  ///< min_area 200 px of 1920 x 1280, as a fraction
+    double min_new_fraction = 0.8;    ///< min_new_obj_iou: share of a new mask outside the tracks
+    int max_tracks = 255;             ///< max_obj_num
+    double match_iou = 0.3;           ///< a detection continues a track if their masks overlap so
+    double appearance_weight = 0.3;   ///< similarity = (1 - w) IoU + w max(0, cosine)
+    int lost_frames = 5;              ///< a track with no pixels is re-prompted this many frames
+    double box_margin = 0.1;          ///< the re-prompt box grows by this fraction per side
     /// A track no detection confirms at this many detection frames in a row ends (a re-prompt
     /// that slid onto the background would otherwise live on); 0 = never.
     int unconfirmed_detections = 2;
@@ -69,8 +69,8 @@ class MaskTracker {
     virtual ~MaskTracker() = default;
     /// One frame: detections (grid units) on a detection frame, nullptr otherwise. Returns the
     /// tracks with pixels in this frame, by id.
-    [[nodiscard]] virtual std::vector<TrackMask> step(MaskPrompter& prompter,
-                                                      const std::vector<Detection2D>* detections) = 0;
+    [[nodiscard]] virtual std::vector<TrackMask> step(
+        MaskPrompter& prompter, const std::vector<Detection2D>* detections) = 0;
     /// Every track that ever had pixels, by id.
     [[nodiscard]] virtual std::vector<TrackRecord> records() const = 0;
     /// Whether frame `frame` (0-based) is a detection frame.
@@ -84,7 +84,7 @@ class MaskTracker {
                                                              double image_area_cells);
 
 /// The cells of the largest logit > 0 among masks (index + 1, 0 = none), ties to the lower index.
-[[nodiscard]] std::vector<std::uint16_t> owner_map(const std::vector<const std::vector<float>*>& masks,
-                                                   std::size_t cells);
+[[nodiscard]] std::vector<std::uint16_t> owner_map(
+    const std::vector<const std::vector<float>*>& masks, std::size_t cells);
 
 }  // namespace zopp::vision

@@ -28,12 +28,12 @@ constexpr std::array<std::pair<std::string_view, ClassId>, 44> kSynonyms{{
     {"vehicle car", ClassId::kCar},            // nuScenes vehicle.car
     {"regular vehicle", ClassId::kCar},        // Argoverse 2
     {"automobile", ClassId::kCar},
-    {"van", ClassId::kCar},                    // KITTI Van
+    {"van", ClassId::kCar},  // KITTI Van
     {"suv", ClassId::kCar},
     {"vehicle truck", ClassId::kTruck},
     {"box truck", ClassId::kTruck},
     {"lorry", ClassId::kTruck},
-    {"vehicle bus", ClassId::kBus},            // vehicle.bus.rigid / bendy
+    {"vehicle bus", ClassId::kBus},  // vehicle.bus.rigid / bendy
     {"school bus", ClassId::kBus},
     {"articulated bus", ClassId::kBus},
     {"construction vehicle", ClassId::kOtherVehicle},  // nuScenes
@@ -47,7 +47,7 @@ constexpr std::array<std::pair<std::string_view, ClassId>, 44> kSynonyms{{
     {"vehicle motorcycle", ClassId::kMotorcycle},
     {"motorbike", ClassId::kMotorcycle},
     {"scooter", ClassId::kMotorcycle},
-    {"cyclist", ClassId::kBicyclist},           // Waymo TYPE_CYCLIST, KITTI Cyclist
+    {"cyclist", ClassId::kBicyclist},              // Waymo TYPE_CYCLIST, KITTI Cyclist
     {"traffic cone", ClassId::kConstructionCone},  // nuScenes traffic_cone
     {"movable object trafficcone", ClassId::kConstructionCone},
     {"trafficcone", ClassId::kConstructionCone},

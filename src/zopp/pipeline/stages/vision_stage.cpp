@@ -3,8 +3,8 @@
 
 #include <algorithm>
 #include <cctype>
-#include <optional>
 #include <cstdio>
+#include <optional>
 #include <set>
 
 #include "zopp/io/error.hpp"
@@ -164,7 +164,9 @@ void check_frame_files(const std::filesystem::path& folder,
     std::size_t last = 0;
     for (const std::string& name : names) {
         const std::string stem = name.substr(0, name.size() - 4);
-        if (stem.size() != digits || !std::all_of(stem.begin(), stem.end(), [](char ch) { return ch >= '0' && ch <= '9'; })) continue;
+        if (stem.size() != digits ||
+            !std::all_of(stem.begin(), stem.end(), [](char ch) { return ch >= '0' && ch <= '9'; }))
+            continue;
         const std::size_t index = std::stoul(stem);
         if (index >= frame_count) {
             ++beyond;
@@ -183,10 +185,10 @@ void check_frame_files(const std::filesystem::path& folder,
     if (first_missing.empty()) return;
     std::string found = std::to_string(names.size()) + " PNG(s)";
     if (!names.empty()) found += " named " + names.front() + " .. " + names.back();
-    throw io::InputError(first_missing,
-                         "missing; the folder holds " + found + ", expected " +
-                             first_missing.filename().string() + " .. (" +
-                             std::to_string(digits) + " digits, from 0, one per frame)");
+    throw io::InputError(first_missing, "missing; the folder holds " + found + ", expected " +
+                                            first_missing.filename().string() + " .. (" +
+                                            std::to_string(digits) +
+                                            " digits, from 0, one per frame)");
 }
 
 // Import of zopp's own masks layout (DIR/tracks.json + DIR/<CAMERA>/NNNNNN.png).
@@ -262,7 +264,8 @@ void import_samtrack(StageContext& context,
                                                     std::vector<std::uint8_t>(256, 0));
         for_frames_writing(info.frame_count, &progress, [&](std::size_t f) {
             const std::filesystem::path path = io::samtrack_frame_path(dir, camera.name, f);
-            if (!std::filesystem::exists(path)) check_frame_files(dir / camera.name, info.frame_count, 5, path);
+            if (!std::filesystem::exists(path))
+                check_frame_files(dir / camera.name, info.frame_count, 5, path);
             core::Image16 ids = io::read_samtrack_mask(path);
             if (ids.width_px != camera.model.width_px() ||
                 ids.height_px != camera.model.height_px()) {
@@ -292,8 +295,9 @@ void import_samtrack(StageContext& context,
         const auto before = list.size();
         list.erase(std::remove_if(list.begin(), list.end(),
                                   [&](const core::MaskTrack& t) {
-                                      return std::none_of(seen.begin(), seen.end(),
-                                                          [&](const auto& s) { return s[t.id] != 0; });
+                                      return std::none_of(
+                                          seen.begin(), seen.end(),
+                                          [&](const auto& s) { return s[t.id] != 0; });
                                   }),
                    list.end());
         dropped += static_cast<double>(before - list.size());
@@ -324,7 +328,8 @@ class VisionStage final : public Stage {
         const std::string backend = v.value("backend", "auto");
         if (backend == "import") return folder_stamp(v.value("import_path", ""));
         if (backend == "torch")
-            return file_stamp(v.value("detector", "")) + "\n" + file_stamp(v.value("segmenter", ""));
+            return file_stamp(v.value("detector", "")) + "\n" +
+                   file_stamp(v.value("segmenter", ""));
         return {};
     }
     [[nodiscard]] std::vector<std::filesystem::path> outputs(

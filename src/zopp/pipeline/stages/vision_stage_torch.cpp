@@ -32,7 +32,8 @@ double seconds_since(Clock::time_point start) {
 // decoder's masks back, and mask-pooled embeddings as the appearance.
 class CameraPrompter final : public vision::MaskPrompter {
   public:
-    CameraPrompter(const nn::SegmenterModel& model, const nn::ImageEmbedding& embedding,
+    CameraPrompter(const nn::SegmenterModel& model,
+                   const nn::ImageEmbedding& embedding,
                    double& decoder_seconds)
         : model_(model), embedding_(embedding), seconds_(decoder_seconds) {}
 
@@ -41,7 +42,8 @@ class CameraPrompter final : public vision::MaskPrompter {
         const std::vector<const std::vector<float>*>& previous) override {
         if (boxes.empty()) return {};
         const auto m = static_cast<std::size_t>(model_.spec().mask_size);
-        const double to_input = static_cast<double>(model_.spec().input_size) / static_cast<double>(m);
+        const double to_input =
+            static_cast<double>(model_.spec().input_size) / static_cast<double>(m);
         std::vector<float> xyxy;
         std::vector<float> mask_input(boxes.size() * m * m, 0.0F);
         std::vector<float> has_mask(boxes.size(), 0.0F);
@@ -113,7 +115,8 @@ Models load_models(const TorchVisionConfig& config) {
         tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)));
     try {
         Models models;
-        models.detector = std::make_unique<nn::DetectorModel>(*runtime, config.detector, config.device);
+        models.detector =
+            std::make_unique<nn::DetectorModel>(*runtime, config.detector, config.device);
         models.segmenter =
             std::make_unique<nn::SegmenterModel>(*runtime, config.segmenter, config.device);
         return models;
@@ -140,8 +143,8 @@ struct Timings {
     double detector_s = 0;  // forward passes
     double encoder_s = 0;
     double decoder_s = 0;
-    double track_s = 0;     // tracker bookkeeping (decoder calls excluded)
-    double write_s = 0;     // mask upsampling and PNG writing
+    double track_s = 0;  // tracker bookkeeping (decoder calls excluded)
+    double write_s = 0;  // mask upsampling and PNG writing
     double detections = 0;
 };
 
@@ -160,8 +163,8 @@ std::vector<CameraState> camera_states(const core::SequenceInfo& info,
             w, h, static_cast<int>(models.segmenter->spec().input_size));
         state.grid_per_px = state.segmenter_input.box.scale * m /
                             static_cast<double>(models.segmenter->spec().input_size);
-        state.tracker = vision::make_mask_tracker(
-            tracker, m, w * h * state.grid_per_px * state.grid_per_px);
+        state.tracker =
+            vision::make_mask_tracker(tracker, m, w * h * state.grid_per_px * state.grid_per_px);
     }
     return cameras;
 }
@@ -179,10 +182,9 @@ std::vector<std::vector<vision::Detection2D>> detect_frame(const nn::DetectorMod
     std::vector<std::vector<vision::Detection2D>> out(cameras.size());
     for (std::size_t c = 0; c < cameras.size(); ++c) {
         const nn::RawDetections& r = raw[c];
-        out[c] = vision::select_detections(r.boxes_xyxy, r.scores, r.label_scores, r.labels,
-                                           cameras[c].detector_input.box.scale,
-                                           info.cameras[c].model.width_px(),
-                                           info.cameras[c].model.height_px(), config);
+        out[c] = vision::select_detections(
+            r.boxes_xyxy, r.scores, r.label_scores, r.labels, cameras[c].detector_input.box.scale,
+            info.cameras[c].model.width_px(), info.cameras[c].model.height_px(), config);
         for (vision::Detection2D& d : out[c])
             d.box = vision::scaled(d.box, cameras[c].grid_per_px);
         timings.detections += static_cast<double>(out[c].size());
@@ -203,7 +205,8 @@ void write_camera_frame(const std::filesystem::path& masks_out,
                           std::vector<std::uint8_t>(instance.pixels.size(), 0)};
     std::vector<std::uint8_t> class_of_id(65536, 0);
     for (const vision::TrackMask& t : tracks)
-        class_of_id[t.id] = static_cast<std::uint8_t>(prompt_class[static_cast<std::size_t>(t.prompt)]);
+        class_of_id[t.id] =
+            static_cast<std::uint8_t>(prompt_class[static_cast<std::size_t>(t.prompt)]);
     for (std::size_t p = 0; p < instance.pixels.size(); ++p)
         semantic.pixels[p] = class_of_id[instance.pixels[p]];
     try {
@@ -271,7 +274,8 @@ void run_torch_vision(StageContext& context,
         timings.read_s += seconds_since(start);
         std::vector<std::vector<vision::Detection2D>> detections;
         if (detect)
-            detections = detect_frame(*models.detector, det_batch, info, cameras, config.detection, timings);
+            detections =
+                detect_frame(*models.detector, det_batch, info, cameras, config.detection, timings);
         start = Clock::now();
         const std::vector<nn::ImageEmbedding> embeddings = [&] {
             try {
