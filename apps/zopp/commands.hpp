@@ -36,5 +36,7 @@ CommandRunner add_convert_command(CLI::App& app);
 CommandRunner add_export_command(CLI::App& app);
 /// zopp batch MANIFEST --out DIR [--executor local|slurm] [--resume] [--status]: many sequences.
 CommandRunner add_batch_command(CLI::App& app);
+/// zopp models check FILE...: load model files, check their contracts, time a forward pass.
+CommandRunner add_models_command(CLI::App& app);
 
 }  // namespace zopp::cli

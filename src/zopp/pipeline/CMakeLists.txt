@@ -13,6 +13,7 @@ zopp_add_library(pipeline
           render_run.cpp synth_scenario.cpp synth_writer.cpp demo.cpp
           # The stage adapters, one per line, in pipeline order.
           stages/vision_stage.cpp
+          stages/vision_stage_torch.cpp
           stages/associate_stage.cpp
           stages/lift_stage.cpp
           stages/boxes_stage.cpp
@@ -20,6 +21,7 @@ zopp_add_library(pipeline
   DEPS zopp::io zopp::io_samtrack zopp::eval zopp::render zopp::synth zopp::core yaml-cpp fmt::fmt TBB::tbb
        # The stage libraries, one per line, in pipeline order.
        zopp::vision
+       zopp::nn
        zopp::associate
        zopp::lift
        zopp::boxes
