@@ -6,6 +6,9 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 option(ZOPP_BUILD_TESTS "Build the unit and integration tests" ON)
 option(ZOPP_BUILD_BENCHMARKS "Build the Google Benchmark targets in bench/" OFF)
 option(ZOPP_WERROR "Treat warnings as errors on zopp's own targets (CI turns it on; a user's build does not inherit it)" OFF)
+option(ZOPP_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only; implies ZOPP_SANITIZE=address,undefined; run them with scripts/fuzz.sh)" OFF)
+set(ZOPP_SANITIZE "" CACHE STRING
+    "Instrument every target with these sanitizers: address,undefined or thread (empty: none)")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   # A default only: never forced, a user's -DCMAKE_BUILD_TYPE wins.
@@ -43,4 +46,7 @@ if(ZOPP_BUILD_TESTS)
 endif()
 if(ZOPP_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(ZOPP_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -27,9 +27,11 @@ zopp_add_test(core_tests
 zopp_add_test(io_tests
   SOURCES io/sequence_io_test.cpp io/npz_test.cpp io/labels_io_test.cpp io/image_io_test.cpp
           io/json_fields_test.cpp io/pointcloud/point_file_test.cpp
+          io/declared_sizes_test.cpp io/sequence_check_test.cpp
   DEPS zopp::io)
 zopp_add_test(pipeline_tests
   SOURCES pipeline/config_test.cpp pipeline/runner_test.cpp pipeline/progress_test.cpp
+          pipeline/report_escape_test.cpp pipeline/config_hostile_test.cpp
   DEPS zopp::pipeline)
 zopp_add_test(synth_tests
   SOURCES synth/synth_geometry_test.cpp
@@ -46,6 +48,16 @@ add_test(NAME layers_are_one_way COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/layer
                                           "${PROJECT_SOURCE_DIR}")
 set_tests_properties(layers_are_one_way PROPERTIES LABELS unit)
 
+# An LD_PRELOAD library that makes a folder full or read-only (the bad-environment cases).
+add_library(zopp_fault_inject SHARED support/fault_inject.cpp)
+target_link_libraries(zopp_fault_inject PRIVATE ${CMAKE_DL_LIBS})
+zopp_target_options(zopp_fault_inject)
+# The catalogue of docs/errors.md: one test per bad input, on the real binary.
+zopp_add_test(bad_input_tests SOURCES apps/bad_input_catalogue_test.cpp DEPS zopp::io)
+target_compile_definitions(bad_input_tests PRIVATE
+  ZOPP_FAULT_INJECT="$<TARGET_FILE:zopp_fault_inject>" ZOPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(bad_input_tests zopp zopp_fault_inject)
+
 zopp_add_test(eval_tests
   SOURCES eval/iou_test.cpp eval/average_precision_test.cpp eval/detection_test.cpp
           eval/tracking_test.cpp eval/waymo_mot_test.cpp eval/segmentation_test.cpp
@@ -58,6 +70,7 @@ zopp_add_test(convert_tests
   SOURCES io/convert/waymo_convert_test.cpp io/convert/nuscenes_convert_test.cpp
           io/convert/av2_convert_test.cpp io/convert/kitti_convert_test.cpp
           io/convert/kitti_tracking_test.cpp io/convert/generic_convert_test.cpp
+          io/convert/sample_boxes_test.cpp
   DEPS zopp::io ZLIB::ZLIB)
 add_dependencies(convert_tests zopp)
 

@@ -27,6 +27,7 @@ struct RunArguments {
     std::string from;
     std::string until;
     bool print_config = false;
+    bool no_precheck = false;
 };
 
 std::string stage_names(const std::vector<std::unique_ptr<pipeline::Stage>>& stages) {
@@ -65,6 +66,10 @@ int run_run(const RunArguments& args) {
     options.threads = static_cast<int>(
         tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
     options.show_progress = pipeline::ProgressBar::stderr_is_terminal();
+    options.precheck = !args.no_precheck;
+    options.on_precheck = [](double seconds, std::size_t files) {
+        fmt::print(stderr, "{:<10} {:8.2f} s  {} files checked\n", "precheck", seconds, files);
+    };
     std::vector<const pipeline::Stage*> order;
     for (const auto& stage : stages)
         order.push_back(stage.get());
@@ -119,6 +124,9 @@ CommandRunner add_run_command(CLI::App& app) {
         ->allow_extra_args(false);
     command->add_option("--from", args->from, "re-run this stage and the ones after it");
     command->add_option("--until", args->until, "stop after this stage");
+    command->add_flag("--no-precheck", args->no_precheck,
+                      "skip the check of every LiDAR file's size and image header before the "
+                      "first stage (each file is then checked when a stage reads it)");
     command->add_flag("--print-config", args->print_config,
                       "print the resolved settings (defaults + --config + --set) and exit");
     return [args] { return run_run(*args); };

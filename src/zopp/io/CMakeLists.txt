@@ -21,7 +21,7 @@ target_compile_features(zopp_waymo_proto PUBLIC cxx_std_20)
 find_package(PNG REQUIRED)  # SAM-Track's palette masks: indices, which OpenCV expands to colours
 zopp_add_library(io
   SOURCES error.cpp atomic_file.cpp json_fields.cpp image_io.cpp sequence_io.cpp lidar_io.cpp
-          boxes_io.cpp points_io.cpp mask_tracks_io.cpp samtrack_io.cpp npy.cpp npz.cpp occupancy_io.cpp
+          boxes_io.cpp points_io.cpp sequence_check.cpp mask_tracks_io.cpp samtrack_io.cpp npy.cpp npz.cpp occupancy_io.cpp
           waymo/crc32c.cpp waymo/tfrecord.cpp waymo/range_image.cpp waymo/waymo_convert.cpp
           nuscenes/nuscenes_convert.cpp av2/av2_convert.cpp kitti/kitti_format.cpp
           kitti/kitti_convert.cpp kitti/kitti_tracking.cpp

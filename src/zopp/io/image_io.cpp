@@ -4,7 +4,9 @@
 #include <array>
 #include <cstring>
 #include <fstream>
+#include <istream>
 #include <stdexcept>
+#include <streambuf>
 #include <string>
 
 #include <opencv2/core.hpp>
@@ -31,58 +33,8 @@ bool is_jpeg(const std::vector<std::uint8_t>& bytes) {
     return bytes.size() >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF;
 }
 
-cv::Mat decode(const std::filesystem::path& path, int flags) {
-    const std::vector<std::uint8_t> bytes = read_file_bytes(path);
-    if (bytes.empty()) throw InputError(path, "empty image file");
-    if (is_jpeg(bytes) && !jpeg_is_complete(bytes)) {
-        throw InputError(path, "truncated JPEG (no end-of-image marker)");
-    }
-    cv::Mat image;
-    try {
-        image = cv::imdecode(cv::_InputArray(bytes.data(), static_cast<int>(bytes.size())), flags);
-    } catch (const cv::Exception&) {
-        image.release();
-    }
-    if (image.empty()) throw InputError(path, "cannot decode image (truncated or not a JPEG/PNG)");
-    return image;
-}
-
-void write_encoded(const std::filesystem::path& path,
-                   const cv::Mat& image,
-                   const std::vector<int>& params) {
-    std::string extension = path.extension().string();
-    std::vector<std::uint8_t> bytes;
-    if (!cv::imencode(extension, image, bytes, params)) {
-        throw std::runtime_error(path.string() + ": cannot encode image as " + extension);
-    }
-    write_file_atomic(path, bytes);
-}
-
-cv::Mat to_bgr_mat(const core::Image8& image) {
-    if (image.channels != 1 && image.channels != 3) {
-        throw std::invalid_argument("Image8 must have 1 or 3 channels");
-    }
-    if (image.pixels.size() != static_cast<std::size_t>(image.width_px) *
-                                   static_cast<std::size_t>(image.height_px) *
-                                   static_cast<std::size_t>(image.channels)) {
-        throw std::invalid_argument("Image8 pixel buffer does not match its size");
-    }
-    const cv::Mat view(image.height_px, image.width_px, image.channels == 3 ? CV_8UC3 : CV_8UC1,
-                       const_cast<std::uint8_t*>(image.pixels.data()));
-    cv::Mat out;
-    if (image.channels == 3) {
-        cv::cvtColor(view, out, cv::COLOR_RGB2BGR);
-    } else {
-        out = view;
-    }
-    return out;
-}
-
-}  // namespace
-
-ImageSize read_image_size(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path, "cannot open the image");
+// The size from a PNG IHDR or a JPEG start-of-frame, reading `in` from its first byte.
+ImageSize parse_image_size(const std::filesystem::path& path, std::istream& in) {
     const auto byte = [&in, &path]() {
         const int c = in.get();
         if (c == std::char_traits<char>::eof()) throw InputError(path, "truncated image header");
@@ -138,8 +90,103 @@ ImageSize read_image_size(const std::filesystem::path& path) {
     }
 }
 
+// A read-only std::streambuf over bytes in memory (the header parse of a file already read).
+class MemoryBuffer : public std::streambuf {
+  public:
+    explicit MemoryBuffer(std::span<const std::uint8_t> bytes) {
+        // NOLINTNEXTLINE: std::streambuf takes char*, and only reads through it here.
+        char* begin = const_cast<char*>(reinterpret_cast<const char*>(bytes.data()));
+        setg(begin, begin, begin + bytes.size());
+    }
+};
+
+void check_declared_size(const std::filesystem::path& path,
+                         const std::vector<std::uint8_t>& bytes) {
+    MemoryBuffer buffer(bytes);
+    std::istream in(&buffer);
+    ImageSize size;
+    try {
+        size = parse_image_size(path, in);
+    } catch (const InputError&) {
+        return;  // no readable header: the decoder's own error says what is wrong
+    }
+    const auto pixels =
+        static_cast<std::uint64_t>(size.width_px) * static_cast<std::uint64_t>(size.height_px);
+    if (pixels > kMaxImagePixels) {
+        throw InputError(path, "image header declares " + std::to_string(size.width_px) + "x" +
+                                   std::to_string(size.height_px) + " pixels, more than the " +
+                                   std::to_string(kMaxImagePixels) + " zopp accepts");
+    }
+}
+
+cv::Mat decode(const std::filesystem::path& path, int flags) {
+    const std::vector<std::uint8_t> bytes = read_file_bytes(path);
+    if (bytes.empty()) throw InputError(path, "empty image file");
+    if (is_jpeg(bytes) && !jpeg_is_complete(bytes)) {
+        throw InputError(path, "truncated JPEG (no end-of-image marker)");
+    }
+    check_declared_size(path, bytes);
+    cv::Mat image;
+    try {
+        image = cv::imdecode(cv::_InputArray(bytes.data(), static_cast<int>(bytes.size())), flags);
+    } catch (const cv::Exception&) {
+        image.release();
+    }
+    if (image.empty()) throw InputError(path, "cannot decode image (truncated or not a JPEG/PNG)");
+    return image;
+}
+
+void write_encoded(const std::filesystem::path& path,
+                   const cv::Mat& image,
+                   const std::vector<int>& params) {
+    std::string extension = path.extension().string();
+    std::vector<std::uint8_t> bytes;
+    if (!cv::imencode(extension, image, bytes, params)) {
+        throw std::runtime_error(path.string() + ": cannot encode image as " + extension);
+    }
+    write_file_atomic(path, bytes);
+}
+
+cv::Mat to_bgr_mat(const core::Image8& image) {
+    if (image.channels != 1 && image.channels != 3) {
+        throw std::invalid_argument("Image8 must have 1 or 3 channels");
+    }
+    if (image.pixels.size() != static_cast<std::size_t>(image.width_px) *
+                                   static_cast<std::size_t>(image.height_px) *
+                                   static_cast<std::size_t>(image.channels)) {
+        throw std::invalid_argument("Image8 pixel buffer does not match its size");
+    }
+    const cv::Mat view(image.height_px, image.width_px, image.channels == 3 ? CV_8UC3 : CV_8UC1,
+                       const_cast<std::uint8_t*>(image.pixels.data()));
+    cv::Mat out;
+    if (image.channels == 3) {
+        cv::cvtColor(view, out, cv::COLOR_RGB2BGR);
+    } else {
+        out = view;
+    }
+    return out;
+}
+
+}  // namespace
+
+ImageSize read_image_size(const std::filesystem::path& path) {
+    (void)file_size_bytes(path);  // "file not found", as every reader says it
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path, "cannot open the image");
+    return parse_image_size(path, in);
+}
+
+ImageSize read_image_size(const std::filesystem::path& path, std::span<const std::uint8_t> bytes) {
+    MemoryBuffer buffer(bytes);
+    std::istream in(&buffer);
+    return parse_image_size(path, in);
+}
+
 core::Image8 read_image8(const std::filesystem::path& path, bool grey) {
-    cv::Mat decoded = decode(path, grey ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
+    // EXIF orientation is ignored: the calibration describes the sensor's pixel grid, and the
+    // header size (read_image_size, the precheck) must be the decoded size.
+    cv::Mat decoded = decode(
+        path, (grey ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR) | cv::IMREAD_IGNORE_ORIENTATION);
     if (!grey) cv::cvtColor(decoded, decoded, cv::COLOR_BGR2RGB);
     core::Image8 image;
     image.width_px = decoded.cols;

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <vector>
 
 #include "zopp/core/image.hpp"
@@ -14,6 +15,10 @@ namespace zopp::io {
 /// A 16-bit single-channel image (pixel = track id, 0 = none); the core's type, so that the
 /// stage libraries can hold masks without an image library.
 using Image16 = core::Image16;
+
+/// More pixels than any camera of a driving log (8192 x 8192): an image header that declares more
+/// is a corrupt or hostile file, refused before a decoder allocates what the header claims.
+inline constexpr std::uint64_t kMaxImagePixels = std::uint64_t{1} << 26;
 
 /// Reads a JPEG or PNG as 8-bit RGB (channels = 3) or, with grey = true, as one channel.
 /// Throws InputError if the file is missing or cannot be decoded.
@@ -29,6 +34,10 @@ struct ImageSize {
 /// decoding the pixels: a converter checks every image of a log against its calibration cheaply.
 /// Throws InputError if the file is missing or is neither format.
 [[nodiscard]] ImageSize read_image_size(const std::filesystem::path& path);
+/// The same from an image's bytes in memory (an image inside another file); path names it in
+/// errors.
+[[nodiscard]] ImageSize read_image_size(const std::filesystem::path& path,
+                                        std::span<const std::uint8_t> bytes);
 
 /// Writes an 8-bit image as PNG (lossless) or JPEG (by the extension), atomically.
 void write_image8(const std::filesystem::path& path,

@@ -13,7 +13,7 @@ namespace zopp::io {
 static_assert(std::endian::native == std::endian::little,
               "zopp's binary formats are little-endian; a big-endian port needs byte swaps here");
 
-core::PointCloud read_lidar_file(const std::filesystem::path& path, bool allow_non_finite) {
+std::size_t lidar_file_points(const std::filesystem::path& path) {
     const std::size_t size = file_size_bytes(path);
     constexpr std::size_t kRecord = sizeof(core::PointXYZI);
     if (size % kRecord != 0) {
@@ -22,8 +22,14 @@ core::PointCloud read_lidar_file(const std::filesystem::path& path, bool allow_n
                                    "(float32 x, y, z, intensity): truncated?");
     }
     if (size == 0) throw InputError(path, "empty point cloud (0 points)");
+    return size / kRecord;
+}
+
+core::PointCloud read_lidar_file(const std::filesystem::path& path, bool allow_non_finite) {
+    const std::size_t count = lidar_file_points(path);
+    const std::size_t size = count * sizeof(core::PointXYZI);
     core::PointCloud cloud;
-    cloud.points.resize(size / kRecord);
+    cloud.points.resize(count);
     read_file_into(path, size, reinterpret_cast<std::uint8_t*>(cloud.points.data()));
     const std::size_t bad = core::first_non_finite(cloud.points);
     if (!allow_non_finite && bad != cloud.size()) {

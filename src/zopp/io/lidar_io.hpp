@@ -14,6 +14,10 @@ namespace zopp::io {
 [[nodiscard]] core::PointCloud read_lidar_file(const std::filesystem::path& path,
                                                bool allow_non_finite = false);
 
+/// The number of points of a LiDAR file from its size alone (no read): throws InputError, with
+/// read_lidar_file's messages, if it is missing, empty or not a whole number of 16-byte records.
+[[nodiscard]] std::size_t lidar_file_points(const std::filesystem::path& path);
+
 /// Writes a LiDAR file atomically.
 void write_lidar_file(const std::filesystem::path& path, const core::PointCloud& cloud);
 

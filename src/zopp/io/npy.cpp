@@ -21,6 +21,8 @@ std::size_t element_size(const std::string& descr) {
     if (error != std::errc() || end != descr.data() + descr.size() || size == 0) {
         throw std::invalid_argument("unsupported dtype '" + descr + "'");
     }
+    // Unicode strings count characters, stored as 4-byte code points ("<U32" is 128 bytes).
+    if (descr[1] == 'U') size *= 4;
     return size;
 }
 
@@ -143,7 +145,15 @@ std::pair<NpyArray, std::size_t> parse_npy(std::span<const std::uint8_t> bytes) 
         throw std::invalid_argument("Fortran-order arrays are not supported");
     }
     array.shape = parse_shape(dict_value(header, "shape"));
-    const std::size_t expected = array.num_elements() * element_size(array.descr);
+    // The product is checked: a shape whose element count wraps around could match any data
+    // size, and its num_elements() would then index far past the data.
+    std::size_t expected = element_size(array.descr);
+    for (const std::size_t dim : array.shape) {
+        if (__builtin_mul_overflow(expected, dim, &expected)) {
+            throw std::invalid_argument("npy shape " + std::string(dict_value(header, "shape")) +
+                                        " is too large");
+        }
+    }
     const std::size_t available = bytes.size() - header_start - header_length;
     if (available != expected) {
         throw std::invalid_argument("npy data is " + std::to_string(available) +

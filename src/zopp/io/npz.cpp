@@ -102,8 +102,18 @@ std::size_t deflate_append(std::initializer_list<std::span<const std::uint8_t>> 
     return produced;
 }
 
-std::vector<std::uint8_t> inflate_raw(std::span<const std::uint8_t> data, std::size_t size) {
-    std::vector<std::uint8_t> out(size);
+// Deflate makes at most 1032 bytes from one (RFC 1951: a 258-byte match costs at least 2 bits).
+constexpr std::uint64_t kMaxDeflateRatio = 1032;
+
+std::vector<std::uint8_t> inflate_raw(std::span<const std::uint8_t> data, std::uint64_t size) {
+    // The declared size is checked before it is allocated: a member header claiming 2^60 bytes
+    // (or 4 GB from a few bytes) is corrupt, not an allocation.
+    if (size / kMaxDeflateRatio > data.size() || size > std::numeric_limits<uInt>::max()) {
+        throw std::invalid_argument("a member declares " + std::to_string(size) +
+                                    " bytes, more than its " + std::to_string(data.size()) +
+                                    " deflated bytes can hold");
+    }
+    std::vector<std::uint8_t> out(static_cast<std::size_t>(size));
     z_stream stream{};
     if (inflateInit2(&stream, -15) != Z_OK) throw std::runtime_error("zlib inflateInit2 failed");
     stream.next_in = const_cast<Bytef*>(data.data());

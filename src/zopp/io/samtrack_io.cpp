@@ -9,6 +9,7 @@
 
 #include "zopp/io/atomic_file.hpp"
 #include "zopp/io/error.hpp"
+#include "zopp/io/image_io.hpp"
 #include "zopp/io/json_fields.hpp"
 
 namespace zopp::io {
@@ -86,8 +87,12 @@ core::Image16 read_samtrack_mask(const std::filesystem::path& path) {
     const png_uint_32 height = png_get_image_height(png, info);
     const int color_type = png_get_color_type(png, info);
     const int bit_depth = png_get_bit_depth(png, info);
-    if ((color_type != PNG_COLOR_TYPE_PALETTE && color_type != PNG_COLOR_TYPE_GRAY) ||
-        bit_depth > 8) {
+    if (static_cast<std::uint64_t>(width) * height > kMaxImagePixels) {
+        // libpng accepts up to 10^6 x 10^6: the header is checked before the rows are allocated.
+        problem = "PNG header declares " + std::to_string(width) + "x" + std::to_string(height) +
+                  " pixels, more than the " + std::to_string(kMaxImagePixels) + " zopp accepts";
+    } else if ((color_type != PNG_COLOR_TYPE_PALETTE && color_type != PNG_COLOR_TYPE_GRAY) ||
+               bit_depth > 8) {
         problem = "expected an 8-bit palette or grey PNG (pixel = object id), got colour type " +
                   std::to_string(color_type) + " with " + std::to_string(bit_depth) + " bits";
     } else {

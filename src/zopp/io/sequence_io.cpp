@@ -218,6 +218,18 @@ void write_frame(const std::filesystem::path& sequence,
     }
 }
 
+void check_image_size(const std::filesystem::path& path,
+                      const core::CameraSensor& sensor,
+                      int width_px,
+                      int height_px) {
+    if (width_px != sensor.model.width_px() || height_px != sensor.model.height_px()) {
+        throw InputError(path, "image is " + std::to_string(width_px) + "x" +
+                                   std::to_string(height_px) + ", sequence.json says " +
+                                   sensor.name + " is " + std::to_string(sensor.model.width_px()) +
+                                   "x" + std::to_string(sensor.model.height_px()));
+    }
+}
+
 SequenceReader::SequenceReader(std::filesystem::path sequence)
     : path_(std::move(sequence)),
       info_(read_sequence_info(path_)),
@@ -231,12 +243,7 @@ core::Image8 SequenceReader::read_image(std::size_t frame, std::size_t camera) c
     const core::CameraSensor& sensor = info_.cameras.at(camera);
     const std::filesystem::path path = camera_file(path_, frame, sensor.name);
     core::Image8 image = read_image8(path);
-    if (image.width_px != sensor.model.width_px() || image.height_px != sensor.model.height_px()) {
-        throw InputError(path, "image is " + std::to_string(image.width_px) + "x" +
-                                   std::to_string(image.height_px) + ", sequence.json says " +
-                                   sensor.name + " is " + std::to_string(sensor.model.width_px()) +
-                                   "x" + std::to_string(sensor.model.height_px()));
-    }
+    check_image_size(path, sensor, image.width_px, image.height_px);
     return image;
 }
 

@@ -43,6 +43,12 @@ void write_frame(const std::filesystem::path& sequence,
                  const core::SequenceInfo& info,
                  const core::Frame& frame);
 
+/// Throws InputError naming path unless width_px x height_px is sensor's calibrated size.
+void check_image_size(const std::filesystem::path& path,
+                      const core::CameraSensor& sensor,
+                      int width_px,
+                      int height_px);
+
 /// An opened sequence folder: metadata read and validated up front, frames read on demand.
 class SequenceReader {
   public:

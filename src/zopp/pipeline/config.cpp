@@ -30,25 +30,59 @@ Json scalar_to_json(const YAML::Node& node) {
     return text;
 }
 
-Json yaml_to_json(const YAML::Node& node) {
-    switch (node.Type()) {
-        case YAML::NodeType::Map: {
-            Json object = Json::object();
-            for (const auto& entry : node)
-                object[entry.first.Scalar()] = yaml_to_json(entry.second);
-            return object;
-        }
-        case YAML::NodeType::Sequence: {
-            Json array = Json::array();
-            for (const auto& element : node)
-                array.push_back(yaml_to_json(element));
-            return array;
-        }
-        case YAML::NodeType::Scalar:
-            return scalar_to_json(node);
-        default:
-            return nullptr;
+// A config is a few hundred values. The limits refuse what is not one before it costs memory:
+// YAML aliases are shared nodes, so "b: [*a, *a, ...]" nested a few times expands to billions of
+// values (the "billion laughs"), and deep nesting would exhaust the stack.
+constexpr std::size_t kMaxConfigValues = 100'000;
+constexpr int kMaxConfigDepth = 32;
+
+// YAML to JSON, refusing duplicate keys (YAML forbids them; yaml-cpp keeps the last, so a
+// repeated section would silently drop the settings of the first).
+struct YamlConverter {
+    const std::filesystem::path& source;
+    std::size_t values = 0;
+
+    [[noreturn]] void fail(const YAML::Node& node, const std::string& problem) const {
+        throw io::InputError(source,
+                             "line " + std::to_string(node.Mark().line + 1) + ": " + problem);
     }
+
+    Json convert(const YAML::Node& node, int depth) {
+        if (++values > kMaxConfigValues) {
+            fail(node, "more than " + std::to_string(kMaxConfigValues) +
+                           " values (an alias expanding without end?)");
+        }
+        if (depth > kMaxConfigDepth) {
+            fail(node, "nested deeper than " + std::to_string(kMaxConfigDepth) + " levels");
+        }
+        switch (node.Type()) {
+            case YAML::NodeType::Map: {
+                Json object = Json::object();
+                for (const auto& entry : node) {
+                    if (!entry.first.IsScalar()) fail(entry.first, "a key must be a plain name");
+                    const std::string& key = entry.first.Scalar();
+                    if (object.contains(key)) fail(entry.first, "duplicate key '" + key + "'");
+                    object[key] = convert(entry.second, depth + 1);
+                }
+                return object;
+            }
+            case YAML::NodeType::Sequence: {
+                Json array = Json::array();
+                for (const auto& element : node)
+                    array.push_back(convert(element, depth + 1));
+                return array;
+            }
+            case YAML::NodeType::Scalar:
+                return scalar_to_json(node);
+            default:
+                return nullptr;
+        }
+    }
+};
+
+Json yaml_to_json(const YAML::Node& node, const std::filesystem::path& source) {
+    YamlConverter converter{source};
+    return converter.convert(node, 0);
 }
 
 std::string join(const std::vector<std::string>& path) {
@@ -190,7 +224,7 @@ Json parse_config_text(const std::string& text, const std::filesystem::path& pat
     }
     if (node.IsNull()) return Json::object();
     if (!node.IsMap()) throw io::InputError(path, "expected a map of sections (lift: {...}, ...)");
-    return yaml_to_json(node);
+    return yaml_to_json(node, path);
 }
 
 Json resolve_config(const Json& defaults,
@@ -203,7 +237,7 @@ Json resolve_config(const Json& defaults,
         const Override override_ = parse_override(text);
         Json value;
         try {
-            value = yaml_to_json(YAML::Load(override_.value_text));
+            value = yaml_to_json(YAML::Load(override_.value_text), "--set");
         } catch (const YAML::Exception& error) {
             throw io::InputError("--set", join(override_.key_path) + ": cannot parse value '" +
                                               override_.value_text + "': " + error.msg);

@@ -147,6 +147,10 @@ std::string html_escape(const std::string& text) {
             out += "&gt;";
         else if (c == '&')
             out += "&amp;";
+        else if (c == '"')
+            out += "&quot;";  // quotes too: escaped text is safe inside an attribute as well
+        else if (c == '\'')
+            out += "&#39;";
         else
             out += c;
     }

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "zopp/io/error.hpp"
+#include "zopp/io/sequence_check.hpp"
 #include "zopp/pipeline/fingerprint.hpp"
 #include "zopp/pipeline/run_record.hpp"
 #include "zopp/version.hpp"
@@ -69,6 +70,18 @@ RunReport run_pipeline(std::span<const Stage* const> stages,
     }
 
     const io::SequenceReader sequence(options.sequence);
+    RunReport report;
+    if (options.precheck) {
+        // Before any stage, so that a bad file deep in the log costs a second, not the minutes
+        // of the stages before the one that reads it; and before run.json is touched.
+        const auto check_start = std::chrono::steady_clock::now();
+        const io::PrecheckReport checked = io::precheck_sequence(sequence);
+        report.precheck_files = checked.lidar_files + checked.image_files;
+        report.precheck_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - check_start).count();
+        if (options.on_precheck)
+            options.on_precheck(report.precheck_seconds, report.precheck_files);
+    }
     RunRecord record;
     record.zopp_version = kVersion;
     record.sequence_path = std::filesystem::absolute(options.sequence).lexically_normal().string();
@@ -96,7 +109,6 @@ RunReport run_pipeline(std::span<const Stage* const> stages,
         }
     }
 
-    RunReport report;
     for (std::size_t i = 0; i <= last; ++i) {
         const Stage& stage = *stages[i];
         const std::string name(stage.name());

@@ -28,6 +28,11 @@ struct RunOptions {
     std::optional<std::string> until;  ///< stop after this stage
     int threads = 0;                   ///< recorded in run.json; main() sets the TBB limit
     bool show_progress = false;
+    /// Check every sensor file of the sequence (io::precheck_sequence) before the first stage;
+    /// false (--no-precheck) leaves each file to be checked when a stage reads it.
+    bool precheck = true;
+    /// Called once the precheck passed, with its time in seconds and the files it checked.
+    std::function<void(double, std::size_t)> on_precheck;
 };
 
 struct StageOutcome {
@@ -42,6 +47,8 @@ struct StageOutcome {
 struct RunReport {
     std::vector<StageOutcome> stages;
     double seconds = 0.0;
+    double precheck_seconds = 0.0;   ///< the time of the file check (0 with precheck off)
+    std::size_t precheck_files = 0;  ///< LiDAR and image files it checked
 };
 
 /// Runs stages[0 .. until] (re-running from `from` on). on_stage is called after each stage.

@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: MIT
 #include "zopp/io/nuscenes/nuscenes_convert.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
 #include <map>
 #include <numbers>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -21,6 +23,7 @@
 #include "zopp/io/lidar_io.hpp"
 #include "zopp/io/npy.hpp"
 #include "zopp/io/points_io.hpp"
+#include "zopp/io/sequence_fields.hpp"
 #include "zopp/io/sequence_io.hpp"
 
 namespace zopp::io::nuscenes {
@@ -82,6 +85,17 @@ core::PointCloud lidar_to_vehicle(const std::filesystem::path& file,
     return cloud;
 }
 
+// A file the sample names (img_path, lidar_path, files.pc): relative, inside the sample folder.
+// An absolute path or a ".." would read (and copy into the output) a file from elsewhere.
+std::filesystem::path sample_file(const std::filesystem::path& input, const JsonField& field) {
+    const std::filesystem::path relative(field.nonempty_string());
+    if (relative.is_absolute() || std::any_of(relative.begin(), relative.end(),
+                                              [](const auto& part) { return part == ".."; })) {
+        field.fail("\"" + relative.string() + "\" is not a path inside the sample folder");
+    }
+    return input / relative;
+}
+
 NpyArray read_npy(const std::filesystem::path& file) {
     try {
         return decode_npy(read_file_bytes(file));
@@ -121,8 +135,11 @@ void convert_mmdet3d(const std::filesystem::path& input,
             info.name = "nuscenes-" + sample["token"].string();
             info.lidars.push_back({kLidarName, T_vehicle_lidar});
             const JsonField images = sample["images"];
+            std::set<std::string> seen;
             for (const auto& [name, unused] : images.json().items()) {
                 (void)unused;
+                // Camera names become file names in the output: "../x" must not write outside it.
+                check_sensor_name(images[name], name, seen);
                 camera_names.push_back(name);
             }
             for (const std::string& name : camera_names) {
@@ -131,7 +148,7 @@ void convert_mmdet3d(const std::filesystem::path& input,
                 // nuScenes images are rectified (no distortion) and its camera frames already
                 // use OpenCV axes; the image size is read from the JPEG itself.
                 const core::Image8 image =
-                    read_image8(input / camera["img_path"].nonempty_string(), /*grey=*/true);
+                    read_image8(sample_file(input, camera["img_path"]), /*grey=*/true);
                 info.cameras.push_back({name,
                                         core::PinholeCamera(image.width_px, image.height_px,
                                                             {K(0, 0), K(1, 1), K(0, 2), K(1, 2)}),
@@ -150,7 +167,7 @@ void convert_mmdet3d(const std::filesystem::path& input,
         }
         poses.push_back(pose);
 
-        const std::filesystem::path lidar_path = input / lidar["lidar_path"].nonempty_string();
+        const std::filesystem::path lidar_path = sample_file(input, lidar["lidar_path"]);
         const std::size_t stride = lidar["num_pts_feats"].unsigned_integer(64);
         if (stride < 4) lidar["num_pts_feats"].fail("expected at least 4 (x, y, z, intensity)");
         const std::vector<std::uint8_t> raw = read_file_bytes(lidar_path);
@@ -161,7 +178,7 @@ void convert_mmdet3d(const std::filesystem::path& input,
                          lidar_to_vehicle(lidar_path, values, stride, T_vehicle_lidar));
         for (const std::string& name : camera_names) {
             const std::filesystem::path image =
-                input / sample["images"][name]["img_path"].nonempty_string();
+                sample_file(input, sample["images"][name]["img_path"]);
             write_file_atomic(frame_folder(out, index) / (name + ".jpg"), read_file_bytes(image));
         }
 
@@ -248,7 +265,7 @@ void convert_keyframes(const std::filesystem::path& input,
         poses.push_back(pose);
 
         // Points: pc/pcN.npy float32 (N, 4) x, y, z, intensity in the LIDAR_TOP frame.
-        const std::filesystem::path pc_path = input / frame["files"]["pc"].nonempty_string();
+        const std::filesystem::path pc_path = sample_file(input, frame["files"]["pc"]);
         const NpyArray pc = read_npy(pc_path);
         if (pc.descr != "<f4" || pc.shape.size() != 2 || pc.shape[1] != 4) {
             throw InputError(pc_path, "expected a float32 (N, 4) array");
@@ -308,8 +325,7 @@ void convert_keyframes(const std::filesystem::path& input,
         // Per-point labels: pc_seman/pc_seman_N.npy float64 (N, 4), same points, column 3 = the
         // lidarseg 16-class label. Instance ids come from the boxes: a thing point inside a box
         // of a thing track gets that track's id.
-        const std::filesystem::path seman_path =
-            input / frame["files"]["pc_seman"].nonempty_string();
+        const std::filesystem::path seman_path = sample_file(input, frame["files"]["pc_seman"]);
         const NpyArray seman = read_npy(seman_path);
         if (seman.descr != "<f8" || seman.shape.size() != 2 || seman.shape[1] != 4 ||
             seman.shape[0] != cloud.size()) {

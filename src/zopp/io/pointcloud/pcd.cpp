@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "zopp/io/pointcloud/pcd.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <optional>
@@ -36,6 +37,20 @@ std::optional<Scalar> scalar_of(char type, std::size_t size) {
     return std::nullopt;
 }
 
+// a * b, or an InputError naming what overflowed: every size below comes from the header, and a
+// product that wraps would pass the checks against the file's size and then read past it.
+std::size_t checked_product(const std::filesystem::path& path,
+                            std::size_t a,
+                            std::size_t b,
+                            const std::string& what) {
+    std::size_t product = 0;
+    if (__builtin_mul_overflow(a, b, &product)) {
+        throw InputError(path, "PCD header: " + what + " overflows (" + std::to_string(a) + " x " +
+                                   std::to_string(b) + ")");
+    }
+    return product;
+}
+
 std::uint32_t read_u32_le(const std::uint8_t* bytes) {
     return static_cast<std::uint32_t>(decode_scalar(Scalar::kU32, bytes, /*big_endian=*/false));
 }
@@ -49,6 +64,14 @@ std::vector<std::uint8_t> lzf_decompress(const std::filesystem::path& path,
     // A stream of runs, each led by a control byte c: c < 32 is a literal run of c + 1 bytes;
     // otherwise a back reference of length (c >> 5) + 2 (a length field of 7 continues in the
     // next byte) at distance ((c & 31) << 8 | next byte) + 1 behind the output so far.
+    // A run makes at most 264 bytes from 3 (a long back reference): a larger declared size is
+    // refused before it is allocated.
+    constexpr std::size_t kMaxExpansion = 88;
+    if (output_size / kMaxExpansion > input_size) {
+        throw InputError(path, "binary_compressed data: " + std::to_string(input_size) +
+                                   " bytes cannot decode to the " + std::to_string(output_size) +
+                                   " the header says");
+    }
     std::vector<std::uint8_t> out(output_size);
     std::size_t in = 0;
     std::size_t op = 0;
@@ -170,10 +193,11 @@ PointFile read_pcd(const std::filesystem::path& path) {
                       std::to_string(types.size()) + ", " + std::to_string(counts.size()) + ")");
     }
     if (!width) throw InputError(path, "PCD header has no WIDTH");
-    const std::size_t n = points.value_or(*width * height);
-    if (n != *width * height) {
+    const std::size_t grid = checked_product(path, *width, height, "WIDTH x HEIGHT");
+    const std::size_t n = points.value_or(grid);
+    if (n != grid) {
         throw InputError(path, "PCD header: POINTS " + std::to_string(n) +
-                                   " is not WIDTH x HEIGHT " + std::to_string(*width * height));
+                                   " is not WIDTH x HEIGHT " + std::to_string(grid));
     }
     std::size_t record = 0;
     int xyzi[4] = {-1, -1, -1, -1};
@@ -190,7 +214,9 @@ PointFile read_pcd(const std::filesystem::path& path) {
         }
         field.scalar = *scalar;
         field.offset = record;
-        record += field.size * field.count;
+        record +=
+            checked_product(path, field.size, field.count, "field " + field.name + " SIZE x COUNT");
+        if (record < field.offset) throw InputError(path, "PCD header: the point record overflows");
         const int slot = field.name == "x"                              ? 0
                          : field.name == "y"                            ? 1
                          : field.name == "z"                            ? 2
@@ -208,7 +234,9 @@ PointFile read_pcd(const std::filesystem::path& path) {
     }
 
     PointFile file;
-    file.cloud.points.reserve(n);
+    // Every point takes at least a byte of the file (LZF aside, whose points grow the vector): a
+    // header claiming more reserves no more than the file could hold.
+    file.cloud.points.reserve(std::min(n, bytes.size()));
     if (data_kind == "ascii") {
         for (std::size_t p = 0; p < n; ++p) {
             std::optional<std::string> line = next_line();
@@ -251,7 +279,7 @@ PointFile read_pcd(const std::filesystem::path& path) {
     std::vector<std::uint8_t> decompressed;
     const std::uint8_t* data = bytes.data() + offset;
     const std::size_t available = bytes.size() - offset;
-    const std::size_t needed = n * record;
+    const std::size_t needed = checked_product(path, n, record, "POINTS x the point record");
     bool by_field = false;
     if (data_kind == "binary") {
         if (available < needed) {

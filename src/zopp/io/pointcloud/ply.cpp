@@ -192,7 +192,9 @@ PointFile read_ply(const std::filesystem::path& path) {
             if (xyzi[0] < 0 || xyzi[1] < 0 || xyzi[2] < 0) {
                 throw InputError(path, "the vertex element has no x, y and z properties");
             }
-            file.cloud.points.reserve(element.count);
+            // No more than the file could hold: a header claiming 2^60 vertices is refused by
+            // the data check below, not by an allocation.
+            file.cloud.points.reserve(std::min(element.count, data.remaining()));
             // Binary vertices without lists are fixed-size records: decoded in place, at the
             // speed of the PCD reader (the value-by-value path below is 3-4x slower).
             const bool fixed = std::none_of(element.properties.begin(), element.properties.end(),
@@ -225,7 +227,10 @@ PointFile read_ply(const std::filesystem::path& path) {
                 return file;
             }
         }
-        for (std::size_t row = 0; row < element.count; ++row) {
+        // An element without properties holds no data, whatever its count (a loop over 2^60
+        // empty rows would never end).
+        const std::size_t rows = element.properties.empty() ? 0 : element.count;
+        for (std::size_t row = 0; row < rows; ++row) {
             double values[4] = {0.0, 0.0, 0.0, 0.0};
             for (std::size_t p = 0; p < element.properties.size(); ++p) {
                 const Property& property = element.properties[p];
@@ -241,6 +246,12 @@ PointFile read_ply(const std::filesystem::path& path) {
                 if (property.is_list) {
                     const double n = value(property.count_type);
                     if (!(n >= 0.0)) throw InputError(path, "negative list length");
+                    // Each entry takes at least a byte: a longer list runs past the data (and a
+                    // float count beyond size_t would not even convert).
+                    if (n > static_cast<double>(data.remaining())) {
+                        throw InputError(path, "truncated: a list of " + element.name + " " +
+                                                   std::to_string(row) + " runs past the data");
+                    }
                     for (std::size_t k = 0; k < static_cast<std::size_t>(n); ++k)
                         (void)value(property.type);
                     continue;

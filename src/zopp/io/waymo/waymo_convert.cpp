@@ -91,6 +91,8 @@ core::SE3 read_transform(const RecordContext& where,
     return core::SE3::from_matrix(m);
 }
 
+constexpr std::int64_t kMaxTensorBytes = std::int64_t{256} << 20;
+
 RangeTensor decode_tensor(const RecordContext& where,
                           const std::string& compressed,
                           const std::string& field,
@@ -103,7 +105,15 @@ RangeTensor decode_tensor(const RecordContext& where,
                                                    static_cast<int>(compressed.size()));
         google::protobuf::io::GzipInputStream inflated(&raw,
                                                        google::protobuf::io::GzipInputStream::ZLIB);
-        if (!tensor.ParseFromZeroCopyStream(&inflated)) {
+        // A few KB of zlib can inflate to gigabytes: the message is read through a limit far
+        // above any real range image (TOP, 64 x 2650 x 6 floats of pixel pose, is 4 MB).
+        google::protobuf::io::LimitingInputStream limited(&inflated, kMaxTensorBytes);
+        if (!tensor.ParseFromZeroCopyStream(&limited)) {
+            if (limited.BytesLeft() <= 0) {
+                where.fail(field + ": inflates to more than " +
+                           std::to_string(kMaxTensorBytes >> 20) +
+                           " MiB, far beyond a range image");
+            }
             where.fail(field + ": not a zlib-compressed MatrixFloat message");
         }
     }
@@ -295,6 +305,22 @@ void write_panoptic(const RecordContext& where,
                     std::map<std::string, std::map<std::uint32_t, core::ClassId>>& mask_tracks) {
     const std::string field = "images[" + camera + "].camera_segmentation_label";
     const std::string& png = label.panoptic_label();
+    // The size from the header first: a label of another size is refused before the decoder
+    // allocates whatever its header claims (2^30 pixels in a few hundred bytes).
+    ImageSize header;
+    try {
+        header =
+            read_image_size(field, {reinterpret_cast<const std::uint8_t*>(png.data()), png.size()});
+    } catch (const InputError&) {
+        where.fail(field + ".panoptic_label: not a 16-bit single-channel PNG");
+    }
+    if (header.width_px != sensor.model.width_px() ||
+        header.height_px != sensor.model.height_px()) {
+        where.fail(field + ".panoptic_label: " + std::to_string(header.width_px) + "x" +
+                   std::to_string(header.height_px) + ", the camera is " +
+                   std::to_string(sensor.model.width_px()) + "x" +
+                   std::to_string(sensor.model.height_px()));
+    }
     cv::Mat decoded;
     try {
         decoded = cv::imdecode(cv::_InputArray(reinterpret_cast<const std::uint8_t*>(png.data()),

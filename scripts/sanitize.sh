@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Builds zopp with sanitizers into its own folder and runs unit tests under them; any report
+# fails (halt_on_error; UBSan is built with -fno-sanitize-recover, see cmake/ZoppTargets.cmake).
+#
+#   bash scripts/sanitize.sh                      # ASan + UBSan, build-asan/, the CI subset
+#   bash scripts/sanitize.sh thread               # TSan, build-tsan/, the thread-sensitive tests
+#   bash scripts/sanitize.sh address,undefined core_tests io_tests   # chosen test binaries
+#
+# The CI subset (ZOPP_SANITIZE_TESTS) is the suites that parse outside data and the core they
+# rest on; docs/reliability.md gives the measured cost that set it.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+SANITIZERS="${1:-address,undefined}"
+shift || true
+if [[ "${SANITIZERS}" == thread ]]; then
+  BUILD="${ZOPP_SANITIZE_BUILD:-build-tsan}"
+  DEFAULT_TESTS=(pipeline_tests vision_tests boxes_tests)
+else
+  BUILD="${ZOPP_SANITIZE_BUILD:-build-asan}"
+  DEFAULT_TESTS=(core_tests io_tests convert_tests eval_tests)
+fi
+TESTS=("$@")
+if [[ ${#TESTS[@]} -eq 0 ]]; then
+  read -r -a TESTS <<<"${ZOPP_SANITIZE_TESTS:-${DEFAULT_TESTS[*]}}"
+fi
+
+export CCACHE_BASEDIR="${PWD}"
+export CCACHE_NOHASHDIR=1
+cmake -S . -B "${BUILD}" -G Ninja -DZOPP_SANITIZE="${SANITIZERS}" -DZOPP_BUILD_TESTS=ON \
+  -DZOPP_BUILD_BENCHMARKS=OFF -DZOPP_WERROR="${ZOPP_WERROR:-OFF}" >/dev/null
+cmake --build "${BUILD}" --target "${TESTS[@]}" -j "$(nproc)"
+
+# verify_asan_link_order=0: the bad-environment tests preload a fault-injection library into
+# the zopp they start. Leak checking stays on.
+export ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=1:verify_asan_link_order=0"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=${PWD}/scripts/tsan.supp"
+status=0
+for test in "${TESTS[@]}"; do
+  echo "sanitize (${SANITIZERS}): ${test}" >&2
+  "${BUILD}/bin/${test}" --gtest_brief=1 || status=1
+done
+exit "${status}"
