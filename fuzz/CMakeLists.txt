@@ -11,7 +11,7 @@ find_package(PNG REQUIRED)  # as src/zopp/io finds it (SAM-Track palette masks)
 set(ZOPP_IO_DIR "${PROJECT_SOURCE_DIR}/src/zopp/io")
 set(ZOPP_FUZZ_IO_A error.cpp atomic_file.cpp json_fields.cpp image_io.cpp npy.cpp npz.cpp
     samtrack_io.cpp lidar_io.cpp waymo/crc32c.cpp waymo/tfrecord.cpp pointcloud/point_file.cpp
-    pointcloud/ply.cpp pointcloud/pcd.cpp kitti/kitti_format.cpp)
+    pointcloud/ply.cpp pointcloud/pcd.cpp)
 get_target_property(ZOPP_IO_SOURCES zopp_io SOURCES)
 set(ZOPP_FUZZ_IO_B ${ZOPP_IO_SOURCES})
 list(REMOVE_ITEM ZOPP_FUZZ_IO_B ${ZOPP_FUZZ_IO_A})
@@ -49,9 +49,10 @@ zopp_add_fuzzer(fuzz_tfrecord fuzz_tfrecord.cpp LIBS zopp_fuzz_io_a)
 zopp_add_fuzzer(fuzz_waymo_frame fuzz_waymo_frame.cpp LIBS zopp_fuzz_io_b)
 zopp_add_fuzzer(fuzz_pcd fuzz_point_file.cpp DEFINES ZOPP_FUZZ_EXTENSION=".pcd" LIBS zopp_fuzz_io_a)
 zopp_add_fuzzer(fuzz_ply fuzz_point_file.cpp DEFINES ZOPP_FUZZ_EXTENSION=".ply" LIBS zopp_fuzz_io_a)
-zopp_add_fuzzer(fuzz_kitti_bin fuzz_point_file.cpp DEFINES ZOPP_FUZZ_EXTENSION=".bin" LIBS zopp_fuzz_io_a)
-zopp_add_fuzzer(fuzz_kitti_calib fuzz_kitti_text.cpp DEFINES ZOPP_FUZZ_KITTI_CALIB=1 LIBS zopp_fuzz_io_a)
-zopp_add_fuzzer(fuzz_kitti_label fuzz_kitti_text.cpp DEFINES ZOPP_FUZZ_KITTI_CALIB=0 LIBS zopp_fuzz_io_a)
+zopp_add_fuzzer(fuzz_kitti_bin fuzz_point_file.cpp DEFINES ZOPP_FUZZ_EXTENSION=".bin" ZOPP_FUZZ_BIN=1
+                LIBS zopp_fuzz_io_b)
+zopp_add_fuzzer(fuzz_kitti_calib fuzz_kitti_text.cpp DEFINES ZOPP_FUZZ_KITTI_CALIB=1 LIBS zopp_fuzz_io_b)
+zopp_add_fuzzer(fuzz_kitti_label fuzz_kitti_text.cpp DEFINES ZOPP_FUZZ_KITTI_CALIB=0 LIBS zopp_fuzz_io_b)
 zopp_add_fuzzer(fuzz_nuscenes_info fuzz_nuscenes.cpp DEFINES ZOPP_FUZZ_KEYFRAMES=0 LIBS zopp_fuzz_io_b)
 zopp_add_fuzzer(fuzz_nuscenes_frames fuzz_nuscenes.cpp DEFINES ZOPP_FUZZ_KEYFRAMES=1 LIBS zopp_fuzz_io_b)
 zopp_add_fuzzer(fuzz_av2_tables fuzz_av2_tables.cpp LIBS zopp_fuzz_io_b)
@@ -84,6 +85,6 @@ target_compile_definitions(fuzz_seeds PRIVATE ZOPP_FUZZ_SEEDS_B=1)
 
 add_custom_target(fuzzers DEPENDS ${ZOPP_FUZZERS} fuzz_seeds)
 # The harnesses of part A alone (scripts/fuzz.sh starts these first).
-add_custom_target(fuzzers_a DEPENDS fuzz_tfrecord fuzz_pcd fuzz_ply fuzz_kitti_bin fuzz_kitti_calib
-  fuzz_kitti_label fuzz_npy fuzz_npz fuzz_image fuzz_samtrack_png fuzz_samtrack_objects
+add_custom_target(fuzzers_a DEPENDS fuzz_tfrecord fuzz_pcd fuzz_ply fuzz_npy fuzz_npz fuzz_image
+  fuzz_samtrack_png fuzz_samtrack_objects
   fuzz_config_file fuzz_config_set fuzz_seeds_a)

@@ -24,10 +24,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             (void)io::pointcloud::lzf_decompress(file, data + 4, size - 4, declared % (1U << 24));
         });
     }
+#if ZOPP_FUZZ_BIN
     if (extension == ".bin") {
         fuzz::expect_input_error([&] { (void)io::kitti::read_velodyne(file); });
         fuzz::expect_input_error([&] { (void)io::read_lidar_file(file); });
         fuzz::expect_input_error([&] { (void)io::read_lidar_file(file, true); });
     }
+#endif
     return 0;
 }

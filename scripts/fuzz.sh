@@ -8,6 +8,7 @@
 #   bash scripts/fuzz.sh 240                      # every harness, 4 minutes each
 #   bash scripts/fuzz.sh 60 fuzz_pcd fuzz_npy     # some harnesses
 #   ZOPP_FUZZ_JOBS=2 bash scripts/fuzz.sh 60      # two harnesses at a time
+#   ZOPP_FUZZ_NO_BUILD=1 bash scripts/fuzz.sh 60 fuzz_npy   # the harnesses as built
 #
 # Findings land in build-fuzz/fuzz-data/artifacts/<harness>/ (crash-*, timeout-*, oom-*); the
 # corpora grow in build-fuzz/fuzz-data/corpus/<harness>/ and are reused by the next run.
@@ -21,18 +22,26 @@ RSS_MB="${ZOPP_FUZZ_RSS_MB:-2048}"         # the process's memory limit
 MALLOC_MB="${ZOPP_FUZZ_MALLOC_MB:-512}"    # one allocation larger than this is an OOM finding
 SHARED="$(cd .. && pwd)/shared/data"
 
-if [[ ! -f "${BUILD}/build.ninja" ]]; then
+NICE="${ZOPP_FUZZ_NICE:-10}"               # the machine is shared: fuzz at a lower priority
+if [[ "${ZOPP_FUZZ_NO_BUILD:-0}" != 1 && ! -f "${BUILD}/build.ninja" ]]; then
   # -O1 with line tables: quick to build, fast enough to fuzz, readable stacks; asserts stay on
   # (no NDEBUG), so an Eigen or libstdc++ assertion is a finding too.
   CC=clang CXX=clang++ cmake -S . -B "${BUILD}" -G Ninja -DZOPP_FUZZ=ON -DZOPP_BUILD_TESTS=OFF \
     -DCMAKE_BUILD_TYPE=Fuzz -DCMAKE_CXX_FLAGS_FUZZ="-O1 -gline-tables-only" >/dev/null
 fi
-nice -n 10 cmake --build "${BUILD}" --target fuzzers -j 2 >/dev/null
+if [[ "${ZOPP_FUZZ_NO_BUILD:-0}" != 1 ]]; then
+  nice -n 10 cmake --build "${BUILD}" --target fuzzers -j 2 >/dev/null
+fi
 
 DATA="${BUILD}/fuzz-data"
 mkdir -p "${DATA}"/{corpus,artifacts,logs}
 rm -rf "${DATA}/seeds"
-"${BUILD}/fuzz/fuzz_seeds" "${DATA}/seeds"
+# fuzz_seeds needs all of io; fuzz_seeds_a (the file formats' seeds) is there sooner.
+if [[ -x "${BUILD}/fuzz/fuzz_seeds" ]]; then
+  "${BUILD}/fuzz/fuzz_seeds" "${DATA}/seeds"
+else
+  "${BUILD}/fuzz/fuzz_seeds_a" "${DATA}/seeds"
+fi
 
 # The config harnesses lay inputs over zopp run's real defaults (from the normal build).
 ZOPP_EXE="${ZOPP_EXE:-build/bin/zopp}"
@@ -72,7 +81,6 @@ def put(harness, src, name=None, prefix=b"", limit=None):
         data = b"".join(data.splitlines(keepends=True)[:limit])
     open(os.path.join(seeds, harness, name or os.path.basename(src)), "wb").write(prefix + data)
 w = os.path.join(shared, "waymo/pvps_one_frame")
-put("fuzz_tfrecord", os.path.join(w, "pvps_data_one_frame.tfrecord"))
 rec = open(os.path.join(w, "pvps_data_one_frame.tfrecord"), "rb").read()
 os.makedirs(os.path.join(seeds, "fuzz_waymo_frame"), exist_ok=True)
 open(os.path.join(seeds, "fuzz_waymo_frame", "pvps_frame"), "wb").write(rec[12:-4])
@@ -105,8 +113,12 @@ run_one() {
   mkdir -p "${DATA}/corpus/${h}" "${DATA}/artifacts/${h}" "${DATA}/seeds/${h}"
   local log="${DATA}/logs/${h}.log"
   local rc=0
-  nice -n 19 "${BUILD}/fuzz/${h}" -max_total_time="${SECONDS_EACH}" -timeout="${TIMEOUT_S}" \
-    -rss_limit_mb="${RSS_MB}" -malloc_limit_mb="${MALLOC_MB}" -max_len=2200000 \
+  # Inputs up to 64 KiB, but the harnesses whose real seeds are whole files (a Waymo frame of
+  # 2 MB, nuScenes tables) may grow to them; larger inputs would only slow every execution.
+  local max_len=65536
+  case "${h}" in fuzz_waymo_frame | fuzz_nuscenes_*) max_len=2200000 ;; esac
+  nice -n "${NICE}" "${BUILD}/fuzz/${h}" -max_total_time="${SECONDS_EACH}" -timeout="${TIMEOUT_S}" \
+    -rss_limit_mb="${RSS_MB}" -malloc_limit_mb="${MALLOC_MB}" -max_len="${max_len}" \
     -print_final_stats=1 -artifact_prefix="${DATA}/artifacts/${h}/" \
     "${DATA}/corpus/${h}" "${DATA}/seeds/${h}" >"${log}" 2>&1 || rc=$?
   local execs cov ft findings
@@ -125,6 +137,6 @@ if [[ "${JOBS}" -le 1 ]]; then
   for h in "${HARNESSES[@]}"; do run_one "${h}"; done
 else
   export -f run_one
-  export BUILD DATA SECONDS_EACH TIMEOUT_S RSS_MB MALLOC_MB
+  export BUILD DATA SECONDS_EACH TIMEOUT_S RSS_MB MALLOC_MB NICE
   printf '%s\n' "${HARNESSES[@]}" | xargs -P "${JOBS}" -I{} bash -c 'run_one {}'
 fi

@@ -6,18 +6,20 @@
 #   bash scripts/sanitize.sh thread               # TSan, build-tsan/, the thread-sensitive tests
 #   bash scripts/sanitize.sh address,undefined core_tests io_tests   # chosen test binaries
 #
-# The CI subset (ZOPP_SANITIZE_TESTS) is the suites that parse outside data and the core they
-# rest on; docs/reliability.md gives the measured cost that set it.
+# The CI subset (ZOPP_SANITIZE_TESTS): the in-process suites of the core, every file format and
+# the evaluation, which need neither the zopp binary nor libtorch, so the sanitizer build is core,
+# io and eval only (the suites that run zopp would need all of it built a second time, past CI's
+# 25 minutes cold). docs/reliability.md: what it costs and what it found.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 SANITIZERS="${1:-address,undefined}"
 shift || true
 if [[ "${SANITIZERS}" == thread ]]; then
   BUILD="${ZOPP_SANITIZE_BUILD:-build-tsan}"
-  DEFAULT_TESTS=(pipeline_tests vision_tests boxes_tests)
+  DEFAULT_TESTS=(lift_tests synth_tests eval_tests)  # TBB-parallel code, no libtorch
 else
   BUILD="${ZOPP_SANITIZE_BUILD:-build-asan}"
-  DEFAULT_TESTS=(core_tests io_tests convert_tests eval_tests)
+  DEFAULT_TESTS=(core_tests io_tests eval_tests)
 fi
 TESTS=("$@")
 if [[ ${#TESTS[@]} -eq 0 ]]; then

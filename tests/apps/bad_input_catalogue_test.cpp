@@ -12,6 +12,7 @@
 #include <functional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -32,12 +33,24 @@ using Json = nlohmann::json;
 using Bytes = std::vector<std::uint8_t>;
 
 struct Case {
+    Case(const char* name_,
+         std::function<void(const fs::path&)> setup_,
+         std::string arguments_,
+         std::string line_,
+         std::string environment_ = "",
+         const char* kept_ = nullptr)
+        : name(name_),
+          setup(std::move(setup_)),
+          arguments(std::move(arguments_)),
+          line(std::move(line_)),
+          environment(std::move(environment_)),
+          kept(kept_) {}
     const char* name;                            ///< the test's name (BadInput/Catalogue.<name>)
     std::function<void(const fs::path&)> setup;  ///< makes the input in the test folder
     std::string arguments;                       ///< zopp's arguments ({D}: the folder)
     std::string line;                            ///< the error line after "zopp: error: "
     std::string environment;                     ///< VAR=value prefix (fault injection)
-    const char* kept = nullptr;                  ///< a file under out/ that was there before
+    const char* kept;                            ///< a file under out/ that was there before
 };
 
 std::string expand(std::string text, const fs::path& dir) {

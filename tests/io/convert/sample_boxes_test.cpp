@@ -5,9 +5,12 @@
 // 0.01 rad. Each check is proven able to fail: the reader's output, mutated the ways a reader
 // goes wrong (one box dropped, boxes shifted 0.2 m against the points, headings flipped 180
 // degrees, width and length swapped), must be caught on every sample.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -19,6 +22,7 @@
 
 #include "support/temp_dir.hpp"
 #include "zopp/core/angle.hpp"
+#include "zopp/core/taxonomy.hpp"
 #include "zopp/io/atomic_file.hpp"
 #include "zopp/io/av2/av2_convert.hpp"
 #include "zopp/io/boxes_io.hpp"

@@ -109,7 +109,7 @@ RangeTensor decode_tensor(const RecordContext& where,
         // above any real range image (TOP, 64 x 2650 x 6 floats of pixel pose, is 4 MB).
         google::protobuf::io::LimitingInputStream limited(&inflated, kMaxTensorBytes);
         if (!tensor.ParseFromZeroCopyStream(&limited)) {
-            if (limited.BytesLeft() <= 0) {
+            if (limited.ByteCount() >= kMaxTensorBytes) {
                 where.fail(field + ": inflates to more than " +
                            std::to_string(kMaxTensorBytes >> 20) +
                            " MiB, far beyond a range image");
