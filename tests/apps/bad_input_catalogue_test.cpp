@@ -10,6 +10,7 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <set>
 #include <string>
 #include <utility>
@@ -255,7 +256,7 @@ const std::vector<Case>& catalogue() {
          kInfo, "?"},
         {"PointInfinite", sequence_with([](const fs::path& s) {
              write_bytes(zopp::io::lidar_file(s, 1, "TOP"),
-                         floats({1, 2, 3, 0, 1, 1e39F * 1e39F, 0, 0}));
+                         floats({1, 2, 3, 0, 1, std::numeric_limits<float>::infinity(), 0, 0}));
          }),
          kInfo, "?"},
         {"CameraImageMissing", sequence_with([](const fs::path& s) {

@@ -3,6 +3,8 @@
 // (sizes and image headers), with the reader's own messages, lowest frame first.
 #include "zopp/io/sequence_check.hpp"
 
+#include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -70,6 +72,29 @@ TEST(Precheck, MissingAndUndecodableImages) {
     EXPECT_THAT(precheck_error(dir / "seq"), HasSubstr("FRONT_LEFT.png: neither a PNG nor a JPEG"));
     std::filesystem::remove(io::frame_folder(dir / "seq", 0) / "FRONT_LEFT.png");
     EXPECT_THAT(precheck_error(dir / "seq"), HasSubstr("FRONT_LEFT.png: file not found"));
+}
+
+// The cost the precheck adds before the first stage, against reading every frame as the stages
+// do (a header read per image, a stat per LiDAR file, whatever the image size).
+TEST(Precheck, CostsFarLessThanReadingTheFrames) {
+    test::TempDir dir;
+    constexpr std::size_t kFrames = 200;
+    test::write_test_sequence(dir / "seq", kFrames);
+    const io::SequenceReader sequence(dir / "seq");
+    const auto start = std::chrono::steady_clock::now();
+    const io::PrecheckReport report = io::precheck_sequence(sequence);
+    const auto checked = std::chrono::steady_clock::now();
+    for (std::size_t f = 0; f < kFrames; ++f)
+        (void)sequence.read_frame(f);
+    const auto read = std::chrono::steady_clock::now();
+    const double check_ms = std::chrono::duration<double, std::milli>(checked - start).count();
+    const double read_ms = std::chrono::duration<double, std::milli>(read - checked).count();
+    const std::size_t files = report.lidar_files + report.image_files;
+    std::printf("[ measure  ] precheck of %zu files: %.1f ms (%.3f ms a file); reading the %zu "
+                "frames: %.1f ms\n",
+                files, check_ms, check_ms / static_cast<double>(files), kFrames, read_ms);
+    EXPECT_EQ(files, 3 * kFrames);
+    EXPECT_LT(check_ms, read_ms);
 }
 
 }  // namespace

@@ -245,7 +245,9 @@ TEST(SequenceIoBadInput, CorruptImage) {
                   bytes.resize(bytes.size() / 2);
                   write_file_atomic(path, bytes);
               }),
-              "frames/000000/FRONT.png: cannot decode image (truncated or not a JPEG/PNG)");
+              // Found by the chunk walk before libpng sees it (libpng would print its own
+              // stderr line beside zopp's one).
+              "frames/000000/FRONT.png: truncated PNG (a chunk runs past the end of the file)");
 }
 
 TEST(SequenceIoBadInput, TruncatedJpeg) {

@@ -11,6 +11,7 @@
 #include "support/temp_dir.hpp"
 #include "support/test_sequence.hpp"
 #include "zopp/io/atomic_file.hpp"
+#include "zopp/io/convert/convert.hpp"
 #include "zopp/io/error.hpp"
 #include "zopp/io/sequence_io.hpp"
 #include "zopp/pipeline/render_run.hpp"
@@ -58,6 +59,40 @@ TEST(ReportEscape, SensorNamesThatAreNotFileNamesAreRefused) {
             EXPECT_THAT(std::string(error.what()), HasSubstr("cameras[1].name")) << name;
         }
     }
+}
+
+// A nuScenes info.json from a hostile hand: camera names became frames/N/<name>.jpg, and the
+// files it names were read (and the images copied into the output) from anywhere.
+std::string nuscenes_error(const nlohmann::json& images, const std::string& lidar_path) {
+    const nlohmann::json identity = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
+    const nlohmann::json info = {
+        {"metainfo", {{"categories", {{"car", 0}}}}},
+        {"data_list",
+         {{{"token", "t"},
+           {"timestamp", 1.0},
+           {"ego2global", identity},
+           {"images", images},
+           {"lidar_points",
+            {{"lidar2ego", identity}, {"lidar_path", lidar_path}, {"num_pts_feats", 5}}},
+           {"instances", nlohmann::json::array()}}}}};
+    test::TempDir dir;
+    io::write_text_atomic(dir / "sample" / "derived" / "info.json", info.dump());
+    try {
+        io::convert_dataset("nuscenes", dir / "sample", dir / "out");
+    } catch (const io::InputError& error) {
+        EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+        return error.what();
+    }
+    return "no error";
+}
+
+TEST(ReportEscape, NuscenesNamesAndPathsStayInsideTheirFolders) {
+    EXPECT_THAT(nuscenes_error({{"../../evil", {{"img_path", "a.jpg"}}}}, "a.bin"),
+                HasSubstr("data_list[0].images.../../evil: \"../../evil\" may use only letters"));
+    EXPECT_THAT(nuscenes_error(nlohmann::json::object(), "/etc/passwd"),
+                HasSubstr("\"/etc/passwd\" is not a path inside the sample folder"));
+    EXPECT_THAT(nuscenes_error(nlohmann::json::object(), "../../secret.bin"),
+                HasSubstr("\"../../secret.bin\" is not a path inside the sample folder"));
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <zlib.h>
 
 #include "zopp/io/atomic_file.hpp"
 #include "zopp/io/error.hpp"
@@ -27,6 +28,35 @@ bool jpeg_is_complete(const std::vector<std::uint8_t>& bytes) {
         if (bytes[i - 1] == 0xFF && bytes[i] == 0xD9) return true;
     }
     return false;
+}
+
+std::uint32_t big_endian32(const std::uint8_t* p) {
+    return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |
+           std::uint32_t{p[3]};
+}
+
+// libpng, inside OpenCV, prints its errors on stderr: a second line beside zopp's one. A PNG is
+// walked chunk by chunk first (length, type, data, CRC), so that a truncated or corrupted file
+// is one clear error and libpng only sees files whose chunks are whole.
+void check_png_chunks(const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes) {
+    static constexpr std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+    if (bytes.size() < 8 || std::memcmp(bytes.data(), kSignature, 8) != 0) return;
+    std::size_t at = 8;
+    while (true) {
+        if (bytes.size() - at < 12) throw InputError(path, "truncated PNG (no IEND chunk)");
+        const std::uint32_t length = big_endian32(bytes.data() + at);
+        if (length > bytes.size() - at - 12) {
+            throw InputError(path, "truncated PNG (a chunk runs past the end of the file)");
+        }
+        const std::uint8_t* type = bytes.data() + at + 4;
+        const auto crc = static_cast<std::uint32_t>(crc32(0L, type, length + 4U));
+        if (crc != big_endian32(type + 4 + length)) {
+            throw InputError(path,
+                             "corrupt PNG (chunk CRC mismatch at byte " + std::to_string(at) + ")");
+        }
+        if (std::memcmp(type, "IEND", 4) == 0) return;
+        at += 12 + length;
+    }
 }
 
 bool is_jpeg(const std::vector<std::uint8_t>& bytes) {
@@ -125,6 +155,7 @@ cv::Mat decode(const std::filesystem::path& path, int flags) {
     if (is_jpeg(bytes) && !jpeg_is_complete(bytes)) {
         throw InputError(path, "truncated JPEG (no end-of-image marker)");
     }
+    check_png_chunks(path, bytes);
     check_declared_size(path, bytes);
     cv::Mat image;
     try {

@@ -230,6 +230,36 @@ TEST(WaymoConvert, PerPixelPoseRotationsCompose) {
     expect_point(b.points[1], {2.0, 1.0, 2.0}, 0.25F);
 }
 
+// A range image of a few hundred KB of zlib that inflates to 80 MB (a "zlib bomb"): refused at
+// the limit, not parsed into 20 million floats. The raw message is built by hand (field 1,
+// packed floats, all zero) so that the test does not build the floats either.
+TEST(WaymoConvert, ARangeImageThatInflatesWithoutEndIsRefused) {
+    const std::size_t bytes = 80U << 20;
+    std::string raw = "\x0a";                // field 1, length-delimited
+    for (std::size_t n = bytes;; n >>= 7) {  // varint length
+        raw += static_cast<char>((n & 0x7F) | (n >= 0x80 ? 0x80 : 0));
+        if (n < 0x80) break;
+    }
+    raw.resize(raw.size() + bytes, '\0');
+    uLongf size = compressBound(static_cast<uLong>(raw.size()));
+    std::string compressed(size, '\0');
+    compress2(reinterpret_cast<Bytef*>(compressed.data()), &size,
+              reinterpret_cast<const Bytef*>(raw.data()), static_cast<uLong>(raw.size()), 1);
+    compressed.resize(size);
+    wire::Frame frame = synthetic_frame(false);
+    frame.mutable_lasers(0)->mutable_ri_return1()->set_range_image_compressed(compressed);
+    test::TempDir dir;
+    write_records(dir / "bomb.tfrecord", {frame});
+    try {
+        io::convert_dataset("waymo", dir / "bomb.tfrecord", dir / "out");
+        FAIL();
+    } catch (const io::InputError& error) {
+        EXPECT_NE(std::string(error.what()).find("inflates to more than 64 MiB"), std::string::npos)
+            << error.what();
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+}
+
 TEST(WaymoConvert, ARecordThatIsNotAFrameIsNamed) {
     test::TempDir dir;
     std::vector<std::uint8_t> file;

@@ -91,7 +91,7 @@ core::SE3 read_transform(const RecordContext& where,
     return core::SE3::from_matrix(m);
 }
 
-constexpr std::int64_t kMaxTensorBytes = std::int64_t{256} << 20;
+constexpr std::int64_t kMaxTensorBytes = std::int64_t{64} << 20;
 
 RangeTensor decode_tensor(const RecordContext& where,
                           const std::string& compressed,
