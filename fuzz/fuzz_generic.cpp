@@ -10,7 +10,7 @@ namespace {
 
 constexpr const char* kRig = R"({"format": "zopp-rig/1", "name": "van",
  "lidars": [{"name": "top", "T_vehicle_lidar": [[1,0,0,0],[0,1,0,0],[0,0,1,1.8],[0,0,0,1]]}],
- "cameras": [{"name": "cam", "width": 8, "height": 6, "K": [5, 5, 4, 3],
+ "cameras": [{"name": "cam", "width": 8, "height": 6, "K": [5, 5, 4, 3], "distortion": {"model": "none"},
    "T_vehicle_camera": [[0,0,1,2],[-1,0,0,0],[0,-1,0,1.5],[0,0,0,1]]}]})";
 constexpr const char* kPoses =
     "frame,timestamp_s,x,y,z,qw,qx,qy,qz\na,100.0,0,0,0,1,0,0,0\nb,100.1,1,0,0,1,0,0,0\n";

@@ -67,9 +67,7 @@ int run_run(const RunArguments& args) {
         tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
     options.show_progress = pipeline::ProgressBar::stderr_is_terminal();
     options.precheck = !args.no_precheck;
-    options.on_precheck = [](double seconds, std::size_t files) {
-        fmt::print(stderr, "{:<10} {:8.2f} s  {} files checked\n", "precheck", seconds, files);
-    };
+
     std::vector<const pipeline::Stage*> order;
     for (const auto& stage : stages)
         order.push_back(stage.get());
@@ -89,6 +87,12 @@ int run_run(const RunArguments& args) {
                            counts.empty() ? "" : "  " + counts);
             }
         });
+    // The precheck's cost on the summary line (stdout): on stderr it would be a second line
+    // beside an error that follows it.
+    if (options.precheck) {
+        fmt::print("precheck of {} files in {:.2f} s\n", report.precheck_files,
+                   report.precheck_seconds);
+    }
     fmt::print("{} stage(s) in {:.2f} s; outputs and run.json in {}\n", report.stages.size(),
                report.seconds, args.out.string());
     return kExitOk;

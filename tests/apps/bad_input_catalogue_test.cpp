@@ -11,7 +11,9 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <map>
 #include <set>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -49,9 +51,9 @@ struct Case {
     const char* name;                            ///< the test's name (BadInput/Catalogue.<name>)
     std::function<void(const fs::path&)> setup;  ///< makes the input in the test folder
     std::string arguments;                       ///< zopp's arguments ({D}: the folder)
-    std::string line;                            ///< the error line after "zopp: error: "
-    std::string environment;                     ///< VAR=value prefix (fault injection)
-    const char* kept;                            ///< a file under out/ that was there before
+    std::string line;  ///< the error line after "zopp: error: "; empty: the one in docs/errors.md
+    std::string environment;  ///< VAR=value prefix (fault injection)
+    const char* kept;         ///< a file under out/ that was there before
 };
 
 std::string expand(std::string text, const fs::path& dir) {
@@ -119,7 +121,7 @@ void truncate_by(const fs::path& path, std::size_t bytes) {
 // a and b, frames/<f>/top.bin and cam.png.
 const char* const kRig = R"({"format": "zopp-rig/1", "name": "van",
  "lidars": [{"name": "top", "T_vehicle_lidar": [[1,0,0,0],[0,1,0,0],[0,0,1,1.8],[0,0,0,1]]}],
- "cameras": [{"name": "cam", "width": 8, "height": 6, "K": [5, 5, 4, 3],
+ "cameras": [{"name": "cam", "width": 8, "height": 6, "K": [5, 5, 4, 3], "distortion": {"model": "none"},
    "T_vehicle_camera": [[0,0,1,2],[-1,0,0,0],[0,-1,0,1.5],[0,0,0,1]]}]})";
 const char* const kPosesCsv =
     "frame,timestamp_s,x,y,z,qw,qx,qy,qz\na,100.0,0,0,0,1,0,0,0\nb,100.1,1,0,0,1,0,0,0\n";
@@ -194,10 +196,10 @@ const std::vector<Case>& catalogue() {
          sequence_with([](const fs::path& s) { fs::remove(s / "sequence.json"); }), kRun,
          "{D}/seq/sequence.json: file not found"},
         {"SequenceJsonTruncated",
-         sequence_with([](const fs::path& s) { truncate_by(s / "sequence.json", 40); }), kRun, "?"},
+         sequence_with([](const fs::path& s) { truncate_by(s / "sequence.json", 40); }), kRun, ""},
         {"SequenceJsonWrongFormat", sequence_json([](Json& j) { j["format"] = "zopp-sequence/9"; }),
-         kRun, "?"},
-        {"SequenceWithZeroFrames", sequence_json([](Json& j) { j["frame_count"] = 0; }), kRun, "?"},
+         kRun, ""},
+        {"SequenceWithZeroFrames", sequence_json([](Json& j) { j["frame_count"] = 0; }), kRun, ""},
         {"CalibrationInfinite",
          [](const fs::path& dir) {
              sequence(dir);
@@ -205,7 +207,7 @@ const std::vector<Case>& catalogue() {
                        [](Json& j) { j["cameras"][0]["K"][0] = "@RAW@"; });
              put_raw(dir / "seq" / "sequence.json", "1e999");
          },
-         kRun, "?"},
+         kRun, ""},
         {"CalibrationNaN",
          [](const fs::path& dir) {
              sequence(dir);
@@ -213,21 +215,21 @@ const std::vector<Case>& catalogue() {
                        [](Json& j) { j["cameras"][0]["K"][0] = "@RAW@"; });
              put_raw(dir / "seq" / "sequence.json", "NaN");
          },
-         kRun, "?"},
+         kRun, ""},
         {"NonRigidExtrinsic",
-         sequence_json([](Json& j) { j["lidars"][0]["T_vehicle_lidar"][0][0] = 1.1; }), kRun, "?"},
+         sequence_json([](Json& j) { j["lidars"][0]["T_vehicle_lidar"][0][0] = 1.1; }), kRun, ""},
         {"DuplicateCameraNames", sequence_json([](Json& j) { j["cameras"][1]["name"] = "FRONT"; }),
-         kRun, "?"},
+         kRun, ""},
         {"CameraNameIsAPath", sequence_json([](Json& j) { j["cameras"][1]["name"] = "../evil"; }),
-         kRun, "?"},
+         kRun, ""},
         {"PrincipalPointOutsideTheImage",
-         sequence_json([](Json& j) { j["cameras"][0]["K"][2] = 640.0; }), kRun, "?"},
+         sequence_json([](Json& j) { j["cameras"][0]["K"][2] = 640.0; }), kRun, ""},
         // poses.json
         {"PosesJsonMissing", sequence_with([](const fs::path& s) { fs::remove(s / "poses.json"); }),
          kRun, "{D}/seq/poses.json: file not found"},
-        {"PosesFewerThanFrames", poses_json([](Json& j) { j["frames"].erase(2); }), kRun, "?"},
+        {"PosesFewerThanFrames", poses_json([](Json& j) { j["frames"].erase(2); }), kRun, ""},
         {"TimestampsGoBackwards", poses_json([](Json& j) { j["frames"][2]["timestamp"] = 999.0; }),
-         kRun, "?"},
+         kRun, ""},
         {"PoseInfinite",
          [](const fs::path& dir) {
              sequence(dir);
@@ -235,9 +237,9 @@ const std::vector<Case>& catalogue() {
                        [](Json& j) { j["frames"][1]["T_world_vehicle"][0][3] = "@RAW@"; });
              put_raw(dir / "seq" / "poses.json", "-1e999");
          },
-         kRun, "?"},
+         kRun, ""},
         {"PoseNonRigid", poses_json([](Json& j) { j["frames"][1]["T_world_vehicle"][0][1] = 0.5; }),
-         kRun, "?"},
+         kRun, ""},
         // frame files (found by the precheck of zopp run, before the first stage)
         {"LidarFileMissing",
          sequence_with([](const fs::path& s) { fs::remove(zopp::io::lidar_file(s, 2, "TOP")); }),
@@ -245,37 +247,37 @@ const std::vector<Case>& catalogue() {
         {"LidarFileTruncated", sequence_with([](const fs::path& s) {
              truncate_by(zopp::io::lidar_file(s, 1, "TOP"), 3);
          }),
-         kRun, "?"},
+         kRun, ""},
         {"EmptyCloud", sequence_with([](const fs::path& s) {
              write_bytes(zopp::io::lidar_file(s, 0, "TOP"), {});
          }),
-         kRun, "?"},
+         kRun, ""},
         {"PointNaN", sequence_with([](const fs::path& s) {
              write_bytes(zopp::io::lidar_file(s, 1, "TOP"), floats({1, 2, std::nanf(""), 0}));
          }),
-         kInfo, "?"},
+         kInfo, ""},
         {"PointInfinite", sequence_with([](const fs::path& s) {
              write_bytes(zopp::io::lidar_file(s, 1, "TOP"),
                          floats({1, 2, 3, 0, 1, std::numeric_limits<float>::infinity(), 0, 0}));
          }),
-         kInfo, "?"},
+         kInfo, ""},
         {"CameraImageMissing", sequence_with([](const fs::path& s) {
              fs::remove(zopp::io::frame_folder(s, 1) / "FRONT.png");
          }),
-         kRun, "?"},
+         kRun, ""},
         {"CameraImageWrongSize", sequence_with([](const fs::path& s) {
              zopp::io::write_image8(zopp::io::frame_folder(s, 2) / "FRONT_LEFT.png",
                                     {32, 24, 3, Bytes(32 * 24 * 3, 7)});
          }),
-         kRun, "?"},
+         kRun, ""},
         {"CameraImageNotAnImage", sequence_with([](const fs::path& s) {
              zopp::io::write_text_atomic(zopp::io::frame_folder(s, 0) / "FRONT.png", "not a png");
          }),
-         kRun, "?"},
+         kRun, ""},
         {"CameraImageTruncated", sequence_with([](const fs::path& s) {
              truncate_by(zopp::io::frame_folder(s, 0) / "FRONT.png", 20);
          }),
-         kInfo, "?"},
+         kInfo, ""},
         {"CameraImageDeclaresHugeSize", sequence_with([](const fs::path& s) {
              const fs::path png = zopp::io::frame_folder(s, 0) / "FRONT.png";
              Bytes bytes = zopp::io::read_file_bytes(png);
@@ -289,20 +291,20 @@ const std::vector<Case>& catalogue() {
              bytes[23] = 0xA0;
              write_bytes(png, bytes);
          }),
-         kInfo, "?"},
+         kInfo, ""},
         // configuration
-        {"UnknownSettingInSet", sequence, kRun + " --set lift.no_such_key=1", "?"},
+        {"UnknownSettingInSet", sequence, kRun + " --set lift.no_such_key=1", ""},
         {"UnknownSettingInFile",
          [](const fs::path& dir) { config(dir, "lift:\n  no_such_key: 1\n"); },
-         kRun + " --config {D}/config.yaml", "?"},
+         kRun + " --config {D}/config.yaml", ""},
         {"UnknownSection", [](const fs::path& dir) { config(dir, "liftt: {}\n"); },
-         kRun + " --config {D}/config.yaml", "?"},
+         kRun + " --config {D}/config.yaml", ""},
         {"DuplicateKeyInFile",
          [](const fs::path& dir) { config(dir, "lift: {}\nboxes: {}\nlift: {}\n"); },
-         kRun + " --config {D}/config.yaml", "?"},
-        {"SettingOfTheWrongType", sequence, kRun + " --set lift.@FLOAT@=fast", "?"},
+         kRun + " --config {D}/config.yaml", ""},
+        {"SettingOfTheWrongType", sequence, kRun + " --set @FLOAT_KEY@=fast", ""},
         {"ConfigNotYaml", [](const fs::path& dir) { config(dir, "lift: [1, 2\n"); },
-         kRun + " --config {D}/config.yaml", "?"},
+         kRun + " --config {D}/config.yaml", ""},
         {"ConfigAliasBomb",
          [](const fs::path& dir) {
              std::string text = "a: &a [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
@@ -314,107 +316,107 @@ const std::vector<Case>& catalogue() {
              }
              config(dir, text);
          },
-         kRun + " --config {D}/config.yaml", "?"},
+         kRun + " --config {D}/config.yaml", ""},
         // the output folder and the disk
         {"OutputFolderIsAFile",
          [](const fs::path& dir) {
              sequence(dir);
              zopp::io::write_text_atomic(dir / "out", "mine");
          },
-         kRun, "?"},
-        {"OutputFolderReadOnly", sequence, kRun, "?", "ZOPP_FAULT_READ_ONLY={D}/out"},
-        {"DiskFullDuringRun", sequence, kRun, "?", "ZOPP_FAULT_FULL={D}/out"},
-        {"DiskFullDuringConvert", rig, kGeneric, "?", "ZOPP_FAULT_FULL={D}"},
+         kRun, ""},
+        {"OutputFolderReadOnly", sequence, kRun, "", "ZOPP_FAULT_READ_ONLY={D}/out"},
+        {"DiskFullDuringRun", sequence, kRun, "", "ZOPP_FAULT_FULL={D}/out"},
+        {"DiskFullDuringConvert", rig, kGeneric, "", "ZOPP_FAULT_FULL={D}"},
         {"ConvertIntoANonEmptyFolder",
          [](const fs::path& dir) {
              rig(dir);
              zopp::io::write_text_atomic(dir / "out" / "keep.txt", "mine");
          },
-         kGeneric, "?", "", "keep.txt"},
+         kGeneric, "", "", "keep.txt"},
         // Waymo TFRecord framing
         {"TfRecordTruncated", segment([] {
              Bytes r = record(Bytes(100, 7));
              r.resize(60);
              return r;
          }),
-         kWaymo, "?"},
+         kWaymo, ""},
         {"TfRecordHeaderTruncated", segment([] {
              return Bytes{1, 2, 3, 4, 5};
          }),
-         kWaymo, "?"},
+         kWaymo, ""},
         {"TfRecordLengthCrcMismatch", segment([] {
              Bytes r = record(Bytes(100, 7));
              r[9] ^= 0x40;
              return r;
          }),
-         kWaymo, "?"},
+         kWaymo, ""},
         {"TfRecordDataCrcMismatch", segment([] {
              Bytes r = record(Bytes(100, 7));
              r[50] ^= 0x01;
              return r;
          }),
-         kWaymo, "?"},
+         kWaymo, ""},
         {"TfRecordDeclares2GB", segment([] { return declared_length(std::uint64_t{1} << 31); }),
-         kWaymo, "?"},
+         kWaymo, ""},
         {"TfRecordDeclares2Pow60", segment([] { return declared_length(std::uint64_t{1} << 60); }),
-         kWaymo, "?"},
-        {"TfRecordNotAFrame", segment([] { return record(Bytes(64, 0xFF)); }), kWaymo, "?"},
-        {"TfRecordEmptyFile", segment([] { return Bytes{}; }), kWaymo, "?"},
+         kWaymo, ""},
+        {"TfRecordNotAFrame", segment([] { return record(Bytes(64, 0xFF)); }), kWaymo, ""},
+        {"TfRecordEmptyFile", segment([] { return Bytes{}; }), kWaymo, ""},
         // the generic importer: rig.json, poses.csv, point files
         {"RigNonRigidExtrinsic", rig_text("rig.json", rig_replace("[0,0,1,1.8]", "[0,0,2,1.8]")),
-         kGeneric, "?"},
+         kGeneric, ""},
         {"RigInfiniteCalibration",
-         rig_text("rig.json", rig_replace("[5, 5, 4, 3]", "[5, 1e999, 4, 3]")), kGeneric, "?"},
+         rig_text("rig.json", rig_replace("[5, 5, 4, 3]", "[5, 1e999, 4, 3]")), kGeneric, ""},
         {"RigUnknownFormat", rig_text("rig.json", rig_replace("zopp-rig/1", "zopp-rig/2")),
-         kGeneric, "?"},
+         kGeneric, ""},
         {"PosesCsvNaN",
          rig_text("poses.csv",
                   "frame,timestamp_s,x,y,z,qw,qx,qy,qz\na,100.0,0,nan,0,1,0,0,0\n"
                   "b,100.1,1,0,0,1,0,0,0\n"),
-         kGeneric, "?"},
+         kGeneric, ""},
         {"PosesCsvRepeatedTimestamp",
          rig_text("poses.csv",
                   "frame,timestamp_s,x,y,z,qw,qx,qy,qz\na,100.0,0,0,0,1,0,0,0\n"
                   "b,100.0,1,0,0,1,0,0,0\n"),
-         kGeneric, "?"},
+         kGeneric, ""},
         {"PosesCsvNoRows", rig_text("poses.csv", "frame,timestamp_s,x,y,z,qw,qx,qy,qz\n"), kGeneric,
-         "?"},
+         ""},
         {"PosesCsvNotUnitQuaternion",
          rig_text("poses.csv",
                   "frame,timestamp_s,x,y,z,qw,qx,qy,qz\na,100.0,0,0,0,2,0,0,0\n"
                   "b,100.1,1,0,0,1,0,0,0\n"),
-         kGeneric, "?"},
+         kGeneric, ""},
         {"CameraMissingInOneFrame",
          rig_with([](const fs::path& in) { fs::remove(in / "frames" / "b" / "cam.png"); }),
-         kGeneric, "?"},
+         kGeneric, ""},
         {"FrameFolderWithoutPose",
          rig_with([](const fs::path& in) { fs::create_directories(in / "frames" / "c"); }),
-         kGeneric, "?"},
+         kGeneric, ""},
         {"GenericCameraImageWrongSize", rig_with([](const fs::path& in) {
              zopp::io::write_image8(in / "frames" / "a" / "cam.png", {4, 3, 3, Bytes(36, 1)});
          }),
-         kGeneric, "?"},
+         kGeneric, ""},
         {"BinPointFileTruncated", rig_with([](const fs::path& in) {
              write_bytes(in / "frames" / "a" / "top.bin", floats({1, 2, 3, 4, 5}));
          }),
-         kGeneric, "?"},
+         kGeneric, ""},
         {"PointFileAllNaN", rig_with([](const fs::path& in) {
              fs::remove(in / "frames" / "a" / "top.bin");
              zopp::io::write_text_atomic(in / "frames" / "a" / "top.pcd",
                                          kPcdHeader + "DATA ascii\nnan nan nan 0\nnan 0 0 0\n");
          }),
-         kGeneric, "?"},
+         kGeneric, ""},
         {"PcdWrongMagic", rig_with([](const fs::path& in) {
              fs::remove(in / "frames" / "a" / "top.bin");
              zopp::io::write_text_atomic(in / "frames" / "a" / "top.pcd", "PLY\n" + kPcdHeader);
          }),
-         kGeneric, "?"},
+         kGeneric, ""},
         {"PcdTruncated", rig_with([](const fs::path& in) {
              fs::remove(in / "frames" / "a" / "top.bin");
              zopp::io::write_text_atomic(in / "frames" / "a" / "top.pcd",
                                          kPcdHeader + "DATA binary\n0123456789");
          }),
-         kGeneric, "?"},
+         kGeneric, ""},
         {"PcdDeclares2Pow60Points", rig_with([](const fs::path& in) {
              fs::remove(in / "frames" / "a" / "top.bin");
              std::string header = kPcdHeader;
@@ -423,18 +425,18 @@ const std::vector<Case>& catalogue() {
              zopp::io::write_text_atomic(in / "frames" / "a" / "top.pcd",
                                          header + "DATA binary_compressed\n\x10\0\0\0\x10\0\0\0");
          }),
-         kGeneric, "?"},
+         kGeneric, ""},
         {"PlyWrongMagic", rig_with([](const fs::path& in) {
              fs::remove(in / "frames" / "a" / "top.bin");
              zopp::io::write_text_atomic(in / "frames" / "a" / "top.ply",
                                          "plx\n" + kPlyHeader.substr(4));
          }),
-         kGeneric, "?"},
+         kGeneric, ""},
         {"PlyTruncated", rig_with([](const fs::path& in) {
              fs::remove(in / "frames" / "a" / "top.bin");
              zopp::io::write_text_atomic(in / "frames" / "a" / "top.ply", kPlyHeader + "01234567");
          }),
-         kGeneric, "?"},
+         kGeneric, ""},
     };
     return cases;
 }
@@ -472,6 +474,32 @@ std::vector<std::string> files_under(const fs::path& folder) {
 
 std::string resolve(std::string text);
 
+// The catalogue's rows in docs/errors.md: case name -> the documented line. The page is the
+// expectation: what it shows is what zopp must print, so the two cannot drift apart.
+const std::map<std::string, std::string>& documented_lines() {
+    static const std::map<std::string, std::string> lines = [] {
+        std::map<std::string, std::string> found;
+        std::istringstream doc(
+            zopp::io::read_file_text(fs::path(ZOPP_SOURCE_DIR) / "docs" / "errors.md"));
+        const std::string marker = "`BadInput/Catalogue.";
+        for (std::string row; std::getline(doc, row);) {
+            const std::size_t at = row.find(marker);
+            if (at == std::string::npos || !row.ends_with("` |")) continue;
+            const std::size_t name_end = row.find('`', at + marker.size());
+            const std::size_t line_start = row.rfind(" | `") + 4;
+            found[row.substr(at + marker.size(), name_end - at - marker.size())] =
+                row.substr(line_start, row.size() - 3 - line_start);
+        }
+        return found;
+    }();
+    return lines;
+}
+
+std::string expected_line(const Case& c) {
+    const auto it = documented_lines().find(c.name);
+    return resolve(it != documented_lines().end() ? it->second : c.line);
+}
+
 class Catalogue : public ::testing::TestWithParam<Case> {};
 
 TEST_P(Catalogue, OneLineExitOneNoOutput) {
@@ -491,11 +519,12 @@ TEST_P(Catalogue, OneLineExitOneNoOutput) {
              at = line.find(dir.path().string()))
             line.replace(at, dir.path().string().size(), "{D}");
         std::ofstream(table, std::ios::app)
-            << "| `BadInput/Catalogue." << c.name << "` | `zopp " << resolve(c.arguments) << "` | "
-            << result.status << " | `" << line << "` |\n";
+            << "| `BadInput/Catalogue." << c.name << "` | `"
+            << (c.environment.empty() ? "" : c.environment + " ") << "zopp " << resolve(c.arguments)
+            << "` | " << result.status << " | `" << line << "` |\n";
     }
     EXPECT_EQ(result.status, 1) << result.err;
-    EXPECT_EQ(result.err, "zopp: error: " + expand(resolve(c.line), dir.path()) + "\n");
+    EXPECT_EQ(result.err, "zopp: error: " + expand(expected_line(c), dir.path()) + "\n");
     EXPECT_EQ(result.out, "");
     std::vector<std::string> left = files_under(dir / "out");
     if (c.kept != nullptr) std::erase(left, std::string(c.kept));
@@ -512,34 +541,35 @@ TEST_P(Catalogue, OneLineExitOneNoOutput) {
 INSTANTIATE_TEST_SUITE_P(BadInput,
                          Catalogue,
                          ::testing::ValuesIn(catalogue()),
-                         [](const auto& info) { return std::string(info.param.name); });
+                         [](const auto& param_info) { return std::string(param_info.param.name); });
 
-// docs/errors.md lists every case by test name with its exact line.
+// docs/errors.md lists every case by test name with its line, and at least 40 of them.
 TEST(BadInputCatalogue, DocumentedInErrorsMd) {
-    const std::string doc =
-        zopp::io::read_file_text(fs::path(ZOPP_SOURCE_DIR) / "docs" / "errors.md");
     for (const Case& c : catalogue()) {
-        EXPECT_NE(doc.find(std::string("BadInput/Catalogue.") + c.name), std::string::npos)
-            << c.name;
-        const std::string line = resolve(c.line);
-        EXPECT_NE(doc.find("`" + line + "`"), std::string::npos) << c.name << ": " << line;
+        EXPECT_TRUE(documented_lines().count(c.name)) << c.name << " is not in docs/errors.md";
+        if (!c.line.empty()) {
+            EXPECT_EQ(expected_line(c), resolve(c.line)) << c.name;
+        }
     }
+    EXPECT_EQ(documented_lines().size(), catalogue().size());
     EXPECT_GE(catalogue().size(), 40U);
 }
 
 // A float setting of zopp run's defaults, for the wrong-type case (found, not hard-coded, so
 // the case survives a renamed setting).
 std::string resolve(std::string text) {
-    const std::string marker = "lift.@FLOAT@";
+    const std::string marker = "@FLOAT_KEY@";
     const std::size_t at = text.find(marker);
     if (at == std::string::npos) return text;
     static const std::string key = [] {
         zopp::test::TempDir dir;
         const Outcome printed = run(dir, "", "run --print-config");
-        for (const auto& [name, value] : Json::parse(printed.out)["lift"].items()) {
-            if (value.is_number_float()) return "lift." + name;
+        for (const auto& [section, keys] : Json::parse(printed.out).items()) {
+            for (const auto& [name, value] : keys.items()) {
+                if (value.is_number_float()) return section + "." + name;
+            }
         }
-        return std::string("lift.missing_float");
+        return std::string("no.float_setting");
     }();
     return text.replace(at, marker.size(), key);
 }

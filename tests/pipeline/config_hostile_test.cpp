@@ -46,6 +46,17 @@ TEST(ConfigHostile, DeepNestingIsRefused) {
                 HasSubstr("nested deeper than 32 levels"));
 }
 
+// Found by fuzz_config_file and fuzz_config_set: a byte that is not UTF-8 made nlohmann::json
+// throw its own type_error (no file name) when the value was shown in an error or written.
+TEST(ConfigHostile, TextThatIsNotUtf8IsAnErrorNamingTheLine) {
+    // Plain, double-quoted and flow (JSON) scalars, and a key: each an InputError naming the
+    // file and line (error_of lets any other exception fail the test).
+    for (const std::string text : {"lift:\n  name: a\xff\n", "lift: {name: \"a\xffb\"}\n",
+                                   "{\"lift\": {\"name\": \"\xc3\"}}\n", "\xfe: 1\n"}) {
+        EXPECT_THAT(error_of(text), HasSubstr("config.yaml: line")) << text;
+    }
+}
+
 TEST(ConfigHostile, KeysMustBeNames) {
     EXPECT_THAT(error_of("? [a, b]\n: 1\n"), HasSubstr("a key must be a plain name"));
 }

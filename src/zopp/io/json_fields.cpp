@@ -38,6 +38,10 @@ Json load_json_file(const std::filesystem::path& path, std::string_view expected
         document = Json::parse(text);
     } catch (const Json::parse_error& error) {
         throw InputError(path, "not valid JSON: " + strip_exception_id(error.what()));
+    } catch (const Json::exception& error) {
+        // A number out of double's range (1e999) is nlohmann's out_of_range, not a parse_error:
+        // without this it reached the user with no file name.
+        throw InputError(path, "not valid JSON: " + strip_exception_id(error.what()));
     }
     if (!expected_format.empty()) {
         if (!document.is_object()) throw InputError(path, "expected a JSON object");

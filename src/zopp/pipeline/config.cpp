@@ -30,6 +30,15 @@ Json scalar_to_json(const YAML::Node& node) {
     return text;
 }
 
+bool is_utf8(const std::string& text) {
+    try {
+        (void)Json(text).dump();
+        return true;
+    } catch (const Json::type_error&) {
+        return false;
+    }
+}
+
 // A config is a few hundred values. The limits refuse what is not one before it costs memory:
 // YAML aliases are shared nodes, so "b: [*a, *a, ...]" nested a few times expands to billions of
 // values (the "billion laughs"), and deep nesting would exhaust the stack.
@@ -61,6 +70,7 @@ struct YamlConverter {
                 for (const auto& entry : node) {
                     if (!entry.first.IsScalar()) fail(entry.first, "a key must be a plain name");
                     const std::string& key = entry.first.Scalar();
+                    if (!is_utf8(key)) fail(entry.first, "a key is not valid UTF-8");
                     if (object.contains(key)) fail(entry.first, "duplicate key '" + key + "'");
                     object[key] = convert(entry.second, depth + 1);
                 }
@@ -72,8 +82,15 @@ struct YamlConverter {
                     array.push_back(convert(element, depth + 1));
                 return array;
             }
-            case YAML::NodeType::Scalar:
-                return scalar_to_json(node);
+            case YAML::NodeType::Scalar: {
+                // Text must be UTF-8: nlohmann::json refuses to write anything else, so a stray
+                // byte failed later, in an error message or in run.json (found by fuzz_config_*).
+                Json value = scalar_to_json(node);
+                if (value.is_string() && !is_utf8(value.get_ref<const std::string&>())) {
+                    fail(node, "text is not valid UTF-8");
+                }
+                return value;
+            }
             default:
                 return nullptr;
         }

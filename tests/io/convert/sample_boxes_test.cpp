@@ -288,7 +288,7 @@ TEST_P(SampleBoxes, MatchTheSampleAndEveryMutationIsCaught) {
 INSTANTIATE_TEST_SUITE_P(RealSamples,
                          SampleBoxes,
                          ::testing::ValuesIn(samples()),
-                         [](const auto& info) { return info.param.name; });
+                         [](const auto& param_info) { return param_info.param.name; });
 
 }  // namespace
 }  // namespace zopp
