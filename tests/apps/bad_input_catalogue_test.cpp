@@ -12,6 +12,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -302,7 +303,7 @@ const std::vector<Case>& catalogue() {
         {"DuplicateKeyInFile",
          [](const fs::path& dir) { config(dir, "lift: {}\nboxes: {}\nlift: {}\n"); },
          kRun + " --config {D}/config.yaml", ""},
-        {"SettingOfTheWrongType", sequence, kRun + " --set @FLOAT_KEY@=fast", ""},
+        {"SettingOfTheWrongType", sequence, kRun + " --set associate.appearance_weight=fast", ""},
         {"ConfigNotYaml", [](const fs::path& dir) { config(dir, "lift: [1, 2\n"); },
          kRun + " --config {D}/config.yaml", ""},
         {"ConfigAliasBomb",
@@ -515,6 +516,7 @@ TEST_P(Catalogue, OneLineExitOneNoOutput) {
         // Writes the catalogue's rows as zopp prints them (how docs/errors.md is kept current).
         std::string line = result.err.substr(0, result.err.find('\n'));
         if (line.starts_with("zopp: error: ")) line = line.substr(13);
+        line = std::regex_replace(line, std::regex("converting-[0-9]+-"), "converting-{PID}-");
         for (std::size_t at = line.find(dir.path().string()); at != std::string::npos;
              at = line.find(dir.path().string()))
             line.replace(at, dir.path().string().size(), "{D}");
@@ -524,7 +526,10 @@ TEST_P(Catalogue, OneLineExitOneNoOutput) {
             << "` | " << result.status << " | `" << line << "` |\n";
     }
     EXPECT_EQ(result.status, 1) << result.err;
-    EXPECT_EQ(result.err, "zopp: error: " + expand(expected_line(c), dir.path()) + "\n");
+    // The staging folder of zopp convert carries the process id: shown as {PID}.
+    const std::string err =
+        std::regex_replace(result.err, std::regex("converting-[0-9]+-"), "converting-{PID}-");
+    EXPECT_EQ(err, "zopp: error: " + expand(expected_line(c), dir.path()) + "\n");
     EXPECT_EQ(result.out, "");
     std::vector<std::string> left = files_under(dir / "out");
     if (c.kept != nullptr) std::erase(left, std::string(c.kept));
