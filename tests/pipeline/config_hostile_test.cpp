@@ -51,7 +51,7 @@ TEST(ConfigHostile, DeepNestingIsRefused) {
 TEST(ConfigHostile, TextThatIsNotUtf8IsAnErrorNamingTheLine) {
     // Plain, double-quoted and flow (JSON) scalars, and a key: each an InputError naming the
     // file and line (error_of lets any other exception fail the test).
-    for (const std::string text : {"lift:\n  name: a\xff\n", "lift: {name: \"a\xffb\"}\n",
+    for (const std::string text : {"lift:\n  name: a\xff\n", "lift: {name: \"a\xff" "b\"}\n",
                                    "{\"lift\": {\"name\": \"\xc3\"}}\n", "\xfe: 1\n"}) {
         EXPECT_THAT(error_of(text), HasSubstr("config.yaml: line")) << text;
     }
