@@ -4,12 +4,15 @@
 #include <array>
 #include <cstring>
 #include <fstream>
+#include <istream>
 #include <stdexcept>
+#include <streambuf>
 #include <string>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <zlib.h>
 
 #include "zopp/io/atomic_file.hpp"
 #include "zopp/io/error.hpp"
@@ -27,62 +30,41 @@ bool jpeg_is_complete(const std::vector<std::uint8_t>& bytes) {
     return false;
 }
 
+std::uint32_t big_endian32(const std::uint8_t* p) {
+    return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |
+           std::uint32_t{p[3]};
+}
+
+// libpng, inside OpenCV, prints its errors on stderr: a second line beside zopp's one. A PNG is
+// walked chunk by chunk first (length, type, data, CRC), so that a truncated or corrupted file
+// is one clear error and libpng only sees files whose chunks are whole.
+void check_png_chunks(const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes) {
+    static constexpr std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+    if (bytes.size() < 8 || std::memcmp(bytes.data(), kSignature, 8) != 0) return;
+    std::size_t at = 8;
+    while (true) {
+        if (bytes.size() - at < 12) throw InputError(path, "truncated PNG (no IEND chunk)");
+        const std::uint32_t length = big_endian32(bytes.data() + at);
+        if (length > bytes.size() - at - 12) {
+            throw InputError(path, "truncated PNG (a chunk runs past the end of the file)");
+        }
+        const std::uint8_t* type = bytes.data() + at + 4;
+        const auto crc = static_cast<std::uint32_t>(crc32(0L, type, length + 4U));
+        if (crc != big_endian32(type + 4 + length)) {
+            throw InputError(path,
+                             "corrupt PNG (chunk CRC mismatch at byte " + std::to_string(at) + ")");
+        }
+        if (std::memcmp(type, "IEND", 4) == 0) return;
+        at += 12 + length;
+    }
+}
+
 bool is_jpeg(const std::vector<std::uint8_t>& bytes) {
     return bytes.size() >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF;
 }
 
-cv::Mat decode(const std::filesystem::path& path, int flags) {
-    const std::vector<std::uint8_t> bytes = read_file_bytes(path);
-    if (bytes.empty()) throw InputError(path, "empty image file");
-    if (is_jpeg(bytes) && !jpeg_is_complete(bytes)) {
-        throw InputError(path, "truncated JPEG (no end-of-image marker)");
-    }
-    cv::Mat image;
-    try {
-        image = cv::imdecode(cv::_InputArray(bytes.data(), static_cast<int>(bytes.size())), flags);
-    } catch (const cv::Exception&) {
-        image.release();
-    }
-    if (image.empty()) throw InputError(path, "cannot decode image (truncated or not a JPEG/PNG)");
-    return image;
-}
-
-void write_encoded(const std::filesystem::path& path,
-                   const cv::Mat& image,
-                   const std::vector<int>& params) {
-    std::string extension = path.extension().string();
-    std::vector<std::uint8_t> bytes;
-    if (!cv::imencode(extension, image, bytes, params)) {
-        throw std::runtime_error(path.string() + ": cannot encode image as " + extension);
-    }
-    write_file_atomic(path, bytes);
-}
-
-cv::Mat to_bgr_mat(const core::Image8& image) {
-    if (image.channels != 1 && image.channels != 3) {
-        throw std::invalid_argument("Image8 must have 1 or 3 channels");
-    }
-    if (image.pixels.size() != static_cast<std::size_t>(image.width_px) *
-                                   static_cast<std::size_t>(image.height_px) *
-                                   static_cast<std::size_t>(image.channels)) {
-        throw std::invalid_argument("Image8 pixel buffer does not match its size");
-    }
-    const cv::Mat view(image.height_px, image.width_px, image.channels == 3 ? CV_8UC3 : CV_8UC1,
-                       const_cast<std::uint8_t*>(image.pixels.data()));
-    cv::Mat out;
-    if (image.channels == 3) {
-        cv::cvtColor(view, out, cv::COLOR_RGB2BGR);
-    } else {
-        out = view;
-    }
-    return out;
-}
-
-}  // namespace
-
-ImageSize read_image_size(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path, "cannot open the image");
+// The size from a PNG IHDR or a JPEG start-of-frame, reading `in` from its first byte.
+ImageSize parse_image_size(const std::filesystem::path& path, std::istream& in) {
     const auto byte = [&in, &path]() {
         const int c = in.get();
         if (c == std::char_traits<char>::eof()) throw InputError(path, "truncated image header");
@@ -138,8 +120,104 @@ ImageSize read_image_size(const std::filesystem::path& path) {
     }
 }
 
+// A read-only std::streambuf over bytes in memory (the header parse of a file already read).
+class MemoryBuffer : public std::streambuf {
+  public:
+    explicit MemoryBuffer(std::span<const std::uint8_t> bytes) {
+        // NOLINTNEXTLINE: std::streambuf takes char*, and only reads through it here.
+        char* begin = const_cast<char*>(reinterpret_cast<const char*>(bytes.data()));
+        setg(begin, begin, begin + bytes.size());
+    }
+};
+
+void check_declared_size(const std::filesystem::path& path,
+                         const std::vector<std::uint8_t>& bytes) {
+    MemoryBuffer buffer(bytes);
+    std::istream in(&buffer);
+    ImageSize size;
+    try {
+        size = parse_image_size(path, in);
+    } catch (const InputError&) {
+        return;  // no readable header: the decoder's own error says what is wrong
+    }
+    const auto pixels =
+        static_cast<std::uint64_t>(size.width_px) * static_cast<std::uint64_t>(size.height_px);
+    if (pixels > kMaxImagePixels) {
+        throw InputError(path, "image header declares " + std::to_string(size.width_px) + "x" +
+                                   std::to_string(size.height_px) + " pixels, more than the " +
+                                   std::to_string(kMaxImagePixels) + " zopp accepts");
+    }
+}
+
+cv::Mat decode(const std::filesystem::path& path, int flags) {
+    const std::vector<std::uint8_t> bytes = read_file_bytes(path);
+    if (bytes.empty()) throw InputError(path, "empty image file");
+    if (is_jpeg(bytes) && !jpeg_is_complete(bytes)) {
+        throw InputError(path, "truncated JPEG (no end-of-image marker)");
+    }
+    check_png_chunks(path, bytes);
+    check_declared_size(path, bytes);
+    cv::Mat image;
+    try {
+        image = cv::imdecode(cv::_InputArray(bytes.data(), static_cast<int>(bytes.size())), flags);
+    } catch (const cv::Exception&) {
+        image.release();
+    }
+    if (image.empty()) throw InputError(path, "cannot decode image (truncated or not a JPEG/PNG)");
+    return image;
+}
+
+void write_encoded(const std::filesystem::path& path,
+                   const cv::Mat& image,
+                   const std::vector<int>& params) {
+    std::string extension = path.extension().string();
+    std::vector<std::uint8_t> bytes;
+    if (!cv::imencode(extension, image, bytes, params)) {
+        throw std::runtime_error(path.string() + ": cannot encode image as " + extension);
+    }
+    write_file_atomic(path, bytes);
+}
+
+cv::Mat to_bgr_mat(const core::Image8& image) {
+    if (image.channels != 1 && image.channels != 3) {
+        throw std::invalid_argument("Image8 must have 1 or 3 channels");
+    }
+    if (image.pixels.size() != static_cast<std::size_t>(image.width_px) *
+                                   static_cast<std::size_t>(image.height_px) *
+                                   static_cast<std::size_t>(image.channels)) {
+        throw std::invalid_argument("Image8 pixel buffer does not match its size");
+    }
+    const cv::Mat view(image.height_px, image.width_px, image.channels == 3 ? CV_8UC3 : CV_8UC1,
+                       const_cast<std::uint8_t*>(image.pixels.data()));
+    cv::Mat out;
+    if (image.channels == 3) {
+        cv::cvtColor(view, out, cv::COLOR_RGB2BGR);
+    } else {
+        out = view;
+    }
+    return out;
+}
+
+}  // namespace
+
+ImageSize read_image_size(const std::filesystem::path& path) {
+    (void)file_size_bytes(path);  // "file not found", as every reader says it
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path, "cannot open the image");
+    return parse_image_size(path, in);
+}
+
+ImageSize read_image_size(const std::filesystem::path& path, std::span<const std::uint8_t> bytes) {
+    MemoryBuffer buffer(bytes);
+    std::istream in(&buffer);
+    return parse_image_size(path, in);
+}
+
 core::Image8 read_image8(const std::filesystem::path& path, bool grey) {
-    cv::Mat decoded = decode(path, grey ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
+    // EXIF orientation is ignored: the calibration describes the sensor's pixel grid, and the
+    // header size (read_image_size, the precheck) must be the decoded size.
+    cv::Mat decoded = decode(
+        path, (grey ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR) | cv::IMREAD_IGNORE_ORIENTATION);
     if (!grey) cv::cvtColor(decoded, decoded, cv::COLOR_BGR2RGB);
     core::Image8 image;
     image.width_px = decoded.cols;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "zopp/io/pointcloud/pcd.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdlib>
 #include <cstring>
@@ -37,6 +38,20 @@ std::optional<Scalar> scalar_of(char type, std::size_t size) {
     return std::nullopt;
 }
 
+// a * b, or an InputError naming what overflowed: every size below comes from the header, and a
+// product that wraps would pass the checks against the file's size and then read past it.
+std::size_t checked_product(const std::filesystem::path& path,
+                            std::size_t a,
+                            std::size_t b,
+                            const std::string& what) {
+    std::size_t product = 0;
+    if (__builtin_mul_overflow(a, b, &product)) {
+        throw InputError(path, "PCD header: " + what + " overflows (" + std::to_string(a) + " x " +
+                                   std::to_string(b) + ")");
+    }
+    return product;
+}
+
 std::uint32_t read_u32_le(const std::uint8_t* bytes) {
     return static_cast<std::uint32_t>(decode_scalar(Scalar::kU32, bytes, /*big_endian=*/false));
 }
@@ -50,6 +65,14 @@ std::vector<std::uint8_t> lzf_decompress(const std::filesystem::path& path,
     // A stream of runs, each led by a control byte c: c < 32 is a literal run of c + 1 bytes;
     // otherwise a back reference of length (c >> 5) + 2 (a length field of 7 continues in the
     // next byte) at distance ((c & 31) << 8 | next byte) + 1 behind the output so far.
+    // A run makes at most 264 bytes from 3 (a long back reference): a larger declared size is
+    // refused before it is allocated.
+    constexpr std::size_t kMaxExpansion = 88;
+    if (output_size / kMaxExpansion > input_size) {
+        throw InputError(path, "binary_compressed data: " + std::to_string(input_size) +
+                                   " bytes cannot decode to the " + std::to_string(output_size) +
+                                   " the header says");
+    }
     std::vector<std::uint8_t> out(output_size);
     std::size_t in = 0;
     std::size_t op = 0;
@@ -215,10 +238,11 @@ struct Layout {
 
 Layout lay_out(const std::filesystem::path& path, Header& h) {
     Layout l;
-    l.n = h.points.value_or(*h.width * h.height);
-    if (l.n != *h.width * h.height) {
+    const std::size_t grid = checked_product(path, *h.width, h.height, "WIDTH x HEIGHT");
+    l.n = h.points.value_or(grid);
+    if (l.n != grid) {
         throw InputError(path, "PCD header: POINTS " + std::to_string(l.n) +
-                                   " is not WIDTH x HEIGHT " + std::to_string(*h.width * h.height));
+                                   " is not WIDTH x HEIGHT " + std::to_string(grid));
     }
     l.fields = std::move(h.fields);
     for (std::size_t f = 0; f < l.fields.size(); ++f) {
@@ -234,7 +258,9 @@ Layout lay_out(const std::filesystem::path& path, Header& h) {
         }
         field.scalar = *scalar;
         field.offset = l.record;
-        l.record += field.size * field.count;
+        l.record +=
+            checked_product(path, field.size, field.count, "field " + field.name + " SIZE x COUNT");
+        if (l.record < field.offset) throw InputError(path, "PCD header: the point record overflows");
         const int slot = field.name == "x"                                ? 0
                          : field.name == "y"                              ? 1
                          : field.name == "z"                              ? 2
@@ -328,7 +354,7 @@ void read_binary(const std::filesystem::path& path,
     std::vector<std::uint8_t> decompressed;
     const std::uint8_t* data = bytes.data() + offset;
     const std::size_t available = bytes.size() - offset;
-    const std::size_t needed = l.n * l.record;
+    const std::size_t needed = checked_product(path, l.n, l.record, "POINTS x the point record");
     bool by_field = false;
     if (kind == "binary") {
         if (available < needed) {
@@ -364,7 +390,9 @@ PointFile read_pcd(const std::filesystem::path& path) {
     Header header = parse_header(path, lines);
     const Layout layout = lay_out(path, header);
     PointFile file;
-    file.cloud.points.reserve(layout.n);
+    // Every point takes at least a byte of the file (LZF aside, whose points grow the vector): a
+    // header claiming more reserves no more than the file could hold.
+    file.cloud.points.reserve(std::min(layout.n, bytes.size()));
     if (header.data_kind == "ascii") {
         read_ascii(path, layout, lines, file);
     } else {
