@@ -49,10 +49,14 @@ set_tests_properties(layers_are_one_way PROPERTIES LABELS unit)
 zopp_add_test(eval_tests
   SOURCES eval/iou_test.cpp eval/average_precision_test.cpp eval/detection_test.cpp
           eval/tracking_test.cpp eval/waymo_mot_test.cpp eval/segmentation_test.cpp
-          eval/camera_fov_test.cpp
+          eval/camera_fov_test.cpp eval/box_errors_test.cpp
   DEPS zopp::eval)
 
-zopp_add_test(render_tests SOURCES render/render_test.cpp DEPS zopp::render)
+zopp_add_test(render_tests SOURCES render/render_test.cpp render/svg_chart_test.cpp
+  DEPS zopp::render)
+zopp_add_test(view_tests SOURCES view/view_test.cpp DEPS zopp::view)
+zopp_add_test(view_browser_tests SOURCES view/view_browser_test.cpp DEPS zopp::io)
+add_dependencies(view_browser_tests zopp)
 zopp_add_test(render_synth_tests SOURCES render/render_synth_test.cpp DEPS zopp::render zopp::synth)
 zopp_add_test(convert_tests
   SOURCES io/convert/waymo_convert_test.cpp io/convert/nuscenes_convert_test.cpp

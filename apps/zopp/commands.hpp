@@ -32,4 +32,7 @@ CommandRunner add_demo_command(CLI::App& app);
 /// zopp convert --from DATASET INPUT --out DIR: a dataset's files to a sequence folder.
 CommandRunner add_convert_command(CLI::App& app);
 
+/// zopp view SEQUENCE [RUN] --out FILE.html: an interactive 3D viewer in one HTML file.
+CommandRunner add_view_command(CLI::App& app);
+
 }  // namespace zopp::cli

@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
     add(zopp::cli::add_eval_command(app));
     add(zopp::cli::add_render_command(app));
     add(zopp::cli::add_demo_command(app));
+    add(zopp::cli::add_view_command(app));
 
     try {
         app.parse(argc, argv);

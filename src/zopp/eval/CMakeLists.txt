@@ -6,4 +6,5 @@ zopp_add_library(eval
           association_metrics.cpp
           motion_accuracy.cpp
           camera_fov.cpp
+          box_errors.cpp
   DEPS zopp::core TBB::tbb)

@@ -40,6 +40,8 @@ LevelMetrics finish(const std::vector<Counts>& by_cutoff, int level, double reca
     metrics.ap = waymo_average_precision(precisions, recalls, recall_delta);
     metrics.aph = waymo_average_precision(heading_precisions, recalls, recall_delta);
     metrics.recall = recalls.front();
+    metrics.curve_precision = std::move(precisions);
+    metrics.curve_recall = std::move(recalls);
     return metrics;
 }
 

@@ -49,6 +49,10 @@ struct LevelMetrics {
     double aph = 0.0;
     double recall = 0.0;  ///< at the lowest score cut-off (all predictions)
     std::size_t num_gt = 0;
+    /// The precision/recall curve AP integrates: one point per score cut-off, lowest first
+    /// (precision 1 where recall is 0, Waymo's convention); empty when num_gt is 0.
+    std::vector<double> curve_precision{};
+    std::vector<double> curve_recall{};
 };
 
 inline constexpr std::array<double, 3> kRangeShardStarts_m{0.0, 30.0, 50.0};

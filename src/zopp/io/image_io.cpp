@@ -166,6 +166,14 @@ std::vector<std::uint8_t> encode_png8(const core::Image8& image) {
     return bytes;
 }
 
+std::vector<std::uint8_t> encode_jpeg8(const core::Image8& image, int quality) {
+    std::vector<std::uint8_t> bytes;
+    if (!cv::imencode(".jpg", to_bgr_mat(image), bytes, {cv::IMWRITE_JPEG_QUALITY, quality})) {
+        throw std::runtime_error("cannot encode image as JPEG");
+    }
+    return bytes;
+}
+
 Image16 read_png16(const std::filesystem::path& path) {
     const cv::Mat decoded = decode(path, cv::IMREAD_UNCHANGED);
     if (decoded.type() != CV_16UC1) {

@@ -38,6 +38,9 @@ void write_image8(const std::filesystem::path& path,
 /// Encodes an 8-bit image to PNG bytes (deterministic for the same pixels).
 [[nodiscard]] std::vector<std::uint8_t> encode_png8(const core::Image8& image);
 
+/// Encodes an 8-bit image to JPEG bytes at quality (1-100).
+[[nodiscard]] std::vector<std::uint8_t> encode_jpeg8(const core::Image8& image, int quality);
+
 /// Reads a 16-bit single-channel PNG. Throws InputError if the file is not one.
 [[nodiscard]] Image16 read_png16(const std::filesystem::path& path);
 void write_png16(const std::filesystem::path& path, const Image16& image);

@@ -7,16 +7,16 @@ zopp_embed_text_files(
   FILES "${PROJECT_SOURCE_DIR}/scenarios/default.yaml" "${PROJECT_SOURCE_DIR}/scenarios/dense.yaml"
         "${PROJECT_SOURCE_DIR}/scenarios/sparse-far.yaml")
 zopp_add_library(pipeline
-  SOURCES config.cpp progress.cpp run_record.cpp runner.cpp fingerprint.cpp evaluate.cpp
+  SOURCES config.cpp progress.cpp run_record.cpp runner.cpp fingerprint.cpp evaluate.cpp metrics_curves.cpp
           stages.cpp
-          render_run.cpp synth_scenario.cpp synth_writer.cpp demo.cpp
+          render_run.cpp report_charts.cpp view_run.cpp synth_scenario.cpp synth_writer.cpp demo.cpp
           # The stage adapters, one per line, in pipeline order.
           stages/vision_stage.cpp
           stages/associate_stage.cpp
           stages/lift_stage.cpp
           stages/boxes_stage.cpp
           stages/occupancy_stage.cpp
-  DEPS zopp::io zopp::eval zopp::render zopp::synth zopp::core yaml-cpp fmt::fmt TBB::tbb
+  DEPS zopp::io zopp::eval zopp::render zopp::view zopp::synth zopp::core yaml-cpp fmt::fmt TBB::tbb
        # The stage libraries, one per line, in pipeline order.
        zopp::vision
        zopp::associate

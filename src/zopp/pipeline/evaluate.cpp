@@ -28,6 +28,7 @@
 #include "zopp/io/sequence_io.hpp"
 #include "zopp/pipeline/fingerprint.hpp"
 #include "zopp/pipeline/for_frames.hpp"
+#include "zopp/pipeline/metrics_curves.hpp"
 #include "zopp/pipeline/progress.hpp"
 #include "zopp/pipeline/run_record.hpp"
 
@@ -147,6 +148,9 @@ Json evaluate_boxes(const std::vector<core::Track>& all_gt_tracks,
                 {"range", range},
                 {"num_gt", {{"l1", m.level[0].num_gt}, {"l2", m.level[1].num_gt}}},
                 {"iou_threshold", threshold}};
+            // For the report's charts (docs/metrics.md): PR curves and box-error histograms.
+            det_json[g]["pr"] = pr_curves_json(m, {threshold, 101, 0.05});
+            det_json[g]["errors"] = box_errors_json(frames);
         }
         if (track) {
             const eval::TrackingMetrics t = eval::evaluate_tracking(frames, {threshold, 101});

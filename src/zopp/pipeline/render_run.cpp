@@ -21,6 +21,7 @@
 #include "zopp/pipeline/evaluate.hpp"
 #include "zopp/pipeline/for_frames.hpp"
 #include "zopp/pipeline/progress.hpp"
+#include "zopp/pipeline/report_charts.hpp"
 #include "zopp/pipeline/run_record.hpp"
 #include "zopp/pipeline/stages.hpp"
 #include "zopp/render/bev_view.hpp"
@@ -174,7 +175,7 @@ std::string timings_table(const std::filesystem::path& run_dir) {
         html += "<tr><td>" + html_escape(name) + "</td><td>" + io::number_text(stage.seconds) +
                 "</td><td>" + html_escape(counts) + "</td></tr>";
     }
-    return html + "</table>";
+    return html + "</table>" + timing_charts_html(*record, order);
 }
 
 }  // namespace
@@ -291,7 +292,8 @@ RenderReport render_run(const RenderOptions& options) {
         "</title><style>body{font-family:sans-serif;background:#111;color:#ddd;margin:2em}"
         "img{max-width:100%;margin:4px 0}table{border-collapse:collapse}td,th{border:1px solid "
         "#444;"
-        "padding:2px 8px}pre{background:#1b1b1b;padding:1em}</style></head><body>";
+        "padding:2px 8px}pre{background:#1b1b1b;padding:1em}"
+        ".charts{display:flex;flex-wrap:wrap;gap:8px;margin:8px 0}</style></head><body>";
     html += "<h1>" + html_escape(info.name) + "</h1><p>" + std::to_string(info.frame_count) +
             " frames, " + std::to_string(info.cameras.size()) + " cameras, " +
             std::to_string(info.lidars.size()) + " LiDAR(s). Camera panels: " +
@@ -299,7 +301,9 @@ RenderReport render_run(const RenderOptions& options) {
             (sources.size() > 1 ? " above, run below" : "") + ".</p>";
     if (options.run && std::filesystem::exists(*options.run / "metrics.json")) {
         const io::Json metrics = io::load_json_file(*options.run / "metrics.json", kMetricsFormat);
-        html += "<h2>Metrics</h2><pre>" + html_escape(format_metrics_tables(metrics)) + "</pre>";
+        // The charts, then the tables they draw (docs/report.md).
+        html += "<h2>Metrics</h2>" + metrics_charts_html(metrics) + "<pre>" +
+                html_escape(format_metrics_tables(metrics)) + "</pre>";
     }
     if (options.run) html += timings_table(*options.run);
     for (const std::size_t f : frames) {

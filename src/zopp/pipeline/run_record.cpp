@@ -32,6 +32,9 @@ std::optional<RunRecord> read_run_record(const std::filesystem::path& run_dir) {
         for (const auto& [count_name, count_value] : counts.json().items()) {
             stage_record.counts[count_name] = counts[count_name].number();
         }
+        if (const auto frame_seconds = stage.optional("frame_seconds")) {
+            stage_record.frame_seconds = frame_seconds->numbers(frame_seconds->array_size());
+        }
         record.stages[name] = stage_record;
     }
     return record;
@@ -43,6 +46,7 @@ void write_run_record(const std::filesystem::path& run_dir, const RunRecord& rec
         stages[name] = {{"fingerprint", stage.fingerprint},
                         {"seconds", stage.seconds},
                         {"counts", stage.counts}};
+        if (!stage.frame_seconds.empty()) stages[name]["frame_seconds"] = stage.frame_seconds;
     }
     io::write_json_atomic(run_dir / "run.json", {{"format", kRunFormat},
                                                  {"zopp_version", record.zopp_version},

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -20,6 +21,9 @@ struct StageRecord {
     std::string fingerprint;  ///< of the sequence, the stage's config sections and its inputs
     double seconds = 0.0;     ///< wall time of the stage's last real run
     std::map<std::string, double> counts;
+    /// Per frame, the wall time of the stage's frame-parallel jobs (frame_timings.hpp); empty
+    /// for a stage with none, or a run.json written before zopp recorded them.
+    std::vector<double> frame_seconds{};
 };
 
 struct RunRecord {

@@ -2,15 +2,28 @@
 #include "zopp/pipeline/runner.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 
 #include "zopp/io/error.hpp"
 #include "zopp/pipeline/fingerprint.hpp"
+#include "zopp/pipeline/frame_timings.hpp"
 #include "zopp/pipeline/run_record.hpp"
 #include "zopp/version.hpp"
 
 namespace zopp::pipeline {
 namespace {
+
+// Rounded to 0.1 ms, and empty where the stage timed no frame (no frame-parallel part).
+std::vector<double> frame_seconds_of(const FrameTimings& timings) {
+    std::vector<double> seconds;
+    bool any = false;
+    for (const double s : timings.seconds()) {
+        seconds.push_back(std::round(s * 1e4) / 1e4);
+        any = any || s > 0.0;
+    }
+    return any ? seconds : std::vector<double>{};
+}
 
 std::size_t stage_index(std::span<const Stage* const> stages,
                         const std::string& name,
@@ -122,12 +135,17 @@ RunReport run_pipeline(std::span<const Stage* const> stages,
             record.stages.erase(name);
             write_run_record(options.out, record);  // the stage is not done until it says so
             StageContext context{sequence, options.out, options.config, options.show_progress, {}};
+            FrameTimings frame_timings(sequence.frame_count());
             const auto start = std::chrono::steady_clock::now();
-            stage.run(context);
+            {
+                const ScopedFrameTimings timing_scope(frame_timings);
+                stage.run(context);
+            }
             outcome.seconds =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             outcome.counts = context.counts;
-            record.stages[name] = {fingerprints[i], outcome.seconds, outcome.counts};
+            record.stages[name] = {fingerprints[i], outcome.seconds, outcome.counts,
+                                   frame_seconds_of(frame_timings)};
             write_run_record(options.out, record);
         }
         if (on_stage) on_stage(outcome);
