@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "zopp/render/svg_chart.hpp"

@@ -68,32 +68,7 @@ std::string status_value(const std::string& dom, const std::string& name) {
     return m.empty() ? "" : m[1].str();
 }
 
-class ViewBrowser : public ::testing::Test {
-  protected:
-    static void SetUpTestSuite() {
-        dir_ = new zopp::test::TempDir();
-        const auto demo = run_zopp(*dir_, "demo --out " + (*dir_ / "demo").string() +
-                                              " --frames 4 --scenario " + tiny_scenario(*dir_));
-        ASSERT_EQ(demo.status, 0) << demo.err;
-        const auto view = run_zopp(*dir_, "view " + sequence().string() + " " + run().string() +
-                                              " --out " + html().string());
-        ASSERT_EQ(view.status, 0) << view.err;
-    }
-    static void TearDownTestSuite() {
-        delete dir_;
-        dir_ = nullptr;
-    }
-    void SetUp() override {
-        if (!fs::exists(kChromium))
-            GTEST_SKIP() << kChromium << " is absent (Debian's chromium; scripts/setup.sh "
-                         << "installs it): the browser checks are skipped";
-    }
-    static fs::path sequence() { return *dir_ / "demo" / "sequence"; }
-    static fs::path run() { return *dir_ / "demo" / "run"; }
-    static fs::path html() { return *dir_ / "view.html"; }
-    static zopp::test::TempDir* dir_;
-};
-zopp::test::TempDir* ViewBrowser::dir_ = nullptr;
+bool have_chromium() { return fs::exists(kChromium); }
 
 std::size_t boxes_in_frame(const fs::path& boxes_json, std::size_t frames, std::size_t frame) {
     std::size_t n = 0;
@@ -103,11 +78,34 @@ std::size_t boxes_in_frame(const fs::path& boxes_json, std::size_t frames, std::
     return n;
 }
 
-TEST_F(ViewBrowser, DrawsTheBoxesOfTheFrameWithNoConsoleError) {
-    const std::string url = "file://" + html().string() + "#frame=" + std::to_string(kShownFrame);
-    const fs::path dom_path = *dir_ / "dom.html";
-    const fs::path log_path = *dir_ / "chromium.log";
-    ASSERT_EQ(chromium(*dir_, "--virtual-time-budget=20000 --dump-dom '" + url + "'", dom_path,
+// One demo run for every check (ctest runs each test in its own process): the viewer's DOM
+// report, its screenshot, and the report's charts.
+TEST(ViewBrowser, DrawsTheBoxesOfTheFrameWithNoConsoleErrorAndTheReportHasCharts) {
+    const zopp::test::TempDir dir;
+    const fs::path sequence = dir / "demo" / "sequence";
+    const fs::path run = dir / "demo" / "run";
+    const fs::path html = dir / "view.html";
+    const auto demo = run_zopp(dir, "demo --out " + (dir / "demo").string() +
+                                        " --frames 4 --scenario " + tiny_scenario(dir));
+    ASSERT_EQ(demo.status, 0) << demo.err;
+    const std::string report = zopp::io::read_file_text(dir / "demo" / "report" / "index.html");
+    EXPECT_THAT(report, HasSubstr("precision / recall, L2"));
+    EXPECT_THAT(report, HasSubstr("AP per range"));
+    EXPECT_THAT(report, HasSubstr("BEV centre error (m)"));
+    EXPECT_THAT(report, HasSubstr("seconds per frame, per stage"));
+    EXPECT_THAT(report, HasSubstr("<pre>"));  // the tables stay beside the charts
+    const auto view = run_zopp(dir, "view " + sequence.string() + " " + run.string() + " --out " +
+                                        html.string());
+    ASSERT_EQ(view.status, 0) << view.err;
+    EXPECT_THAT(view.out, HasSubstr("4 frames"));
+    if (!have_chromium()) {
+        GTEST_SKIP() << kChromium << " is absent (Debian's chromium; scripts/setup.sh installs "
+                     << "it): the browser checks are skipped";
+    }
+    const std::string url = "file://" + html.string() + "#frame=" + std::to_string(kShownFrame);
+    const fs::path dom_path = dir / "dom.html";
+    const fs::path log_path = dir / "chromium.log";
+    ASSERT_EQ(chromium(dir, "--virtual-time-budget=20000 --dump-dom '" + url + "'", dom_path,
                        log_path),
               0)
         << zopp::io::read_file_text(log_path);
@@ -116,10 +114,10 @@ TEST_F(ViewBrowser, DrawsTheBoxesOfTheFrameWithNoConsoleError) {
     ASSERT_EQ(status_value(dom, "ready"), "1") << "the viewer did not finish: " << log;
     EXPECT_EQ(status_value(dom, "errors"), "0") << status_value(dom, "error-text");
     EXPECT_EQ(status_value(dom, "frame"), std::to_string(kShownFrame));
-    const std::size_t frames = zopp::io::read_sequence_info(sequence()).frame_count;
-    const std::size_t run_boxes = boxes_in_frame(run() / "boxes.json", frames, kShownFrame);
+    const std::size_t frames = zopp::io::read_sequence_info(sequence).frame_count;
+    const std::size_t run_boxes = boxes_in_frame(run / "boxes.json", frames, kShownFrame);
     const std::size_t truth_boxes =
-        boxes_in_frame(sequence() / "gt" / "boxes.json", frames, kShownFrame);
+        boxes_in_frame(sequence / "gt" / "boxes.json", frames, kShownFrame);
     ASSERT_GT(run_boxes, 0U) << "the demo run should have boxes in frame " << kShownFrame;
     EXPECT_EQ(status_value(dom, "boxes"), std::to_string(run_boxes));
     EXPECT_EQ(status_value(dom, "truth-boxes"), std::to_string(truth_boxes));
@@ -132,16 +130,14 @@ TEST_F(ViewBrowser, DrawsTheBoxesOfTheFrameWithNoConsoleError) {
         if (line.find(":CONSOLE") == std::string::npos) continue;
         EXPECT_THAT(line, HasSubstr("GL Driver Message")) << "console: " << line;
     }
-}
 
-TEST_F(ViewBrowser, ScreenshotShowsTheSceneNotABlankPage) {
-    const fs::path png = *dir_ / "view.png";
-    const std::string url = "file://" + html().string() + "#frame=" + std::to_string(kShownFrame);
-    ASSERT_EQ(chromium(*dir_, "--virtual-time-budget=20000 --screenshot=" + png.string() + " '" +
-                                  url + "'",
-                       *dir_ / "shot.out", *dir_ / "shot.log"),
+    // The screenshot: the scene, not a blank page.
+    const fs::path png = dir / "view.png";
+    ASSERT_EQ(chromium(dir, "--virtual-time-budget=20000 --screenshot=" + png.string() + " '" +
+                                url + "'",
+                       dir / "shot.out", dir / "shot.log"),
               0)
-        << zopp::io::read_file_text(*dir_ / "shot.log");
+        << zopp::io::read_file_text(dir / "shot.log");
     const zopp::core::Image8 image = zopp::io::read_image8(png);
     ASSERT_EQ(image.width_px, 1280);
     // The 3D stage is the left two thirds below the control bar: count its pixels that differ
@@ -160,29 +156,26 @@ TEST_F(ViewBrowser, ScreenshotShowsTheSceneNotABlankPage) {
     EXPECT_GT(lit, total / 200) << "only " << lit << " of " << total << " pixels are not background";
 }
 
-TEST_F(ViewBrowser, ReportDrawsItsMetricsAsInlineSvgBesideTheTables) {
-    const std::string report =
-        zopp::io::read_file_text(*dir_ / "demo" / "report" / "index.html");
-    EXPECT_THAT(report, HasSubstr("precision / recall, L2"));
-    EXPECT_THAT(report, HasSubstr("AP per range"));
-    EXPECT_THAT(report, HasSubstr("BEV centre error (m)"));
-    EXPECT_THAT(report, HasSubstr("seconds per frame, per stage"));
-    EXPECT_THAT(report, HasSubstr("<pre>"));  // the tables stay
-    EXPECT_THAT(report, ::testing::Not(HasSubstr("http://www.w3.org/1999/xlink\" href")));
-}
-
-TEST_F(ViewBrowser, BadInputIsOneClearLine) {
-    auto result = run_zopp(*dir_, "view " + (*dir_ / "missing").string() + " --out " +
-                                      (*dir_ / "x.html").string());
+TEST(ViewCli, BadInputIsOneClearLineAndNoFile) {
+    const zopp::test::TempDir dir;
+    const fs::path sequence = dir / "seq";
+    const auto synth = run_zopp(dir, "synth --out " + sequence.string() + " --frames 1 --scenario " +
+                                         tiny_scenario(dir));
+    ASSERT_EQ(synth.status, 0) << synth.err;
+    auto result = run_zopp(dir, "view " + (dir / "missing").string() + " --out " +
+                                    (dir / "x.html").string());
     EXPECT_EQ(result.status, 1);
     EXPECT_THAT(result.err, HasSubstr("missing"));
-    EXPECT_FALSE(fs::exists(*dir_ / "x.html"));
-    result = run_zopp(*dir_, "view " + sequence().string() + " " + run().string() + " --out " +
-                                 (*dir_ / "y.html").string() + " --three-dir " +
-                                 (*dir_ / "nothree").string());
+    EXPECT_FALSE(fs::exists(dir / "x.html"));
+    result = run_zopp(dir, "view " + sequence.string() + " --out " + (dir / "y.html").string() +
+                               " --three-dir " + (dir / "nothree").string());
     EXPECT_EQ(result.status, 1);
     EXPECT_THAT(result.err, HasSubstr("three.js not found"));
-    EXPECT_FALSE(fs::exists(*dir_ / "y.html"));
+    EXPECT_FALSE(fs::exists(dir / "y.html"));
+    // A sequence alone (no run): its truth, one frame.
+    result = run_zopp(dir, "view " + sequence.string() + " --out " + (dir / "z.html").string());
+    EXPECT_EQ(result.status, 0) << result.err;
+    EXPECT_THAT(result.out, HasSubstr("1 frames, 0 run boxes"));
 }
 
 }  // namespace

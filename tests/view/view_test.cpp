@@ -82,12 +82,12 @@ TEST(BoxSegments, ABoxAheadIsOutlinedInsideTheImageAndOneBehindIsNot) {
     const core::CameraSensor& camera = info.cameras[0];
     const Eigen::Vector3d ahead = camera.T_vehicle_camera * Eigen::Vector3d(0.0, 0.0, 12.0);
     const core::Box3 box{ahead, {4.5, 1.9, 1.6}, 0.3};
-    const std::vector<float> segments = box_segments(camera, box, 0.5);
+    const std::vector<std::int16_t> segments = box_segments(camera, box, 0.5);
     ASSERT_FALSE(segments.empty());
-    EXPECT_EQ(segments.size() % 4, 0U);  // x0, y0, x1, y1 per segment
+    EXPECT_EQ(segments.size(), 13U * 4U);  // x0, y0, x1, y1 per edge and the heading mark
     for (std::size_t i = 0; i < segments.size(); i += 2) {  // scaled into the half-size image
-        EXPECT_GT(segments[i], -0.5F * camera.model.width_px());
-        EXPECT_LT(segments[i], 1.0F * camera.model.width_px());
+        EXPECT_GT(segments[i], -camera.model.width_px() / 2);
+        EXPECT_LT(segments[i], camera.model.width_px());
     }
     const Eigen::Vector3d behind = camera.T_vehicle_camera * Eigen::Vector3d(0.0, 0.0, -12.0);
     EXPECT_TRUE(box_segments(camera, {behind, {4.5, 1.9, 1.6}, 0.3}, 1.0).empty());

@@ -12,7 +12,12 @@ namespace {
 
 using Json = nlohmann::json;
 
-double rounded(double v, double step) { return std::round(v / step) * step; }
+// v to a multiple of step (a power of ten below 1), as the shortest decimal (division by the
+// exact integer 1 / step gives the double nearest that decimal).
+double rounded(double v, double step) {
+    const double per_unit = std::round(1.0 / step);
+    return std::round(v * per_unit) / per_unit;
+}
 
 Json rounded_list(const std::vector<double>& values, double step) {
     Json list = Json::array();

@@ -104,7 +104,8 @@ std::string metrics_charts_html(const Json& metrics) {
     if (metrics.contains("det")) {
         std::size_t index = 0;
         for (const auto& [group, m] : metrics["det"].items()) {
-            if (m.contains("errors"))
+            // Groups whose detections found no object have nothing to draw.
+            if (m.contains("errors") && m["errors"].value("matched", 0) > 0)
                 html += "<div class=\"charts\">" +
                         error_charts(group, m["errors"], group_color(group, index)) + "</div>";
             ++index;

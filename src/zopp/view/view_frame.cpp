@@ -92,9 +92,9 @@ double intensity_scale_of(std::span<const core::PointXYZI> points) {
     return 1.0 / static_cast<double>(*nth);
 }
 
-std::vector<float> box_segments(const core::CameraSensor& camera,
-                                const core::Box3& box_vehicle,
-                                double scale) {
+std::vector<std::int16_t> box_segments(const core::CameraSensor& camera,
+                                       const core::Box3& box_vehicle,
+                                       double scale) {
     static constexpr int kEdges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
                                           {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
     const std::array<Eigen::Vector3d, 8> corners = core::box_corners(box_vehicle);
@@ -106,17 +106,19 @@ std::vector<float> box_segments(const core::CameraSensor& camera,
     const Eigen::Vector3d bottom =
         box_vehicle.center - Eigen::Vector3d(0, 0, 0.5 * box_vehicle.size.z());
     lines.emplace_back(bottom, 0.5 * (corners[0] + corners[3]));
-    std::vector<float> segments;
+    auto pixel = [&](double v) {
+        return static_cast<std::int16_t>(std::clamp(std::round(v * scale), -32767.0, 32767.0));
+    };
+    std::vector<std::int16_t> segments;
     bool inside = false;
     for (const auto& [a, b] : lines) {
         const std::vector<Eigen::Vector2d> pixels = render::project_segment(camera, a, b);
-        for (std::size_t i = 0; i < pixels.size(); ++i) {
-            inside = inside || camera.model.in_image(pixels[i]);
-            if (i == 0) continue;
-            for (const Eigen::Vector2d* p : {&pixels[i - 1], &pixels[i]}) {
-                segments.push_back(static_cast<float>(std::round(p->x() * scale * 10.0) / 10.0));
-                segments.push_back(static_cast<float>(std::round(p->y() * scale * 10.0) / 10.0));
-            }
+        if (pixels.size() < 2) continue;
+        for (const Eigen::Vector2d& p : pixels)
+            inside = inside || camera.model.in_image(p);
+        for (const Eigen::Vector2d* p : {&pixels.front(), &pixels.back()}) {
+            segments.push_back(pixel(p->x()));
+            segments.push_back(pixel(p->y()));
         }
     }
     if (!inside) segments.clear();

@@ -31,10 +31,12 @@ namespace zopp::view {
 /// sweep has no positive intensity): LiDARs report 0-1, 0-255 or raw return strength.
 [[nodiscard]] double intensity_scale_of(std::span<const core::PointXYZI> points);
 
-/// The box's 12 edges and its heading mark projected into the camera, as pixel segments
-/// x0,y0,x1,y1,... scaled by scale (embedded image / calibrated image). Empty when no projected
-/// point falls inside the image.
-[[nodiscard]] std::vector<float> box_segments(const core::CameraSensor& camera,
+/// The box's 12 edges and its heading mark projected into the camera, clipped at the camera's
+/// near plane, as pixel segments x0,y0,x1,y1,... between the projected ends of each edge (the
+/// lens's bending of long edges is not kept: 4 numbers an edge keep a 200-frame file small),
+/// scaled by scale (embedded image / calibrated image) and rounded to whole pixels. Empty when
+/// no sample of the projected edges falls inside the image.
+[[nodiscard]] std::vector<std::int16_t> box_segments(const core::CameraSensor& camera,
                                               const core::Box3& box_vehicle,
                                               double scale);
 

@@ -18,7 +18,12 @@ namespace {
 
 using Json = nlohmann::json;
 
-double round_to(double v, double step) { return std::round(v / step) * step; }
+// v to a multiple of step (a power of ten below 1), as the shortest decimal: dividing by the
+// exact integer 1 / step gives the double nearest that decimal, which JSON prints short.
+double round_to(double v, double step) {
+    const double per_unit = std::round(1.0 / step);
+    return std::round(v * per_unit) / per_unit;
+}
 
 std::string_view asset(std::string_view name) {
     for (const EmbeddedFile& file : kViewAssets)

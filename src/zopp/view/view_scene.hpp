@@ -33,9 +33,9 @@ struct ViewTrack {
 struct ViewBox {
     std::size_t track = 0;  ///< index into ViewScene::tracks
     core::TrackBox box;     ///< vehicle frame of its frame
-    /// Per camera: the projected edges as pixel segments x0,y0,x1,y1,... in the embedded
-    /// image's pixels; empty where the box is not in that camera's image.
-    std::vector<std::vector<float>> camera_segments;
+    /// Per camera: the projected edges as pixel segments x0,y0,x1,y1,... in whole pixels of the
+    /// embedded image; empty where the box is not in that camera's image.
+    std::vector<std::vector<std::int16_t>> camera_segments;
 };
 
 /// Points packed for the browser (pack_points): 10 bytes a point, little-endian.
