@@ -54,19 +54,23 @@ CommandRunner add_view_command(CLI::App& app) {
     command->add_option("SEQUENCE", o.sequence, "the sequence folder")->required();
     command->add_option("RUN", args->run, "the run folder (optional: without it, the truth)");
     command->add_option("--out", o.out, "the HTML file to write")->required();
-    command->add_option("--frames", args->frames, "frames to include, e.g. 0,5,10-20 (default: all)");
-    command->add_option("--max-points", o.config.max_points_per_frame,
-                        "LiDAR points kept per frame, evenly spaced (0 = all)")
+    command->add_option("--frames", args->frames,
+                        "frames to include, e.g. 0,5,10-20 (default: all)");
+    command
+        ->add_option("--max-points", o.config.max_points_per_frame,
+                     "LiDAR points kept per frame, evenly spaced (0 = all)")
         ->capture_default_str();
-    command->add_option("--image-width", o.config.image_width_px,
-                        "camera images scaled down to this width in pixels (0 = no images)")
+    command
+        ->add_option("--image-width", o.config.image_width_px,
+                     "camera images scaled down to this width in pixels (0 = no images)")
         ->capture_default_str()
         ->check(CLI::Range(0, 8192));
     command->add_option("--jpeg-quality", o.config.jpeg_quality, "of the embedded images (1-100)")
         ->capture_default_str()
         ->check(CLI::Range(1, 100));
-    command->add_option("--three-dir", o.three_dir,
-                        "the folder of three.min.js (Debian's libjs-three)")
+    command
+        ->add_option("--three-dir", o.three_dir,
+                     "the folder of three.min.js (Debian's libjs-three)")
         ->capture_default_str();
     return [args] { return run_view(*args); };
 }

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
+#include "zopp/eval/box_errors.hpp"
+
 #include <numbers>
 
 #include <gtest/gtest.h>
-
-#include "zopp/eval/box_errors.hpp"
 
 namespace zopp::eval {
 namespace {

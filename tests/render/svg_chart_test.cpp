@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
+#include "zopp/render/svg_chart.hpp"
+
 #include <cmath>
 
 #include <gtest/gtest.h>
-
-#include "zopp/render/svg_chart.hpp"
 
 namespace zopp::render {
 namespace {
@@ -27,7 +27,8 @@ TEST(SvgChart, NiceTicksAreRoundNumbersCoveringTheRange) {
 }
 
 TEST(SvgChart, DrawsOneShapePerSeriesBarAndBinAndEscapesLabels) {
-    LineChart line{"PR <car>", "recall", "precision", {}, std::array{0.0, 1.0}, std::array{0.0, 1.0}};
+    LineChart line{"PR <car>",          "recall", "precision", {}, std::array{0.0, 1.0},
+                   std::array{0.0, 1.0}};
     line.series.push_back({"a&b", {255, 0, 0}, {0, 0.5, 1}, {1, 0.8, 0.2}});
     line.series.push_back({"gap", {0, 255, 0}, {0, 0.5, 1}, {1, NAN, 0.2}});  // broken in two
     const std::string svg = svg_line_chart(line);
@@ -36,8 +37,13 @@ TEST(SvgChart, DrawsOneShapePerSeriesBarAndBinAndEscapesLabels) {
     EXPECT_NE(svg.find("a&amp;b"), std::string::npos);
     EXPECT_EQ(svg.find("<car>"), std::string::npos);
 
-    BarChart bars{"AP", "AP", {"vehicle", "pedestrian"}, {{1, 2, 3}, {4, 5, 6}},
-                  {"near", "far"}, {{0.9, std::nullopt}, {0.5, 0.25}}, 1.0};
+    BarChart bars{"AP",
+                  "AP",
+                  {"vehicle", "pedestrian"},
+                  {{1, 2, 3}, {4, 5, 6}},
+                  {"near", "far"},
+                  {{0.9, std::nullopt}, {0.5, 0.25}},
+                  1.0};
     const std::string bar_svg = svg_bar_chart(bars);
     EXPECT_EQ(count(bar_svg, "<title>"), 3U);  // three defined values
     EXPECT_EQ(count(bar_svg, ">n/a<"), 1U);

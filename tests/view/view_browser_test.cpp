@@ -41,15 +41,17 @@ std::string tiny_scenario(const zopp::test::TempDir& dir) {
 }
 
 // Runs chromium headless with the flags of docs/viewer.md; returns its exit status.
-int chromium(const zopp::test::TempDir& dir, const std::string& arguments, const fs::path& out,
+int chromium(const zopp::test::TempDir& dir,
+             const std::string& arguments,
+             const fs::path& out,
              const fs::path& log) {
     const std::string command =
         std::string("timeout 180 ") + kChromium +
         " --headless --no-sandbox --disable-gpu --enable-unsafe-swiftshader"
         " --disable-background-networking --disable-component-update --disable-sync"
-        " --no-first-run --user-data-dir=" + (dir / "profile").string() +
-        " --window-size=1280,800 --enable-logging=stderr --v=0 " + arguments + " >" +
-        out.string() + " 2>" + log.string() + " </dev/null";
+        " --no-first-run --user-data-dir=" +
+        (dir / "profile").string() + " --window-size=1280,800 --enable-logging=stderr --v=0 " +
+        arguments + " >" + out.string() + " 2>" + log.string() + " </dev/null";
     const int status = std::system(command.c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
@@ -68,7 +70,9 @@ std::string status_value(const std::string& dom, const std::string& name) {
     return m.empty() ? "" : m[1].str();
 }
 
-bool have_chromium() { return fs::exists(kChromium); }
+bool have_chromium() {
+    return fs::exists(kChromium);
+}
 
 std::size_t boxes_in_frame(const fs::path& boxes_json, std::size_t frames, std::size_t frame) {
     std::size_t n = 0;
@@ -94,8 +98,8 @@ TEST(ViewBrowser, DrawsTheBoxesOfTheFrameWithNoConsoleErrorAndTheReportHasCharts
     EXPECT_THAT(report, HasSubstr("BEV centre error (m)"));
     EXPECT_THAT(report, HasSubstr("seconds per frame, per stage"));
     EXPECT_THAT(report, HasSubstr("<pre>"));  // the tables stay beside the charts
-    const auto view = run_zopp(dir, "view " + sequence.string() + " " + run.string() + " --out " +
-                                        html.string());
+    const auto view =
+        run_zopp(dir, "view " + sequence.string() + " " + run.string() + " --out " + html.string());
     ASSERT_EQ(view.status, 0) << view.err;
     EXPECT_THAT(view.out, HasSubstr("4 frames"));
     if (!have_chromium()) {
@@ -105,9 +109,9 @@ TEST(ViewBrowser, DrawsTheBoxesOfTheFrameWithNoConsoleErrorAndTheReportHasCharts
     const std::string url = "file://" + html.string() + "#frame=" + std::to_string(kShownFrame);
     const fs::path dom_path = dir / "dom.html";
     const fs::path log_path = dir / "chromium.log";
-    ASSERT_EQ(chromium(dir, "--virtual-time-budget=20000 --dump-dom '" + url + "'", dom_path,
-                       log_path),
-              0)
+    ASSERT_EQ(
+        chromium(dir, "--virtual-time-budget=20000 --dump-dom '" + url + "'", dom_path, log_path),
+        0)
         << zopp::io::read_file_text(log_path);
     const std::string dom = zopp::io::read_file_text(dom_path);
     const std::string log = zopp::io::read_file_text(log_path);
@@ -133,10 +137,10 @@ TEST(ViewBrowser, DrawsTheBoxesOfTheFrameWithNoConsoleErrorAndTheReportHasCharts
 
     // The screenshot: the scene, not a blank page.
     const fs::path png = dir / "view.png";
-    ASSERT_EQ(chromium(dir, "--virtual-time-budget=20000 --screenshot=" + png.string() + " '" +
-                                url + "'",
-                       dir / "shot.out", dir / "shot.log"),
-              0)
+    ASSERT_EQ(
+        chromium(dir, "--virtual-time-budget=20000 --screenshot=" + png.string() + " '" + url + "'",
+                 dir / "shot.out", dir / "shot.log"),
+        0)
         << zopp::io::read_file_text(dir / "shot.log");
     const zopp::core::Image8 image = zopp::io::read_image8(png);
     ASSERT_EQ(image.width_px, 1280);
@@ -146,24 +150,26 @@ TEST(ViewBrowser, DrawsTheBoxesOfTheFrameWithNoConsoleErrorAndTheReportHasCharts
     std::size_t total = 0;
     for (int y = 60; y < image.height_px; ++y) {
         for (int x = 0; x < image.width_px * 6 / 10; ++x) {
-            const std::size_t i = 3 * (static_cast<std::size_t>(y) * 1280 + static_cast<std::size_t>(x));
+            const std::size_t i =
+                3 * (static_cast<std::size_t>(y) * 1280 + static_cast<std::size_t>(x));
             const int d = std::abs(image.pixels[i] - 0x11) + std::abs(image.pixels[i + 1] - 0x14) +
                           std::abs(image.pixels[i + 2] - 0x18);
             lit += d > 30 ? 1U : 0U;
             ++total;
         }
     }
-    EXPECT_GT(lit, total / 200) << "only " << lit << " of " << total << " pixels are not background";
+    EXPECT_GT(lit, total / 200) << "only " << lit << " of " << total
+                                << " pixels are not background";
 }
 
 TEST(ViewCli, BadInputIsOneClearLineAndNoFile) {
     const zopp::test::TempDir dir;
     const fs::path sequence = dir / "seq";
-    const auto synth = run_zopp(dir, "synth --out " + sequence.string() + " --frames 1 --scenario " +
-                                         tiny_scenario(dir));
+    const auto synth = run_zopp(
+        dir, "synth --out " + sequence.string() + " --frames 1 --scenario " + tiny_scenario(dir));
     ASSERT_EQ(synth.status, 0) << synth.err;
-    auto result = run_zopp(dir, "view " + (dir / "missing").string() + " --out " +
-                                    (dir / "x.html").string());
+    auto result =
+        run_zopp(dir, "view " + (dir / "missing").string() + " --out " + (dir / "x.html").string());
     EXPECT_EQ(result.status, 1);
     EXPECT_THAT(result.err, HasSubstr("missing"));
     EXPECT_FALSE(fs::exists(dir / "x.html"));

@@ -30,8 +30,8 @@ std::vector<BoxError> matched_box_errors(const std::vector<FrameBoxes>& frames,
             if (best == frame.gt.size()) continue;
             taken[best] = 1;
             const core::Box3& gt = frame.gt[best].box;
-            double yaw = std::abs(std::remainder(pred.heading_rad - gt.heading_rad,
-                                                 2.0 * std::numbers::pi));
+            double yaw =
+                std::abs(std::remainder(pred.heading_rad - gt.heading_rad, 2.0 * std::numbers::pi));
             errors.push_back({best_m, pred.size.x() - gt.size.x(), pred.size.y() - gt.size.y(),
                               pred.size.z() - gt.size.z(), std::min(yaw, std::numbers::pi)});
         }

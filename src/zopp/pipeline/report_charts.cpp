@@ -29,8 +29,8 @@ std::vector<double> numbers(const Json& list) {
 }
 
 std::string pr_chart(const Json& det, const std::string& title) {
-    render::LineChart chart{title, "recall", "precision", {}, std::array{0.0, 1.0},
-                            std::array{0.0, 1.05}};
+    render::LineChart chart{
+        title, "recall", "precision", {}, std::array{0.0, 1.0}, std::array{0.0, 1.05}};
     std::size_t index = 0;
     for (const auto& [group, m] : det.items()) {
         if (m.contains("pr") && m["pr"]["l2"].is_object()) {
@@ -122,8 +122,10 @@ std::string timing_charts_html(const RunRecord& record,
         const auto found = record.stages.find(name);
         ++index;
         if (found == record.stages.end() || found->second.frame_seconds.empty()) continue;
-        render::ChartSeries series{name, render::instance_color(static_cast<std::uint32_t>(index)),
-                                   {}, found->second.frame_seconds};
+        render::ChartSeries series{name,
+                                   render::instance_color(static_cast<std::uint32_t>(index)),
+                                   {},
+                                   found->second.frame_seconds};
         for (std::size_t f = 0; f < series.y.size(); ++f)
             series.x.push_back(static_cast<double>(f));
         chart.series.push_back(std::move(series));

@@ -62,7 +62,8 @@ std::vector<std::uint8_t> camera_jpeg(const core::Image8& image,
                                       const view::ViewConfig& config) {
     core::Image8 shown = image;
     if (run) {
-        const auto path = io::instance_mask_path(run->dir / "masks", info.cameras[camera].name, frame);
+        const auto path =
+            io::instance_mask_path(run->dir / "masks", info.cameras[camera].name, frame);
         if (std::filesystem::exists(path)) {
             io::Image16 mask = io::read_png16(path);
             if (run->mask_tracks) {
@@ -105,8 +106,8 @@ view::ViewFrame make_frame(const io::SequenceReader& sequence,
     out.index = f;
     out.timestamp_s = frame.pose.timestamp_s;
     out.T_world_vehicle = frame.pose.T_world_vehicle;
-    out.points = view::pack_points(points, labels, scene.config.max_points_per_frame,
-                                   scene.intensity_scale);
+    out.points =
+        view::pack_points(points, labels, scene.config.max_points_per_frame, scene.intensity_scale);
     for (const auto& [track, box] : boxes[f]) {
         view::ViewBox view_box{track, *box, {}};
         for (const core::CameraSensor& camera : info.cameras)
@@ -119,8 +120,7 @@ view::ViewFrame make_frame(const io::SequenceReader& sequence,
         if (!source.truth) run = &source;
     if (scene.config.image_width_px > 0) {
         for (std::size_t c = 0; c < info.cameras.size(); ++c)
-            out.camera_jpeg.push_back(
-                camera_jpeg(frame.images[c], run, info, c, f, scene.config));
+            out.camera_jpeg.push_back(camera_jpeg(frame.images[c], run, info, c, f, scene.config));
     }
     return out;
 }
@@ -130,7 +130,8 @@ std::string label_source(const std::vector<Source>& sources, std::size_t first_f
     for (const bool truth : {false, true}) {
         for (const Source& source : sources) {
             if (source.truth == truth &&
-                std::filesystem::exists(source.dir / "points" / (io::frame_stem(first_frame) + ".bin")))
+                std::filesystem::exists(source.dir / "points" /
+                                        (io::frame_stem(first_frame) + ".bin")))
                 return truth ? "truth" : "run";
         }
     }
@@ -183,9 +184,9 @@ ViewReport view_run(const ViewOptions& options) {
             view::intensity_scale_of(sequence.read_lidar(frames.front(), 0).points);
     for (const core::CameraSensor& camera : info.cameras) {
         const double scale = image_scale(camera, options.config);
-        scene.cameras.push_back(
-            {camera.name, static_cast<int>(std::lround(camera.model.width_px() * scale)),
-             static_cast<int>(std::lround(camera.model.height_px() * scale))});
+        scene.cameras.push_back({camera.name,
+                                 static_cast<int>(std::lround(camera.model.width_px() * scale)),
+                                 static_cast<int>(std::lround(camera.model.height_px() * scale))});
     }
     const FrameBoxes boxes = index_boxes(sources, info.frame_count, scene.tracks);
     scene.frames.resize(frames.size());

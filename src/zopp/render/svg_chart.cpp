@@ -34,23 +34,24 @@ struct Frame {
     }
 };
 
-std::string text(double x, double y, std::string_view s, const char* anchor = "start",
-                 const char* extra = "") {
+std::string text(
+    double x, double y, std::string_view s, const char* anchor = "start", const char* extra = "") {
     return "<text x=\"" + num(x) + "\" y=\"" + num(y) + "\" text-anchor=\"" + anchor + "\"" +
            extra + ">" + xml_escape(s) + "</text>";
 }
 
 std::string open_svg(std::string_view title) {
     return "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"chart\" width=\"" + num(kWidth) +
-           "\" height=\"" + num(kHeight) + "\" viewBox=\"0 0 " + num(kWidth) + " " +
-           num(kHeight) +
+           "\" height=\"" + num(kHeight) + "\" viewBox=\"0 0 " + num(kWidth) + " " + num(kHeight) +
            "\" font-family=\"sans-serif\" font-size=\"10\" fill=\"#ccc\">"
            "<rect width=\"100%\" height=\"100%\" fill=\"#1b1b1b\"/>" +
            text(kWidth / 2, 15, title, "middle", " font-size=\"12\" font-weight=\"bold\"");
 }
 
 // Axes, ticks and their labels; x_ticks may be empty (bar charts label their groups).
-std::string axes(const Frame& f, const std::vector<double>& x_ticks, std::string_view x_label,
+std::string axes(const Frame& f,
+                 const std::vector<double>& x_ticks,
+                 std::string_view x_label,
                  std::string_view y_label) {
     std::string s;
     for (const double t : nice_ticks(f.y0, f.y1, 5)) {
@@ -68,8 +69,9 @@ std::string axes(const Frame& f, const std::vector<double>& x_ticks, std::string
          num(kWidth - kLeft - kRight) + "\" height=\"" + num(kHeight - kTop - kBottom) +
          "\" fill=\"none\" stroke=\"#666\"/>";
     s += text((kLeft + kWidth - kRight) / 2, kHeight - 6, x_label, "middle");
-    s += text(12, (kTop + kHeight - kBottom) / 2, y_label, "middle",
-              (" transform=\"rotate(-90 12 " + num((kTop + kHeight - kBottom) / 2) + ")\"").c_str());
+    s +=
+        text(12, (kTop + kHeight - kBottom) / 2, y_label, "middle",
+             (" transform=\"rotate(-90 12 " + num((kTop + kHeight - kBottom) / 2) + ")\"").c_str());
     return s;
 }
 
@@ -91,12 +93,23 @@ std::string xml_escape(std::string_view text) {
     std::string out;
     for (const char c : text) {
         switch (c) {
-            case '&': out += "&amp;"; break;
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '"': out += "&quot;"; break;
-            case '\'': out += "&#39;"; break;
-            default: out += c;
+            case '&':
+                out += "&amp;";
+                break;
+            case '<':
+                out += "&lt;";
+                break;
+            case '>':
+                out += "&gt;";
+                break;
+            case '"':
+                out += "&quot;";
+                break;
+            case '\'':
+                out += "&#39;";
+                break;
+            default:
+                out += c;
         }
     }
     return out;
@@ -129,8 +142,8 @@ std::string svg_line_chart(const LineChart& chart) {
     if (!(x1 > x0)) x0 = 0.0, x1 = 1.0;
     Frame f{x0, x1, 0.0, y1 > 0.0 ? y1 * 1.05 : 1.0};
     if (chart.y_range) f.y0 = (*chart.y_range)[0], f.y1 = (*chart.y_range)[1];
-    std::string svg = open_svg(chart.title) + axes(f, nice_ticks(f.x0, f.x1, 5), chart.x_label,
-                                                   chart.y_label);
+    std::string svg =
+        open_svg(chart.title) + axes(f, nice_ticks(f.x0, f.x1, 5), chart.x_label, chart.y_label);
     std::vector<std::pair<std::string, Rgb>> entries;
     for (const ChartSeries& s : chart.series) {
         std::string points;
@@ -154,8 +167,8 @@ std::string svg_line_chart(const LineChart& chart) {
 }
 
 std::string svg_bar_chart(const BarChart& chart) {
-    const Frame f{0.0, static_cast<double>(std::max<std::size_t>(1, chart.group_names.size())),
-                  0.0, chart.y_max};
+    const Frame f{0.0, static_cast<double>(std::max<std::size_t>(1, chart.group_names.size())), 0.0,
+                  chart.y_max};
     std::string svg = open_svg(chart.title) + axes(f, {}, "", chart.y_label);
     const std::size_t ns = std::max<std::size_t>(1, chart.series_names.size());
     const double slot = (f.px(1.0) - f.px(0.0)) * 0.8 / static_cast<double>(ns);
@@ -170,7 +183,8 @@ std::string svg_bar_chart(const BarChart& chart) {
                 continue;
             }
             const double top = f.py(std::clamp(*v, 0.0, chart.y_max));
-            const Rgb c = s < chart.series_colors.size() ? chart.series_colors[s] : Rgb{150, 150, 150};
+            const Rgb c =
+                s < chart.series_colors.size() ? chart.series_colors[s] : Rgb{150, 150, 150};
             svg += "<rect x=\"" + num(x) + "\" y=\"" + num(top) + "\" width=\"" + num(slot * 0.9) +
                    "\" height=\"" + num(f.py(0.0) - top) + "\" fill=\"" + color(c) + "\"><title>" +
                    xml_escape(chart.group_names[g] + " " +
@@ -178,13 +192,14 @@ std::string svg_bar_chart(const BarChart& chart) {
                               num(*v)) +
                    "</title></rect>";
         }
-        svg += text(f.px(static_cast<double>(g) + 0.5), kHeight - kBottom + 14, chart.group_names[g],
-                    "middle");
+        svg += text(f.px(static_cast<double>(g) + 0.5), kHeight - kBottom + 14,
+                    chart.group_names[g], "middle");
     }
     std::vector<std::pair<std::string, Rgb>> entries;
     for (std::size_t s = 0; s < chart.series_names.size(); ++s)
-        entries.emplace_back(chart.series_names[s],
-                             s < chart.series_colors.size() ? chart.series_colors[s] : Rgb{150, 150, 150});
+        entries.emplace_back(chart.series_names[s], s < chart.series_colors.size()
+                                                        ? chart.series_colors[s]
+                                                        : Rgb{150, 150, 150});
     return svg + legend(entries) + "</svg>";
 }
 
@@ -208,10 +223,10 @@ std::string svg_histogram(const HistogramChart& chart) {
                "</title></rect>";
     }
     if (chart.below > 0 || chart.above > 0) {
-        svg += text(kWidth - kRight, kTop + 10,
-                    "below: " + std::to_string(chart.below) + ", above: " +
-                        std::to_string(chart.above),
-                    "end");
+        svg += text(
+            kWidth - kRight, kTop + 10,
+            "below: " + std::to_string(chart.below) + ", above: " + std::to_string(chart.above),
+            "end");
     }
     return svg + "</svg>";
 }

@@ -128,8 +128,8 @@ std::vector<std::int16_t> box_segments(const core::CameraSensor& camera,
 core::Image8 blend_mask(const core::Image8& image, const core::Image16& mask, double alpha) {
     core::Image8 out = image;
     if (mask.width_px != image.width_px || mask.height_px != image.height_px) return out;
-    const auto pixels = static_cast<std::size_t>(image.width_px) *
-                        static_cast<std::size_t>(image.height_px);
+    const auto pixels =
+        static_cast<std::size_t>(image.width_px) * static_cast<std::size_t>(image.height_px);
     const auto channels = static_cast<std::size_t>(image.channels);
     std::uint16_t last_id = 0;
     render::Rgb color{};
@@ -148,9 +148,9 @@ core::Image8 blend_mask(const core::Image8& image, const core::Image16& mask, do
 
 core::Image8 fit_width(const core::Image8& image, int width_px) {
     if (width_px <= 0 || image.width_px <= width_px) return image;
-    const int height_px = std::max(
-        1, static_cast<int>(std::lround(static_cast<double>(image.height_px) * width_px /
-                                        image.width_px)));
+    const int height_px =
+        std::max(1, static_cast<int>(std::lround(static_cast<double>(image.height_px) * width_px /
+                                                 image.width_px)));
     const int type = image.channels == 3 ? CV_8UC3 : CV_8UC1;
     const cv::Mat source(image.height_px, image.width_px, type,
                          const_cast<std::uint8_t*>(image.pixels.data()));

@@ -37,8 +37,8 @@ namespace zopp::view {
 /// scaled by scale (embedded image / calibrated image) and rounded to whole pixels. Empty when
 /// no sample of the projected edges falls inside the image.
 [[nodiscard]] std::vector<std::int16_t> box_segments(const core::CameraSensor& camera,
-                                              const core::Box3& box_vehicle,
-                                              double scale);
+                                                     const core::Box3& box_vehicle,
+                                                     double scale);
 
 /// The image with each masked pixel (id > 0) blended towards its instance colour with alpha.
 /// The mask must have the image's size; ids are colours only (render::instance_color).

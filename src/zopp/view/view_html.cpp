@@ -79,14 +79,15 @@ Json pose_json(const core::SE3& T_scene_vehicle) {
 Json tracks_json(const ViewScene& scene, const core::SE3& T_scene_world) {
     std::vector<Json> tracks;
     for (const ViewTrack& t : scene.tracks) {
-        tracks.push_back({{"id", t.id},
-                          {"cls", static_cast<int>(t.class_id)},
-                          {"motion", t.motion == core::MotionState::kDynamic ? "dynamic" : "static"},
-                          {"truth", t.truth},
-                          {"f", Json::array()},
-                          {"c", Json::array()},
-                          {"s", Json::array()},
-                          {"sc", Json::array()}});
+        tracks.push_back(
+            {{"id", t.id},
+             {"cls", static_cast<int>(t.class_id)},
+             {"motion", t.motion == core::MotionState::kDynamic ? "dynamic" : "static"},
+             {"truth", t.truth},
+             {"f", Json::array()},
+             {"c", Json::array()},
+             {"s", Json::array()},
+             {"sc", Json::array()}});
     }
     // Track histories in frame order: where each box was (scene frame), its size and score.
     for (std::size_t f = 0; f < scene.frames.size(); ++f) {
@@ -145,12 +146,15 @@ Json boxes_json(const ViewFrame& frame) {
         const core::Box3& box = b.box.box;
         Json projections = Json::object();
         for (std::size_t c = 0; c < b.camera_segments.size(); ++c)
-            if (!b.camera_segments[c].empty()) projections[std::to_string(c)] = b.camera_segments[c];
+            if (!b.camera_segments[c].empty())
+                projections[std::to_string(c)] = b.camera_segments[c];
         boxes.push_back({{"t", b.track},
-                         {"c", {round_to(box.center.x(), 0.001), round_to(box.center.y(), 0.001),
-                                round_to(box.center.z(), 0.001)}},
-                         {"s", {round_to(box.size.x(), 0.001), round_to(box.size.y(), 0.001),
-                                round_to(box.size.z(), 0.001)}},
+                         {"c",
+                          {round_to(box.center.x(), 0.001), round_to(box.center.y(), 0.001),
+                           round_to(box.center.z(), 0.001)}},
+                         {"s",
+                          {round_to(box.size.x(), 0.001), round_to(box.size.y(), 0.001),
+                           round_to(box.size.z(), 0.001)}},
                          {"h", round_to(box.heading_rad, 1e-4)},
                          {"sc", round_to(b.box.score, 1e-4)},
                          {"n", b.box.num_points},
@@ -172,8 +176,7 @@ std::string frame_blocks(const ViewScene& scene) {
         for (std::size_t c = 0; c < frame.camera_jpeg.size(); ++c) {
             if (frame.camera_jpeg[c].empty()) continue;
             out += "<script type=\"application/octet-stream\" id=\"zi" + id + "_" +
-                   std::to_string(c) + "\">" + base64_encode(frame.camera_jpeg[c]) +
-                   "</script>\n";
+                   std::to_string(c) + "\">" + base64_encode(frame.camera_jpeg[c]) + "</script>\n";
         }
     }
     return out;
@@ -209,12 +212,23 @@ std::string html_escape(std::string_view text) {
     std::string out;
     for (const char c : text) {
         switch (c) {
-            case '&': out += "&amp;"; break;
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '"': out += "&quot;"; break;
-            case '\'': out += "&#39;"; break;
-            default: out += c;
+            case '&':
+                out += "&amp;";
+                break;
+            case '<':
+                out += "&lt;";
+                break;
+            case '>':
+                out += "&gt;";
+                break;
+            case '"':
+                out += "&quot;";
+                break;
+            case '\'':
+                out += "&#39;";
+                break;
+            default:
+                out += c;
         }
     }
     return out;
@@ -236,7 +250,8 @@ std::string script_escape(std::string_view text) {
 }
 
 std::string view_html(const ViewScene& scene, const ScriptLibraries& libraries) {
-    const std::string title = scene.sequence_name + (scene.run_name.empty() ? "" : " — " + scene.run_name);
+    const std::string title =
+        scene.sequence_name + (scene.run_name.empty() ? "" : " — " + scene.run_name);
     return fill_template(asset("viewer_page"),
                          {{"TITLE", html_escape("zopp view: " + title)},
                           {"STYLE", std::string(asset("viewer_style"))},

@@ -40,8 +40,8 @@ struct ViewBox {
 
 /// Points packed for the browser (pack_points): 10 bytes a point, little-endian.
 struct PackedPoints {
-    std::size_t count = 0;        ///< points kept
-    std::size_t total = 0;        ///< points in the sweep
+    std::size_t count = 0;  ///< points kept
+    std::size_t total = 0;  ///< points in the sweep
     std::vector<std::uint8_t> bytes;
 };
 
@@ -65,7 +65,7 @@ struct ViewScene {
     std::string sequence_name;
     std::string run_name;  ///< empty: the truth alone
     double frame_rate_hz = 10.0;
-    std::string label_source;  ///< whose per-point labels colour the points: "run", "truth", ""
+    std::string label_source;      ///< whose per-point labels colour the points: "run", "truth", ""
     double intensity_scale = 1.0;  ///< intensity -> [0, 1] factor used by pack_points
     ViewConfig config;
     std::vector<ViewCamera> cameras;
