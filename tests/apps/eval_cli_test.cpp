@@ -49,7 +49,8 @@ void expect_all_fractions(const Json& node, double expected, const std::string& 
         for (const auto& [key, value] : node.items()) {
             if (key == "num_gt" || key == "num_points" || key == "id_switches" || key == "misses" ||
                 key == "false_positives" || key == "flow_voxels" || key == "flow_epe" ||
-                key == "score_cutoff" || key == "iou_threshold" || key == "deta" || key == "assa") {
+                key == "score_cutoff" || key == "iou_threshold" || key == "deta" || key == "assa" ||
+                key == "cutoffs" || key == "errors") {  // pr.cutoffs; errors: checked below
                 continue;
             }
             expect_all_fractions(value, expected, where + "." + key);
@@ -71,6 +72,11 @@ TEST_F(EvalCli, TruthAgainstItselfScoresOne) {
     }
     EXPECT_EQ(m["det"]["vehicle"]["range"]["50+"]["l2"]["ap"], nullptr);  // no ground truth there
     EXPECT_EQ(m["det"]["vehicle"]["num_gt"]["l2"], 3);  // the point-less car is don't-care
+    // The truth's own box errors: every box matched, every error 0 (docs/metrics.md).
+    const Json& errors = m["det"]["vehicle"]["errors"];
+    EXPECT_EQ(errors["matched"], 3);
+    for (const char* q : {"center_m", "length_m", "width_m", "height_m", "yaw_deg"})
+        EXPECT_EQ(errors[q]["mean"], 0.0) << q;
     EXPECT_EQ(m["track"]["vehicle"]["id_switches"], 0);
     EXPECT_EQ(m["occ"]["flow_epe"], 0.0);
     EXPECT_GT(m["occ"]["flow_voxels"].get<int>(), 0);
