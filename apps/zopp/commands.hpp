@@ -38,5 +38,7 @@ CommandRunner add_export_command(CLI::App& app);
 CommandRunner add_batch_command(CLI::App& app);
 /// zopp models check FILE...: load model files, check their contracts, time a forward pass.
 CommandRunner add_models_command(CLI::App& app);
+/// zopp view SEQUENCE [RUN] --out FILE.html: an interactive 3D viewer in one HTML file.
+CommandRunner add_view_command(CLI::App& app);
 
 }  // namespace zopp::cli

@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
     add(zopp::cli::add_export_command(app));
     add(zopp::cli::add_batch_command(app));
     add(zopp::cli::add_models_command(app));
+    add(zopp::cli::add_view_command(app));
 
     try {
         app.parse(argc, argv);

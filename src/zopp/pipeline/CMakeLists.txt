@@ -8,9 +8,9 @@ zopp_embed_text_files(
         "${PROJECT_SOURCE_DIR}/scenarios/sparse-far.yaml")
 zopp_add_library(pipeline
   SOURCES config.cpp progress.cpp run_record.cpp runner.cpp fingerprint.cpp evaluate.cpp
-          dataset_tables.cpp
+          dataset_tables.cpp metrics_curves.cpp
           stages.cpp
-          render_run.cpp synth_scenario.cpp synth_writer.cpp demo.cpp
+          render_run.cpp report_charts.cpp view_run.cpp synth_scenario.cpp synth_writer.cpp demo.cpp
           # The stage adapters, one per line, in pipeline order.
           stages/vision_stage.cpp
           stages/vision_stage_torch.cpp
@@ -18,7 +18,8 @@ zopp_add_library(pipeline
           stages/lift_stage.cpp
           stages/boxes_stage.cpp
           stages/occupancy_stage.cpp
-  DEPS zopp::io zopp::io_samtrack zopp::eval zopp::render zopp::synth zopp::core yaml-cpp fmt::fmt TBB::tbb
+  DEPS zopp::io zopp::io_samtrack zopp::eval zopp::render zopp::view zopp::synth zopp::core yaml-cpp
+       fmt::fmt TBB::tbb
        # The stage libraries, one per line, in pipeline order.
        zopp::vision
        zopp::nn
