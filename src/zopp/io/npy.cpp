@@ -29,7 +29,9 @@ std::size_t element_size(const std::string& descr) {
 // The value text after 'key': in the header dict, up to (not including) the next top-level comma
 // or closing brace.
 std::string_view dict_value(std::string_view header, std::string_view key) {
-    const std::string quoted = "'" + std::string(key) + "'";
+    // Appended, not "'" + key + "'": GCC 12 at -O3 reports a false -Wrestrict on that chain.
+    std::string quoted = "'";
+    quoted.append(key).append("'");
     std::size_t at = header.find(quoted);
     if (at == std::string_view::npos) {
         throw std::invalid_argument("npy header has no '" + std::string(key) + "'");

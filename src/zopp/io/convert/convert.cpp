@@ -25,8 +25,14 @@ class StagingFolder {
         const std::filesystem::path parent =
             out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
         std::filesystem::create_directories(parent);
-        path_ = parent / ("." + out.filename().string() + ".converting-" +
-                          std::to_string(::getpid()) + "-" + std::to_string(counter++));
+        // Appended, not a chain of operator+: GCC 12 at -O3 reports a false -Wrestrict on it.
+        std::string name = ".";
+        name.append(out.filename().string())
+            .append(".converting-")
+            .append(std::to_string(::getpid()))
+            .append("-")
+            .append(std::to_string(counter++));
+        path_ = parent / name;
         std::filesystem::remove_all(path_);
         std::filesystem::create_directory(path_);
     }
