@@ -28,7 +28,7 @@ zopp_add_test(io_tests
   SOURCES io/sequence_io_test.cpp io/npz_test.cpp io/labels_io_test.cpp io/image_io_test.cpp
           io/json_fields_test.cpp io/pointcloud/point_file_test.cpp
           io/declared_sizes_test.cpp io/sequence_check_test.cpp
-  DEPS zopp::io zopp::io_points)
+  DEPS zopp::io zopp::io_points zopp::io_samtrack zopp::io_waymo)
 zopp_add_test(pipeline_tests
   SOURCES pipeline/config_test.cpp pipeline/runner_test.cpp pipeline/progress_test.cpp
           pipeline/config_docs_test.cpp pipeline/report_escape_test.cpp
