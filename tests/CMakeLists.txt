@@ -58,7 +58,7 @@ add_library(zopp_fault_inject SHARED support/fault_inject.cpp)
 target_link_libraries(zopp_fault_inject PRIVATE ${CMAKE_DL_LIBS})
 zopp_target_options(zopp_fault_inject)
 # The catalogue of docs/errors.md: one test per bad input, on the real binary.
-zopp_add_test(bad_input_tests SOURCES apps/bad_input_catalogue_test.cpp DEPS zopp::io)
+zopp_add_test(bad_input_tests SOURCES apps/bad_input_catalogue_test.cpp DEPS zopp::io zopp::io_waymo)
 target_compile_definitions(bad_input_tests PRIVATE
   ZOPP_FAULT_INJECT="$<TARGET_FILE:zopp_fault_inject>" ZOPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(bad_input_tests zopp zopp_fault_inject)

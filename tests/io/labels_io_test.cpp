@@ -88,9 +88,9 @@ TEST(PointsIo, RoundTripAndValidation) {
     EXPECT_EQ(read_file_bytes(dir / "000000.bin").size(), 24U);
     EXPECT_THAT([&] { (void)read_point_labels(dir / "000000.bin", 4); },
                 ThrowsMessage<InputError>(HasSubstr("has labels for 3 points, the frame has 4")));
-    write_point_labels(dir / "bad.bin", {{23, 0, 0}});
+    write_point_labels(dir / "bad.bin", {{24, 0, 0}});
     EXPECT_THAT([&] { (void)read_point_labels(dir / "bad.bin"); },
-                ThrowsMessage<InputError>(HasSubstr("point 0 has class id 23 (valid: 0..22)")));
+                ThrowsMessage<InputError>(HasSubstr("point 0 has class id 24 (valid: 0..23)")));
     write_text_atomic(dir / "short.bin", "12345");
     EXPECT_THAT([&] { (void)read_point_labels(dir / "short.bin"); },
                 ThrowsMessage<InputError>(HasSubstr("not a multiple of the 8-byte label record")));
