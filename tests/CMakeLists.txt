@@ -121,7 +121,7 @@ set_tests_properties(demo_outputs_byte_identical PROPERTIES LABELS unit)
 # through zopp convert + zopp eval.
 zopp_add_test(export_tests
   SOURCES io/export/export_corners_test.cpp io/export/mcap_test.cpp
-  DEPS zopp::exporters zopp::io)
+  DEPS zopp::exporters zopp::io zopp::io_convert)
 target_compile_definitions(export_tests PRIVATE ZOPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 zopp_add_test(export_cli_tests SOURCES apps/export_cli_test.cpp DEPS zopp::io)
 add_dependencies(export_cli_tests zopp)
