@@ -77,9 +77,10 @@ for c in nuscenes av2 kitti; do
 done
 check io/pointcloud "#include \"zopp/io/($converters|convert)/" "point-file formats are below the converters"
 protobuf=$(grep -rlnE '#include [<"](google/protobuf|[^">]*\.pb\.h)' "$root/src" "$root/apps" \
-  --include='*.hpp' --include='*.cpp' | grep -v "^$root/src/zopp/io/waymo/" || true)
+  --include='*.hpp' --include='*.cpp' | grep -v "^$root/src/zopp/io/waymo/" |
+  grep -vx "$root/src/zopp/io/export/waymo_export.cpp" || true)
 if [[ -n "$protobuf" ]]; then
-  echo "layer violation: only src/zopp/io/waymo includes protobuf"
+  echo "layer violation: only src/zopp/io/waymo and the Waymo writer (io/export/waymo_export.cpp) include protobuf"
   echo "$protobuf"
   status=1
 fi
@@ -108,6 +109,8 @@ torch_hits=$(grep -rlE '#include <(torch|ATen|c10)/' "$root/src" "$root/apps" \
 if [[ -n "$torch_hits" ]]; then
   echo "layer violation: only src/zopp/nn/torch_plugin.cpp may include libtorch headers"
   echo "$torch_hits"
+  status=1
+fi
 check nn '#include "zopp/(io|pipeline|eval|synth|render|vision)/' "nn depends on nothing of zopp"
 if [[ $status -eq 0 ]]; then echo "layers ok"; fi
 exit $status
