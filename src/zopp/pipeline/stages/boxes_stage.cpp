@@ -7,7 +7,6 @@
 #include <numbers>
 #include <span>
 
-#include "zopp/ground/pose_level.hpp"
 #include "zopp/io/boxes_io.hpp"
 #include "zopp/io/error.hpp"
 #include "zopp/io/points_io.hpp"
@@ -18,25 +17,6 @@
 namespace zopp::pipeline {
 
 namespace {
-
-// Poses with a poor z (nuScenes: z = 0, the road's pitch kept) smear a static object vertically
-// when its frames are fused: the frames' ground is registered to the fused one
-// (ground/pose_level.hpp, docs/lift.md); poses whose ground already agrees are left alone.
-void level_frame_poses(std::span<const ground::GroundModel> grounds,
-                       std::vector<boxes::FrameContext>& frames,
-                       StageContext& context) {
-    std::vector<core::SE3> poses;
-    for (const boxes::FrameContext& f : frames)
-        poses.push_back(f.T_world_vehicle);
-    const ground::PoseLevelResult levelled =
-        ground::level_poses(grounds, poses, ground::PoseLevelConfig{});
-    for (std::size_t i = 0; i < frames.size(); ++i)
-        frames[i].T_world_vehicle = levelled.T_world_vehicle[i];
-    context.counts["poses_levelled"] = levelled.applied ? 1.0 : 0.0;
-    context.counts["pose_ground_rms_before_mm"] = std::round(1000.0 * levelled.rms_before_m);
-    context.counts["pose_ground_rms_after_mm"] =
-        std::round(1000.0 * (levelled.applied ? levelled.rms_after_m : levelled.rms_before_m));
-}
 
 using Json = nlohmann::json;
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
@@ -114,7 +94,6 @@ void BoxesStage::run(StageContext& context) const {
     };
     std::vector<FrameData> data(n);
     std::vector<boxes::FrameContext> frames(n);
-    std::vector<ground::GroundModel> level_grounds(n);  // for the pose levelling below
     const Eigen::Vector3d sensor = info.lidars.empty()
                                        ? Eigen::Vector3d::Zero()
                                        : info.lidars[0].T_vehicle_lidar.translation();
@@ -150,7 +129,6 @@ void BoxesStage::run(StageContext& context) const {
         f.timestamp_s = sequence.poses()[i].timestamp_s;
         f.sensor_vehicle = sensor;
         f.ground = ground::build_ground_model(cloud, labels, config.ground);
-        level_grounds[i] = ground::build_level_ground(cloud, labels, ground::PoseLevelConfig{});
         // Every return counts, labelled or not: restricted to returns of no instance the
         // extensions measured worse (ideal 2D: vehicle AP 86.1 against 87.2), the labels of other
         // tracks being wrong in the very frames the extension fills.
@@ -158,7 +136,6 @@ void BoxesStage::run(StageContext& context) const {
             f.obstacles = boxes::ObstacleIndex(cloud, {});
     });
     progress.finish();
-    level_frame_poses(level_grounds, frames, context);
 
     // Tracks: one per instance id, frames in order, class = majority over its points' thing
     // classes (points of stuff classes carry no vote).
