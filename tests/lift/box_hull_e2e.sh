@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # End to end on the nuScenes keyframe with box-hull masks (docs/lift.md "The box-hull input"):
 # convert, paint the truth boxes as SAM-Track masks, run every stage to boxes, and check the lift
-# figures against floors set below the measured values (kept 533 of 601, stray at ground level
-# 28, pedestrians >= 5 points boxed 7 of 9) by a margin of about one in ten: the figures are
+# figures against floors set below the measured values (with the barrier class, whose 22 boxes
+# the reader now keeps: kept 688 of 806, stray at ground level 41, pedestrians >= 5 points boxed
+# 7 of 9; before barriers 533 of 601, 28, 7 of 9) by a margin of about one in ten: the figures are
 # counts on one frame, where one object's worth of points (a pedestrian: 5-15) moves them.
 # Skips (77) where ../shared/data is absent.
 set -eu
@@ -17,7 +18,7 @@ tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 /usr/bin/python3 - "$tmp/m.json" <<'PY'
 import json, sys
 m = json.load(open(sys.argv[1]))
-checks = [("in_own_mask", m["in_own_mask"] == 601), ("kept >= 480", m["kept"] >= 480),
+checks = [("in_own_mask", m["in_own_mask"] == 806), ("kept >= 620", m["kept"] >= 620),
           ("stray_ground <= 45", m["stray_ground"] <= 45), ("peds_5_boxed >= 6", m["peds_5_boxed"] >= 6)]
 bad = [name for name, ok in checks if not ok]
 print("box-hull lift figures:", m)
