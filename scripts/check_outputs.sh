@@ -14,8 +14,9 @@
 #   --keep DIR        run into DIR and keep it (default: a temporary folder, removed after)
 #
 # Two files carry what legitimately differs between two identical runs, and are compared without
-# it: run/run.json without the stages' "seconds" and the sequence's absolute "path", and
-# report/index.html without the seconds column of its stage table. Every other file is compared
+# it: run/run.json without the stages' "seconds" and "frame_seconds" and the sequence's absolute
+# "path", and report/index.html without the seconds column of its stage table and the per-frame
+# timing chart. Every other file is compared
 # byte for byte.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -69,9 +70,12 @@ checksums() {
   (cd "$out" && find . -type f -printf '%P\n' | LC_ALL=C sort) | while IFS= read -r path; do
     case "$path" in
       run/run.json)
-        sum=$(jq -S 'del(.. | .seconds?) | del(.sequence.path)' "$out/$path" | sha256sum) ;;
+        sum=$(jq -S 'del(.. | .seconds?) | del(.. | .frame_seconds?) | del(.sequence.path)' \
+                "$out/$path" | sha256sum) ;;
       report/index.html)
+        # The per-frame timing chart is measured time too: it goes with the seconds column.
         sum=$(sed -E 's#(<tr><td>[a-z_]+</td><td>)[0-9.e+-]+(</td>)#\1-\2#g' "$out/$path" |
+              perl -0pe 's#<svg(?:(?!</svg>).)*?seconds per frame, per stage.*?</svg>##gs' |
               sha256sum) ;;
       *) sum=$(sha256sum <"$out/$path") ;;
     esac

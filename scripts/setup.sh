@@ -24,6 +24,7 @@ PACKAGES=(
   libcli11-dev libfmt-dev                    # command line, formatting
   libgtest-dev libgmock-dev libbenchmark-dev # tests and benchmarks
   python3-numpy                              # tests: numpy reads our .npz back
+  jq perl                                    # tests: scripts/check_outputs.sh normalises run.json
   libtorch-dev python3-torch                 # vision backend (TorchScript); tests make models
   libopenblas0-openmp                        # libtorch's BLAS: the reference one is ~4x slower
   clang libclang-rt-14-dev                   # fuzz harnesses (libFuzzer), sanitizer runtimes
