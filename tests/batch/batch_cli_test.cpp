@@ -10,12 +10,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <signal.h>
 #include <string>
 #include <sys/stat.h>
 #include <thread>
 
 #include <gmock/gmock.h>
+#include <iostream>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -310,8 +312,15 @@ TEST_F(BatchCli, SlurmArrayWithAKilledTaskResumesToTheLocalBytes) {
     ASSERT_TRUE(ended) << zopp::io::read_file_text(*dir_ / "slurm.log");
     ASSERT_FALSE(cancelled.empty()) << zopp::io::read_file_text(*dir_ / "slurm.log");
     const auto killed = read_job_status(out, cancelled);
-    EXPECT_EQ(killed.state, JobState::failed);
-    EXPECT_THAT(killed.error, HasSubstr("CANCELLED"));
+    // A 2-frame job can finish between the status read and scancel's arrival (seen once in a
+    // full ctest -j2): then nothing was cancelled and the job must simply be done, once.
+    const bool cancel_landed = killed.state != JobState::done;
+    if (cancel_landed) {
+        EXPECT_EQ(killed.state, JobState::failed);
+        EXPECT_THAT(killed.error, HasSubstr("CANCELLED"));
+    } else {
+        std::cerr << "note: " << cancelled << " finished before scancel reached it\n";
+    }
 
     std::string resume = "batch --resume --out " + q(out);
     for (const std::string& arg : slurm)
@@ -326,7 +335,7 @@ TEST_F(BatchCli, SlurmArrayWithAKilledTaskResumesToTheLocalBytes) {
             continue;
         }
         EXPECT_EQ(s.state, JobState::done) << kNames[i] << ": " << s.error;
-        EXPECT_EQ(s.attempts, kNames[i] == cancelled ? 2 : 1) << kNames[i];
+        EXPECT_EQ(s.attempts, kNames[i] == cancelled && cancel_landed ? 2 : 1) << kNames[i];
         EXPECT_THAT(differing_files(out / "runs" / kNames[i], local_out() / "runs" / kNames[i]),
                     ::testing::IsEmpty())
             << kNames[i] << (kNames[i] == cancelled ? " (the cancelled one)" : "");
