@@ -17,7 +17,6 @@
 #include <thread>
 
 #include <gmock/gmock.h>
-#include <iostream>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
