@@ -24,6 +24,7 @@
 #include "zopp/pipeline/report_charts.hpp"
 #include "zopp/pipeline/run_record.hpp"
 #include "zopp/pipeline/stages.hpp"
+#include "zopp/render/svg_chart.hpp"
 #include "zopp/render/bev_view.hpp"
 #include "zopp/render/camera_view.hpp"
 #include "zopp/render/image_convert.hpp"
@@ -139,23 +140,9 @@ std::vector<render::Trail> trails_at(const Source& source,
     return trails;
 }
 
+// Quotes too: escaped text is safe inside an attribute as well.
 std::string html_escape(const std::string& text) {
-    std::string out;
-    for (const char c : text) {
-        if (c == '<')
-            out += "&lt;";
-        else if (c == '>')
-            out += "&gt;";
-        else if (c == '&')
-            out += "&amp;";
-        else if (c == '"')
-            out += "&quot;";  // quotes too: escaped text is safe inside an attribute as well
-        else if (c == '\'')
-            out += "&#39;";
-        else
-            out += c;
-    }
-    return out;
+    return render::xml_escape(text);
 }
 
 std::string timings_table(const std::filesystem::path& run_dir) {

@@ -10,6 +10,7 @@
 
 #include "zopp/core/taxonomy.hpp"
 #include "zopp/render/palette.hpp"
+#include "zopp/render/svg_chart.hpp"
 #include "zopp/view/base64.hpp"
 #include "zopp/view/view_assets.hpp"
 
@@ -209,29 +210,7 @@ std::string fill_template(std::string_view page,
 }  // namespace
 
 std::string html_escape(std::string_view text) {
-    std::string out;
-    for (const char c : text) {
-        switch (c) {
-            case '&':
-                out += "&amp;";
-                break;
-            case '<':
-                out += "&lt;";
-                break;
-            case '>':
-                out += "&gt;";
-                break;
-            case '"':
-                out += "&quot;";
-                break;
-            case '\'':
-                out += "&#39;";
-                break;
-            default:
-                out += c;
-        }
-    }
-    return out;
+    return render::xml_escape(text);  // the same five characters as the report's charts
 }
 
 std::string script_escape(std::string_view text) {
