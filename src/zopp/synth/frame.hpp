@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // One frame of the synthetic sequence with all of its ground truth, in memory. Writing it to disk
-// is the pipeline's business (pipeline/synth_writer), so this library stays pure.
+// is the pipeline's business (commands/synth_writer), so this library stays pure.
 #pragma once
 
 #include <array>
