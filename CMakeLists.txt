@@ -43,6 +43,7 @@ add_subdirectory(src/zopp/completion)
 add_subdirectory(src/zopp/boxes)
 add_subdirectory(src/zopp/occupancy)
 add_subdirectory(src/zopp/pipeline)
+add_subdirectory(src/zopp/commands)
 add_subdirectory(src/zopp/batch)
 add_subdirectory(apps/zopp)
 # `zopp convert` is the one command that needs every dataset converter; the pipeline links none.

@@ -19,7 +19,7 @@ endfunction()
 zopp_add_benchmark(core_bench SOURCES core_bench.cpp DEPS zopp::core)
 zopp_add_benchmark(io_bench SOURCES io_bench.cpp DEPS zopp::io)
 zopp_add_benchmark(eval_bench SOURCES eval_bench.cpp DEPS zopp::eval)
-zopp_add_benchmark(eval_run_bench SOURCES eval_run_bench.cpp DEPS zopp::pipeline
+zopp_add_benchmark(eval_run_bench SOURCES eval_run_bench.cpp DEPS zopp::commands
                    SMOKE_FILTER "BM_EvaluateRun/5/")
 zopp_add_benchmark(synth_bench SOURCES synth_bench.cpp DEPS zopp::synth)
 zopp_add_benchmark(vision_bench SOURCES vision_bench.cpp DEPS zopp::vision zopp::associate

@@ -14,7 +14,7 @@
 #include "zopp/io/occupancy_io.hpp"
 #include "zopp/io/points_io.hpp"
 #include "zopp/io/sequence_io.hpp"
-#include "zopp/pipeline/evaluate.hpp"
+#include "zopp/commands/evaluate.hpp"
 
 namespace zopp {
 namespace {
@@ -100,10 +100,10 @@ void BM_EvaluateRun(benchmark::State& state) {
             ? ""
             : std::vector<std::string>{"", "det", "track", "seg",
                                        "occ"}[static_cast<std::size_t>(state.range(1))];
-    pipeline::EvalOptions options{root / "seq", root / "run", {}, false};
+    commands::EvalOptions options{root / "seq", root / "run", {}, false};
     if (!task.empty()) options.tasks = {task};
     for (auto _ : state)
-        benchmark::DoNotOptimize(pipeline::evaluate_run(options));
+        benchmark::DoNotOptimize(commands::evaluate_run(options));
     state.SetLabel(task.empty() ? "all tasks" : task);
 }
 // (frames, task): task 0 = all, 1 det, 2 track, 3 seg (+ seg_camera), 4 occ.

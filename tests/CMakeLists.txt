@@ -33,7 +33,7 @@ zopp_add_test(pipeline_tests
   SOURCES pipeline/config_test.cpp pipeline/runner_test.cpp pipeline/progress_test.cpp
           pipeline/config_docs_test.cpp pipeline/report_escape_test.cpp
           pipeline/config_hostile_test.cpp
-  DEPS zopp::pipeline zopp::io_convert)
+  DEPS zopp::commands zopp::pipeline zopp::io_convert)
 target_compile_definitions(pipeline_tests PRIVATE ZOPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 zopp_add_test(synth_tests
   SOURCES synth/synth_geometry_test.cpp

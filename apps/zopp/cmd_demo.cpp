@@ -8,9 +8,9 @@
 
 #include "cli_errors.hpp"
 #include "commands.hpp"
-#include "zopp/pipeline/demo.hpp"
+#include "zopp/commands/demo.hpp"
+#include "zopp/commands/synth_writer.hpp"
 #include "zopp/pipeline/progress.hpp"
-#include "zopp/pipeline/synth_writer.hpp"
 
 namespace zopp::cli {
 namespace {
@@ -21,12 +21,12 @@ extern "C" void on_demo_signal(int /*signal*/) {
 }
 
 struct DemoArguments {
-    pipeline::DemoOptions options;
+    commands::DemoOptions options;
     std::size_t frames = 0;
 };
 
 int run_demo_command(DemoArguments& args) {
-    pipeline::DemoOptions options = args.options;
+    commands::DemoOptions options = args.options;
     if (args.frames > 0) options.frames = args.frames;
     options.show_progress = pipeline::ProgressBar::stderr_is_terminal();
     options.cancel = &g_demo_cancel;
@@ -34,17 +34,17 @@ int run_demo_command(DemoArguments& args) {
     std::signal(SIGTERM, on_demo_signal);
     fmt::print(stderr, "zopp demo: a synthetic drive through every stage, into {}/\n",
                options.out.string());
-    pipeline::DemoReport report;
+    commands::DemoReport report;
     try {
-        report = pipeline::run_demo(
+        report = commands::run_demo(
             options, [](std::string_view line) { fmt::print(stderr, "{}\n", line); });
-    } catch (const pipeline::SynthCancelled& cancelled) {
+    } catch (const commands::SynthCancelled& cancelled) {
         fmt::print(stderr, "zopp: {}\n", cancelled.what());
         return kExitBadInput;
     }
     fmt::print("\nzopp demo finished in {:.1f} s. Key metrics (full tables: {}):\n", report.seconds,
                report.metrics_json.string());
-    fmt::print("{}", pipeline::key_metrics_text(report.metrics));
+    fmt::print("{}", commands::key_metrics_text(report.metrics));
     fmt::print("\nReport with pictures: {}\n", report.index_html.string());
     fmt::print("Sequence: {}   Run: {}   (rerun: zopp run {} --out {})\n", report.sequence.string(),
                report.run.string(), report.sequence.string(), report.run.string());

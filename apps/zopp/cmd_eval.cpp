@@ -8,8 +8,8 @@
 #include "cli_errors.hpp"
 #include "commands.hpp"
 #include "zopp/batch/dataset_eval.hpp"
+#include "zopp/commands/evaluate.hpp"
 #include "zopp/io/json_fields.hpp"
-#include "zopp/pipeline/evaluate.hpp"
 #include "zopp/pipeline/progress.hpp"
 
 namespace zopp::cli {
@@ -35,22 +35,22 @@ std::set<std::string> split_tasks(const std::string& text) {
     return tasks;
 }
 
-// --gt-manifest: every sequence of a batch scored together (pipeline::evaluate_dataset).
+// --gt-manifest: every sequence of a batch scored together (commands::evaluate_dataset).
 int run_dataset_eval(const EvalArguments& args) {
     const batch::DatasetInputs inputs = batch::dataset_inputs(args.gt_manifest, args.pred);
     for (const std::string& line : inputs.excluded)
         fmt::print(stderr, "eval: left out {}\n", line);
-    pipeline::EvalOptions options;
+    commands::EvalOptions options;
     options.tasks = split_tasks(args.tasks);
     options.show_progress = pipeline::ProgressBar::stderr_is_terminal();
     options.waymo_strict = args.waymo_strict;
-    nlohmann::json metrics = pipeline::evaluate_dataset(inputs.sequences, options);
+    nlohmann::json metrics = commands::evaluate_dataset(inputs.sequences, options);
     metrics["excluded"] = inputs.excluded;
     fmt::print("Pooled over {} sequences ({} frames){}\n", inputs.sequences.size(),
                metrics["frames"].dump(),
                inputs.excluded.empty() ? "" : fmt::format(", {} left out", inputs.excluded.size()));
-    fmt::print("{}", pipeline::format_metrics_tables(metrics));
-    fmt::print("{}", pipeline::format_sequence_tables(metrics, args.worst));
+    fmt::print("{}", commands::format_metrics_tables(metrics));
+    fmt::print("{}", commands::format_sequence_tables(metrics, args.worst));
     if (!args.json.empty()) {
         io::write_json_atomic(args.json, metrics);
         fmt::print("metrics written to {}\n", args.json.string());
@@ -64,14 +64,14 @@ int run_eval(const EvalArguments& args) {
         return run_dataset_eval(args);
     }
     if (args.gt.empty()) throw std::invalid_argument("zopp eval needs --gt (or --gt-manifest)");
-    pipeline::EvalOptions options;
+    commands::EvalOptions options;
     options.gt_sequence = args.gt;
     options.pred_run = args.pred;
     options.tasks = split_tasks(args.tasks);
     options.show_progress = pipeline::ProgressBar::stderr_is_terminal();
     options.waymo_strict = args.waymo_strict;
-    const nlohmann::json metrics = pipeline::evaluate_run(options);
-    fmt::print("{}", pipeline::format_metrics_tables(metrics));
+    const nlohmann::json metrics = commands::evaluate_run(options);
+    fmt::print("{}", commands::format_metrics_tables(metrics));
     if (!args.json.empty()) {
         io::write_json_atomic(args.json, metrics);
         fmt::print("metrics written to {}\n", args.json.string());
@@ -110,12 +110,14 @@ CommandRunner add_eval_command(CLI::App& app) {
     command->add_option("--gt-manifest", args->gt_manifest,
                         "a zopp batch manifest: score all its sequences pooled, with --pred the\n"
                         "batch folder (docs/batch.md)");
-    command->add_option("--worst", args->worst, "with --gt-manifest: list this many worst sequences");
+    command->add_option("--worst", args->worst,
+                        "with --gt-manifest: list this many worst sequences");
     command
         ->add_option("--pred", args->pred,
                      "the run folder to score (SEQUENCE/gt scores the truth itself)")
         ->required();
-    command->add_option("--tasks", args->tasks, "comma-separated subset of det,track,seg,occ,assoc");
+    command->add_option("--tasks", args->tasks,
+                        "comma-separated subset of det,track,seg,occ,assoc");
     command->add_option("--json", args->json, "write every number here (zopp-metrics/1)");
     command->add_flag(
         "--waymo-strict", args->waymo_strict,

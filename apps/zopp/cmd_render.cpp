@@ -4,9 +4,9 @@
 
 #include "cli_errors.hpp"
 #include "commands.hpp"
+#include "zopp/commands/render_run.hpp"
 #include "zopp/io/sequence_io.hpp"
 #include "zopp/pipeline/progress.hpp"
-#include "zopp/pipeline/render_run.hpp"
 
 namespace zopp::cli {
 namespace {
@@ -19,16 +19,16 @@ struct RenderArguments {
 };
 
 int run_render(const RenderArguments& args) {
-    pipeline::RenderOptions options;
+    commands::RenderOptions options;
     options.sequence = args.sequence;
     if (!args.run.empty()) options.run = args.run;
     options.out = args.out;
     options.show_progress = pipeline::ProgressBar::stderr_is_terminal();
     if (!args.frames.empty()) {
         const core::SequenceInfo info = io::read_sequence_info(args.sequence);
-        options.frames = pipeline::parse_frame_list(args.frames, info.frame_count);
+        options.frames = commands::parse_frame_list(args.frames, info.frame_count);
     }
-    const pipeline::RenderReport report = pipeline::render_run(options);
+    const commands::RenderReport report = commands::render_run(options);
     fmt::print("{} pictures written; open {}\n", report.images, report.index_html.string());
     return kExitOk;
 }

@@ -14,10 +14,10 @@
 
 #include "cli_errors.hpp"
 #include "commands.hpp"
+#include "zopp/commands/synth_writer.hpp"
 #include "zopp/io/error.hpp"
 #include "zopp/pipeline/progress.hpp"
 #include "zopp/pipeline/synth_scenario.hpp"
-#include "zopp/pipeline/synth_writer.hpp"
 
 namespace zopp::cli {
 namespace {
@@ -50,7 +50,7 @@ int run_synth(const SynthOptions& options) {
             throw io::InputError("--frames", problem);
         }
     }
-    pipeline::SynthRequest request;
+    commands::SynthRequest request;
     request.out = options.out;
     request.scenario = scenario;
     request.seed = options.seed;
@@ -58,10 +58,10 @@ int run_synth(const SynthOptions& options) {
     request.cancel = &g_cancel;
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
-    pipeline::SynthSummary summary;
+    commands::SynthSummary summary;
     try {
-        summary = pipeline::write_synth_sequence(request);
-    } catch (const pipeline::SynthCancelled& cancelled) {
+        summary = commands::write_synth_sequence(request);
+    } catch (const commands::SynthCancelled& cancelled) {
         std::fprintf(stderr, "zopp: %s\n", cancelled.what());
         return kExitInterrupted;
     }

@@ -4,29 +4,29 @@
 
 #include "cli_errors.hpp"
 #include "commands.hpp"
+#include "zopp/commands/render_run.hpp"
+#include "zopp/commands/view_run.hpp"
 #include "zopp/io/sequence_io.hpp"
 #include "zopp/pipeline/progress.hpp"
-#include "zopp/pipeline/render_run.hpp"
-#include "zopp/pipeline/view_run.hpp"
 
 namespace zopp::cli {
 namespace {
 
 struct ViewArguments {
-    pipeline::ViewOptions options;
+    commands::ViewOptions options;
     std::filesystem::path run;
     std::string frames;
 };
 
 int run_view(ViewArguments& args) {
-    pipeline::ViewOptions& options = args.options;
+    commands::ViewOptions& options = args.options;
     if (!args.run.empty()) options.run = args.run;
     options.show_progress = pipeline::ProgressBar::stderr_is_terminal();
     if (!args.frames.empty()) {
         const core::SequenceInfo info = io::read_sequence_info(options.sequence);
-        options.frames = pipeline::parse_frame_list(args.frames, info.frame_count);
+        options.frames = commands::parse_frame_list(args.frames, info.frame_count);
     }
-    const pipeline::ViewReport report = pipeline::view_run(options);
+    const commands::ViewReport report = commands::view_run(options);
     fmt::print("{}: {} frames, {} run boxes, {} truth boxes, {:.1f} MB; open it in a browser\n",
                options.out.string(), report.frames, report.run_boxes, report.truth_boxes,
                static_cast<double>(report.bytes) / 1e6);
@@ -50,7 +50,7 @@ CommandRunner add_view_command(CLI::App& app) {
         "three.js is inlined from Debian's libjs-three (--three-dir).\n\n"
         "Example: zopp view data/drive runs/drive --out runs/drive/view.html");
     auto args = std::make_shared<ViewArguments>();
-    pipeline::ViewOptions& o = args->options;
+    commands::ViewOptions& o = args->options;
     command->add_option("SEQUENCE", o.sequence, "the sequence folder")->required();
     command->add_option("RUN", args->run, "the run folder (optional: without it, the truth)");
     command->add_option("--out", o.out, "the HTML file to write")->required();

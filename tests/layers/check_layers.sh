@@ -27,6 +27,9 @@ check core '#include "zopp/(io|pipeline|synth|vision|associate|lift|boxes|comple
 check io '#include "zopp/(pipeline)/' "io must not depend on the pipeline"
 check io '#include "zopp/batch/' "io must not depend on batch (it sits above the pipeline)"
 check pipeline '#include "zopp/batch/' "the pipeline must not depend on batch (it sits above it)"
+check pipeline '#include "zopp/commands/' "the pipeline must not depend on the commands (they sit above it)"
+check io '#include "zopp/commands/' "io must not depend on the commands"
+check commands '#include "zopp/batch/' "the commands must not depend on batch (it sits above them)"
 check synth '#include <(fstream|iostream|cstdio|filesystem|spdlog|fmt|nlohmann|opencv2|yaml-cpp)' \
   "synth must stay pure: the pipeline's synth_writer does its I/O"
 check synth '#include "zopp/(io|pipeline)/' "synth depends on core only"

@@ -14,7 +14,7 @@
 #include "zopp/io/convert/convert.hpp"
 #include "zopp/io/error.hpp"
 #include "zopp/io/sequence_io.hpp"
-#include "zopp/pipeline/render_run.hpp"
+#include "zopp/commands/render_run.hpp"
 
 namespace zopp {
 namespace {
@@ -30,10 +30,10 @@ TEST(ReportEscape, AHostileSequenceNameIsEscapedInTheReport) {
     nlohmann::json info = nlohmann::json::parse(io::read_file_text(dir / "seq" / "sequence.json"));
     info["name"] = kHostile;
     io::write_text_atomic(dir / "seq" / "sequence.json", info.dump());
-    pipeline::RenderOptions options;
+    commands::RenderOptions options;
     options.sequence = dir / "seq";
     options.out = dir / "render";
-    const pipeline::RenderReport report = pipeline::render_run(options);
+    const commands::RenderReport report = commands::render_run(options);
     const std::string html = io::read_file_text(report.index_html);
     EXPECT_THAT(html, Not(HasSubstr("<script")));
     EXPECT_THAT(html, Not(HasSubstr("\"x\"")));

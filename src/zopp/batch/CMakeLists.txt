@@ -4,4 +4,4 @@ zopp_add_library(batch
   SOURCES manifest.cpp batch_record.cpp job_status.cpp job.cpp status.cpp tracker.cpp
           memory_model.cpp shell_quote.cpp process.cpp local_executor.cpp slurm_executor.cpp
           batch.cpp dataset_eval.cpp
-  DEPS zopp::pipeline zopp::io zopp::io_convert fmt::fmt)
+  DEPS zopp::commands zopp::pipeline zopp::io zopp::io_convert fmt::fmt)

@@ -1,18 +1,18 @@
 // SPDX-License-Identifier: MIT
 // zopp eval --gt-manifest M --pred DIR: the sequences of a batch manifest against the run
-// folders of a batch folder, scored together (pipeline::evaluate_dataset).
+// folders of a batch folder, scored together (commands::evaluate_dataset).
 #pragma once
 
 #include <filesystem>
 #include <string>
 #include <vector>
 
-#include "zopp/pipeline/evaluate.hpp"
+#include "zopp/commands/evaluate.hpp"
 
 namespace zopp::batch {
 
 struct DatasetInputs {
-    std::vector<pipeline::SequenceEvalInput> sequences;
+    std::vector<commands::SequenceEvalInput> sequences;
     /// Sequences left out, each with why (its job failed, no run folder): "NAME: reason".
     std::vector<std::string> excluded;
 };

@@ -5,9 +5,9 @@
 #include <cstdio>
 #include <vector>
 
-#include "zopp/pipeline/evaluate.hpp"
+#include "zopp/commands/evaluate.hpp"
 
-namespace zopp::pipeline {
+namespace zopp::commands {
 namespace {
 
 using Json = nlohmann::json;
@@ -80,4 +80,4 @@ std::string format_sequence_tables(const Json& metrics, std::size_t worst) {
     return out + "\n";
 }
 
-}  // namespace zopp::pipeline
+}  // namespace zopp::commands

@@ -1,23 +1,34 @@
 // SPDX-License-Identifier: MIT
-#include "zopp/pipeline/demo.hpp"
+#include "zopp/commands/demo.hpp"
 
 #include <chrono>
 
 #include <fmt/core.h>
 
+#include "zopp/commands/evaluate.hpp"
+#include "zopp/commands/render_run.hpp"
+#include "zopp/commands/synth_writer.hpp"
 #include "zopp/io/error.hpp"
 #include "zopp/io/json_fields.hpp"
 #include "zopp/io/sequence_io.hpp"
 #include "zopp/pipeline/config.hpp"
-#include "zopp/pipeline/evaluate.hpp"
 #include "zopp/pipeline/fingerprint.hpp"
-#include "zopp/pipeline/render_run.hpp"
 #include "zopp/pipeline/runner.hpp"
 #include "zopp/pipeline/stages.hpp"
 #include "zopp/pipeline/synth_scenario.hpp"
-#include "zopp/pipeline/synth_writer.hpp"
 
-namespace zopp::pipeline {
+namespace zopp::commands {
+
+using pipeline::default_run_config;
+using pipeline::load_scenario;
+using pipeline::make_stages;
+using pipeline::resolve_config;
+using pipeline::run_pipeline;
+using pipeline::RunOptions;
+using pipeline::RunReport;
+using pipeline::scenario_to_json;
+using pipeline::Stage;
+using pipeline::StageOutcome;
 namespace {
 
 namespace fs = std::filesystem;
@@ -197,4 +208,4 @@ std::string key_metrics_text(const nlohmann::json& metrics) {
     return text;
 }
 
-}  // namespace zopp::pipeline
+}  // namespace zopp::commands

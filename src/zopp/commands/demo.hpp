@@ -14,7 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace zopp::pipeline {
+namespace zopp::commands {
 
 struct DemoOptions {
     std::filesystem::path out = "zopp-demo";
@@ -53,4 +53,4 @@ struct DemoReport {
 /// 0.912"); a task missing from metrics is left out.
 [[nodiscard]] std::string key_metrics_text(const nlohmann::json& metrics);
 
-}  // namespace zopp::pipeline
+}  // namespace zopp::commands

@@ -10,7 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace zopp::pipeline {
+namespace zopp::commands {
 
 inline constexpr std::string_view kMetricsFormat = "zopp-metrics/1";
 
@@ -55,4 +55,4 @@ struct SequenceEvalInput {
 /// Readable tables of a metrics document, for the terminal.
 [[nodiscard]] std::string format_metrics_tables(const nlohmann::json& metrics);
 
-}  // namespace zopp::pipeline
+}  // namespace zopp::commands

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "zopp/pipeline/metrics_curves.hpp"
+#include "zopp/commands/metrics_curves.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -7,7 +7,7 @@
 
 #include "zopp/eval/box_errors.hpp"
 
-namespace zopp::pipeline {
+namespace zopp::commands {
 namespace {
 
 using Json = nlohmann::json;
@@ -90,4 +90,4 @@ Json box_errors_json(const std::vector<eval::FrameBoxes>& frames) {
             {"yaw_deg", quantity_json(yaw, {0.0, 5.0, 36}, 1e-3)}};
 }
 
-}  // namespace zopp::pipeline
+}  // namespace zopp::commands

@@ -9,7 +9,7 @@
 
 #include "zopp/eval/detection.hpp"
 
-namespace zopp::pipeline {
+namespace zopp::commands {
 
 /// det.GROUP.pr: {"cutoffs": [0, 0.01, ...], "l1": {"precision": [...], "recall": [...]}, "l2":
 /// ...}, one point per score cut-off (rounded to 1e-4); a level without ground truth is null.
@@ -20,4 +20,4 @@ namespace zopp::pipeline {
 /// mean, median and histogram per quantity: center_m, length_m, width_m, height_m, yaw_deg.
 [[nodiscard]] nlohmann::json box_errors_json(const std::vector<eval::FrameBoxes>& frames);
 
-}  // namespace zopp::pipeline
+}  // namespace zopp::commands

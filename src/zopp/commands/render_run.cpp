@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "zopp/pipeline/render_run.hpp"
+#include "zopp/commands/render_run.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -9,6 +9,8 @@
 #include <set>
 #include <sstream>
 
+#include "zopp/commands/evaluate.hpp"
+#include "zopp/commands/report_charts.hpp"
 #include "zopp/io/atomic_file.hpp"
 #include "zopp/io/boxes_io.hpp"
 #include "zopp/io/error.hpp"
@@ -18,19 +20,25 @@
 #include "zopp/io/occupancy_io.hpp"
 #include "zopp/io/points_io.hpp"
 #include "zopp/io/sequence_io.hpp"
-#include "zopp/pipeline/evaluate.hpp"
 #include "zopp/pipeline/for_frames.hpp"
 #include "zopp/pipeline/progress.hpp"
-#include "zopp/pipeline/report_charts.hpp"
 #include "zopp/pipeline/run_record.hpp"
 #include "zopp/pipeline/stages.hpp"
-#include "zopp/render/svg_chart.hpp"
 #include "zopp/render/bev_view.hpp"
 #include "zopp/render/camera_view.hpp"
 #include "zopp/render/image_convert.hpp"
 #include "zopp/render/occupancy_view.hpp"
+#include "zopp/render/svg_chart.hpp"
 
-namespace zopp::pipeline {
+namespace zopp::commands {
+
+using pipeline::check_run_matches_sequence;
+using pipeline::for_frames;
+using pipeline::make_stages;
+using pipeline::ProgressBar;
+using pipeline::read_run_record;
+using pipeline::Stage;
+using pipeline::StageRecord;
 namespace {
 
 constexpr std::size_t kTrailFrames = 20;
@@ -313,4 +321,4 @@ RenderReport render_run(const RenderOptions& options) {
     return {frames.size() * (info.cameras.size() + 1), options.out / "index.html"};
 }
 
-}  // namespace zopp::pipeline
+}  // namespace zopp::commands

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace zopp::pipeline {
+namespace zopp::commands {
 
 struct RenderOptions {
     std::filesystem::path sequence;
@@ -31,4 +31,4 @@ struct RenderReport {
 /// Throws io::InputError for bad input (including a run made from another sequence).
 [[nodiscard]] RenderReport render_run(const RenderOptions& options);
 
-}  // namespace zopp::pipeline
+}  // namespace zopp::commands

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "zopp/pipeline/report_charts.hpp"
+#include "zopp/commands/report_charts.hpp"
 
 #include <cmath>
 
@@ -9,7 +9,9 @@
 #include "zopp/render/palette.hpp"
 #include "zopp/render/svg_chart.hpp"
 
-namespace zopp::pipeline {
+namespace zopp::commands {
+
+using pipeline::RunRecord;
 namespace {
 
 using Json = nlohmann::json;
@@ -134,4 +136,4 @@ std::string timing_charts_html(const RunRecord& record,
     return "<div class=\"charts\">" + render::svg_line_chart(chart) + "</div>";
 }
 
-}  // namespace zopp::pipeline
+}  // namespace zopp::commands

@@ -10,7 +10,7 @@
 
 #include "zopp/pipeline/run_record.hpp"
 
-namespace zopp::pipeline {
+namespace zopp::commands {
 
 /// For "det" and "det_camera": precision/recall curves per detection group (L2), AP per range
 /// bucket, and for "det" the histograms of each group's box errors (centre, length, width,
@@ -20,7 +20,7 @@ namespace zopp::pipeline {
 
 /// Seconds per frame of each stage that recorded frame_seconds (stage_order first), one line
 /// per stage; "" when no stage did.
-[[nodiscard]] std::string timing_charts_html(const RunRecord& record,
+[[nodiscard]] std::string timing_charts_html(const pipeline::RunRecord& record,
                                              const std::vector<std::string>& stage_order);
 
-}  // namespace zopp::pipeline
+}  // namespace zopp::commands

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "zopp/pipeline/synth_writer.hpp"
+#include "zopp/commands/synth_writer.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -23,7 +23,10 @@
 #include "zopp/synth/frame.hpp"
 #include "zopp/synth/world.hpp"
 
-namespace zopp::pipeline {
+namespace zopp::commands {
+
+using pipeline::ProgressBar;
+using pipeline::scenario_to_json;
 namespace {
 
 namespace fs = std::filesystem;
@@ -257,4 +260,4 @@ SynthSummary write_synth_sequence(const SynthRequest& request) {
     }
 }
 
-}  // namespace zopp::pipeline
+}  // namespace zopp::commands

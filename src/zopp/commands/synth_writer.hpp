@@ -12,7 +12,7 @@
 
 #include "zopp/synth/scenario.hpp"
 
-namespace zopp::pipeline {
+namespace zopp::commands {
 
 inline constexpr std::string_view kSynthStatsFormat = "zopp-synth-stats/1";
 
@@ -45,4 +45,4 @@ class SynthCancelled : public std::runtime_error {
 /// other failure (disk full) propagates after the temporary folder is removed.
 SynthSummary write_synth_sequence(const SynthRequest& request);
 
-}  // namespace zopp::pipeline
+}  // namespace zopp::commands

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "zopp/pipeline/view_run.hpp"
+#include "zopp/commands/view_run.hpp"
 
 #include "zopp/io/atomic_file.hpp"
 #include "zopp/io/boxes_io.hpp"
@@ -14,7 +14,11 @@
 #include "zopp/view/view_frame.hpp"
 #include "zopp/view/view_html.hpp"
 
-namespace zopp::pipeline {
+namespace zopp::commands {
+
+using pipeline::check_run_matches_sequence;
+using pipeline::for_frames;
+using pipeline::ProgressBar;
 namespace {
 
 // The run's (or the truth's) outputs that the view draws; each part optional.
@@ -205,4 +209,4 @@ ViewReport view_run(const ViewOptions& options) {
     return report;
 }
 
-}  // namespace zopp::pipeline
+}  // namespace zopp::commands

@@ -10,7 +10,7 @@
 
 #include "zopp/view/view_scene.hpp"
 
-namespace zopp::pipeline {
+namespace zopp::commands {
 
 /// Where `zopp view` finds three.js when --three-dir is not given: Debian's libjs-three.
 inline constexpr const char* kDefaultThreeDir = "/usr/share/javascript/three";
@@ -36,4 +36,4 @@ struct ViewReport {
 /// three.js) and writes nothing then.
 [[nodiscard]] ViewReport view_run(const ViewOptions& options);
 
-}  // namespace zopp::pipeline
+}  // namespace zopp::commands

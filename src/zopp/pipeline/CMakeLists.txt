@@ -1,4 +1,5 @@
-# zopp::pipeline: stage orchestration, configuration, resume, progress, timings (run.json).
+# zopp::pipeline: stage orchestration, configuration, resume, progress, timings (run.json). The
+# commands built on it (eval, render, view, synth, demo) are zopp::commands.
 configure_file(version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/zopp/version.hpp" @ONLY)
 # The built-in synth scenarios (scenarios/*.yaml), compiled in so zopp synth works anywhere.
 zopp_embed_text_files(
@@ -7,10 +8,8 @@ zopp_embed_text_files(
   FILES "${PROJECT_SOURCE_DIR}/scenarios/default.yaml" "${PROJECT_SOURCE_DIR}/scenarios/dense.yaml"
         "${PROJECT_SOURCE_DIR}/scenarios/sparse-far.yaml")
 zopp_add_library(pipeline
-  SOURCES config.cpp progress.cpp run_record.cpp runner.cpp fingerprint.cpp evaluate.cpp
-          dataset_tables.cpp metrics_curves.cpp
-          stages.cpp
-          render_run.cpp report_charts.cpp view_run.cpp synth_scenario.cpp synth_writer.cpp demo.cpp
+  SOURCES config.cpp progress.cpp run_record.cpp runner.cpp fingerprint.cpp stages.cpp
+          synth_scenario.cpp
           # The stage adapters, one per line, in pipeline order.
           stages/vision_stage.cpp
           stages/vision_stage_torch.cpp
@@ -18,7 +17,7 @@ zopp_add_library(pipeline
           stages/lift_stage.cpp
           stages/boxes_stage.cpp
           stages/occupancy_stage.cpp
-  DEPS zopp::io zopp::io_samtrack zopp::eval zopp::render zopp::view zopp::synth zopp::core yaml-cpp
+  DEPS zopp::io zopp::io_samtrack zopp::synth zopp::core yaml-cpp
        fmt::fmt TBB::tbb
        # The stage libraries, one per line, in pipeline order.
        zopp::vision
