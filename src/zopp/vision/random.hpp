@@ -7,15 +7,12 @@
 #include <cstdint>
 #include <initializer_list>
 
+#include "zopp/core/hash.hpp"
+
 namespace zopp::vision {
 
-/// SplitMix64's finaliser: a bijective 64-bit mix with good avalanche.
-[[nodiscard]] constexpr std::uint64_t mix64(std::uint64_t x) {
-    x += 0x9e3779b97f4a7c15ULL;
-    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-    return x ^ (x >> 31);
-}
+/// One SplitMix64 step (core/hash.hpp): the golden-ratio increment, then the finaliser.
+using core::mix64;
 
 /// The hash of a tuple of coordinates.
 [[nodiscard]] constexpr std::uint64_t hash_key(std::initializer_list<std::uint64_t> parts) {
