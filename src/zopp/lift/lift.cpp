@@ -72,8 +72,7 @@ struct LiftWorkspace::Buffers {
     struct Cluster {
         std::vector<Eigen::Vector3f> xyz;
         std::vector<std::uint32_t> sizes;
-        std::vector<float> knn_scratch;
-        std::vector<float> knn_samples;
+        KDistanceWorkspace knn;
         DbscanResult result;
         DbscanWorkspace workspace;
     };
@@ -217,11 +216,11 @@ void dbscan_instance(std::span<const core::PointXYZI> points,
                                  static_cast<double>(p.y) * p.y);  // hypot is slow
     }
     DbscanConfig dbscan_config = config.dbscan;
-    const double spacing_m = config.dbscan_eps_spacing > 0.0
-                                 ? k_distance_quantile_m(cl.xyz, config.dbscan.min_points - 1,
-                                                         config.dbscan_eps_quantile, kKnnSamples,
-                                                         cl.knn_scratch, cl.knn_samples)
-                                 : 0.0;
+    const double spacing_m =
+        config.dbscan_eps_spacing > 0.0
+            ? k_distance_quantile_m(cl.xyz, config.dbscan.min_points - 1,
+                                    config.dbscan_eps_quantile, kKnnSamples, cl.knn)
+            : 0.0;
     dbscan_config.eps_m =
         std::max({dbscan_config.eps_m, config.dbscan_eps_spacing * spacing_m,
                   config.dbscan_eps_per_m * range_sum_m / static_cast<double>(end - begin)});
