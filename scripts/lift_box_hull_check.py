@@ -16,6 +16,9 @@ stage ran). Prints, summed over frames (docs/lift.md "Box-hull input"):
   stray_no_box    points lift gives an object id that lie in no truth box at all
   peds_5          truth pedestrians with >= 5 points in their box
   peds_5_boxed    of those, the ones with a predicted box of the same global id (boxes.json)
+  peds_5_in_mask  truth pedestrians with >= 5 of their points in their own painted hull (a
+                  hull painted over by a nearer box leaves lift nothing to box)
+  peds_5_in_mask_boxed  of those, the ones with a predicted box of the same global id
   ap3d_05         vehicle and pedestrian AP3D at IoU 0.5 (upright 3D IoU, all truth boxes with
                   points, greedy matching by score, all-point interpolated AP): an approximation
                   of `zopp eval`'s Waymo AP, which uses 0.7 for vehicles
@@ -153,8 +156,7 @@ def main(argv):
                                           frames)
     g2t = global_to_truth(run)
     r = dict(object_points=0, in_own_mask=0, kept=0, stray=0, stray_ground=0, stray_no_box=0,
-             peds_5=0,
-             peds_5_boxed=0)
+             peds_5=0, peds_5_boxed=0, peds_5_in_mask=0, peds_5_in_mask_boxed=0)
     pred_path = os.path.join(run, "boxes.json")
     pred = bh.load_json(pred_path)["tracks"] if os.path.exists(pred_path) else []
     boxed = {(b["frame"], g2t.get(t["id"])) for t in pred for b in t["boxes"]}
@@ -185,6 +187,9 @@ def main(argv):
             if classes[tid] == "pedestrian" and n >= 5:
                 r["peds_5"] += 1
                 r["peds_5_boxed"] += int((f, tid) in boxed)
+            if classes[tid] == "pedestrian" and len(idx) >= 5:
+                r["peds_5_in_mask"] += 1
+                r["peds_5_in_mask_boxed"] += int((f, tid) in boxed)
         # Points labelled with an id the masks do not map to a truth box count as stray too.
         r["stray"] += int((truth_of == -1).sum())
         r["stray_no_box"] += int(((truth_of != 0) & ~inside_any).sum())

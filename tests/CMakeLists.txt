@@ -92,7 +92,7 @@ add_dependencies(vision_cli_tests zopp)
 zopp_add_test(ground_tests SOURCES ground/ground_model_test.cpp ground/pose_level_test.cpp
   DEPS zopp::ground)
 zopp_add_test(lift_tests SOURCES lift/lift_test.cpp lift/lift_ground_test.cpp
-  lift/neighbourhood_test.cpp DEPS zopp::lift)
+  lift/neighbourhood_test.cpp lift/size_filter_test.cpp DEPS zopp::lift)
 zopp_add_test(lift_stage_tests SOURCES lift/lift_stage_test.cpp DEPS zopp::pipeline)
 add_dependencies(lift_stage_tests zopp)
 add_test(NAME lift_box_hull_nuscenes_keyframe

@@ -235,10 +235,19 @@ TEST(Lift, DbscanKeepsTheCarAndThreadCountDoesNotMatter) {
     EXPECT_GT(one.counts.dbscan_removed, 0U);
     EXPECT_GT(scene.car_points_labeled_car(one), scene.num_car * 8 / 10);
     EXPECT_EQ(one.counts.instances, 1U);
-    // With every cluster kept (the default), the rim's cluster stays: DBSCAN only drops noise.
+    // With every cluster kept (the default), DBSCAN only drops noise: the rim's cluster stays
+    // unless the size filter sheds it (the car's angular extent at the wall's depth, 10 m
+    // further, is a car far larger than any car).
     config.dbscan_keep = ClusterKeep::kAll;
+    config.size_filter = false;
     const LiftResult all = lift_points(scene.points, cameras, config);
     EXPECT_GT(scene.wall_points_labeled_car(all), 0U);
+    EXPECT_EQ(all.counts.size_removed, 0U);
+    config.size_filter = true;
+    const LiftResult sized = lift_points(scene.points, cameras, config);
+    EXPECT_EQ(scene.wall_points_labeled_car(sized), 0U);
+    EXPECT_EQ(sized.counts.size_removed, scene.wall_points_labeled_car(all));
+    EXPECT_EQ(scene.car_points_labeled_car(sized), scene.car_points_labeled_car(all));
 }
 
 // A far car (60 m) as a LiDAR sees it: returns 0.2 m apart along a ring, rings 0.35 m apart.

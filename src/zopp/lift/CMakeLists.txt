@@ -2,5 +2,7 @@
 # point into every camera, the parallax occlusion filter (Algorithm 1), the ground filter (the
 # ground model of zopp::ground), DBSCAN noise filtering. Pure: core, ground, Eigen and TBB only.
 zopp_add_library(lift
-  SOURCES projection.cpp parallax_filter.cpp dbscan.cpp neighbourhood.cpp lift.cpp
+  SOURCES projection.cpp parallax_filter.cpp dbscan.cpp neighbourhood.cpp class_extent.cpp
+    size_filter.cpp
+    lift.cpp
   DEPS zopp::ground zopp::core TBB::tbb)

@@ -11,7 +11,9 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include "zopp/lift/class_extent.hpp"
 #include "zopp/lift/neighbourhood.hpp"
+#include "zopp/lift/size_filter.hpp"
 
 namespace zopp::lift {
 namespace {
@@ -67,12 +69,14 @@ struct LiftWorkspace::Buffers {
     std::vector<std::uint32_t> instance_ids;  // dense index -> global id
     std::vector<std::uint32_t> instance_start;
     std::vector<std::uint32_t> instance_points;
-    std::vector<std::uint8_t> dbscan_removed;
+    std::vector<std::uint8_t> dbscan_removed;  // 1: DBSCAN noise (or not the largest), 2: size
     std::vector<std::uint8_t> ground_exclude;
     struct Cluster {
         std::vector<Eigen::Vector3f> xyz;
         std::vector<std::uint32_t> sizes;
         KDistanceWorkspace knn;
+        std::vector<std::uint8_t> rejected;  // per cluster, by the size filter
+        SizeFilterWorkspace size;
         DbscanResult result;
         DbscanWorkspace workspace;
     };
@@ -199,10 +203,12 @@ std::size_t remove_ground(std::span<const core::PointXYZI> points,
 // median's sampling error near 3 % (1 / sqrt(256) / 2) at 256 x n distance evaluations.
 constexpr std::size_t kKnnSamples = 256;
 
-// DBSCAN of one instance's points (slots [begin, end) of ws.instance_points); marks the points
-// it drops in ws.dbscan_removed.
+// DBSCAN of one instance's points (slots [begin, end) of ws.instance_points), then the size
+// filter of its clusters (size_filter.hpp, seen from `viewpoint`); marks the points they drop in
+// ws.dbscan_removed (1: DBSCAN, 2: the size filter).
 void dbscan_instance(std::span<const core::PointXYZI> points,
                      const LiftConfig& config,
+                     const Eigen::Vector3f& viewpoint,
                      std::uint32_t begin,
                      std::uint32_t end,
                      LiftWorkspace::Buffers& ws) {
@@ -225,6 +231,13 @@ void dbscan_instance(std::span<const core::PointXYZI> points,
         std::max({dbscan_config.eps_m, config.dbscan_eps_spacing * spacing_m,
                   config.dbscan_eps_per_m * range_sum_m / static_cast<double>(end - begin)});
     dbscan(cl.xyz, dbscan_config, cl.result, cl.workspace);
+    cl.rejected.assign(static_cast<std::size_t>(cl.result.num_clusters), 0U);
+    if (config.size_filter) {
+        const auto cls = static_cast<core::ClassId>(ws.instance_class[ws.instance_points[begin]]);
+        (void)reject_oversized_clusters(cl.xyz, cl.result.labels, cl.result.num_clusters, viewpoint,
+                                        max_class_extent(cls), config.size_margin, cl.rejected,
+                                        cl.size);
+    }
     std::int32_t keep = kNone;  // kNone with kAll: every cluster
     if (config.dbscan_keep == ClusterKeep::kLargest) {
         cl.sizes.assign(static_cast<std::size_t>(cl.result.num_clusters), 0U);
@@ -232,7 +245,7 @@ void dbscan_instance(std::span<const core::PointXYZI> points,
             if (label >= 0) ++cl.sizes[static_cast<std::size_t>(label)];
         std::uint32_t best = 0;
         for (std::size_t label = 0; label < cl.sizes.size(); ++label) {
-            if (cl.sizes[label] > best) {
+            if (cl.rejected[label] == 0 && cl.sizes[label] > best) {
                 best = cl.sizes[label];
                 keep = static_cast<std::int32_t>(label);
             }
@@ -241,7 +254,11 @@ void dbscan_instance(std::span<const core::PointXYZI> points,
     for (std::uint32_t s = begin; s < end; ++s) {
         const std::int32_t label = cl.result.labels[s - begin];
         const bool kept = label >= 0 && (keep == kNone || label == keep);
-        if (!kept) ws.dbscan_removed[ws.instance_points[s]] = 1;
+        if (!kept) {
+            ws.dbscan_removed[ws.instance_points[s]] = 1;
+        } else if (cl.rejected[static_cast<std::size_t>(label)] != 0) {
+            ws.dbscan_removed[ws.instance_points[s]] = 2;
+        }
     }
 }
 
@@ -384,6 +401,12 @@ void lift_points(std::span<const core::PointXYZI> points,
     const std::size_t num_instances = ws.instance_ids.size();
     bucket_by_key(ws.instance, num_instances, ws.instance_start, ws.instance_points);
     ws.dbscan_removed.assign(n, 0U);
+    // The size filter's viewpoint: the cameras' mean centre (they sit within a metre or two of
+    // each other on the roof; the masks are what the cameras see).
+    Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();
+    for (const LiftCamera& camera : cameras)
+        viewpoint += camera.sensor->T_vehicle_camera.translation().cast<float>();
+    if (!cameras.empty()) viewpoint /= static_cast<float>(cameras.size());
     if (config.dbscan_filter) {
         tbb::parallel_for(std::size_t{0}, num_instances, [&](std::size_t k) {
             const std::uint32_t begin = ws.instance_start[k];
@@ -392,7 +415,7 @@ void lift_points(std::span<const core::PointXYZI> points,
             // An instance with fewer points than a DBSCAN core needs would be all noise: a far
             // cyclist's 4 returns are the cyclist, so they are kept (nothing to tell apart).
             if (config.dbscan_keep_small && end - begin < config.dbscan.min_points) return;
-            dbscan_instance(points, config, begin, end, ws);
+            dbscan_instance(points, config, viewpoint, begin, end, ws);
         });
     }
 
@@ -408,7 +431,8 @@ void lift_points(std::span<const core::PointXYZI> points,
             has_points[static_cast<std::size_t>(ws.instance[i])] = 1;
             ++counts.thing_points;
         } else {
-            counts.dbscan_removed += ws.dbscan_removed[i];
+            counts.dbscan_removed += ws.dbscan_removed[i] == 1 ? 1U : 0U;
+            counts.size_removed += ws.dbscan_removed[i] == 2 ? 1U : 0U;
             label.class_id = ws.stuff_class[i];
         }
         counts.labeled += label.class_id != 0 ? 1 : 0;

@@ -68,6 +68,15 @@ struct LiftConfig {
     /// range noise (2-3 cm) rounded up: closer than that a return is not told from the ground.
     double ground_clearance_m = 0.2;
     ground::GroundConfig ground;
+    /// Depth-size consistency (size_filter.hpp): after DBSCAN, a cluster of an instance whose
+    /// depth would make the object larger than size_margin x its class's largest possible size
+    /// (class_extent.hpp) is background seen through the mask and loses the label.
+    bool size_filter = true;
+    /// Room for what makes an object's points span more than the object (docs/lift.md): a
+    /// mask's rim (SAM bleed, a box hull's top face) and the far end of a long object, which the
+    /// angle set by its near end makes look larger than it is (a 10 m truck seen obliquely from
+    /// 12 m: x 1.6 at its far end, less its height's headroom under the limit).
+    double size_margin = 1.5;
 };
 
 /// One camera's masks for the frame.
@@ -87,6 +96,7 @@ struct LiftCounts {
     std::size_t parallax_removed = 0;  ///< points removed from a thing mask of some camera
     std::size_t ground_removed = 0;    ///< instance points within the clearance of the ground
     std::size_t dbscan_removed = 0;    ///< points whose instance label DBSCAN dropped
+    std::size_t size_removed = 0;      ///< points of clusters the size filter rejected
     std::size_t instances = 0;         ///< distinct instance ids with points
     ParallaxFilterStats parallax;      ///< summed over cameras and masks
 };

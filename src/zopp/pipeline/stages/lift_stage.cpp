@@ -94,6 +94,7 @@ void LiftStage::run(StageContext& context) const {
         total.parallax_removed += c.parallax_removed;
         total.dbscan_removed += c.dbscan_removed;
         total.ground_removed += c.ground_removed;
+        total.size_removed += c.size_removed;
         total.instances += c.instances;
         total.parallax.windows_split += c.parallax.windows_split;
         total.parallax.rect_many_near += c.parallax.rect_many_near;
@@ -112,6 +113,7 @@ void LiftStage::run(StageContext& context) const {
     count("points_parallax_removed", total.parallax_removed);
     count("points_dbscan_removed", total.dbscan_removed);
     count("points_ground_removed", total.ground_removed);
+    count("points_size_removed", total.size_removed);
     count("instances_per_frame_sum", total.instances);
     count("parallax_windows_split", total.parallax.windows_split);
     count("parallax_rect_many_near", total.parallax.rect_many_near);
@@ -139,7 +141,9 @@ nlohmann::json lift_default_config() {
             {"ground_clearance_m", d.ground_clearance_m},
             {"ground_cell_m", d.ground.cell_m},
             {"ground_max_slope", d.ground.max_slope},
-            {"ground_inlier_tol_m", d.ground.inlier_tol_m}};
+            {"ground_inlier_tol_m", d.ground.inlier_tol_m},
+            {"size_filter", d.size_filter},
+            {"size_margin", d.size_margin}};
 }
 
 lift::LiftConfig lift_config_from_json(const nlohmann::json& s) {
@@ -188,6 +192,11 @@ lift::LiftConfig lift_config_from_json(const nlohmann::json& s) {
         throw std::invalid_argument("lift.ground_cell_m: must be positive");
     c.ground.max_slope = non_negative("ground_max_slope");
     c.ground.inlier_tol_m = non_negative("ground_inlier_tol_m");
+    c.size_filter = s.at("size_filter").get<bool>();
+    c.size_margin = non_negative("size_margin");
+    if (!(c.size_margin >= 1.0)) {
+        throw std::invalid_argument("lift.size_margin: must be at least 1 (the class's limit)");
+    }
     const std::string keep = s.at("dbscan_keep").get<std::string>();
     if (keep == "largest") {
         c.dbscan_keep = lift::ClusterKeep::kLargest;

@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: MIT
+#include "zopp/lift/size_filter.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace zopp::lift {
+
+std::size_t reject_oversized_clusters(std::span<const Eigen::Vector3f> points,
+                                      std::span<const std::int32_t> labels,
+                                      std::int32_t num_clusters,
+                                      const Eigen::Vector3f& viewpoint,
+                                      const ClassExtent& extent,
+                                      double margin,
+                                      std::vector<std::uint8_t>& rejected,
+                                      SizeFilterWorkspace& ws) {
+    const auto clusters = static_cast<std::size_t>(std::max(num_clusters, 0));
+    rejected.assign(clusters, 0U);
+    if (clusters == 0 || (std::isinf(extent.height_m) && std::isinf(extent.diagonal_m))) return 0;
+    // The mean horizontal direction: azimuths are measured from it, so an instance behind the
+    // vehicle (azimuth near +-pi) has no wrap-around.
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (std::size_t i = 0; i < points.size(); ++i)
+        if (labels[i] >= 0) mean += (points[i] - viewpoint).head<2>().cast<double>();
+    if (!(mean.squaredNorm() > 0.0)) return 0;
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    double el_lo = kInf, el_hi = -kInf, az_lo = kInf, az_hi = -kInf;
+    ws.cluster_min_range_m.assign(clusters, std::numeric_limits<float>::infinity());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        if (labels[i] < 0) continue;
+        const Eigen::Vector3d d = (points[i] - viewpoint).cast<double>();
+        const double r = std::sqrt(d.x() * d.x() + d.y() * d.y());
+        const double el = std::atan2(d.z(), r);
+        const double az =
+            std::atan2(mean.x() * d.y() - mean.y() * d.x(), mean.x() * d.x() + mean.y() * d.y());
+        el_lo = std::min(el_lo, el);
+        el_hi = std::max(el_hi, el);
+        az_lo = std::min(az_lo, az);
+        az_hi = std::max(az_hi, az);
+        float& r_min = ws.cluster_min_range_m[static_cast<std::size_t>(labels[i])];
+        r_min = std::min(r_min, static_cast<float>(r));
+    }
+    std::size_t count = 0;
+    for (std::size_t c = 0; c < clusters; ++c) {
+        const double r = ws.cluster_min_range_m[c];
+        const bool too_tall = (el_hi - el_lo) * r > margin * extent.height_m;
+        const bool too_wide = (az_hi - az_lo) * r > margin * extent.diagonal_m;
+        rejected[c] = too_tall || too_wide ? 1 : 0;
+        count += rejected[c];
+    }
+    return count;
+}
+
+}  // namespace zopp::lift

@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: MIT
+// Depth-size consistency of an instance's DBSCAN clusters (docs/lift.md "Depth-size
+// consistency"). A camera mask covers its object and, at its rim, whatever shows around it; the
+// points that land in the mask lie within the mask's angular extent. The object fills its mask,
+// so at the object's depth that angle times the depth is the object's size. A cluster whose
+// nearest point lies so far that the instance's angular extent there would make the object larger
+// than any object of its class can be is background seen through the mask (a wall 20 m behind a
+// pedestrian), not the object. Any camera and LiDAR: the test uses angles and the class's
+// physical limits only.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "zopp/lift/class_extent.hpp"
+
+namespace zopp::lift {
+
+/// Reusable per-call buffers (no allocation once grown).
+struct SizeFilterWorkspace {
+    std::vector<float> cluster_min_range_m;
+};
+
+/// For DBSCAN labels of one instance's points (-1 noise, 0 .. num_clusters - 1), sets
+/// rejected[c] = 1 for every cluster c with
+///   angle_v x r_c > margin x extent.height_m  or  angle_h x r_c > margin x extent.diagonal_m,
+/// where angle_v and angle_h are the elevation and azimuth spans of the instance's clustered
+/// points seen from `viewpoint` (the cameras' centre, vehicle frame) and r_c is the horizontal
+/// distance of the cluster's nearest point from it. `rejected` is resized to num_clusters.
+/// Returns the number of rejected clusters.
+std::size_t reject_oversized_clusters(std::span<const Eigen::Vector3f> points,
+                                      std::span<const std::int32_t> labels,
+                                      std::int32_t num_clusters,
+                                      const Eigen::Vector3f& viewpoint,
+                                      const ClassExtent& extent,
+                                      double margin,
+                                      std::vector<std::uint8_t>& rejected,
+                                      SizeFilterWorkspace& workspace);
+
+}  // namespace zopp::lift
