@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # End to end on the nuScenes keyframe with box-hull masks (docs/lift.md "The box-hull input"):
 # convert, paint the truth boxes as SAM-Track masks, run every stage to boxes, and check the lift
-# figures against floors set below the measured values (with the barrier class, whose 22 boxes
-# the reader now keeps: kept 688 of 806, stray at ground level 41, pedestrians >= 5 points boxed
-# 7 of 9; before barriers 533 of 601, 28, 7 of 9) by a margin of about one in ten: the figures are
-# counts on one frame, where one object's worth of points (a pedestrian: 5-15) moves them.
+# figures against floors set from the measured values (session 5, with the size filter: kept 688
+# of 806, stray 228, stray in no box 91, stray at ground level 41, pedestrians >= 5 points boxed
+# 7 of 9, vehicle AP3D@0.5 25.0) by a margin of about one in ten: the figures are counts on one
+# frame, where one object's worth of points (a pedestrian: 5-15) moves them. The AP floor is one
+# vehicle below the measured value (one of the 12 vehicles with points moves it by ~8).
 # Skips (77) where ../shared/data is absent.
 set -eu
 zopp="$1"; data="$2/nuscenes/scene-0061_keyframe_mmdet3d_demo"; scripts="$3"
@@ -19,7 +20,9 @@ tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 import json, sys
 m = json.load(open(sys.argv[1]))
 checks = [("in_own_mask", m["in_own_mask"] == 806), ("kept >= 620", m["kept"] >= 620),
-          ("stray_ground <= 45", m["stray_ground"] <= 45), ("peds_5_boxed >= 6", m["peds_5_boxed"] >= 6)]
+          ("stray <= 250", m["stray"] <= 250), ("stray_no_box <= 100", m["stray_no_box"] <= 100),
+          ("stray_ground <= 45", m["stray_ground"] <= 45), ("peds_5_boxed >= 6", m["peds_5_boxed"] >= 6),
+          ("vehicle_ap3d_05 >= 16", (m["vehicle_ap3d_05"] or 0) >= 16)]
 bad = [name for name, ok in checks if not ok]
 print("box-hull lift figures:", m)
 sys.exit(f"failed: {bad}" if bad else 0)
