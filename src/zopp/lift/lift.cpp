@@ -71,6 +71,7 @@ struct LiftWorkspace::Buffers {
     std::vector<std::uint32_t> instance_points;
     std::vector<std::uint8_t> dbscan_removed;  // 1: DBSCAN noise (or not the largest), 2: size
     std::vector<std::uint8_t> ground_exclude;
+    std::vector<std::uint8_t> has_points;  // per instance: some point keeps its label
     struct Cluster {
         std::vector<Eigen::Vector3f> xyz;
         std::vector<std::uint32_t> sizes;
@@ -262,50 +263,11 @@ void dbscan_instance(std::span<const core::PointXYZI> points,
     }
 }
 
-}  // namespace
-
-void lift_points(std::span<const core::PointXYZI> points,
-                 std::span<const LiftCamera> cameras,
-                 const LiftConfig& config,
-                 LiftResult& result,
-                 LiftWorkspace& workspace) {
-    LiftWorkspace::Buffers& ws = workspace.buffers();
-    const std::size_t n = points.size();
-    if (n > std::numeric_limits<std::uint32_t>::max()) {
-        throw std::invalid_argument("lift: too many points in one frame");
-    }
-    for (const LiftCamera& camera : cameras) {
-        const auto pixels = static_cast<std::size_t>(camera.sensor->model.width_px()) *
-                            static_cast<std::size_t>(camera.sensor->model.height_px());
-        if (camera.instance.size() != pixels ||
-            (!camera.semantic.empty() && camera.semantic.size() != pixels)) {
-            throw std::invalid_argument("lift: masks of camera " + camera.sensor->name +
-                                        " do not match its calibrated size");
-        }
-    }
-    LiftCounts& counts = result.counts;
-    counts = {};
-    counts.points = n;
-    result.labels.assign(n, core::PointLabel{});
-
-    // Points with NaN or infinite values take no part (and stay unlabeled).
-    ws.skip.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        const bool finite = core::first_non_finite(points.subspan(i, 1)) == 1;
-        ws.skip[i] = finite ? 0 : 1;
-        counts.non_finite += finite ? 0 : 1;
-    }
-
-    // Dense instance indices: the global ids of every camera's tracks, sorted.
-    ws.instance_ids.clear();
-    for (const LiftCamera& camera : cameras)
-        for (const core::MaskTrack& track : camera.tracks)
-            if (track.global_id != 0) ws.instance_ids.push_back(track.global_id);
-    std::sort(ws.instance_ids.begin(), ws.instance_ids.end());
-    ws.instance_ids.erase(std::unique(ws.instance_ids.begin(), ws.instance_ids.end()),
-                          ws.instance_ids.end());
-
-    // Per camera (in parallel): projection, the mask under each point, Algorithm 1.
+// Per camera (in parallel): projection, the mask under each point, Algorithm 1.
+void label_cameras(std::span<const core::PointXYZI> points,
+                   std::span<const LiftCamera> cameras,
+                   const LiftConfig& config,
+                   LiftWorkspace::Buffers& ws) {
     ws.cameras.resize(cameras.size());
     ws.projectors.clear();
     for (const LiftCamera& camera : cameras)
@@ -340,11 +302,16 @@ void lift_points(std::span<const core::PointXYZI> points,
                                                      ws.instance_ids.begin());
         }
     });
+}
 
-    // Combine the cameras, in camera order: a thing label beats a stuff label; between thing
-    // labels the higher track score wins, then the earlier camera; the stuff label is the first
-    // camera's that sees the point outside every thing mask. A camera whose filter removed the
-    // point from a mask gives it no label at all (its semantic mask shows the thing there too).
+// Combine the cameras, in camera order: a thing label beats a stuff label; between thing labels
+// the higher track score wins, then the earlier camera; the stuff label is the first camera's
+// that sees the point outside every thing mask. A camera whose filter removed the point from a
+// mask gives it no label at all (its semantic mask shows the thing there too).
+void combine_cameras(std::size_t n,
+                     std::span<const LiftCamera> cameras,
+                     LiftCounts& counts,
+                     LiftWorkspace::Buffers& ws) {
     ws.seen.assign(n, 0U);
     ws.parallax_removed.assign(n, 0U);
     ws.instance.assign(n, kNone);
@@ -394,33 +361,41 @@ void lift_points(std::span<const core::PointXYZI> points,
             }
         }
     }
+}
 
-    // The ground under the masks, then DBSCAN per instance, over the points of all cameras with
-    // that global id.
+// The ground under the masks, then DBSCAN and the size filter per instance, over the points of
+// all cameras with that global id.
+void filter_instances(std::span<const core::PointXYZI> points,
+                      std::span<const LiftCamera> cameras,
+                      const LiftConfig& config,
+                      LiftCounts& counts,
+                      LiftWorkspace::Buffers& ws) {
     if (config.ground_filter) counts.ground_removed = remove_ground(points, config, ws);
     const std::size_t num_instances = ws.instance_ids.size();
     bucket_by_key(ws.instance, num_instances, ws.instance_start, ws.instance_points);
-    ws.dbscan_removed.assign(n, 0U);
+    ws.dbscan_removed.assign(points.size(), 0U);
+    if (!config.dbscan_filter) return;
     // The size filter's viewpoint: the cameras' mean centre (they sit within a metre or two of
     // each other on the roof; the masks are what the cameras see).
     Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();
     for (const LiftCamera& camera : cameras)
         viewpoint += camera.sensor->T_vehicle_camera.translation().cast<float>();
     if (!cameras.empty()) viewpoint /= static_cast<float>(cameras.size());
-    if (config.dbscan_filter) {
-        tbb::parallel_for(std::size_t{0}, num_instances, [&](std::size_t k) {
-            const std::uint32_t begin = ws.instance_start[k];
-            const std::uint32_t end = ws.instance_start[k + 1];
-            if (begin == end) return;
-            // An instance with fewer points than a DBSCAN core needs would be all noise: a far
-            // cyclist's 4 returns are the cyclist, so they are kept (nothing to tell apart).
-            if (config.dbscan_keep_small && end - begin < config.dbscan.min_points) return;
-            dbscan_instance(points, config, viewpoint, begin, end, ws);
-        });
-    }
+    tbb::parallel_for(std::size_t{0}, num_instances, [&](std::size_t k) {
+        const std::uint32_t begin = ws.instance_start[k];
+        const std::uint32_t end = ws.instance_start[k + 1];
+        if (begin == end) return;
+        // An instance with fewer points than a DBSCAN core needs would be all noise: a far
+        // cyclist's 4 returns are the cyclist, so they are kept (nothing to tell apart).
+        if (config.dbscan_keep_small && end - begin < config.dbscan.min_points) return;
+        dbscan_instance(points, config, viewpoint, begin, end, ws);
+    });
+}
 
-    // The labels.
-    std::vector<std::uint8_t> has_points(num_instances, 0U);
+// The labels and the counts from the combined and filtered per-point state.
+void write_labels(std::size_t n, LiftResult& result, LiftWorkspace::Buffers& ws) {
+    LiftCounts& counts = result.counts;
+    ws.has_points.assign(ws.instance_ids.size(), 0U);
     for (std::size_t i = 0; i < n; ++i) {
         counts.in_view += ws.seen[i];
         counts.parallax_removed += ws.parallax_removed[i];
@@ -428,7 +403,7 @@ void lift_points(std::span<const core::PointXYZI> points,
         if (ws.instance[i] != kNone && ws.dbscan_removed[i] == 0) {
             label.class_id = ws.instance_class[i];
             label.instance_id = ws.instance_ids[static_cast<std::size_t>(ws.instance[i])];
-            has_points[static_cast<std::size_t>(ws.instance[i])] = 1;
+            ws.has_points[static_cast<std::size_t>(ws.instance[i])] = 1;
             ++counts.thing_points;
         } else {
             counts.dbscan_removed += ws.dbscan_removed[i] == 1 ? 1U : 0U;
@@ -437,8 +412,57 @@ void lift_points(std::span<const core::PointXYZI> points,
         }
         counts.labeled += label.class_id != 0 ? 1 : 0;
     }
-    for (const std::uint8_t h : has_points)
+    for (const std::uint8_t h : ws.has_points)
         counts.instances += h;
+}
+
+}  // namespace
+
+void lift_points(std::span<const core::PointXYZI> points,
+                 std::span<const LiftCamera> cameras,
+                 const LiftConfig& config,
+                 LiftResult& result,
+                 LiftWorkspace& workspace) {
+    LiftWorkspace::Buffers& ws = workspace.buffers();
+    const std::size_t n = points.size();
+    if (n > std::numeric_limits<std::uint32_t>::max()) {
+        throw std::invalid_argument("lift: too many points in one frame");
+    }
+    for (const LiftCamera& camera : cameras) {
+        const auto pixels = static_cast<std::size_t>(camera.sensor->model.width_px()) *
+                            static_cast<std::size_t>(camera.sensor->model.height_px());
+        if (camera.instance.size() != pixels ||
+            (!camera.semantic.empty() && camera.semantic.size() != pixels)) {
+            throw std::invalid_argument("lift: masks of camera " + camera.sensor->name +
+                                        " do not match its calibrated size");
+        }
+    }
+    LiftCounts& counts = result.counts;
+    counts = {};
+    counts.points = n;
+    result.labels.assign(n, core::PointLabel{});
+
+    // Points with NaN or infinite values take no part (and stay unlabeled).
+    ws.skip.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const bool finite = core::first_non_finite(points.subspan(i, 1)) == 1;
+        ws.skip[i] = finite ? 0 : 1;
+        counts.non_finite += finite ? 0 : 1;
+    }
+
+    // Dense instance indices: the global ids of every camera's tracks, sorted.
+    ws.instance_ids.clear();
+    for (const LiftCamera& camera : cameras)
+        for (const core::MaskTrack& track : camera.tracks)
+            if (track.global_id != 0) ws.instance_ids.push_back(track.global_id);
+    std::sort(ws.instance_ids.begin(), ws.instance_ids.end());
+    ws.instance_ids.erase(std::unique(ws.instance_ids.begin(), ws.instance_ids.end()),
+                          ws.instance_ids.end());
+
+    label_cameras(points, cameras, config, ws);
+    combine_cameras(n, cameras, counts, ws);
+    filter_instances(points, cameras, config, counts, ws);
+    write_labels(n, result, ws);
 }
 
 }  // namespace zopp::lift
