@@ -153,6 +153,19 @@ TEST(LiftConfig, DefaultsComeFromTheStructAndBadValuesAreRefused) {
     bad = d;
     bad["dbscan_keep"] = "some";
     EXPECT_THROW((void)lift_config_from_json(bad), std::invalid_argument);
+    // The size filter: on, margin 1.5; a margin under 1 would reject objects within their
+    // class's physical limit.
+    EXPECT_EQ(d.at("size_filter"), true);
+    EXPECT_DOUBLE_EQ(d.at("size_margin").get<double>(), 1.5);
+    EXPECT_TRUE(c.size_filter);
+    bad = d;
+    bad["size_margin"] = 0.9;
+    EXPECT_THROW((void)lift_config_from_json(bad), std::invalid_argument);
+    bad["size_margin"] = 2.0;
+    bad["size_filter"] = false;
+    const lift::LiftConfig off = lift_config_from_json(bad);
+    EXPECT_FALSE(off.size_filter);
+    EXPECT_DOUBLE_EQ(off.size_margin, 2.0);
     EXPECT_TRUE(default_run_config().contains("lift"));
 }
 
