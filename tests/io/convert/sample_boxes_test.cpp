@@ -204,12 +204,16 @@ std::vector<ExpectedBox> nuscenes_seq11_boxes() {
             const core::ClassId id =
                 io::nuscenes::class_of_lidarseg16(box["category16"].get<unsigned>());
             if (!core::is_thing(id)) continue;
+            // The stored boxes are nuScenes' enlarged by SurroundOcc (sizes x 1.1, bottom 0.1 m
+            // lower); the reader gives nuScenes' own: shrunk back about the raised bottom.
             const std::vector<double> c = box["center_xyz_lidar"].get<std::vector<double>>();
             const std::vector<double> lwh = box["lwh"].get<std::vector<double>>();
+            const double height_m = lwh[2] / 1.1;
+            const double centre_z = c[2] - lwh[2] / 2.0 + 0.1 + height_m / 2.0;
             boxes.push_back(
                 {f,
-                 R * Eigen::Vector3d(c[0], c[1], c[2]) + Eigen::Vector3d(t[0], t[1], t[2]),
-                 {lwh[0], lwh[1], lwh[2]},
+                 R * Eigen::Vector3d(c[0], c[1], centre_z) + Eigen::Vector3d(t[0], t[1], t[2]),
+                 {lwh[0] / 1.1, lwh[1] / 1.1, height_m},
                  box["heading_yaw_lidar_ccw"].get<double>() + yaw_of(R)});
         }
     }

@@ -227,6 +227,34 @@ void convert_mmdet3d(const std::filesystem::path& input,
 
 // ---- SurroundOcc keyframe layout (seq11) -----------------------------------------------------
 
+// SurroundOcc's occupancy generator (weiyithu/SurroundOcc,
+// tools/generate_occupancy_nuscenes/generate_occupancy_nuscenes.py) stores each nuScenes box
+// "slightly expanded to wrap all object points": wlh x 1.1 and the bottom 0.1 m lower. Its
+// example sequence carries those boxes, which the data confirm: every stored size / 1.1 has the
+// 3 decimals of nuScenes' annotations (the stored sizes have 4), and the centre (z_bottom + 0.1
+// + h / 2.2) moved to the global frame has 3 decimals in x, y and z (mean residual 0.0005 mm,
+// 0.2-0.4 mm for any other offset). The truth is nuScenes' box, so both are undone.
+constexpr double kSurroundOccScale = 1.1;
+constexpr double kSurroundOccDrop_m = 0.1;
+
+// The stored box as it is (LIDAR_TOP frame): what SurroundOcc's points-in-box test used.
+core::Box3 stored_box_lidar(const std::vector<double>& b) {
+    core::Box3 box_lidar;
+    box_lidar.center = {b[0], b[1], b[2] + b[5] / 2.0};
+    box_lidar.size = {b[4], b[3], b[5]};
+    box_lidar.heading_rad = core::wrap_angle_rad(b[6] - std::numbers::pi / 2.0);
+    return box_lidar;
+}
+
+// nuScenes' annotated box inside a stored one: the size shrunk back, the bottom raised back.
+core::Box3 annotated_box_lidar(const core::Box3& stored) {
+    core::Box3 box = stored;
+    box.size = stored.size / kSurroundOccScale;
+    const double bottom_m = stored.center.z() - stored.size.z() / 2.0 + kSurroundOccDrop_m;
+    box.center.z() = bottom_m + box.size.z() / 2.0;
+    return box;
+}
+
 void convert_keyframes(const std::filesystem::path& input,
                        const std::filesystem::path& out,
                        const ConvertProgress& progress) {
@@ -275,7 +303,8 @@ void convert_keyframes(const std::filesystem::path& input,
         write_lidar_file(lidar_file(out, index, kLidarName), cloud);
 
         // Boxes: mmdet3d-v0 [x, y, z_bottom, w, l, h, rz] in the LIDAR_TOP frame; the length axis
-        // (direction of travel) is at rz - pi/2 (SOURCES.md, checked against track motion).
+        // (direction of travel) is at rz - pi/2 (SOURCES.md, checked against track motion). The
+        // stored boxes are nuScenes' own enlarged by SurroundOcc (annotated_box_lidar undoes it).
         const JsonField boxes = frame["boxes"];
         std::vector<std::pair<core::Box3, std::uint32_t>> frame_boxes;  // for point instances
         for (std::size_t i = 0; i < boxes.array_size(); ++i) {
@@ -283,12 +312,9 @@ void convert_keyframes(const std::filesystem::path& input,
             const core::ClassId class_id = class_of_lidarseg16(
                 static_cast<unsigned>(entry["category16"].unsigned_integer(255)));
             if (!core::is_thing(class_id)) continue;  // noise, stuff
-            const std::vector<double> b = entry["mmdet3d_v0_box"].numbers(7);
-            core::Box3 box_lidar;
-            box_lidar.center = {b[0], b[1], b[2] + b[5] / 2.0};
-            box_lidar.size = {b[4], b[3], b[5]};
-            box_lidar.heading_rad = core::wrap_angle_rad(b[6] - std::numbers::pi / 2.0);
-            const core::Box3 box = core::transform_box(T_vehicle_lidar, box_lidar);
+            const core::Box3 stored_lidar = stored_box_lidar(entry["mmdet3d_v0_box"].numbers(7));
+            const core::Box3 box =
+                core::transform_box(T_vehicle_lidar, annotated_box_lidar(stored_lidar));
             const std::string token = entry["instance_token"].nonempty_string();
             auto [it, inserted] = track_of_token.emplace(token, tracks.size());
             const Eigen::Vector3d world = pose.T_world_vehicle * box.center;
@@ -319,7 +345,9 @@ void convert_keyframes(const std::filesystem::path& input,
                 max_displacement_speed[it->second] =
                     std::max(max_displacement_speed[it->second], speed);
             }
-            frame_boxes.emplace_back(box, track.id);
+            // Point instances: the stored (enlarged) box, as SurroundOcc assigned them: lidarseg
+            // already says which points are a thing, and 1.5% of them lie outside even these.
+            frame_boxes.emplace_back(core::transform_box(T_vehicle_lidar, stored_lidar), track.id);
         }
 
         // Per-point labels: pc_seman/pc_seman_N.npy float64 (N, 4), same points, column 3 = the
