@@ -14,6 +14,7 @@
 #include "zopp/boxes/fps.hpp"
 #include "zopp/boxes/height.hpp"
 #include "zopp/boxes/quantile.hpp"
+#include "zopp/boxes/trim.hpp"
 #include "zopp/core/angle.hpp"
 #include "zopp/core/box.hpp"
 
@@ -542,18 +543,21 @@ void process_static(const TrackPoints& track,
         // Trimmed only where each end's trim is a handful of points (>= 5): below that the
         // extreme points are as likely a sparse face (the few returns of a car's side seen at
         // a grazing angle) as a stray return, and the per-frame largest cluster and the support
-        // filter have already dropped the scattered ones.
+        // filter have already dropped the scattered ones. Gaps, not counts, decide (trim.hpp).
         const double t = static_cast<double>(all.size()) * config.outlier_trim_fraction >= 5.0
                              ? config.outlier_trim_fraction
                              : 0.0;
-        const double m = config.outlier_margin_m;
-        const double a0 = quantile(a, t) - m, a1 = quantile(a, 1.0 - t) + m;
-        const double b0 = quantile(b, t) - m, b1 = quantile(b, 1.0 - t) + m;
-        const double z0 = quantile(z, t) - m, z1 = quantile(z, 1.0 - t) + m;
+        const double g = config.outlier_gap_m, m = config.outlier_margin_m;
+        const TrimmedInterval ia = trimmed_interval(a, t, g, m), ib = trimmed_interval(b, t, g, m);
+        const TrimmedInterval iz = trimmed_interval(z, t, g, m);
+        const double a0 = ia.lo, a1 = ia.hi, b0 = ib.lo, b1 = ib.hi, z0 = iz.lo, z1 = iz.hi;
+        // trimmed_interval sorted a, b, z: the points are tested against their projections again.
         inliers.clear();
-        for (std::size_t i = 0; i < all.size(); ++i) {
-            if (a[i] >= a0 && a[i] <= a1 && b[i] >= b0 && b[i] <= b1 && z[i] >= z0 && z[i] <= z1)
-                inliers.push_back(all[i]);
+        for (const Eigen::Vector3d& p : all) {
+            const Eigen::Vector2d q = to_local(p.head<2>(), r.center, r.yaw_rad);
+            if (q.x() >= a0 && q.x() <= a1 && q.y() >= b0 && q.y() <= b1 && p.z() >= z0 &&
+                p.z() <= z1)
+                inliers.push_back(p);
         }
         if (inliers.empty()) inliers = all;
     }

@@ -52,6 +52,9 @@ struct BoxesConfig {
     std::size_t support_min_frames = 2;
     double outlier_trim_fraction = 0.01;  ///< initial static box: extents between these quantiles
     double outlier_margin_m = 0.1;        ///< points farther outside the initial box are dropped
+    /// The quantile bounds move back out over points within this gap of the body (trim.hpp:
+    /// a sparse far face is the object); 0: plain quantiles.
+    double outlier_gap_m = 0.3;
     /// Per frame only the largest cluster of the track's points is kept (BEV cells of this size,
     /// 8-connected): scattered mislabelled returns are dropped.
     double cluster_gap_m = 1.0;

@@ -120,9 +120,29 @@ Eigen::Vector3d icp_translation(const std::vector<Eigen::Vector3d>& a,
     return best_t;
 }
 
+// The weighted q-quantile of values (weights > 0): the smallest value whose cumulative weight
+// reaches q of the total. Reorders the pairs.
+double weighted_quantile(std::vector<std::pair<double, double>>& v, double q) {
+    std::sort(v.begin(), v.end());
+    double total = 0.0;
+    for (const auto& [x, w] : v)
+        total += w;
+    double sum = 0.0;
+    for (const auto& [x, w] : v) {
+        sum += w;
+        if (sum >= q * total) return x;
+    }
+    return v.back().first;
+}
+
 // The smear of motion.hpp: on each axis of the aggregate's minimum-area rectangle, the
-// aggregate's 1%-99% extent less the largest one-frame extent; the larger of the two.
-double smear_of(std::span<const std::vector<Eigen::Vector3d>> frames) {
+// aggregate's 1%-99% extent less the largest one-frame extent; the larger of the two. Each view
+// weighs the same once it has `full_weight_points` returns (fewer: in proportion): where the
+// object is in a view does not depend on how many returns it has, and a car that drives off
+// after 30 parked frames has 20 times fewer returns in its far moving frames than in its near
+// parked ones, which a per-point quantile trims away (synthetic seed 9, nuScenes seq11).
+double smear_of(std::span<const std::vector<Eigen::Vector3d>> frames,
+                std::size_t full_weight_points) {
     std::vector<Eigen::Vector2d> bev;
     for (const auto& f : frames)
         for (const Eigen::Vector3d& p : f)
@@ -138,24 +158,28 @@ double smear_of(std::span<const std::vector<Eigen::Vector3d>> frames) {
     area.criterion = LShapeCriterion::kArea;
     const double yaw = fit_lshape(sample, area)->yaw_rad;
     double smear = 0.0;
-    std::vector<double> along;
+    std::vector<std::pair<double, double>> along;
+    const double full = static_cast<double>(std::max<std::size_t>(1, full_weight_points));
     for (const Eigen::Vector2d& axis : {Eigen::Vector2d(std::cos(yaw), std::sin(yaw)),
                                         Eigen::Vector2d(-std::sin(yaw), std::cos(yaw))}) {
         along.clear();
         double largest_frame = 0.0;
         for (const auto& f : frames) {
+            if (f.empty()) continue;
+            const double n = static_cast<double>(f.size());
+            const double w = std::min(1.0, n / full) / n;
             double lo = std::numeric_limits<double>::infinity();
             double hi = -lo;
             for (const Eigen::Vector3d& p : f) {
                 const double a = axis.dot(p.head<2>());
                 lo = std::min(lo, a);
                 hi = std::max(hi, a);
-                along.push_back(a);
+                along.emplace_back(a, w);
             }
-            if (!f.empty()) largest_frame = std::max(largest_frame, hi - lo);
+            largest_frame = std::max(largest_frame, hi - lo);
         }
-        const double lo = quantile_in_place(along, 0.01);
-        const double hi = quantile_in_place(along, 0.99);
+        const double lo = weighted_quantile(along, 0.01);
+        const double hi = weighted_quantile(along, 0.99);
         smear = std::max(smear, hi - lo - largest_frame);
     }
     return smear;
@@ -234,7 +258,7 @@ MotionEstimate classify_motion(std::span<const std::vector<Eigen::Vector3d>> fra
             out.displacement_m = std::max(out.displacement_m, (c - centroids.front()).norm());
         out.displacement_m = std::max(0.0, out.displacement_m - view_slide_m);
     }
-    out.smear_m = smear_of(frames);
+    out.smear_m = smear_of(frames, config.icp_min_points);
     const bool moved = out.displacement_m > config.static_max_displacement_m;
     const bool smeared =
         config.static_max_smear_m <= 0.0 || out.smear_m > config.static_max_smear_m;

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "zopp/core/taxonomy.hpp"
+#include "zopp/ground/ghosts.hpp"
 #include "zopp/ground/surface_fit.hpp"
 
 namespace zopp::ground {
@@ -103,6 +104,7 @@ GroundModel build_ground_model(std::span<const core::PointXYZI> points,
     if (g.candidate_m.empty()) return g;
     std::vector<float> z = g.candidate_m;
     const double rise_per_cell = config.max_slope * config.cell_m;
+    drop_ghosts(z, g.nx, g.ny, {g.x0_m, g.y0_m, g.cell_m, config.max_slope, config.inlier_tol_m});
     drop_pits(z, g.nx, g.ny, config.inlier_tol_m + rise_per_cell * std::sqrt(2.0));
     // Step 3: the cone test rejects what stands on the ground; step 4's planes then reject what
     // the cone let through beside the road (a hedge's foot within one cell of it), and fill.

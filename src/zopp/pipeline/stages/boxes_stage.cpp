@@ -258,6 +258,7 @@ Json boxes_config_json(const boxes::BoxesConfig& c) {
         {"support_min_frames", c.support_min_frames},
         {"outlier_trim_fraction", c.outlier_trim_fraction},
         {"outlier_margin_m", c.outlier_margin_m},
+        {"outlier_gap_m", c.outlier_gap_m},
         {"cluster_gap_m", c.cluster_gap_m},
         {"anchor_quantile", c.anchor_quantile},
         {"min_fit_points", c.min_fit_points},
@@ -340,6 +341,8 @@ boxes::BoxesConfig boxes_config_from(const Json& config) {
     if (!(c.outlier_trim_fraction >= 0.0 && c.outlier_trim_fraction < 0.5))
         bad("boxes.outlier_trim_fraction", "must be in [0, 0.5)");
     read(s, "outlier_margin_m", c.outlier_margin_m);
+    read(s, "outlier_gap_m", c.outlier_gap_m);
+    if (!(c.outlier_gap_m >= 0.0)) bad("boxes.outlier_gap_m", "must be >= 0 (0: plain quantiles)");
     read(s, "cluster_gap_m", c.cluster_gap_m);
     read(s, "anchor_quantile", c.anchor_quantile);
     if (!(c.anchor_quantile >= 0.0 && c.anchor_quantile <= 1.0))
