@@ -90,6 +90,7 @@ zopp_add_test(vision_tests
 zopp_add_test(vision_cli_tests SOURCES apps/vision_cli_test.cpp DEPS zopp::io_samtrack)
 add_dependencies(vision_cli_tests zopp)
 zopp_add_test(ground_tests SOURCES ground/ground_model_test.cpp ground/pose_level_test.cpp
+  ground/ghosts_test.cpp
   DEPS zopp::ground)
 zopp_add_test(lift_tests SOURCES lift/lift_test.cpp lift/lift_ground_test.cpp DEPS zopp::lift)
 zopp_add_test(lift_stage_tests SOURCES lift/lift_stage_test.cpp DEPS zopp::pipeline)
@@ -100,7 +101,7 @@ add_test(NAME lift_box_hull_nuscenes_keyframe
 set_tests_properties(lift_box_hull_nuscenes_keyframe PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 zopp_add_test(boxes_tests
   SOURCES boxes/boxes_test.cpp boxes/boxes_stage_test.cpp boxes/motion_accuracy_test.cpp
-          boxes/sparse_beam_test.cpp boxes/boxes_accuracy_test.cpp
+          boxes/sparse_beam_test.cpp boxes/boxes_accuracy_test.cpp boxes/trim_test.cpp
   DEPS zopp::boxes zopp::pipeline zopp::eval)
 add_dependencies(boxes_tests zopp)
 zopp_add_test(occupancy_tests SOURCES occupancy/occupancy_test.cpp DEPS zopp::pipeline zopp::occupancy)

@@ -4,6 +4,7 @@
 // ../shared/data (skipped where absent), with floors set below the measured figures by the
 // margins docs/boxes.md gives.
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -60,7 +61,7 @@ TEST(BoxAccuracy, KnownAnswers) {
     EXPECT_TRUE(acc[1].num_gt == 0);
 }
 
-// Floors (fractions) and ceilings; ap3d_07 < 0: not gated (measured 0 on nuScenes).
+// Floors (fractions) and ceilings; ap3d_07 < 0: not gated.
 struct Floors {
     double ap3d_07, ap3d_05, ped_ap3d_05, max_abs_height_m, max_yaw_over_30;
 };
@@ -82,6 +83,11 @@ void check_real(const std::string& dataset, const std::filesystem::path& sample,
     const auto pred = io::read_boxes(dir / "run" / "boxes.json");
     const eval::BucketAccuracy v = eval::box_accuracy(truth, pred, "vehicle")[eval::kAllBuckets];
     const eval::BucketAccuracy p = eval::box_accuracy(truth, pred, "pedestrian")[eval::kAllBuckets];
+    std::printf(
+        "[ measure  ] %s: vehicle AP3D@0.7 %.1f @0.5 %.1f height %+.2f m yaw>30 %.1f%%, "
+        "pedestrian AP3D@0.5 %.1f\n",
+        dataset.c_str(), 100 * v.ap3d_07, 100 * v.ap3d_05, v.median.height_m, 100 * v.yaw_over_30,
+        100 * p.ap3d_05);
     if (f.ap3d_07 >= 0.0) {
         EXPECT_GE(v.ap3d_07, f.ap3d_07);
     }
@@ -132,6 +138,10 @@ test::TempDir* SynthDrive::dir_ = nullptr;
 TEST_F(SynthDrive, BoxesStageOnTruthLabels) {
     const eval::BucketAccuracy v =
         run("truth", "--from boxes --until boxes --set boxes.labels=truth", "vehicle");
+    std::printf(
+        "[ measure  ] truth labels: vehicle AP3D@0.7 %.1f recall@1m %.1f height %+.2f m "
+        "yaw>30 %.1f%%\n",
+        100 * v.ap3d_07, 100 * v.recall_1m, v.median.height_m, 100 * v.yaw_over_30);
     EXPECT_GE(v.ap3d_07, 0.48);
     EXPECT_GE(v.recall_1m, 0.85);
     EXPECT_LE(std::abs(v.median.height_m), 0.1);
@@ -141,17 +151,19 @@ TEST_F(SynthDrive, BoxesStageOnTruthLabels) {
 TEST_F(SynthDrive, EndToEndWithIdealMasks) {
     const eval::BucketAccuracy v =
         run("ideal", "--until boxes --set vision.profile=ideal", "vehicle");
+    std::printf("[ measure  ] ideal masks: vehicle AP3D@0.5 %.1f recall@2m %.1f\n", 100 * v.ap3d_05,
+                100 * v.recall_2m);
     EXPECT_GE(v.ap3d_05, 0.29);
     EXPECT_GE(v.recall_2m, 0.37);
 }
 
 TEST(BoxesReal, NuScenesSeq11TruthLabels) {
     check_real("nuscenes", kData / "nuscenes" / "seq11_lidarseg_boxes_surroundocc",
-               {-1.0, 0.25, 0.08, 0.55, 0.05});
+               {0.24, 0.39, 0.16, 0.32, 0.05});
 }
 
 TEST(BoxesReal, Argoverse2TruthLabels) {
-    check_real("av2", kData / "argoverse2" / "sensor_val_7fab2350", {0.10, 0.36, 0.11, 0.36, 0.21});
+    check_real("av2", kData / "argoverse2" / "sensor_val_7fab2350", {0.13, 0.36, 0.11, 0.36, 0.21});
 }
 
 }  // namespace
