@@ -6,6 +6,7 @@
 // outside the timed region, twice (fuse, decode), so memory holds the fused scene and one frame.
 //
 //   build/bin/occupancy_bench --benchmark_filter=BM_ReconstructSequence/200
+//   build/bin/occupancy_bench --benchmark_filter=BM_StreamSequence/1000   (the stage's way)
 //
 // Besides the phases (setup, fuse, finalize, decode) it reports each decode step in ms per frame
 // (decode_<step>_ms: the steps of zopp/occupancy/decode.cpp). 40 frames: a quicker look.
@@ -23,6 +24,7 @@
 
 #include "zopp/core/box.hpp"
 #include "zopp/occupancy/occupancy.hpp"
+#include "zopp/occupancy/stream.hpp"
 
 namespace zopp::bench {
 namespace {
@@ -182,9 +184,17 @@ double peak_rss_mb() {
     return 0.0;
 }
 
-void BM_ReconstructSequence(benchmark::State& state) {
-    const auto frames = static_cast<std::size_t>(state.range(0));
+// The drive: one LiDAR, five cameras, the ego's poses, the cars' tracks.
+struct BenchDrive {
     core::SequenceInfo info;
+    std::vector<core::FramePose> poses;
+    std::vector<Car> cars;
+    std::vector<core::Track> tracks;
+};
+
+BenchDrive bench_drive(std::size_t frames) {
+    BenchDrive d;
+    core::SequenceInfo& info = d.info;
     info.name = "bench";
     info.frame_count = frames;
     info.lidars.push_back(
@@ -202,12 +212,11 @@ void BM_ReconstructSequence(benchmark::State& state) {
                                 core::PinholeCamera(1920, 1280, {2000.0, 2000.0, 959.5, 639.5}),
                                 core::SE3(R_vehicle_camera, Eigen::Vector3d(1.5, 0.0, 1.6))});
     }
-    std::vector<core::FramePose> poses(frames);
+    d.poses.resize(frames);
     for (std::size_t f = 0; f < frames; ++f)
-        poses[f] = {f, static_cast<double>(f) / kRateHz, ego_pose(f)};
-    const std::vector<Car> all_cars = cars(frames);
-    std::vector<core::Track> tracks;
-    for (const Car& car : all_cars) {
+        d.poses[f] = {f, static_cast<double>(f) / kRateHz, ego_pose(f)};
+    d.cars = cars(frames);
+    for (const Car& car : d.cars) {
         core::Track track;
         track.id = car.id;
         track.class_id = ClassId::kCar;
@@ -215,11 +224,21 @@ void BM_ReconstructSequence(benchmark::State& state) {
             car.speed_mps != 0.0 ? core::MotionState::kDynamic : core::MotionState::kStatic;
         for (std::size_t f = 0; f < frames; ++f) {
             const core::Box3 box =
-                core::transform_box(poses[f].T_world_vehicle.inverse(), car_box(car, f));
+                core::transform_box(d.poses[f].T_world_vehicle.inverse(), car_box(car, f));
             if (box.center.head<2>().norm() < 80.0) track.boxes.push_back({f, box, 1.0, 10, 0});
         }
-        if (!track.boxes.empty()) tracks.push_back(std::move(track));
+        if (!track.boxes.empty()) d.tracks.push_back(std::move(track));
     }
+    return d;
+}
+
+void BM_ReconstructSequence(benchmark::State& state) {
+    const auto frames = static_cast<std::size_t>(state.range(0));
+    const BenchDrive d = bench_drive(frames);
+    const core::SequenceInfo& info = d.info;
+    const std::vector<core::FramePose>& poses = d.poses;
+    const std::vector<Car>& all_cars = d.cars;
+    const std::vector<core::Track>& tracks = d.tracks;
     std::vector<core::PointCloud> clouds(1);
     std::vector<core::PointLabel> labels;
     double occupied = 0.0;
@@ -281,6 +300,57 @@ BENCHMARK(BM_ReconstructSequence)
     ->Arg(3)
     ->Arg(40)
     ->Arg(200)
+    ->Unit(benchmark::kMillisecond)
+    ->UseManualTime()
+    ->Iterations(1);
+
+// The same drive streamed (occupancy/stream.hpp: what the occupancy stage runs), the sweeps
+// generated in the read callback and not timed (each frame is read three times). Memory: the
+// live world (peak_live_cells, peak_live_surfels) and the process's peak RSS, flat in frames.
+void BM_StreamSequence(benchmark::State& state) {
+    const auto frames = static_cast<std::size_t>(state.range(0));
+    const BenchDrive d = bench_drive(frames);
+    for (auto _ : state) {
+        double read_seconds = 0.0;
+        double read_cpu_seconds = 0.0;
+        occupancy::StreamCallbacks io;
+        io.read = [&](std::size_t f, bool with_labels) {
+            const double cpu_start = process_cpu_seconds();
+            const auto start = std::chrono::steady_clock::now();
+            occupancy::FrameInput in;
+            in.clouds.resize(1);
+            sweep(f, d.cars, in.clouds[0], in.labels);
+            if (!with_labels) in.labels = {};
+            read_cpu_seconds += process_cpu_seconds() - cpu_start;
+            read_seconds +=
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            return in;
+        };
+        io.write = [](std::size_t, const core::OccupancyGrid& grid) {
+            benchmark::DoNotOptimize(grid.semantics.data());
+        };
+        const double cpu_start = process_cpu_seconds();
+        const auto start = std::chrono::steady_clock::now();
+        const occupancy::StreamStats stats =
+            occupancy::reconstruct_streamed({}, d.info, d.poses, d.tracks, io);
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() -
+            read_seconds;
+        const double cpu_seconds = process_cpu_seconds() - cpu_start - read_cpu_seconds;
+        state.SetIterationTime(seconds);
+        state.counters["ms_per_frame"] = 1e3 * seconds / static_cast<double>(frames);
+        state.counters["cpu_ms_per_frame"] = 1e3 * cpu_seconds / static_cast<double>(frames);
+        state.counters["surfels"] = static_cast<double>(stats.reconstruction.static_surfels);
+        state.counters["peak_live_cells"] = static_cast<double>(stats.peak_live_cells);
+        state.counters["peak_live_surfels"] = static_cast<double>(stats.peak_live_surfels);
+        state.counters["max_decode_lag"] = static_cast<double>(stats.max_decode_lag);
+    }
+    state.counters["peak_rss_mb"] = peak_rss_mb();
+}
+BENCHMARK(BM_StreamSequence)
+    ->Arg(40)
+    ->Arg(200)
+    ->Arg(1000)
     ->Unit(benchmark::kMillisecond)
     ->UseManualTime()
     ->Iterations(1);

@@ -103,7 +103,7 @@ zopp_add_test(boxes_tests
           boxes/sparse_beam_test.cpp boxes/boxes_accuracy_test.cpp
   DEPS zopp::boxes zopp::pipeline zopp::eval)
 add_dependencies(boxes_tests zopp)
-zopp_add_test(occupancy_tests SOURCES occupancy/occupancy_test.cpp DEPS zopp::pipeline zopp::occupancy)
+zopp_add_test(occupancy_tests SOURCES occupancy/occupancy_test.cpp occupancy/stream_test.cpp DEPS zopp::pipeline zopp::occupancy)
 add_dependencies(occupancy_tests zopp)
 
 # Byte-identity: the demo on a small drive writes exactly the files of the saved list (a refactor

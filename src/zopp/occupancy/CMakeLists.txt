@@ -5,4 +5,5 @@
 zopp_add_library(occupancy
   SOURCES config.cpp cell_table.cpp fusion.cpp flow.cpp rays.cpp
           candidates.cpp decide.cpp fill.cpp decode.cpp scene.cpp
+          tiles.cpp world_stream.cpp stream.cpp
   DEPS zopp::core zopp::parallel)

@@ -10,38 +10,6 @@
 namespace zopp::occupancy::detail {
 namespace {
 
-// The tiles (indices into scene.world.tiles) that the grid's box, placed in the world,
-// overlaps.
-std::vector<std::size_t> overlapping_tiles(const Scene& scene, const core::SE3& T_world_vehicle) {
-    const core::GridSpec& spec = scene.spec;
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300);
-    Eigen::Vector3d hi = Eigen::Vector3d::Constant(-1e300);
-    for (int corner = 0; corner < 8; ++corner) {
-        const Eigen::Vector3d c((corner & 1) ? spec.max_m.x() : spec.min_m.x(),
-                                (corner & 2) ? spec.max_m.y() : spec.min_m.y(),
-                                (corner & 4) ? spec.max_m.z() : spec.min_m.z());
-        const Eigen::Vector3d w = T_world_vehicle * c - scene.origin;
-        lo = lo.cwiseMin(w);
-        hi = hi.cwiseMax(w);
-    }
-    const std::vector<Tile>& tiles = scene.world.tiles;
-    std::vector<std::size_t> out;
-    const auto tx0 = static_cast<std::int64_t>(std::floor(lo.x() / kTileM));
-    const auto tx1 = static_cast<std::int64_t>(std::floor(hi.x() / kTileM));
-    const auto ty0 = static_cast<std::int64_t>(std::floor(lo.y() / kTileM));
-    const auto ty1 = static_cast<std::int64_t>(std::floor(hi.y() / kTileM));
-    for (std::int64_t tx = tx0; tx <= tx1; ++tx) {
-        auto it =
-            std::lower_bound(tiles.begin(), tiles.end(), std::pair{tx, ty0},
-                             [](const Tile& t, const std::pair<std::int64_t, std::int64_t>& k) {
-                                 return t.x != k.first ? t.x < k.first : t.y < k.second;
-                             });
-        for (; it != tiles.end() && it->x == tx && it->y <= ty1; ++it)
-            out.push_back(static_cast<std::size_t>(it - tiles.begin()));
-    }
-    return out;
-}
-
 // A candidate outside the grid is only marked invalid: nothing reads the rest of it.
 void place(const Surfel& surfel,
            const Eigen::Matrix3f& R,
@@ -76,18 +44,17 @@ void link_voxels(std::size_t voxels, Workspace& work) {
 }  // namespace
 
 void place_candidates(const Scene& scene,
+                      std::span<const std::span<const Surfel>> tile_list,
                       const core::SE3& T_world_vehicle,
                       const FrameBoxes& boxes,
                       const core::OccupancyGrid& grid,
                       Workspace& work) {
     const std::vector<FrameBox>& frame_boxes = *boxes.boxes;
-    const std::vector<std::size_t> tile_list = overlapping_tiles(scene, T_world_vehicle);
-    const std::vector<Tile>& tiles = scene.world.tiles;
     const std::vector<MovingTrack>& moving = scene.tracks.moving;
     // Each tile and each box writes its own range of the candidates.
     std::vector<std::size_t> offsets(tile_list.size() + frame_boxes.size() + 1, 0);
     for (std::size_t i = 0; i < tile_list.size(); ++i)
-        offsets[i + 1] = offsets[i] + tiles[tile_list[i]].end - tiles[tile_list[i]].begin;
+        offsets[i + 1] = offsets[i] + tile_list[i].size();
     for (std::size_t b = 0; b < frame_boxes.size(); ++b) {
         const std::size_t i = tile_list.size() + b;
         offsets[i + 1] = offsets[i] + moving[frame_boxes[b].map - 1].surfels.size();
@@ -100,10 +67,9 @@ void place_candidates(const Scene& scene,
     parallel::parallel_for_all(tile_list.size() + frame_boxes.size(), [&](std::size_t i) {
         Candidate* out = work.candidates.data() + offsets[i];
         if (i < tile_list.size()) {
-            const Tile& tile = tiles[tile_list[i]];
-            for (std::size_t j = tile.begin; j < tile.end; ++j, ++out) {
-                const Surfel& s = scene.world.surfels[j];
+            for (const Surfel& s : tile_list[i]) {
                 place(s, R_vw, R_vw * s.mean + t_vw_rel, 0, grid, *out);
+                ++out;
             }
         } else {
             const std::size_t b = i - tile_list.size();

@@ -38,7 +38,8 @@ struct Accum {
 /// insertion order.
 class CellTable {
   public:
-    CellTable() { rehash(1024); }
+    /// capacity: the initial slot count, a power of two.
+    explicit CellTable(std::size_t capacity = 1024) { rehash(capacity); }
 
     /// The cell of key, created empty on first use.
     Accum& at(std::uint64_t key) {

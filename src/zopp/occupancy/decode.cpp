@@ -35,6 +35,7 @@ FrameBoxes frame_boxes(const Scene& scene, std::size_t frame, const core::SE3& T
 }  // namespace
 
 core::OccupancyGrid decode_frame(const Scene& scene,
+                                 std::span<const std::span<const Surfel>> world_tiles,
                                  std::size_t frame,
                                  std::span<const core::PointCloud> clouds,
                                  Workspace& work,
@@ -45,7 +46,7 @@ core::OccupancyGrid decode_frame(const Scene& scene,
     const FrameBoxes boxes = frame_boxes(scene, frame, T_world_vehicle.inverse());
     core::OccupancyGrid grid = core::OccupancyGrid::empty(scene.spec);
     timer.lap("setup");
-    place_candidates(scene, T_world_vehicle, boxes, grid, work);
+    place_candidates(scene, world_tiles, T_world_vehicle, boxes, grid, work);
     timer.lap("candidates");
     find_static_surfaces(grid.num_voxels(), work);
     timer.lap("static_surfaces");

@@ -30,9 +30,18 @@ struct Scene {
     std::vector<core::FramePose> poses;
     Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< world cells are relative to this
     TrackLayout tracks;
-    WorldSurfels world;
     std::vector<CameraRays> cameras;
 };
+
+/// The scene of a sequence before any frame is fused (scene.cpp). Throws std::invalid_argument
+/// on a bad config (validate) or bad tracks (lay_out_tracks).
+[[nodiscard]] Scene make_scene(const OccupancyConfig& config,
+                               const core::SequenceInfo& info,
+                               const std::vector<core::FramePose>& poses,
+                               const std::vector<core::Track>& tracks);
+
+/// What fusing frame `frame` of the scene needs (scene.cpp).
+[[nodiscard]] FusionFrame fusion_frame(const Scene& scene, std::size_t frame);
 
 /// A surfel placed in the frame's vehicle frame: a candidate for the voxel holding its mean.
 struct Candidate {
@@ -75,10 +84,11 @@ struct Workspace {
 };
 
 // candidates.cpp
-/// Every world surfel of the tiles the grid overlaps, and every moving object's surfels at its
-/// box of this frame, placed in the vehicle frame; linked into per-voxel lists (in candidate
-/// order: deterministic).
+/// Every world surfel of the tiles the grid overlaps (world_tiles: their surfels, in tile
+/// order), and every moving object's surfels at its box of this frame, placed in the vehicle
+/// frame; linked into per-voxel lists (in candidate order: deterministic).
 void place_candidates(const Scene& scene,
+                      std::span<const std::span<const Surfel>> world_tiles,
                       const core::SE3& T_world_vehicle,
                       const FrameBoxes& boxes,
                       const core::OccupancyGrid& grid,
@@ -109,7 +119,10 @@ void fill_ground_gaps(int steps, std::vector<std::uint8_t>& ground, core::Occupa
 void fill_below_ground(const std::vector<std::uint8_t>& ground, core::OccupancyGrid& grid);
 
 // decode.cpp
+/// world_tiles: the surfels of the tiles of grid_tiles(frame's pose) that hold any, in (x, y)
+/// order, each sorted by cell key (tile_spans, or the streamed world's).
 [[nodiscard]] core::OccupancyGrid decode_frame(const Scene& scene,
+                                               std::span<const std::span<const Surfel>> world_tiles,
                                                std::size_t frame,
                                                std::span<const core::PointCloud> clouds,
                                                Workspace& work,

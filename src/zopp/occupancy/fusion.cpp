@@ -91,6 +91,9 @@ PointKind record_point(const FusionFrame& frame,
     if (!pack_key(map, cell, key))
         return kind == PointKind::kObject ? PointKind::kObjectOut : PointKind::kStaticOut;
     r.key = key;
+    if (map == 0)
+        r.tile = tile_key(tile_index(cell_center(cell[0], frame.cell_m)),
+                          tile_index(cell_center(cell[1], frame.cell_m)));
     for (std::size_t axis = 0; axis < 3; ++axis) {
         const auto a = static_cast<int>(axis);
         r.offset[axis] = static_cast<float>(q[a] - cell_center(cell[axis], frame.cell_m));
@@ -133,6 +136,8 @@ PointCounts record_points(const FusionFrame& frame,
     return {n_static, n_object, n_dropped};
 }
 
+}  // namespace
+
 void accumulate(const Record& r, Accum& a) {
     for (std::size_t axis = 0; axis < 3; ++axis) {
         a.offset[axis] += r.offset[axis];
@@ -151,18 +156,21 @@ void accumulate(const Record& r, Accum& a) {
 }
 
 // Each shard applies its records in point order (bucketed by a counting sort first).
-void apply_records(Fusion& fusion) {
+void apply_records(Fusion& fusion, MapsToFuse maps) {
     const std::vector<Record>& records = fusion.records;
+    const auto fused = [maps](const Record& r) {
+        return r.key != kEmptyKey && (maps == MapsToFuse::kAll || map_of(r.key) != 0);
+    };
     std::array<std::size_t, kShards + 1> start{};
     for (const Record& r : records)
-        if (r.key != kEmptyKey) ++start[r.shard + 1U];
+        if (fused(r)) ++start[r.shard + 1U];
     for (std::size_t k = 0; k < kShards; ++k)
         start[k + 1] += start[k];
     fusion.order.resize(start[kShards]);
     std::array<std::size_t, kShards> fill{};
     for (std::size_t i = 0; i < records.size(); ++i) {
         const Record& r = records[i];
-        if (r.key != kEmptyKey)
+        if (fused(r))
             fusion.order[start[r.shard] + fill[r.shard]++] = static_cast<std::uint32_t>(i);
     }
     parallel::parallel_for_all(kShards, [&](std::size_t shard) {
@@ -200,18 +208,17 @@ Surfel make_surfel(std::uint64_t key, const Accum& a, double cell_m) {
     return surfel;
 }
 
+std::uint64_t surfel_tile(const Surfel& surfel) {
+    return tile_key(tile_index(surfel.mean.x()), tile_index(surfel.mean.y()));
+}
+
+namespace {
+
 struct WorldEntry {
     std::uint64_t tile = 0;
     std::uint64_t key = 0;
     Surfel surfel;
 };
-
-std::uint64_t tile_key(const Surfel& surfel) {
-    const auto tx = static_cast<std::int64_t>(std::floor(surfel.mean.x() / kTileM));
-    const auto ty = static_cast<std::int64_t>(std::floor(surfel.mean.y() / kTileM));
-    return (static_cast<std::uint64_t>(tx + (std::int64_t{1} << 31)) << 32) |
-           static_cast<std::uint64_t>(ty + (std::int64_t{1} << 31));
-}
 
 // The world's surfels in a canonical order (the shards' insertion order is deterministic too,
 // but this one does not even depend on the shard count), grouped in tiles.
@@ -236,15 +243,38 @@ WorldSurfels group_in_tiles(std::vector<WorldEntry>& entries) {
 
 }  // namespace
 
+PointCounts record_frame(const FusionFrame& frame,
+                         std::span<const core::LidarSensor> lidars,
+                         std::span<const core::PointCloud> clouds,
+                         std::span<const core::PointLabel> labels,
+                         Fusion& fusion) {
+    fusion.records.resize(labels.size());
+    return record_points(frame, lidars, clouds, labels, fusion.records);
+}
+
 PointCounts fuse_frame(const FusionFrame& frame,
                        std::span<const core::LidarSensor> lidars,
                        std::span<const core::PointCloud> clouds,
                        std::span<const core::PointLabel> labels,
                        Fusion& fusion) {
-    fusion.records.resize(labels.size());
-    const PointCounts counts = record_points(frame, lidars, clouds, labels, fusion.records);
-    apply_records(fusion);
+    const PointCounts counts = record_frame(frame, lidars, clouds, labels, fusion);
+    apply_records(fusion, MapsToFuse::kAll);
     return counts;
+}
+
+std::vector<std::span<const Surfel>> tile_spans(const WorldSurfels& world, const TileRect& rect) {
+    const std::vector<Tile>& tiles = world.tiles;
+    std::vector<std::span<const Surfel>> out;
+    for (std::int64_t tx = rect.x0; tx <= rect.x1; ++tx) {
+        auto it =
+            std::lower_bound(tiles.begin(), tiles.end(), std::pair{tx, rect.y0},
+                             [](const Tile& t, const std::pair<std::int64_t, std::int64_t>& k) {
+                                 return t.x != k.first ? t.x < k.first : t.y < k.second;
+                             });
+        for (; it != tiles.end() && it->x == tx && it->y <= rect.y1; ++it)
+            out.emplace_back(world.surfels.data() + it->begin, it->end - it->begin);
+    }
+    return out;
 }
 
 WorldSurfels finalize_fusion(Fusion& fusion, std::vector<MovingTrack>& moving, double cell_m) {
@@ -257,7 +287,7 @@ WorldSurfels finalize_fusion(Fusion& fusion, std::vector<MovingTrack>& moving, d
             const std::uint32_t map = map_of(key);
             const Surfel surfel = make_surfel(key, table.data(i), cell_m);
             if (map == 0) {
-                world_entries.push_back({tile_key(surfel), key, surfel});
+                world_entries.push_back({surfel_tile(surfel), key, surfel});
             } else {
                 track_entries[map - 1].emplace_back(key, surfel);
             }

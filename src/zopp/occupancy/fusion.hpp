@@ -2,7 +2,7 @@
 // Surfel fusion (paper 3.4, in place of the neural reconstruction): every frame's labelled points
 // are accumulated into the cells of the static world (world frame) or of the moving track whose
 // box holds them (box frame); finalize turns the cells into surfels, the world's grouped in
-// tiles for decoding.
+// tiles for decoding (tiles.hpp).
 #pragma once
 
 #include <array>
@@ -20,6 +20,7 @@
 #include "zopp/occupancy/cell_table.hpp"
 #include "zopp/occupancy/flow.hpp"
 #include "zopp/occupancy/surfel.hpp"
+#include "zopp/occupancy/tiles.hpp"
 
 namespace zopp::occupancy::detail {
 
@@ -30,6 +31,7 @@ struct Record {
     std::array<float, 3> view{};
     std::uint16_t cls = 0;
     std::uint16_t shard = 0;
+    std::uint64_t tile = 0;  ///< world cells: the tile_key of the cell centre's tile
 };
 
 /// The scene being fused, and the work arrays of one frame (kept between frames).
@@ -57,16 +59,35 @@ struct PointCounts {
     std::size_t dropped_points = 0;
 };
 
-/// Adds one frame's clouds (vehicle frame, SequenceInfo::lidars order) with their labels
-/// (concatenated in that order; the caller checked the counts).
+/// The records of one frame's clouds (vehicle frame, SequenceInfo::lidars order) with their
+/// labels (concatenated in that order; the caller checked the counts), into fusion.records (in
+/// parallel; a point that is not fused keeps kEmptyKey).
+[[nodiscard]] PointCounts record_frame(const FusionFrame& frame,
+                                       std::span<const core::LidarSensor> lidars,
+                                       std::span<const core::PointCloud> clouds,
+                                       std::span<const core::PointLabel> labels,
+                                       Fusion& fusion);
+
+/// Adds one record to its cell (in point order: the sums then do not depend on the threads).
+void accumulate(const Record& r, Accum& a);
+
+/// Which of fusion.records apply_records adds to the shards.
+enum class MapsToFuse { kAll, kObjects };
+void apply_records(Fusion& fusion, MapsToFuse maps);
+
+/// record_frame, then apply_records of every map.
 [[nodiscard]] PointCounts fuse_frame(const FusionFrame& frame,
                                      std::span<const core::LidarSensor> lidars,
                                      std::span<const core::PointCloud> clouds,
                                      std::span<const core::PointLabel> labels,
                                      Fusion& fusion);
 
-/// World surfels are grouped in kTileM x kTileM tiles (world x, y) for decoding.
-inline constexpr double kTileM = 8.0;
+/// The finished surfel of one cell's accumulated points.
+[[nodiscard]] Surfel make_surfel(std::uint64_t key, const Accum& a, double cell_m);
+/// The tile_key of the tile holding a world surfel's mean.
+[[nodiscard]] std::uint64_t surfel_tile(const Surfel& surfel);
+
+/// World surfels grouped in tiles for decoding.
 struct Tile {
     std::int64_t x = 0;
     std::int64_t y = 0;
@@ -78,6 +99,10 @@ struct WorldSurfels {
     std::vector<Surfel> surfels;  ///< sorted by tile, then cell
     std::vector<Tile> tiles;      ///< sorted by (x, y)
 };
+
+/// The surfels of each tile of rect that has any, in (x, y) order: what decode_frame reads.
+[[nodiscard]] std::vector<std::span<const Surfel>> tile_spans(const WorldSurfels& world,
+                                                              const TileRect& rect);
 
 /// Turns the fused cells into surfels (the shards are emptied): the world's, returned, and each
 /// moving track's, into moving[map - 1].surfels.

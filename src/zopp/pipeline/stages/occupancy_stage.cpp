@@ -2,6 +2,7 @@
 #include "zopp/pipeline/stages/occupancy_stage.hpp"
 
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -11,6 +12,7 @@
 #include "zopp/io/occupancy_io.hpp"
 #include "zopp/io/points_io.hpp"
 #include "zopp/io/sequence_io.hpp"
+#include "zopp/occupancy/stream.hpp"
 #include "zopp/pipeline/config_table.hpp"
 #include "zopp/pipeline/progress.hpp"
 
@@ -49,13 +51,24 @@ void for_each_key(OccupancyConfig& c, Visit&& visit) {
           "a grid whose per-frame working memory exceeds this is refused");
     visit("box_fill_shrink_m", c.box_fill_shrink_m,
           "vehicle boxes' hidden inside is filled, shrunk by this; negative = off");
-    visit("extend_buildings", c.extend_buildings,
-          "facades continue up through unobserved space");
+    visit("extend_buildings", c.extend_buildings, "facades continue up through unobserved space");
     visit("ground_fill_steps", c.ground_fill_steps,
           "ground gap filling, in voxels from observed ground; 0 = off");
 }
 
 const fs::path kConfigSource = "config";
+
+// The lift stage's labels of frame f (points: the frame's point count).
+std::vector<core::PointLabel> read_labels(const fs::path& points_dir,
+                                          std::size_t f,
+                                          std::size_t points) {
+    const fs::path labels_path = points_dir / (io::frame_stem(f) + ".bin");
+    if (!fs::exists(labels_path))
+        throw io::InputError(labels_path,
+                             "missing: the lift stage wrote no labels for "
+                             "this frame (run it again: --from lift)");
+    return io::read_point_labels(labels_path, points);
+}
 
 class OccupancyStage final : public Stage {
   public:
@@ -94,51 +107,46 @@ void OccupancyStage::run(StageContext& context) const {
                              "lift stage first, e.g. zopp run ... --from lift)");
     const std::vector<core::Track> tracks = io::read_boxes(boxes_path, info.frame_count);
 
-    occupancy::SceneReconstruction scene(config, info, sequence.poses(), tracks);
-    const std::size_t n = info.frame_count;
-    auto read_clouds = [&](std::size_t f) {
-        std::vector<core::PointCloud> clouds;
-        clouds.reserve(info.lidars.size());
-        for (std::size_t l = 0; l < info.lidars.size(); ++l)
-            clouds.push_back(sequence.read_lidar(f, l));
-        return clouds;
-    };
-    {
-        ProgressBar progress("occupancy: fuse", n, context.show_progress);
-        for (std::size_t f = 0; f < n; ++f) {
-            const std::vector<core::PointCloud> clouds = read_clouds(f);
-            std::size_t points = 0;
-            for (const core::PointCloud& cloud : clouds)
-                points += cloud.size();
-            const fs::path labels_path = points_dir / (io::frame_stem(f) + ".bin");
-            if (!fs::exists(labels_path))
-                throw io::InputError(labels_path,
-                                     "missing: the lift stage wrote no labels for "
-                                     "this frame (run it again: --from lift)");
-            const std::vector<core::PointLabel> labels = io::read_point_labels(labels_path, points);
-            scene.integrate(f, clouds, labels);
-            progress.advance();
-        }
-    }
-    scene.finalize();
     const fs::path out_dir = context.run_dir / "occupancy";
     fs::create_directories(out_dir);
     double occupied = 0.0;
     double moving = 0.0;
-    {
-        ProgressBar progress("occupancy: decode", n, context.show_progress);
-        for (std::size_t f = 0; f < n; ++f) {
-            const core::OccupancyGrid grid = scene.decode(f, read_clouds(f));
-            for (std::size_t v = 0; v < grid.num_voxels(); ++v) {
-                if (grid.semantics[v] == core::kOccFree) continue;
-                occupied += 1.0;
-                if (grid.flow[2 * v] != 0.0F || grid.flow[2 * v + 1] != 0.0F) moving += 1.0;
-            }
-            io::write_occupancy(out_dir / (io::frame_stem(f) + ".npz"), grid);
-            progress.advance();
+    const std::size_t n = info.frame_count;
+    occupancy::StreamCallbacks io;
+    io.read = [&](std::size_t f, bool with_labels) {
+        occupancy::FrameInput in;
+        in.clouds.reserve(info.lidars.size());
+        std::size_t points = 0;
+        for (std::size_t l = 0; l < info.lidars.size(); ++l) {
+            in.clouds.push_back(sequence.read_lidar(f, l));
+            points += in.clouds.back().size();
         }
-    }
-    const occupancy::ReconstructionStats& stats = scene.stats();
+        if (with_labels) in.labels = read_labels(points_dir, f, points);
+        return in;
+    };
+    io.write = [&](std::size_t f, const core::OccupancyGrid& grid) {
+        for (std::size_t v = 0; v < grid.num_voxels(); ++v) {
+            if (grid.semantics[v] == core::kOccFree) continue;
+            occupied += 1.0;
+            if (grid.flow[2 * v] != 0.0F || grid.flow[2 * v + 1] != 0.0F) moving += 1.0;
+        }
+        io::write_occupancy(out_dir / (io::frame_stem(f) + ".npz"), grid);
+    };
+    // Two passes (occupancy/stream.hpp): the moving objects, then the world fused and decoded.
+    std::optional<ProgressBar> objects(std::in_place, "occupancy: objects", n,
+                                       context.show_progress);
+    std::optional<ProgressBar> decode;
+    io.progress = [&](int pass, std::size_t) {
+        if (pass == 1) return objects->advance();
+        if (!decode) {
+            objects.reset();  // ends its line
+            decode.emplace("occupancy: world + decode", n, context.show_progress);
+        }
+        decode->advance();
+    };
+    const occupancy::StreamStats streamed =
+        occupancy::reconstruct_streamed(config, info, sequence.poses(), tracks, io);
+    const occupancy::ReconstructionStats& stats = streamed.reconstruction;
     context.counts["frames"] = static_cast<double>(n);
     context.counts["static_points"] = static_cast<double>(stats.static_points);
     context.counts["object_points"] = static_cast<double>(stats.object_points);
