@@ -129,6 +129,10 @@ void BoxesStage::run(StageContext& context) const {
         f.timestamp_s = sequence.poses()[i].timestamp_s;
         f.sensor_vehicle = sensor;
         f.ground = ground::build_ground_model(cloud, labels, config.ground);
+        // Every frame's context is kept until the tracks are boxed: keep only the heights that
+        // boxes reads (ground_height_m), not the model's 5 bytes a cell of build evidence.
+        f.ground.kept = {};
+        f.ground.candidate_m = {};
         // Every return counts, labelled or not: restricted to returns of no instance the
         // extensions measured worse (ideal 2D: vehicle AP 86.1 against 87.2), the labels of other
         // tracks being wrong in the very frames the extension fills.
