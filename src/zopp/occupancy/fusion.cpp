@@ -278,7 +278,7 @@ std::vector<std::span<const Surfel>> tile_spans(const WorldSurfels& world, const
 }
 
 WorldSurfels finalize_fusion(Fusion& fusion, std::vector<MovingTrack>& moving, double cell_m) {
-    fusion.records = {};
+    fusion.records = std::vector<Record>();  // frees it (`= {}` would not)
     std::vector<WorldEntry> world_entries;
     std::vector<std::vector<std::pair<std::uint64_t, Surfel>>> track_entries(moving.size());
     for (CellTable& table : fusion.shards) {

@@ -140,7 +140,7 @@ std::vector<std::span<const Surfel>> StreamedWorld::tiles(const TileRect& rect) 
                 tile.surfels.reserve(tile.pending.size());
                 for (const auto& entry : tile.pending)
                     tile.surfels.push_back(entry.second);
-                tile.pending = {};
+                tile.pending = decltype(tile.pending)();  // frees it (`= {}` would not)
                 tile.sorted = true;
             }
             out.emplace_back(tile.surfels);

@@ -131,8 +131,9 @@ void BoxesStage::run(StageContext& context) const {
         f.ground = ground::build_ground_model(cloud, labels, config.ground);
         // Every frame's context is kept until the tracks are boxed: keep only the heights that
         // boxes reads (ground_height_m), not the model's 5 bytes a cell of build evidence.
-        f.ground.kept = {};
-        f.ground.candidate_m = {};
+        // (Move-assigned: `= {}` would keep the capacity.)
+        f.ground.kept = std::vector<std::uint8_t>();
+        f.ground.candidate_m = std::vector<float>();
         // Every return counts, labelled or not: restricted to returns of no instance the
         // extensions measured worse (ideal 2D: vehicle AP 86.1 against 87.2), the labels of other
         // tracks being wrong in the very frames the extension fills.
