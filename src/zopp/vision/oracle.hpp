@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -101,6 +102,45 @@ struct CameraOracleResult {
     std::vector<core::MaskTrack> tracks;  ///< sorted by id, global_id 0, with embeddings
     std::size_t id_switches = 0;          ///< new ids given to an object while it was tracked
     std::size_t confused_tracks = 0;      ///< tracks whose class is not their object's
+};
+
+/// emulate_camera in steps, for a caller that streams the frames from disk (memory: objects,
+/// not pixels, whatever the sequence's length): observe() every frame (any order, in parallel
+/// for distinct frames), track() once, then render() any frame and table(). The same results
+/// as emulate_camera, which runs these steps.
+class CameraOracle {
+  public:
+    /// classes: as CameraTruth::classes. frames: the sequence's length.
+    CameraOracle(const OracleConfig& config,
+                 std::size_t camera_index,
+                 std::size_t frames,
+                 std::vector<std::pair<std::uint32_t, core::ClassId>> classes);
+    ~CameraOracle();
+    CameraOracle(const CameraOracle&) = delete;
+    CameraOracle& operator=(const CameraOracle&) = delete;
+
+    /// The objects frame `frame`'s truth shows (its instance mask: pixel = global object id).
+    void observe(std::size_t frame, const core::Image16& instance);
+    /// The tracker over all frames. Throws std::invalid_argument if the frame sizes disagree.
+    void track();
+    /// Frame `frame`'s output masks from its truth (semantic: may be null or empty; then
+    /// out_semantic is left as it is). Requires track(); thread-safe for distinct outputs.
+    void render(std::size_t frame,
+                const core::Image16& instance,
+                const core::Image8* semantic,
+                core::Image16& out_instance,
+                core::Image8& out_semantic) const;
+
+    struct Table {
+        std::vector<core::MaskTrack> tracks;  ///< as CameraOracleResult::tracks
+        std::size_t id_switches = 0;
+        std::size_t confused_tracks = 0;
+    };
+    [[nodiscard]] Table table() const;
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
 };
 
 /// Emulates a SAM-Track run on one camera. camera_index only decorrelates the cameras' noise.

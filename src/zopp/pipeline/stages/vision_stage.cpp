@@ -91,32 +91,33 @@ void run_oracle(StageContext& context,
     ProgressBar progress("vision", n * info.cameras.size(), context.show_progress);
     double id_switches = 0;
     double confused = 0;
+    // The truth's ids are global ids (one id space); the class is per object.
+    std::set<std::pair<std::uint32_t, core::ClassId>> classes;
+    for (const auto& list : gt_table.cameras)
+        for (const core::MaskTrack& t : list)
+            classes.insert({t.global_id != 0 ? t.global_id : t.id, t.class_id});
+    // Per camera two passes over the truth's masks (vision::CameraOracle): what each frame
+    // shows, the tracker, then each frame's masks, read again: memory is objects, not pixels.
     for (std::size_t c = 0; c < info.cameras.size(); ++c) {
-        std::vector<core::Image16> instance(n);
-        std::vector<core::Image8> semantic(n);
-        for_frames_writing(n, nullptr, [&](std::size_t f) {
-            io::CameraMasks masks = io::read_camera_masks(gt_masks, info, c, f, &gt_table);
-            instance[f] = std::move(masks.instance);
-            semantic[f] = std::move(masks.semantic);
-        });
-        vision::CameraTruth truth{instance, semantic, {}};
-        // The truth's ids are global ids (one id space); the class is per object.
-        std::set<std::pair<std::uint32_t, core::ClassId>> classes;
-        for (const auto& list : gt_table.cameras)
-            for (const core::MaskTrack& t : list)
-                classes.insert({t.global_id != 0 ? t.global_id : t.id, t.class_id});
         for (const core::MaskTrack& t : gt_table.cameras[c])
             if (t.global_id != t.id && t.global_id != 0)
                 throw io::InputError(gt_masks / "tracks.json",
                                      "ground-truth masks must use global ids as pixel values");
-        truth.classes.assign(classes.begin(), classes.end());
-        vision::CameraOracleResult result = vision::emulate_camera(oracle, c, truth);
+        vision::CameraOracle camera(oracle, c, n, {classes.begin(), classes.end()});
+        for_frames_writing(n, nullptr, [&](std::size_t f) {
+            camera.observe(f, io::read_camera_masks(gt_masks, info, c, f, &gt_table).instance);
+        });
+        camera.track();
+        for_frames_writing(n, &progress, [&](std::size_t f) {
+            const io::CameraMasks masks = io::read_camera_masks(gt_masks, info, c, f, &gt_table);
+            core::Image16 instance;
+            core::Image8 semantic;
+            camera.render(f, masks.instance, &masks.semantic, instance, semantic);
+            write_frame_masks(masks_out, info.cameras[c], f, instance, semantic);
+        });
+        vision::CameraOracle::Table result = camera.table();
         id_switches += static_cast<double>(result.id_switches);
         confused += static_cast<double>(result.confused_tracks);
-        for_frames_writing(n, &progress, [&](std::size_t f) {
-            write_frame_masks(masks_out, info.cameras[c], f, result.instance[f],
-                              result.semantic[f]);
-        });
         table.cameras[c] = std::move(result.tracks);
     }
     progress.finish();
