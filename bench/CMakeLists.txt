@@ -41,7 +41,7 @@ endif()
 zopp_add_benchmark(boxes_bench SOURCES boxes_bench.cpp DEPS zopp::boxes
                    SMOKE_FILTER "BM_InterpretBoxes/10/")
 zopp_add_benchmark(occupancy_bench SOURCES occupancy_bench.cpp DEPS zopp::occupancy
-                   SMOKE_FILTER "BM_ReconstructSequence/3/")
+                   SMOKE_FILTER "BM_(Reconstruct|Stream)Sequence/3/")
 zopp_add_benchmark(export_bench SOURCES export_bench.cpp DEPS zopp::exporters
                    SMOKE_FILTER "BM_ExportAll/2$")
 zopp_add_benchmark(ground_bench SOURCES ground_bench.cpp DEPS zopp::ground

@@ -348,6 +348,7 @@ void BM_StreamSequence(benchmark::State& state) {
     state.counters["peak_rss_mb"] = peak_rss_mb();
 }
 BENCHMARK(BM_StreamSequence)
+    ->Arg(3)
     ->Arg(40)
     ->Arg(200)
     ->Arg(1000)
