@@ -18,6 +18,7 @@ ObstacleIndex::ObstacleIndex(std::span<const core::PointXYZI> points, const Obst
         std::abs(config.max_z_m) > limit)
         throw std::invalid_argument("obstacle index: extent too large for the voxel size");
     cells_ = static_cast<std::size_t>(std::ceil(2.0 * half_extent_m_ / cell_m_));
+    if (cells_ > 65535) throw std::invalid_argument("obstacle index: more than 65535 cells a side");
     // (cell, voxel) of every kept return; sorted and deduplicated, one return per voxel.
     std::vector<std::pair<std::uint32_t, std::array<std::int16_t, 3>>> keyed;
     keyed.reserve(points.size());
@@ -38,14 +39,22 @@ ObstacleIndex::ObstacleIndex(std::span<const core::PointXYZI> points, const Obst
     }
     std::sort(keyed.begin(), keyed.end());
     keyed.erase(std::unique(keyed.begin(), keyed.end()), keyed.end());
-    cell_start_.assign(cells_ * cells_ + 1, 0U);
-    for (const auto& [cell, v] : keyed)
-        ++cell_start_[cell + 1];
-    for (std::size_t c = 0; c < cells_ * cells_; ++c)
-        cell_start_[c + 1] += cell_start_[c];
+    // Only the cells that hold returns are listed (most of the square is empty where the
+    // returns are sparse; every frame's index is kept by the boxes stage: issue 21's memory).
+    row_first_.assign(cells_ + 1, 0U);
     voxels_.reserve(keyed.size());
-    for (const auto& [cell, v] : keyed)
-        voxels_.push_back(v);
+    for (std::size_t k = 0; k < keyed.size(); ++k) {
+        const std::uint32_t cell = keyed[k].first;
+        if (k == 0 || cell != keyed[k - 1].first) {
+            cell_x_.push_back(static_cast<std::uint16_t>(cell % cells_));
+            cell_start_.push_back(static_cast<std::uint32_t>(k));
+            ++row_first_[cell / cells_ + 1];
+        }
+        voxels_.push_back(keyed[k].second);
+    }
+    cell_start_.push_back(static_cast<std::uint32_t>(keyed.size()));
+    for (std::size_t row = 0; row < cells_; ++row)
+        row_first_[row + 1] += row_first_[row];
 }
 
 template <typename Visit>
@@ -73,9 +82,12 @@ void ObstacleIndex::for_each_in_box(const core::Box3& box,
     const long y0 = std::max(0L, cell_of(box.center.y() - ry));
     const long y1 = std::min(last, cell_of(box.center.y() + ry));
     for (long cy = y0; cy <= y1; ++cy) {
-        for (long cx = x0; cx <= x1; ++cx) {
-            const std::size_t cell =
-                static_cast<std::size_t>(cy) * cells_ + static_cast<std::size_t>(cx);
+        // The row's listed cells, from x0 on (in x order, as the voxels are).
+        const auto row = static_cast<std::size_t>(cy);
+        const auto row_end = cell_x_.begin() + row_first_[row + 1];
+        for (auto it = std::lower_bound(cell_x_.begin() + row_first_[row], row_end, x0);
+             it != row_end && *it <= x1; ++it) {
+            const auto cell = static_cast<std::size_t>(it - cell_x_.begin());
             for (std::uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
                 const std::array<std::int16_t, 3>& v = voxels_[k];
                 // The voxel's centre stands for its return.

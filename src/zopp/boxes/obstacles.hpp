@@ -56,8 +56,13 @@ class ObstacleIndex {
     double voxel_m_ = 0.1;
     double cell_m_ = 1.0;
     double half_extent_m_ = 0.0;
-    std::size_t cells_ = 0;                            // per side
-    std::vector<std::uint32_t> cell_start_;            // cells_ * cells_ + 1
+    std::size_t cells_ = 0;  // per side
+    // The cells holding returns, row (y) by row, in x order: row r's are
+    // [row_first_[r], row_first_[r + 1]); cell i's x is cell_x_[i], its voxels
+    // [cell_start_[i], cell_start_[i + 1]).
+    std::vector<std::uint32_t> row_first_;  // cells_ + 1
+    std::vector<std::uint16_t> cell_x_;
+    std::vector<std::uint32_t> cell_start_;            // one more than cell_x_
     std::vector<std::array<std::int16_t, 3>> voxels_;  // voxel indices, bucketed by cell
 };
 
