@@ -26,6 +26,8 @@ zopp_add_benchmark(vision_bench SOURCES vision_bench.cpp DEPS zopp::vision zopp:
                    SMOKE_FILTER "BM_Associate/20/|BM_OracleCamera/5")
 zopp_add_benchmark(vision_torch_bench SOURCES vision_torch_bench.cpp DEPS zopp::vision zopp::io
                    SMOKE_FILTER "BM_SelectDetections|BM_RenderMasks")
+target_compile_definitions(vision_torch_bench
+                           PRIVATE ZOPP_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 zopp_add_benchmark(convert_bench SOURCES convert_bench.cpp DEPS zopp::io_convert)
 target_include_directories(convert_bench PRIVATE "${PROJECT_SOURCE_DIR}/tests")
 zopp_add_benchmark(lift_bench SOURCES lift_bench.cpp DEPS zopp::lift

@@ -3,10 +3,22 @@
 // (the target: under 30 ms per 1920 x 1280 image per core): JPEG decode, letterbox
 // (resize + normalise) into a 1024 input, detection selection over 900 raw boxes, the tracker's
 // bookkeeping for 20 tracks on SAM's 256 x 256 mask grid, and mask upsampling to the camera.
+// BM_PerImage is their sum as the stage runs them per image (buffers reused across frames, one
+// detection frame in ten); BM_EncodeMasks is the masks' PNG writing, reported beside it.
+//
+// The JPEG is a real 1920 x 1280 camera image, Waymo's FRONT of ../shared/data, where the
+// samples are present; otherwise a smooth synthetic one of the same size. BM_DecodeJpegNoise
+// decodes per-pixel noise, the worst case for the entropy decoder (no camera image looks so).
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <unistd.h>
 
 #include <benchmark/benchmark.h>
 
+#include "zopp/io/atomic_file.hpp"
 #include "zopp/io/image_io.hpp"
 #include "zopp/vision/detections.hpp"
 #include "zopp/vision/letterbox.hpp"
@@ -29,6 +41,45 @@ zopp::core::Image8 test_image() {
     return image;
 }
 
+// A smooth street-like picture: sky and road gradients, a few boxes, mild texture.
+zopp::core::Image8 smooth_image() {
+    zopp::core::Image8 image{kW, kH, 3,
+                             std::vector<std::uint8_t>(static_cast<std::size_t>(kW * kH * 3))};
+    for (int y = 0; y < kH; ++y) {
+        for (int x = 0; x < kW; ++x) {
+            const bool sky = y < kH / 2;
+            const int shade = sky ? 150 + y / 16 : 60 + (y - kH / 2) / 8;
+            const bool box = ((x / 240) % 3 == 1) && y > kH / 3 && y < kH * 2 / 3;
+            const int texture = static_cast<int>((x * 7 + y * 13) % 9) - 4;
+            for (int c = 0; c < 3; ++c) {
+                const int v = box ? 40 + 60 * c : shade + (sky ? 20 * c : 0) + texture;
+                image.pixels[static_cast<std::size_t>((y * kW + x) * 3 + c)] =
+                    static_cast<std::uint8_t>(std::clamp(v, 0, 255));
+            }
+        }
+    }
+    return image;
+}
+
+// The JPEG the decode benchmarks read, written once per process.
+std::filesystem::path camera_jpeg() {
+    static const std::filesystem::path path = [] {
+        const std::filesystem::path real = std::filesystem::path(ZOPP_SHARED_DATA) /
+                                           "waymo/pvps_one_frame/derived/images/FRONT.jpg";
+        const std::filesystem::path copy =
+            std::filesystem::temp_directory_path() /
+            ("zopp_vision_bench_camera_" + std::to_string(::getpid()) + ".jpg");
+        if (std::filesystem::exists(real)) {
+            zopp::io::write_file_atomic(copy, zopp::io::read_file_bytes(real));
+        } else {
+            zopp::io::write_image8(copy, smooth_image());
+        }
+        std::atexit([] { std::filesystem::remove(camera_jpeg()); });
+        return copy;
+    }();
+    return path;
+}
+
 // kTracks square objects on the grid, each a logit mask (what the decoder would return).
 std::vector<zopp::vision::TrackMask> test_tracks() {
     std::vector<zopp::vision::TrackMask> tracks;
@@ -46,14 +97,32 @@ std::vector<zopp::vision::TrackMask> test_tracks() {
 }
 
 void BM_DecodeJpeg(benchmark::State& state) {
-    const std::filesystem::path path =
-        std::filesystem::temp_directory_path() / "zopp_vision_bench.jpg";
-    zopp::io::write_image8(path, test_image());
-    for (auto _ : state)
-        benchmark::DoNotOptimize(zopp::io::read_image8(path));
-    std::filesystem::remove(path);
+    const std::filesystem::path path = camera_jpeg();
+    zopp::core::Image8 image;
+    for (auto _ : state) {
+        zopp::io::read_image8(path, image);  // storage reused, as the stage does per camera
+        benchmark::DoNotOptimize(image.pixels.data());
+    }
+    state.SetLabel(std::to_string(image.width_px) + "x" + std::to_string(image.height_px) +
+                   (std::filesystem::exists(std::filesystem::path(ZOPP_SHARED_DATA) / "waymo")
+                        ? " Waymo FRONT"
+                        : " synthetic"));
 }
 BENCHMARK(BM_DecodeJpeg)->Unit(benchmark::kMillisecond);
+
+void BM_DecodeJpegNoise(benchmark::State& state) {
+    const std::filesystem::path path =
+        std::filesystem::temp_directory_path() /
+        ("zopp_vision_bench_noise_" + std::to_string(::getpid()) + ".jpg");
+    zopp::io::write_image8(path, test_image());
+    zopp::core::Image8 image;
+    for (auto _ : state) {
+        zopp::io::read_image8(path, image);
+        benchmark::DoNotOptimize(image.pixels.data());
+    }
+    std::filesystem::remove(path);
+}
+BENCHMARK(BM_DecodeJpegNoise)->Unit(benchmark::kMillisecond);
 
 void BM_Letterbox(benchmark::State& state) {
     const zopp::core::Image8 image = test_image();
@@ -134,5 +203,72 @@ void BM_RenderMasks(benchmark::State& state) {
     }
 }
 BENCHMARK(BM_RenderMasks)->Unit(benchmark::kMillisecond);
+
+// Everything above in the order the stage runs it for one camera image: decode, the
+// segmenter's letterbox every frame, the detector's letterbox and detection selection one
+// frame in ten, the tracker's step, the masks upsampled to the camera (buffers reused).
+void BM_PerImage(benchmark::State& state) {
+    const std::filesystem::path path = camera_jpeg();
+    const auto transform = zopp::vision::make_image_transform(kW, kH, kS);
+    std::vector<float> seg_input(3 * kS * kS);
+    std::vector<float> det_input(3 * kS * kS);
+    std::vector<float> scratch;
+    zopp::core::Image8 image;
+    const auto tracks = test_tracks();
+    std::vector<zopp::vision::Detection2D> detections;
+    for (const auto& t : tracks)
+        detections.push_back({t.box, 0.9F, 0});
+    std::vector<float> boxes;
+    std::vector<float> scores;
+    std::vector<std::int64_t> labels;
+    for (int i = 0; i < 900; ++i) {
+        const auto x = static_cast<float>((i * 37) % 900);
+        const auto y = static_cast<float>((i * 53) % 500);
+        boxes.insert(boxes.end(), {x, y, x + 60, y + 40});
+        scores.push_back(static_cast<float>((i * 7919) % 1000) / 1000.0F);
+        labels.push_back(i % 5);
+    }
+    Replay prompter(tracks);
+    const auto tracker = zopp::vision::make_mask_tracker({}, kM, kM * kM * 0.66);
+    zopp::core::Image16 masks{kW, kH, {}};
+    std::vector<float> best;
+    const double grid_per_px = static_cast<double>(kM) / kW;
+    std::size_t frame = 0;
+    for (auto _ : state) {
+        const bool detect = frame++ % 10 == 0;
+        zopp::io::read_image8(path, image);
+        zopp::vision::fill_input(image, transform, seg_input, scratch);
+        if (detect) {
+            zopp::vision::fill_input(image, transform, det_input, scratch);
+            benchmark::DoNotOptimize(zopp::vision::select_detections(boxes, scores, scores, labels,
+                                                                     kS / 1920.0, kW, kH, {}));
+        }
+        const auto shown = tracker->step(prompter, detect ? &detections : nullptr);
+        zopp::vision::render_instances(shown, kM, grid_per_px, masks, best);
+        benchmark::DoNotOptimize(masks.pixels.data());
+    }
+}
+BENCHMARK(BM_PerImage)->Unit(benchmark::kMillisecond);
+
+// The two mask PNGs the stage writes per image (16-bit instance ids, 8-bit classes), encoded
+// and written atomically (fsync included) as the stage writes them: not in the list,
+// measured so that it is known.
+void BM_EncodeMasks(benchmark::State& state) {
+    const auto tracks = test_tracks();
+    zopp::core::Image16 masks{kW, kH, {}};
+    std::vector<float> best;
+    zopp::vision::render_instances(tracks, kM, static_cast<double>(kM) / kW, masks, best);
+    zopp::core::Image8 semantic{kW, kH, 1, std::vector<std::uint8_t>(masks.pixels.size())};
+    for (std::size_t p = 0; p < masks.pixels.size(); ++p)
+        semantic.pixels[p] = masks.pixels[p] ? 1 : 0;
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                      ("zopp_vision_bench_masks_" + std::to_string(::getpid()));
+    for (auto _ : state) {
+        zopp::io::write_png16(dir / "instance.png", masks);
+        zopp::io::write_image8(dir / "semantic.png", semantic);
+    }
+    std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_EncodeMasks)->Unit(benchmark::kMillisecond);
 
 }  // namespace

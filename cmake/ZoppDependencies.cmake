@@ -7,6 +7,7 @@ find_package(CLI11 2.1 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(JPEG REQUIRED)  # libjpeg-turbo: camera JPEGs decoded straight into RGB (io/jpeg_decode)
 find_package(Protobuf 3.12 REQUIRED)  # the Waymo reader (protoc at build time, libprotobuf)
 
 # OpenCV: Debian's OpenCVConfig.cmake ships only with the libopencv-dev meta package, which pulls

@@ -17,6 +17,7 @@ PACKAGES=(
   libeigen3-dev                              # geometry
   libtbb-dev                                 # parallel loops
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev  # images
+  libjpeg-dev                                # libjpeg-turbo: camera JPEGs decoded straight to RGB
   zlib1g-dev                                 # npz (deflate, CRC-32), Waymo range images
   libpng-dev                                 # SAM-Track palette masks (indices, not colours)
   protobuf-compiler libprotobuf-dev          # Waymo Frame records (protoc at build time)

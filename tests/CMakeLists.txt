@@ -27,8 +27,10 @@ zopp_add_test(core_tests
 zopp_add_test(io_tests
   SOURCES io/sequence_io_test.cpp io/npz_test.cpp io/labels_io_test.cpp io/image_io_test.cpp
           io/json_fields_test.cpp io/pointcloud/point_file_test.cpp
-          io/declared_sizes_test.cpp io/sequence_check_test.cpp
-  DEPS zopp::io zopp::io_points zopp::io_samtrack zopp::io_waymo)
+          io/declared_sizes_test.cpp io/sequence_check_test.cpp io/jpeg_decode_test.cpp
+  DEPS zopp::io zopp::io_points zopp::io_samtrack zopp::io_waymo zopp_opencv::imgcodecs
+       zopp_opencv::imgproc zopp_opencv::core)
+target_compile_definitions(io_tests PRIVATE ZOPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 zopp_add_test(pipeline_tests
   SOURCES pipeline/config_test.cpp pipeline/runner_test.cpp pipeline/progress_test.cpp
           pipeline/config_docs_test.cpp pipeline/report_escape_test.cpp

@@ -1,5 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The torch backend's pure parts: letterbox, detection selection, prompt synonyms.
+#include <algorithm>
+#include <cstring>
+
 #include <gtest/gtest.h>
 
 #include "zopp/vision/detections.hpp"
@@ -49,6 +52,70 @@ TEST(Letterbox, ShrinkingAveragesInsteadOfAliasing) {
     zopp::vision::fill_input(image, t, out, scratch);
     for (int p = 0; p < 256; ++p)
         EXPECT_NEAR(out[static_cast<std::size_t>(p)], 0.5F, 0.05F);
+}
+
+// The straightforward two-pass letterbox (a whole-image horizontal pass, then the vertical
+// one, each output a loop over its count taps): fill_input must give the same bits, whatever
+// its loop order, ring buffer and vector lanes.
+std::vector<float> reference_input(const zopp::core::Image8& rgb,
+                                   const zopp::vision::ImageTransform& t) {
+    const auto s = static_cast<std::size_t>(t.box.size);
+    const auto w = static_cast<std::size_t>(t.box.width_px);
+    const auto h = static_cast<std::size_t>(t.box.height_px);
+    const auto ch = static_cast<std::size_t>(rgb.channels);
+    const auto in_w = static_cast<std::size_t>(rgb.width_px);
+    std::vector<float> mid(static_cast<std::size_t>(rgb.height_px) * w * 3);
+    for (std::size_t r = 0; r < static_cast<std::size_t>(rgb.height_px); ++r)
+        for (std::size_t o = 0; o < w; ++o)
+            for (std::size_t c = 0; c < 3; ++c) {
+                float acc = 0.0F;
+                for (int k = 0; k < t.x.count[o]; ++k) {
+                    const auto src = static_cast<std::size_t>(t.x.first[o] + k);
+                    acc += t.x.weights[o * static_cast<std::size_t>(t.x.max_taps) +
+                                       static_cast<std::size_t>(k)] *
+                           rgb.pixels[(r * in_w + src) * ch + (ch == 1 ? 0 : c)];
+                }
+                mid[(r * w + o) * 3 + c] = acc;
+            }
+    std::vector<float> out(3 * s * s, 0.0F);
+    for (std::size_t o = 0; o < h; ++o)
+        for (std::size_t x = 0; x < w; ++x)
+            for (std::size_t c = 0; c < 3; ++c) {
+                float acc = 0.0F;
+                for (int k = 0; k < t.y.count[o]; ++k) {
+                    const auto src = static_cast<std::size_t>(t.y.first[o] + k);
+                    acc += t.y.weights[o * static_cast<std::size_t>(t.y.max_taps) +
+                                       static_cast<std::size_t>(k)] *
+                           mid[(src * w + x) * 3 + c];
+                }
+                out[c * s * s + o * s + x] = std::clamp(acc / 255.0F, 0.0F, 1.0F);
+            }
+    return out;
+}
+
+TEST(Letterbox, FastPathGivesTheReferenceBits) {
+    struct Case {
+        int width, height, channels, size;
+    };
+    // Shrinks (1920 -> 1024 as SAM's input, odd factors), an enlargement, grey, a tall image.
+    for (const Case c : {Case{192, 128, 3, 102}, Case{97, 61, 3, 64}, Case{40, 30, 3, 64},
+                         Case{83, 50, 1, 32}, Case{45, 90, 3, 37}}) {
+        zopp::core::Image8 image{c.width, c.height, c.channels, {}};
+        image.pixels.resize(static_cast<std::size_t>(c.width * c.height * c.channels));
+        std::uint32_t state = 12345;
+        for (std::uint8_t& v : image.pixels) {
+            state = state * 1664525U + 1013904223U;
+            v = static_cast<std::uint8_t>(state >> 24);
+        }
+        const auto t = zopp::vision::make_image_transform(c.width, c.height, c.size);
+        const std::vector<float> expected = reference_input(image, t);
+        // A dirty output and scratch: every value must be written, padding included.
+        std::vector<float> out(expected.size(), 7.0F);
+        std::vector<float> scratch(5, -3.0F);
+        zopp::vision::fill_input(image, t, out, scratch);
+        ASSERT_EQ(std::memcmp(out.data(), expected.data(), out.size() * sizeof(float)), 0)
+            << c.width << "x" << c.height << "x" << c.channels << " -> " << c.size;
+    }
 }
 
 TEST(Detections, ThresholdsSizeAndPerPromptNms) {

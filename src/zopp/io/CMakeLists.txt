@@ -24,11 +24,12 @@ target_compile_features(zopp_waymo_proto PUBLIC cxx_std_20)
 # each converter is a library of its own above it, so a library that reads a sequence links
 # neither protobuf nor a converter.
 zopp_add_library(io
-  SOURCES error.cpp atomic_file.cpp json_fields.cpp image_io.cpp sequence_io.cpp lidar_io.cpp
+  SOURCES error.cpp atomic_file.cpp json_fields.cpp image_io.cpp jpeg_decode.cpp sequence_io.cpp
+          lidar_io.cpp
           boxes_io.cpp points_io.cpp sequence_check.cpp mask_tracks_io.cpp npy.cpp npz.cpp
           occupancy_io.cpp
   DEPS zopp::core nlohmann_json::nlohmann_json zopp_opencv::imgcodecs zopp_opencv::imgproc
-       zopp_opencv::core ZLIB::ZLIB)
+       zopp_opencv::core ZLIB::ZLIB JPEG::JPEG)
 
 # zopp::io_samtrack: SAM-Track's output (palette PNG masks: indices, which OpenCV would expand to
 # colours, hence libpng), read by the vision stage.

@@ -16,6 +16,7 @@
 
 #include "zopp/io/atomic_file.hpp"
 #include "zopp/io/error.hpp"
+#include "zopp/io/jpeg_decode.hpp"
 
 namespace zopp::io {
 namespace {
@@ -149,14 +150,21 @@ void check_declared_size(const std::filesystem::path& path,
     }
 }
 
-cv::Mat decode(const std::filesystem::path& path, int flags) {
-    const std::vector<std::uint8_t> bytes = read_file_bytes(path);
+// An image file's bytes, checked before any decoder sees them (empty, truncated, oversized).
+std::vector<std::uint8_t> checked_bytes(const std::filesystem::path& path) {
+    std::vector<std::uint8_t> bytes = read_file_bytes(path);
     if (bytes.empty()) throw InputError(path, "empty image file");
     if (is_jpeg(bytes) && !jpeg_is_complete(bytes)) {
         throw InputError(path, "truncated JPEG (no end-of-image marker)");
     }
     check_png_chunks(path, bytes);
     check_declared_size(path, bytes);
+    return bytes;
+}
+
+cv::Mat decode(const std::filesystem::path& path,
+               const std::vector<std::uint8_t>& bytes,
+               int flags) {
     cv::Mat image;
     try {
         image = cv::imdecode(cv::_InputArray(bytes.data(), static_cast<int>(bytes.size())), flags);
@@ -165,6 +173,10 @@ cv::Mat decode(const std::filesystem::path& path, int flags) {
     }
     if (image.empty()) throw InputError(path, "cannot decode image (truncated or not a JPEG/PNG)");
     return image;
+}
+
+cv::Mat decode(const std::filesystem::path& path, int flags) {
+    return decode(path, checked_bytes(path), flags);
 }
 
 void write_encoded(const std::filesystem::path& path,
@@ -214,12 +226,22 @@ ImageSize read_image_size(const std::filesystem::path& path, std::span<const std
 }
 
 core::Image8 read_image8(const std::filesystem::path& path, bool grey) {
+    core::Image8 image;
+    read_image8(path, image, grey);
+    return image;
+}
+
+void read_image8(const std::filesystem::path& path, core::Image8& image, bool grey) {
+    const std::vector<std::uint8_t> bytes = checked_bytes(path);
+    // JPEGs (camera images) through libjpeg-turbo straight into image's storage; the rest, and
+    // any JPEG it refuses, through OpenCV.
+    if (is_jpeg(bytes) && decode_jpeg_into(bytes, grey, image)) return;
     // EXIF orientation is ignored: the calibration describes the sensor's pixel grid, and the
     // header size (read_image_size, the precheck) must be the decoded size.
-    cv::Mat decoded = decode(
-        path, (grey ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR) | cv::IMREAD_IGNORE_ORIENTATION);
+    cv::Mat decoded =
+        decode(path, bytes,
+               (grey ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR) | cv::IMREAD_IGNORE_ORIENTATION);
     if (!grey) cv::cvtColor(decoded, decoded, cv::COLOR_BGR2RGB);
-    core::Image8 image;
     image.width_px = decoded.cols;
     image.height_px = decoded.rows;
     image.channels = grey ? 1 : 3;
@@ -229,7 +251,6 @@ core::Image8 read_image8(const std::filesystem::path& path, bool grey) {
         std::memcpy(image.pixels.data() + static_cast<std::size_t>(r) * row_bytes, decoded.ptr(r),
                     row_bytes);
     }
-    return image;
 }
 
 void write_image8(const std::filesystem::path& path, const core::Image8& image, int jpeg_quality) {

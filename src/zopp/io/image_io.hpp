@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Image files: 8-bit RGB or grey (camera images, semantic masks) and 16-bit grey (instance
-// masks: pixel = track id), through OpenCV's codecs.
+// masks: pixel = track id), through OpenCV's codecs; JPEG decoding through libjpeg-turbo
+// directly (jpeg_decode.hpp).
 #pragma once
 
 #include <cstdint>
@@ -23,6 +24,9 @@ inline constexpr std::uint64_t kMaxImagePixels = std::uint64_t{1} << 26;
 /// Reads a JPEG or PNG as 8-bit RGB (channels = 3) or, with grey = true, as one channel.
 /// Throws InputError if the file is missing or cannot be decoded.
 [[nodiscard]] core::Image8 read_image8(const std::filesystem::path& path, bool grey = false);
+/// The same into image, whose pixel storage is reused when the size is unchanged (a camera's
+/// frames: no per-image allocation).
+void read_image8(const std::filesystem::path& path, core::Image8& image, bool grey = false);
 
 /// The pixel size of an image file.
 struct ImageSize {

@@ -240,11 +240,16 @@ core::PointCloud SequenceReader::read_lidar(std::size_t frame, std::size_t lidar
 }
 
 core::Image8 SequenceReader::read_image(std::size_t frame, std::size_t camera) const {
+    core::Image8 image;
+    read_image(frame, camera, image);
+    return image;
+}
+
+void SequenceReader::read_image(std::size_t frame, std::size_t camera, core::Image8& image) const {
     const core::CameraSensor& sensor = info_.cameras.at(camera);
     const std::filesystem::path path = camera_file(path_, frame, sensor.name);
-    core::Image8 image = read_image8(path);
+    read_image8(path, image);
     check_image_size(path, sensor, image.width_px, image.height_px);
-    return image;
 }
 
 core::Frame SequenceReader::read_frame(std::size_t frame) const {

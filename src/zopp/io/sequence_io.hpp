@@ -63,6 +63,8 @@ class SequenceReader {
     [[nodiscard]] core::PointCloud read_lidar(std::size_t frame, std::size_t lidar) const;
     /// The image of a camera, checked against the calibrated size.
     [[nodiscard]] core::Image8 read_image(std::size_t frame, std::size_t camera) const;
+    /// The same into image, reusing its pixel storage (no per-image allocation).
+    void read_image(std::size_t frame, std::size_t camera, core::Image8& image) const;
     /// All LiDARs and cameras of a frame.
     [[nodiscard]] core::Frame read_frame(std::size_t frame) const;
 

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace zopp::vision {
 
@@ -53,54 +54,139 @@ ImageTransform make_image_transform(int camera_width_px, int camera_height_px, i
     return t;
 }
 
+namespace {
+
+// Four floats in one SSE register (GCC / Clang vector extension, any target): each lane is the
+// same IEEE single-precision operation as the scalar code it replaces, so the results are the
+// same bits as a per-element loop (tests/vision/vision_prep_test.cpp checks it against one).
+using Float4 = float __attribute__((vector_size(16)));
+using Bytes16 = std::uint8_t __attribute__((vector_size(16)));
+using Int16 = std::int32_t __attribute__((vector_size(64)));
+using Float16 = float __attribute__((vector_size(64)));
+
+Float4 load4(const float* p) {
+    Float4 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+void store4(float* p, Float4 v) {
+    std::memcpy(p, &v, sizeof v);
+}
+Float4 splat(float v) {
+    return Float4{v, v, v, v};
+}
+
+// The source row as floats, 3 channels (grey repeated).
+void row_to_float(const std::uint8_t* src, std::size_t width, std::size_t channels, float* row) {
+    if (channels == 1) {
+        for (std::size_t i = 0; i < width; ++i)
+            row[i * 3] = row[i * 3 + 1] = row[i * 3 + 2] = static_cast<float>(src[i]);
+        return;
+    }
+    const std::size_t n = width * 3;
+    std::size_t i = 0;
+    for (; i + 16 <= n; i += 16) {  // widened to int32 first: SSE2 converts those 4 at a time
+        Bytes16 bytes;
+        std::memcpy(&bytes, src + i, sizeof bytes);
+        const Float16 values =
+            __builtin_convertvector(__builtin_convertvector(bytes, Int16), Float16);
+        std::memcpy(row + i, &values, sizeof values);
+    }
+    for (; i < n; ++i)
+        row[i] = static_cast<float>(src[i]);
+}
+
+// One row resampled horizontally: dst[o * 3 + c] = sum over the taps t (in order) of
+// w[t] * row[first[o] + t][c], one output pixel's r, g, b in the lanes of one register (the
+// fourth lane is scratch: dst and row have one float of padding). Every output runs max_taps
+// taps: those past count[o] have weight 0 and add +0.0, which leaves the sum unchanged (the same
+// float operations in the same order as a loop over count[o] taps); row is padded by max_taps
+// pixels for them.
+void resample_row(const float* row, const ResampleAxis& axis, float* dst) {
+    const auto taps = static_cast<std::size_t>(axis.max_taps);
+    const std::size_t outputs = axis.first.size();
+    for (std::size_t o = 0; o < outputs; ++o) {
+        const float* p = row + static_cast<std::size_t>(axis.first[o]) * 3;
+        const float* w = axis.weights.data() + o * taps;
+        Float4 sum = splat(0.0F);
+        for (std::size_t t = 0; t < taps; ++t)
+            sum += splat(w[t]) * load4(p + t * 3);
+        store4(dst + o * 3, sum);
+    }
+}
+
+// One output row of the vertical pass into sums: the taps in order over whole rows (rows[t] is
+// tap t's resampled source row), then divided by 255 (the clamp to [0, 1] is the caller's).
+void resample_column(const std::vector<const float*>& rows,
+                     const float* w,
+                     std::size_t line,
+                     float* sums) {
+    const std::size_t count = rows.size();
+    std::size_t i = 0;
+    for (; i + 4 <= line; i += 4) {
+        Float4 sum = splat(0.0F);
+        for (std::size_t t = 0; t < count; ++t)
+            sum += splat(w[t]) * load4(rows[t] + i);
+        store4(sums + i, sum / splat(255.0F));
+    }
+    for (; i < line; ++i) {
+        float sum = 0.0F;
+        for (std::size_t t = 0; t < count; ++t)
+            sum += w[t] * rows[t][i];
+        sums[i] = sum / 255.0F;
+    }
+}
+
+}  // namespace
+
 void fill_input(const core::Image8& rgb,
                 const ImageTransform& transform,
                 std::span<float> out,
                 std::vector<float>& scratch) {
-    const int s = transform.box.size;
-    const int out_w = transform.box.width_px;
-    const int out_h = transform.box.height_px;
+    const auto s = static_cast<std::size_t>(transform.box.size);
+    const auto out_w = static_cast<std::size_t>(transform.box.width_px);
+    const auto out_h = static_cast<std::size_t>(transform.box.height_px);
     const auto channels = static_cast<std::size_t>(rgb.channels);
     const auto in_w = static_cast<std::size_t>(rgb.width_px);
-    const auto plane = static_cast<std::size_t>(s) * static_cast<std::size_t>(s);
-    std::fill(out.begin(), out.end(), 0.0F);
-    // Horizontal pass: rows of the source, out_w columns, interleaved channels kept.
-    scratch.resize(static_cast<std::size_t>(rgb.height_px) * static_cast<std::size_t>(out_w) * 3);
-    const auto tx = static_cast<std::size_t>(transform.x.max_taps);
-    for (std::size_t row = 0; row < static_cast<std::size_t>(rgb.height_px); ++row) {
-        const std::uint8_t* src = rgb.pixels.data() + row * in_w * channels;
-        float* dst = scratch.data() + row * static_cast<std::size_t>(out_w) * 3;
-        for (std::size_t o = 0; o < static_cast<std::size_t>(out_w); ++o) {
-            float acc[3] = {0.0F, 0.0F, 0.0F};
-            const auto first = static_cast<std::size_t>(transform.x.first[o]);
-            const float* w = transform.x.weights.data() + o * tx;
-            for (std::size_t t = 0; t < static_cast<std::size_t>(transform.x.count[o]); ++t) {
-                const std::uint8_t* p = src + (first + t) * channels;
-                for (std::size_t c = 0; c < 3; ++c)
-                    acc[c] += w[t] * p[channels == 1 ? 0 : c];
-            }
-            for (std::size_t c = 0; c < 3; ++c)
-                dst[o * 3 + c] = acc[c];
-        }
-    }
-    // Vertical pass into the planar output, scaled to [0, 1].
+    const auto plane = s * s;
+    const auto taps = static_cast<std::size_t>(transform.x.max_taps);
+    // Scratch: the padded float source row, a ring of the last ring_rows horizontally resampled
+    // rows (each source row is resampled once, when the first output row needs it, and the ring
+    // stays in cache instead of a whole-image intermediate), and one output row.
+    const auto ring_rows = static_cast<std::size_t>(transform.y.max_taps);
+    const std::size_t row_floats = (in_w + taps) * 3 + 1;
+    const std::size_t line = out_w * 3;
+    const std::size_t stride = line + 1;
+    scratch.resize(row_floats + ring_rows * stride + stride);
+    float* row = scratch.data();
+    float* ring = row + row_floats;
+    float* sums = ring + ring_rows * stride;
+    std::fill(row + in_w * 3, row + row_floats, 0.0F);  // the padding the zero-weight taps read
+    std::size_t resampled = 0;                          // source rows resampled so far
+    std::vector<const float*> taps_rows;                // an output row's source rows
     const auto ty = static_cast<std::size_t>(transform.y.max_taps);
-    for (std::size_t o = 0; o < static_cast<std::size_t>(out_h); ++o) {
+    for (std::size_t o = 0; o < out_h; ++o) {
         const auto first = static_cast<std::size_t>(transform.y.first[o]);
-        const float* w = transform.y.weights.data() + o * ty;
-        for (std::size_t x = 0; x < static_cast<std::size_t>(out_w); ++x) {
-            float acc[3] = {0.0F, 0.0F, 0.0F};
-            for (std::size_t t = 0; t < static_cast<std::size_t>(transform.y.count[o]); ++t) {
-                const float* p =
-                    scratch.data() + ((first + t) * static_cast<std::size_t>(out_w) + x) * 3;
-                for (std::size_t c = 0; c < 3; ++c)
-                    acc[c] += w[t] * p[c];
-            }
-            for (std::size_t c = 0; c < 3; ++c)
-                out[c * plane + o * static_cast<std::size_t>(s) + x] =
-                    std::clamp(acc[c] / 255.0F, 0.0F, 1.0F);
+        const auto count = static_cast<std::size_t>(transform.y.count[o]);
+        for (; resampled < first + count; ++resampled) {
+            row_to_float(rgb.pixels.data() + resampled * in_w * channels, in_w, channels, row);
+            resample_row(row, transform.x, ring + (resampled % ring_rows) * stride);
+        }
+        taps_rows.clear();
+        for (std::size_t t = 0; t < count; ++t)
+            taps_rows.push_back(ring + ((first + t) % ring_rows) * stride);
+        resample_column(taps_rows, transform.y.weights.data() + o * ty, line, sums);
+        // Into the planar output, clamped to [0, 1]; the padding columns zero.
+        for (std::size_t c = 0; c < 3; ++c) {
+            float* dst = out.data() + c * plane + o * s;
+            for (std::size_t x = 0; x < out_w; ++x)
+                dst[x] = std::clamp(sums[x * 3 + c], 0.0F, 1.0F);
+            std::fill(dst + out_w, dst + s, 0.0F);
         }
     }
+    for (std::size_t c = 0; c < 3; ++c)  // the padding rows
+        std::fill(out.begin() + static_cast<std::ptrdiff_t>(c * plane + out_h * s),
+                  out.begin() + static_cast<std::ptrdiff_t>((c + 1) * plane), 0.0F);
 }
 
 }  // namespace zopp::vision

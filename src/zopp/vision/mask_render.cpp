@@ -7,19 +7,22 @@
 namespace zopp::vision {
 namespace {
 
-float bilinear(const std::vector<float>& grid, int m, double gx, double gy) {
-    gx = std::clamp(gx, 0.0, m - 1.0);
-    gy = std::clamp(gy, 0.0, m - 1.0);
-    const int x0 = static_cast<int>(gx);
-    const int y0 = static_cast<int>(gy);
-    const int x1 = std::min(x0 + 1, m - 1);
-    const int y1 = std::min(y0 + 1, m - 1);
-    const auto fx = static_cast<float>(gx - x0);
-    const auto fy = static_cast<float>(gy - y0);
-    const auto at = [&](int x, int y) { return grid[static_cast<std::size_t>(y * m + x)]; };
-    const float top = at(x0, y0) + fx * (at(x1, y0) - at(x0, y0));
-    const float bottom = at(x0, y1) + fx * (at(x1, y1) - at(x0, y1));
-    return top + fy * (bottom - top);
+// Where camera pixel x (or a row y) samples the mask grid bilinearly: the two cells and the
+// fraction between them, computed once per column and once per row instead of once per pixel
+// (the same double arithmetic, so the same floats as a per-pixel evaluation).
+struct Tap {
+    int lo = 0;
+    int hi = 0;
+    float frac = 0.0F;
+};
+
+Tap tap(double g, int m) {
+    g = std::clamp(g, 0.0, m - 1.0);
+    Tap t;
+    t.lo = static_cast<int>(g);
+    t.hi = std::min(t.lo + 1, m - 1);
+    t.frac = static_cast<float>(g - t.lo);
+    return t;
 }
 
 }  // namespace
@@ -29,10 +32,16 @@ void render_instances(const std::vector<TrackMask>& tracks,
                       double grid_per_px,
                       core::Image16& out,
                       std::vector<float>& best) {
-    const std::size_t n =
-        static_cast<std::size_t>(out.width_px) * static_cast<std::size_t>(out.height_px);
+    const auto width = static_cast<std::size_t>(out.width_px);
+    const std::size_t n = width * static_cast<std::size_t>(out.height_px);
     out.pixels.assign(n, 0);
-    best.assign(n, 0.0F);
+    // best[p] is the owner's logit, read only where out has an owner (elsewhere the bar is 0),
+    // so it needs no clearing from one frame to the next.
+    best.resize(n);
+    std::vector<Tap> columns(width);
+    for (std::size_t x = 0; x < width; ++x)
+        columns[x] = tap((static_cast<double>(x) + 0.5) * grid_per_px - 0.5, mask_size);
+    const auto m = static_cast<std::size_t>(mask_size);
     for (const TrackMask& t : tracks) {
         // The box grown by one cell: the bilinear support of its edge cells.
         const int x0 = std::max(0, static_cast<int>(std::floor((t.box.x0 - 1) / grid_per_px)));
@@ -42,13 +51,19 @@ void render_instances(const std::vector<TrackMask>& tracks,
         const int y1 =
             std::min(out.height_px, static_cast<int>(std::ceil((t.box.y1 + 1) / grid_per_px)));
         for (int y = y0; y < y1; ++y) {
-            const double gy = (y + 0.5) * grid_per_px - 0.5;
-            for (int x = x0; x < x1; ++x) {
-                const float v = bilinear(t.logits, mask_size, (x + 0.5) * grid_per_px - 0.5, gy);
-                const std::size_t p =
-                    static_cast<std::size_t>(y) * static_cast<std::size_t>(out.width_px) +
-                    static_cast<std::size_t>(x);
-                if (v > best[p]) {
+            const Tap r = tap((y + 0.5) * grid_per_px - 0.5, mask_size);
+            const float* top = t.logits.data() + static_cast<std::size_t>(r.lo) * m;
+            const float* bottom = t.logits.data() + static_cast<std::size_t>(r.hi) * m;
+            const std::size_t row = static_cast<std::size_t>(y) * width;
+            for (auto x = static_cast<std::size_t>(x0); x < static_cast<std::size_t>(x1); ++x) {
+                const Tap& c = columns[x];
+                const auto lo = static_cast<std::size_t>(c.lo);
+                const auto hi = static_cast<std::size_t>(c.hi);
+                const float upper = top[lo] + c.frac * (top[hi] - top[lo]);
+                const float lower = bottom[lo] + c.frac * (bottom[hi] - bottom[lo]);
+                const float v = upper + r.frac * (lower - upper);
+                const std::size_t p = row + x;
+                if (v > (out.pixels[p] ? best[p] : 0.0F)) {
                     best[p] = v;
                     out.pixels[p] = t.id;
                 }
@@ -63,20 +78,34 @@ std::vector<float> pooled_feature(std::span<const float> embedding,
                                   int width,
                                   const std::vector<std::uint8_t>& mask,
                                   int mask_size) {
-    std::vector<double> sum(static_cast<std::size_t>(channels), 0.0);
-    std::size_t cells = 0;
+    // How many mask cells fall on each embedding cell, then per channel one pass over the
+    // embedding cells hit: the channel planes are read contiguously and once, not once per mask
+    // cell with a plane-sized stride (that gather was most of the tracker's step).
     const auto plane = static_cast<std::size_t>(height) * static_cast<std::size_t>(width);
+    std::vector<std::uint32_t> hits(plane, 0);
+    std::size_t cells = 0;
     for (int y = 0; y < mask_size; ++y) {
+        const std::uint8_t* row = mask.data() + static_cast<std::size_t>(y * mask_size);
+        const auto ey = static_cast<std::size_t>(y * height / mask_size);
         for (int x = 0; x < mask_size; ++x) {
-            if (!mask[static_cast<std::size_t>(y * mask_size + x)]) continue;
-            const auto ey = static_cast<std::size_t>(y * height / mask_size);
-            const auto ex = static_cast<std::size_t>(x * width / mask_size);
-            for (std::size_t c = 0; c < sum.size(); ++c)
-                sum[c] += embedding[c * plane + ey * static_cast<std::size_t>(width) + ex];
+            if (!row[x]) continue;
+            ++hits[ey * static_cast<std::size_t>(width) +
+                   static_cast<std::size_t>(x * width / mask_size)];
             ++cells;
         }
     }
     if (!cells) return {};
+    std::vector<std::pair<std::size_t, double>> weighted;
+    for (std::size_t e = 0; e < plane; ++e)
+        if (hits[e]) weighted.emplace_back(e, static_cast<double>(hits[e]));
+    std::vector<double> sum(static_cast<std::size_t>(channels), 0.0);
+    for (std::size_t c = 0; c < sum.size(); ++c) {
+        const float* channel = embedding.data() + c * plane;
+        double s = 0.0;
+        for (const auto& [e, n] : weighted)
+            s += n * channel[e];
+        sum[c] = s;
+    }
     double norm = 0;
     for (const double v : sum)
         norm += v * v;

@@ -25,21 +25,85 @@ struct Track {
     int frames = 0;
 };
 
-std::vector<std::uint8_t> binary(const std::vector<float>& logits) {
-    std::vector<std::uint8_t> mask(logits.size());
-    for (std::size_t i = 0; i < logits.size(); ++i)
-        mask[i] = logits[i] > 0.0F ? 1 : 0;
+// A mask's cells (1 = logit > 0) with its bounding box (cells [x0, x1) x [y0, y1)) and count:
+// the pairwise IoUs and the new-object test below only visit the boxes' overlap, so their
+// cost follows the objects' area rather than the grid's (issue 18's per-image budget).
+struct BinaryMask {
+    std::vector<std::uint8_t> cells;
+    int x0 = 0;
+    int y0 = 0;
+    int x1 = 0;  ///< x0 == x1: empty
+    int y1 = 0;
+    std::size_t count = 0;
+};
+
+BinaryMask binary(const std::vector<float>& logits, int m) {
+    BinaryMask mask{std::vector<std::uint8_t>(logits.size()), m, m, 0, 0, 0};
+    for (int y = 0; y < m; ++y) {
+        const float* row =
+            logits.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(m);
+        std::uint8_t* out =
+            mask.cells.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(m);
+        std::size_t in_row = 0;
+        for (int x = 0; x < m; ++x) {
+            out[x] = row[x] > 0.0F ? 1 : 0;
+            in_row += out[x];
+        }
+        if (!in_row) continue;
+        mask.count += in_row;
+        mask.y0 = std::min(mask.y0, y);
+        mask.y1 = y + 1;
+        int first = 0;
+        while (!out[first])
+            ++first;
+        int last = m - 1;
+        while (!out[last])
+            --last;
+        mask.x0 = std::min(mask.x0, first);
+        mask.x1 = std::max(mask.x1, last + 1);
+    }
+    if (!mask.count) mask.x0 = mask.y0 = mask.x1 = mask.y1 = 0;
     return mask;
 }
 
-double mask_iou(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
-    std::size_t inter = 0;
-    std::size_t uni = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-        inter += static_cast<std::size_t>(a[i] & b[i]);
-        uni += static_cast<std::size_t>(a[i] | b[i]);
+// Cells of a & b (b_weight = 1) or of a & ~b (b_weight = 0) inside a's box.
+std::size_t overlap_count(const BinaryMask& a,
+                          const std::vector<std::uint8_t>& b,
+                          int m,
+                          bool inside_b) {
+    std::size_t n = 0;
+    const auto flip = static_cast<std::uint8_t>(inside_b ? 0 : 1);
+    for (int y = a.y0; y < a.y1; ++y) {
+        const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(m);
+        for (int x = a.x0; x < a.x1; ++x)
+            n += static_cast<std::size_t>(a.cells[row + static_cast<std::size_t>(x)] &
+                                          (b[row + static_cast<std::size_t>(x)] ^ flip));
     }
+    return n;
+}
+
+double mask_iou(const BinaryMask& a, const BinaryMask& b, int m) {
+    const int x0 = std::max(a.x0, b.x0);
+    const int y0 = std::max(a.y0, b.y0);
+    const int x1 = std::min(a.x1, b.x1);
+    const int y1 = std::min(a.y1, b.y1);
+    std::size_t inter = 0;
+    for (int y = y0; y < y1; ++y) {
+        const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(m);
+        for (int x = x0; x < x1; ++x)
+            inter += static_cast<std::size_t>(a.cells[row + static_cast<std::size_t>(x)] &
+                                              b.cells[row + static_cast<std::size_t>(x)]);
+    }
+    const std::size_t uni = a.count + b.count - inter;
     return uni ? static_cast<double>(inter) / static_cast<double>(uni) : 0.0;
+}
+
+void add_cells(const BinaryMask& a, std::vector<std::uint8_t>& into, int m) {
+    for (int y = a.y0; y < a.y1; ++y) {
+        const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(m);
+        for (int x = a.x0; x < a.x1; ++x)
+            into[row + static_cast<std::size_t>(x)] |= a.cells[row + static_cast<std::size_t>(x)];
+    }
 }
 
 double cosine(const std::vector<float>& a, const std::vector<float>& b) {
@@ -50,29 +114,26 @@ double cosine(const std::vector<float>& a, const std::vector<float>& b) {
     return std::max(0.0, dot);
 }
 
-// The owned cells' bounding box and count.
-std::pair<BoxF, std::size_t> owned_box(const std::vector<std::uint16_t>& owner,
-                                       std::uint16_t who,
-                                       int m) {
-    int x0 = m;
-    int y0 = m;
-    int x1 = -1;
-    int y1 = -1;
-    std::size_t count = 0;
+// Every owner's cells: bounding box and count, in one pass over the owner map (index = owner).
+struct Owned {
+    int x0, y0, x1, y1;
+    std::size_t count;
+};
+std::vector<Owned> owned_boxes(const std::vector<std::uint16_t>& owner, std::size_t owners, int m) {
+    std::vector<Owned> out(owners + 1, Owned{m, m, -1, -1, 0});
     for (int y = 0; y < m; ++y) {
+        const std::uint16_t* row =
+            owner.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(m);
         for (int x = 0; x < m; ++x) {
-            if (owner[static_cast<std::size_t>(y * m + x)] != who) continue;
-            ++count;
-            x0 = std::min(x0, x);
-            y0 = std::min(y0, y);
-            x1 = std::max(x1, x);
-            y1 = std::max(y1, y);
+            Owned& o = out[row[x]];
+            ++o.count;
+            o.x0 = std::min(o.x0, x);
+            o.y0 = std::min(o.y0, y);
+            o.x1 = std::max(o.x1, x);
+            o.y1 = std::max(o.y1, y);
         }
     }
-    if (!count) return {{}, 0};
-    return {{static_cast<float>(x0), static_cast<float>(y0), static_cast<float>(x1 + 1),
-             static_cast<float>(y1 + 1)},
-            count};
+    return out;
 }
 
 class RedetectTracker final : public MaskTracker {
@@ -141,11 +202,11 @@ class RedetectTracker final : public MaskTracker {
             boxes.push_back(d.box);
         std::vector<std::vector<float>> masks =
             prompter.decode(boxes, std::vector<const std::vector<float>*>(boxes.size(), nullptr));
-        std::vector<std::vector<std::uint8_t>> det_bin;
+        std::vector<BinaryMask> det_bin;
         std::vector<std::vector<float>> det_look;
         for (const std::vector<float>& m : masks) {
-            det_bin.push_back(binary(m));
-            det_look.push_back(prompter.appearance(det_bin.back()));
+            det_bin.push_back(binary(m, m_));
+            det_look.push_back(prompter.appearance(det_bin.back().cells));
         }
         const std::size_t rows = live_.size();
         const std::size_t cols = detections.size();
@@ -153,11 +214,10 @@ class RedetectTracker final : public MaskTracker {
         std::vector<std::uint8_t> tracked(
             static_cast<std::size_t>(m_) * static_cast<std::size_t>(m_), 0);
         for (std::size_t i = 0; i < rows; ++i) {
-            const std::vector<std::uint8_t> bin = binary(live_[i].logits);
-            for (std::size_t c = 0; c < tracked.size(); ++c)
-                tracked[c] |= bin[c];
+            const BinaryMask bin = binary(live_[i].logits, m_);
+            add_cells(bin, tracked, m_);
             for (std::size_t j = 0; j < cols; ++j) {
-                const double iou = mask_iou(bin, det_bin[j]);
+                const double iou = mask_iou(bin, det_bin[j], m_);
                 if (iou < config_.match_iou) continue;
                 const double w = config_.appearance_weight;
                 weights[i * cols + j] = (1 - w) * iou + w * cosine(live_[i].embedding, det_look[j]);
@@ -178,17 +238,13 @@ class RedetectTracker final : public MaskTracker {
     // masks already tracked (and those started this frame), and at least min_area.
     void add_new_tracks(const std::vector<Detection2D>& detections,
                         std::vector<std::vector<float>>& masks,
-                        const std::vector<std::vector<std::uint8_t>>& det_bin,
+                        const std::vector<BinaryMask>& det_bin,
                         const std::vector<bool>& matched,
                         std::vector<std::uint8_t>& tracked) {
         for (std::size_t j = 0; j < detections.size(); ++j) {
             if (matched[j]) continue;
-            std::size_t area = 0;  // (summing uint8 into size_t: no sign change)
-            std::size_t outside = 0;
-            for (std::size_t c = 0; c < tracked.size(); ++c) {
-                area += det_bin[j][c];
-                outside += static_cast<std::size_t>(det_bin[j][c] & (tracked[c] ^ 1));
-            }
+            const std::size_t area = det_bin[j].count;
+            const std::size_t outside = overlap_count(det_bin[j], tracked, m_, false);
             if (static_cast<double>(area) < min_cells_ ||
                 static_cast<double>(outside) < config_.min_new_fraction * static_cast<double>(area))
                 continue;
@@ -198,8 +254,7 @@ class RedetectTracker final : public MaskTracker {
             t.score = detections[j].score;
             t.logits = std::move(masks[j]);
             live_.push_back(std::move(t));
-            for (std::size_t c = 0; c < tracked.size(); ++c)
-                tracked[c] |= det_bin[j][c];
+            add_cells(det_bin[j], tracked, m_);
         }
     }
 
@@ -210,24 +265,25 @@ class RedetectTracker final : public MaskTracker {
             all.push_back(&t.logits);
         const std::vector<std::uint16_t> owner =
             owner_map(all, static_cast<std::size_t>(m_) * static_cast<std::size_t>(m_));
+        const std::vector<Owned> owned = owned_boxes(owner, live_.size(), m_);
+        mask_.assign(owner.size(), 0);
+        mask_set_.clear();
         std::vector<Track> kept;
         for (std::size_t i = 0; i < live_.size(); ++i) {
             Track& t = live_[i];
-            const auto [box, count] = owned_box(owner, static_cast<std::uint16_t>(i + 1), m_);
-            if (static_cast<double>(count) >= min_cells_) {
+            const Owned& o = owned[i + 1];
+            if (static_cast<double>(o.count) >= min_cells_) {
                 if (t.id == 0) {
                     if (next_id_ == 65535) continue;  // ids exhausted (uint16 masks)
                     t.id = next_id_++;
                 }
                 t.previous_box = t.box;
                 t.has_previous = t.frames > 0;
-                t.box = box;
+                t.box = {static_cast<float>(o.x0), static_cast<float>(o.y0),
+                         static_cast<float>(o.x1 + 1), static_cast<float>(o.y1 + 1)};
                 t.visible = true;
                 t.lost = 0;
-                std::vector<std::uint8_t> mask(owner.size());
-                for (std::size_t c = 0; c < owner.size(); ++c)
-                    mask[c] = owner[c] == i + 1 ? 1 : 0;
-                add_appearance(t, prompter.appearance(mask));
+                add_appearance(t, prompter.appearance(owned_mask(owner, o, i + 1)));
                 ++t.frames;
             } else {
                 if (t.id == 0) continue;  // a new detection that owns nothing: no track
@@ -269,8 +325,28 @@ class RedetectTracker final : public MaskTracker {
         return {t.id, t.prompt, t.score, t.embedding, t.frames};
     }
 
+    // The cells owned by `who` as an M x M mask: mask_ (all zero between calls) is set inside
+    // the owner's box only, and cleared again on the next call.
+    const std::vector<std::uint8_t>& owned_mask(const std::vector<std::uint16_t>& owner,
+                                                const Owned& o,
+                                                std::size_t who) {
+        const auto m = static_cast<std::size_t>(m_);
+        for (const std::size_t c : mask_set_)
+            mask_[c] = 0;
+        mask_set_.clear();
+        for (auto y = static_cast<std::size_t>(o.y0); y <= static_cast<std::size_t>(o.y1); ++y)
+            for (auto x = static_cast<std::size_t>(o.x0); x <= static_cast<std::size_t>(o.x1); ++x)
+                if (owner[y * m + x] == who) {
+                    mask_[y * m + x] = 1;
+                    mask_set_.push_back(y * m + x);
+                }
+        return mask_;
+    }
+
     TrackerConfig config_;
     int m_;
+    std::vector<std::uint8_t> mask_;     ///< owned_mask's scratch
+    std::vector<std::size_t> mask_set_;  ///< its cells set
     double min_cells_;
     std::vector<Track> live_;
     std::vector<TrackRecord> ended_;
