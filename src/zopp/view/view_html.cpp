@@ -164,7 +164,8 @@ Json boxes_json(const ViewFrame& frame) {
     return boxes;
 }
 
-// The per-frame blocks: the page reads one when it first shows that frame.
+// The per-frame blocks, after the viewer script: the page reads one when it first shows that
+// frame, and draws its start frame as soon as the parser has reached that frame's blocks.
 std::string frame_blocks(const ViewScene& scene) {
     std::string out;
     for (std::size_t f = 0; f < scene.frames.size(); ++f) {
@@ -179,6 +180,8 @@ std::string frame_blocks(const ViewScene& scene) {
             out += "<script type=\"application/octet-stream\" id=\"zi" + id + "_" +
                    std::to_string(c) + "\">" + base64_encode(frame.camera_jpeg[c]) + "</script>\n";
         }
+        // The viewer (above the blocks) learns that this frame's blocks are in.
+        out += "<script>zoppFrameParsed(" + id + ")</script>\n";
     }
     return out;
 }

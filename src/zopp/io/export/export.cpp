@@ -2,8 +2,12 @@
 #include "zopp/io/export/export.hpp"
 
 #include <algorithm>
+#include <exception>
+#include <mutex>
 #include <system_error>
 #include <unistd.h>
+
+#include <tbb/parallel_for.h>
 
 #include "zopp/io/error.hpp"
 #include "zopp/io/export/writers.hpp"
@@ -77,6 +81,43 @@ class Staging {
     std::filesystem::path path_;
 };
 
+// The formats written side by side (each also parallel over its frames): most writers end in
+// one serial step (a JSON document, an MCAP file), which the other formats' frames then overlap
+// instead of leaving a core idle. Each format writes only its own folder, so the files do not
+// depend on the order the tasks run in (a shared LiDAR scan is a hard link or a copy of the
+// same bytes); the error reported is the first format's in the list, whatever finished first.
+void write_formats(const ExportRun& run,
+                   const std::vector<const ExportFormat*>& chosen,
+                   const ExportOptions& options,
+                   const std::filesystem::path& staging,
+                   const ExportProgress& progress) {
+    std::vector<double> done(chosen.size(), 0.0);
+    std::mutex progress_mutex;
+    std::vector<std::exception_ptr> failures(chosen.size());
+    tbb::parallel_for(
+        std::size_t{0}, chosen.size(),
+        [&](std::size_t i) {
+            try {
+                const std::filesystem::path folder =
+                    chosen.size() == 1 ? staging : staging / chosen[i]->name;
+                std::filesystem::create_directories(folder);
+                chosen[i]->write(run, options, folder, [&](double fraction) {
+                    const std::lock_guard lock(progress_mutex);
+                    done[i] = fraction;
+                    double sum = 0.0;
+                    for (const double d : done)
+                        sum += d;
+                    if (progress) progress(sum / static_cast<double>(chosen.size()));
+                });
+            } catch (...) {
+                failures[i] = std::current_exception();
+            }
+        },
+        tbb::simple_partitioner{});
+    for (const std::exception_ptr& failure : failures)
+        if (failure) std::rethrow_exception(failure);
+}
+
 }  // namespace
 
 void export_run(const ExportRun& run,
@@ -105,15 +146,7 @@ void export_run(const ExportRun& run,
         const std::lock_guard lock(run.scans->mutex);
         run.scans->first.clear();  // scans of an earlier export are not this one's
     }
-    for (std::size_t i = 0; i < chosen.size(); ++i) {
-        const std::filesystem::path folder =
-            chosen.size() == 1 ? staging.path() : staging.path() / chosen[i]->name;
-        std::filesystem::create_directories(folder);
-        const double n = static_cast<double>(chosen.size());
-        chosen[i]->write(run, options, folder, [&](double fraction) {
-            if (progress) progress((static_cast<double>(i) + fraction) / n);
-        });
-    }
+    write_formats(run, chosen, options, staging.path(), progress);
     staging.commit(out);
 }
 

@@ -13,13 +13,19 @@
 namespace zopp::io::exports {
 
 void write_export_file(const std::filesystem::path& path, std::span<const std::uint8_t> bytes) {
-    std::error_code error;
-    std::filesystem::create_directories(path.parent_path(), error);
     const auto fail = [&](const char* what) {
         throw std::runtime_error(path.string() + ": " + what + ": " + std::strerror(errno));
     };
-    const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "wb"),
-                                                               &std::fclose);
+    // The folder is made only when the file cannot be created for want of it: most files go into
+    // a folder made for an earlier one, and create_directories' stat calls for each of a
+    // 200-frame export's 3000 files cost 0.6 s of system time (strace -c).
+    std::FILE* opened = std::fopen(path.c_str(), "wb");
+    if (!opened && errno == ENOENT) {
+        std::error_code error;
+        std::filesystem::create_directories(path.parent_path(), error);
+        opened = std::fopen(path.c_str(), "wb");
+    }
+    const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(opened, &std::fclose);
     if (!file) fail("cannot create");
     if (!bytes.empty() && std::fwrite(bytes.data(), 1, bytes.size(), file.get()) != bytes.size()) {
         fail("cannot write");

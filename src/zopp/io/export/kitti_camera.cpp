@@ -76,9 +76,12 @@ void write_velodyne_scan(const ExportRun& run,
         const std::lock_guard lock(run.scans->mutex);
         const auto it = run.scans->first.find(frame);
         if (it != run.scans->first.end()) {
-            std::filesystem::create_directories(path.parent_path());
             std::error_code error;
             std::filesystem::create_hard_link(it->second, path, error);
+            if (error == std::errc::no_such_file_or_directory) {  // the folder, made on demand
+                std::filesystem::create_directories(path.parent_path());
+                std::filesystem::create_hard_link(it->second, path, error);
+            }
             if (error) std::filesystem::copy_file(it->second, path);
             return;
         }

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "zopp/io/export/export_file.hpp"
@@ -99,7 +100,10 @@ Json scene_update(const std::vector<ExportBox>& boxes, std::uint64_t ns) {
     return {{"deletions", Json::array({delete_all})}, {"entities", entities}};
 }
 
-Json point_cloud(const core::PointCloud& cloud, std::size_t max_points, std::uint64_t ns) {
+// The message's JSON text. The points' base64 (most of a frame's bytes) is spliced in after the
+// dump rather than dumped: its characters need no escaping, and nlohmann's dump would scan each
+// one (5 % of a 200-frame `--to all`). The text is the same as dumping it.
+std::string point_cloud(const core::PointCloud& cloud, std::size_t max_points, std::uint64_t ns) {
     const std::size_t n = cloud.size();
     const std::size_t stride =
         max_points == 0 || n <= max_points ? 1 : (n + max_points - 1) / max_points;
@@ -111,15 +115,20 @@ Json point_cloud(const core::PointCloud& cloud, std::size_t max_points, std::uin
     const char* names[4] = {"x", "y", "z", "intensity"};
     for (int i = 0; i < 4; ++i)
         fields.push_back({{"name", names[i]}, {"offset", 4 * i}, {"type", 7}});  // 7 = FLOAT32
-    return {{"timestamp", stamp(ns)},
-            {"frame_id", "vehicle"},
-            {"pose",
-             {{"position", vec3(Eigen::Vector3d::Zero())},
-              {"orientation", quat(Eigen::Quaterniond::Identity())}}},
-            {"point_stride", sizeof(core::PointXYZI)},
-            {"fields", fields},
-            {"data", base64(reinterpret_cast<const std::uint8_t*>(kept.data()),
-                            kept.size() * sizeof(core::PointXYZI))}};
+    const Json message = {{"timestamp", stamp(ns)},
+                          {"frame_id", "vehicle"},
+                          {"pose",
+                           {{"position", vec3(Eigen::Vector3d::Zero())},
+                            {"orientation", quat(Eigen::Quaterniond::Identity())}}},
+                          {"point_stride", sizeof(core::PointXYZI)},
+                          {"fields", fields},
+                          {"data", ""}};
+    std::string text = message.dump();
+    static constexpr std::string_view kData = "\"data\":\"\"";
+    const std::size_t at = text.find(kData);
+    text.insert(at + kData.size() - 1, base64(reinterpret_cast<const std::uint8_t*>(kept.data()),
+                                              kept.size() * sizeof(core::PointXYZI)));
+    return text;
 }
 
 Json frame_transform(const core::FramePose& pose, std::uint64_t ns) {
@@ -143,7 +152,7 @@ void write_mcap(const ExportRun& run,
         times[f] =
             static_cast<std::uint64_t>(std::llround(std::max(0.0, run.poses[f].timestamp_s) * 1e9));
         messages[f] = {scene_update(run.frames[f], times[f]).dump(),
-                       point_cloud(run.read_points(f), options.mcap_max_points, times[f]).dump(),
+                       point_cloud(run.read_points(f), options.mcap_max_points, times[f]),
                        frame_transform(run.poses[f], times[f]).dump()};
     });
     McapWriter writer("", "zopp export");

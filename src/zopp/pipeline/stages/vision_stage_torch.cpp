@@ -134,6 +134,11 @@ struct CameraState {
     vision::ImageTransform segmenter_input;
     double grid_per_px = 1.0;  ///< segmenter mask cells per camera pixel
     std::unique_ptr<vision::MaskTracker> tracker;
+    // Per-image buffers kept from frame to frame (a fresh 7 MB image per camera per frame cost
+    // more in page faults than its decoding: issue 18).
+    core::Image8 image;
+    core::Image16 instance;
+    core::Image8 semantic;
     std::vector<float> scratch;
     std::vector<float> best;
 };
@@ -199,10 +204,15 @@ void write_camera_frame(const std::filesystem::path& masks_out,
                         const std::vector<core::ClassId>& prompt_class,
                         int mask_size,
                         CameraState& state) {
-    core::Image16 instance{camera.model.width_px(), camera.model.height_px(), {}};
+    core::Image16& instance = state.instance;
+    instance.width_px = camera.model.width_px();
+    instance.height_px = camera.model.height_px();
     vision::render_instances(tracks, mask_size, state.grid_per_px, instance, state.best);
-    core::Image8 semantic{instance.width_px, instance.height_px, 1,
-                          std::vector<std::uint8_t>(instance.pixels.size(), 0)};
+    core::Image8& semantic = state.semantic;
+    semantic.width_px = instance.width_px;
+    semantic.height_px = instance.height_px;
+    semantic.channels = 1;
+    semantic.pixels.resize(instance.pixels.size());
     std::vector<std::uint8_t> class_of_id(65536, 0);
     for (const vision::TrackMask& t : tracks)
         class_of_id[t.id] =
@@ -264,7 +274,8 @@ void run_torch_vision(StageContext& context,
         auto start = Clock::now();
         // Each image decoded once, written into both models' batches (all cameras together).
         for_frames(cameras.size(), nullptr, [&](std::size_t c) {
-            const core::Image8 image = context.sequence.read_image(f, c);
+            const core::Image8& image = cameras[c].image;
+            context.sequence.read_image(f, c, cameras[c].image);
             const std::span<float> seg_out(seg_batch.values.data() + c * seg_plane, seg_plane);
             vision::fill_input(image, cameras[c].segmenter_input, seg_out, cameras[c].scratch);
             if (!detect) return;

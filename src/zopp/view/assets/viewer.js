@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: MIT
 // The zopp viewer (docs/viewer.md). The data sit in the page: #zopp-meta (JSON), and per frame
 // f the blocks #zp<f> (points, base64), #zb<f> (boxes, JSON) and #zi<f>_<camera> (JPEG, base64).
-// A frame's blocks are decoded the first time it is shown, so opening costs one frame.
+// A frame's blocks are decoded the first time it is shown, so opening costs one frame. This
+// script runs before the frames' blocks: the parser calls zoppFrameParsed(f) after each frame's
+// blocks, the start frame is drawn as soon as its blocks are in, and the later frames join the
+// slider as the rest of the file is parsed (a 200-frame file's tens of megabytes).
 // Every text from the data reaches the page through textContent, never as HTML.
 'use strict';
 (function () {
@@ -12,6 +15,7 @@
   const classById = new Map(meta.classes.map((c) => [c.id, c]));
   const hidden = new Set();  // class ids filtered out
   const state = { frame: 0, playing: false, timer: null, selected: null, mode: 'class' };
+  let parsed = 0;  // frames whose blocks the parser has reached
 
   // ---- decoding -------------------------------------------------------------------------
   function bytesOf(id) {
@@ -434,12 +438,12 @@
     $('play').innerHTML = on ? '&#10074;&#10074;' : '&#9654;';
     clearInterval(state.timer);
     if (on) {
-      state.timer = setInterval(() => showFrame((state.frame + 1) % meta.frames.length),
+      state.timer = setInterval(() => showFrame((state.frame + 1) % Math.max(1, parsed)),
         1000 / (meta.rate_hz || 10));
     }
   }
   $('play').addEventListener('click', () => setPlaying(!state.playing));
-  $('slider').max = String(Math.max(0, meta.frames.length - 1));
+  $('slider').max = '0';
   $('slider').addEventListener('input', (e) => showFrame(Number(e.target.value)));
   $('color-mode').addEventListener('change', (e) => { state.mode = e.target.value; showFrame(state.frame); });
   for (const id of ['show-run', 'show-truth', 'show-ids', 'show-path', 'follow'])
@@ -447,7 +451,7 @@
   document.addEventListener('keydown', (e) => {
     if (e.target.tagName === 'INPUT' && e.target.type !== 'checkbox') return;
     if (e.key === ' ') { setPlaying(!state.playing); e.preventDefault(); }
-    if (e.key === 'ArrowRight') showFrame(Math.min(meta.frames.length - 1, state.frame + 1));
+    if (e.key === 'ArrowRight') showFrame(Math.min(Math.max(0, parsed - 1), state.frame + 1));
     if (e.key === 'ArrowLeft') showFrame(Math.max(0, state.frame - 1));
   });
   window.addEventListener('resize', () => draw());
@@ -505,14 +509,24 @@
   const start = Math.min(meta.frames.length - 1, Math.max(0, Number(hash.get('frame')) || 0));
   const ego0 = meta.frames.length ? meta.frames[start].pose : [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0];
   camera.position.set(ego0[3] - 28 * ego0[0], ego0[7] - 28 * ego0[4], ego0[11] + 22);
-  if (meta.frames.length) {
-    showFrame(start);
-  } else {
-    $('notice').textContent = 'This view has no frames.';
+  function opened() {
+    status.dataset.openMs = String(Math.round(performance.now()));
+    status.dataset.nonblank = String(nonBackgroundPixels());
+    report();
+    status.dataset.ready = '1';
   }
-  status.dataset.openMs = String(Math.round(performance.now()));
-  status.dataset.nonblank = String(nonBackgroundPixels());
-  report();
-  status.dataset.ready = '1';
+  window.zoppFrameParsed = function (f) {
+    parsed = f + 1;
+    $('slider').max = String(f);
+    if (f === start) {
+      showFrame(start);
+      opened();
+    }
+    if (f === meta.frames.length - 1) status.dataset.parsedMs = String(Math.round(performance.now()));
+  };
+  if (!meta.frames.length) {
+    $('notice').textContent = 'This view has no frames.';
+    opened();
+  }
   window.zoppView = { showFrame, meta, drawn: () => drawn, nonBackgroundPixels };
 })();
