@@ -12,8 +12,14 @@ set(ZOPP_IO_DIR "${PROJECT_SOURCE_DIR}/src/zopp/io")
 set(ZOPP_FUZZ_IO_A error.cpp atomic_file.cpp json_fields.cpp image_io.cpp npy.cpp npz.cpp
     samtrack_io.cpp lidar_io.cpp waymo/crc32c.cpp waymo/tfrecord.cpp pointcloud/point_file.cpp
     pointcloud/ply.cpp pointcloud/pcd.cpp)
-get_target_property(ZOPP_IO_SOURCES zopp_io SOURCES)
-set(ZOPP_FUZZ_IO_B ${ZOPP_IO_SOURCES})
+# Part B: the rest of zopp::io and every dataset converter (io's layers: src/zopp/io/CMakeLists.txt).
+set(ZOPP_FUZZ_IO_B "")
+foreach(library zopp_io zopp_io_samtrack zopp_io_points zopp_io_waymo zopp_io_nuscenes zopp_io_av2
+                zopp_io_kitti zopp_io_generic)
+  get_target_property(sources ${library} SOURCES)
+  list(APPEND ZOPP_FUZZ_IO_B ${sources})
+endforeach()
+list(REMOVE_DUPLICATES ZOPP_FUZZ_IO_B)
 list(REMOVE_ITEM ZOPP_FUZZ_IO_B ${ZOPP_FUZZ_IO_A})
 list(TRANSFORM ZOPP_FUZZ_IO_A PREPEND "${ZOPP_IO_DIR}/")
 list(TRANSFORM ZOPP_FUZZ_IO_B PREPEND "${ZOPP_IO_DIR}/")

@@ -102,6 +102,10 @@ put("fuzz_poses_csv", os.path.join(a, "derived/city_SE3_egovehicle.csv"), "av2_p
 PY
 fi
 
+# Seeds from zopp's CLI and more real-sample seeds (scripts/fuzz_seeds.sh).
+bash scripts/fuzz_seeds.sh "${DATA}/seeds" "${ZOPP_EXE}" 2>"${DATA}/logs/fuzz_seeds.log" ||
+  echo "fuzz.sh: fuzz_seeds.sh failed (${DATA}/logs/fuzz_seeds.log); the run goes on" >&2
+
 HARNESSES=("$@")
 if [[ ${#HARNESSES[@]} -eq 0 ]]; then
   mapfile -t HARNESSES < <(find "${BUILD}/fuzz" -maxdepth 1 -name 'fuzz_*' -type f -executable \
@@ -112,7 +116,10 @@ run_one() {
   local h="$1"
   mkdir -p "${DATA}/corpus/${h}" "${DATA}/artifacts/${h}" "${DATA}/seeds/${h}"
   local log="${DATA}/logs/${h}.log"
-  local rc=0
+  local stamp="${DATA}/logs/${h}.start"
+  touch "${stamp}"
+  local rc=0 started
+  started=$(date +%s)
   # Inputs up to 64 KiB, but the harnesses whose real seeds are whole files (a Waymo frame of
   # 2 MB, nuScenes tables) may grow to them; larger inputs would only slow every execution.
   local max_len=65536
@@ -121,17 +128,22 @@ run_one() {
     -rss_limit_mb="${RSS_MB}" -malloc_limit_mb="${MALLOC_MB}" -max_len="${max_len}" \
     -print_final_stats=1 -artifact_prefix="${DATA}/artifacts/${h}/" \
     "${DATA}/corpus/${h}" "${DATA}/seeds/${h}" >"${log}" 2>&1 || rc=$?
-  local execs cov ft findings
+  local seconds=$(($(date +%s) - started))
+  local execs cov ft crashes hangs ooms
   execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "${log}" | tail -1 | awk '{print $2}')
   cov=$(grep -o 'cov: [0-9]*' "${log}" | tail -1 | awk '{print $2}')
   ft=$(grep -o 'ft: [0-9]*' "${log}" | tail -1 | awk '{print $2}')
-  findings=$(find "${DATA}/artifacts/${h}" -type f | wc -l)
-  printf '| %s | %s | %s | %s | %s | %s | %s |\n' "${h}" "${SECONDS_EACH}" "${execs:-0}" \
-    "${cov:-?}" "${ft:-?}" "${findings}" "${rc}"
+  # Findings of this run only (the artifact folder keeps earlier runs' too).
+  count() { find "${DATA}/artifacts/${h}" -type f -name "$1" -newer "${stamp}" | wc -l; }
+  crashes=$(($(count 'crash-*') + $(count 'leak-*')))
+  hangs=$(count 'timeout-*')
+  ooms=$(count 'oom-*')
+  printf '| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n' "${h}" "${seconds}" "${execs:-0}" \
+    "${cov:-?}" "${ft:-?}" "${crashes}" "${hangs}" "${ooms}" "${rc}"
 }
 
-echo "| harness | seconds | executions | coverage (edges) | features | findings | exit |"
-echo "|---|---|---|---|---|---|---|"
+echo "| harness | seconds | executions | coverage (edges) | features | crashes | hangs | OOMs | exit |"
+echo "|---|---|---|---|---|---|---|---|---|"
 JOBS="${ZOPP_FUZZ_JOBS:-1}"
 if [[ "${JOBS}" -le 1 ]]; then
   for h in "${HARNESSES[@]}"; do run_one "${h}"; done
