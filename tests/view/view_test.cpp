@@ -124,5 +124,25 @@ TEST(ViewHtml, EscapesEveryTextFromTheData) {
         EXPECT_EQ(html.find(fetching), std::string::npos) << fetching;
 }
 
+// The issue-20 hostile names (markup, both quotes, a command substitution, a path) through the
+// page's title and its script data: each appears only escaped, never as markup or a new string.
+TEST(ViewHtml, HostileNamesAppearOnlyEscaped) {
+    const std::string hostile = "<script>alert(\"x\")</script> '$(touch pwned)' ../../etc";
+    ViewScene scene;
+    scene.sequence_name = hostile;
+    scene.run_name = hostile;
+    scene.frames.resize(1);
+    scene.frames[0].points = pack_points(std::vector<core::PointXYZI>{{1, 2, 3, 0}}, {}, 0, 1.0);
+    const std::string html = view_html(scene, {"var THREE = {};", ""});
+    EXPECT_EQ(html.find("<script>alert"), std::string::npos);
+    EXPECT_EQ(html.find("alert(\"x\")</script>"), std::string::npos);
+    EXPECT_NE(html.find("&lt;script&gt;alert(&quot;x&quot;)&lt;/script&gt; &#39;$(touch "
+                        "pwned)&#39; ../../etc"),
+              std::string::npos);
+    // In the page's JSON data every '<' is \u003c, so no tag can close or open the script.
+    EXPECT_NE(html.find(R"("sequence":"\u003cscript>alert(\"x\")\u003c/script> '$(touch pwned)' ../../etc")"),
+              std::string::npos);
+}
+
 }  // namespace
 }  // namespace zopp::view
