@@ -44,7 +44,9 @@ core::MaskTrackTable read_mask_tracks(const std::filesystem::path& path,
     if (!cameras.json().is_object()) cameras.fail("expected an object of cameras");
     core::MaskTrackTable table;
     table.cameras.resize(info.cameras.size());
-    for (const auto& [name, list] : cameras.json().items()) {
+    for (const auto& item : cameras.json().items()) {
+        // A named copy, not a structured binding: clang before 16 cannot capture one in a lambda.
+        const std::string name = item.key();
         const auto camera =
             std::find_if(info.cameras.begin(), info.cameras.end(),
                          [&](const core::CameraSensor& sensor) { return sensor.name == name; });
