@@ -82,8 +82,35 @@ def put(harness, src, name=None, prefix=b"", limit=None):
     open(os.path.join(seeds, harness, name or os.path.basename(src)), "wb").write(prefix + data)
 w = os.path.join(shared, "waymo/pvps_one_frame")
 rec = open(os.path.join(w, "pvps_data_one_frame.tfrecord"), "rb").read()
+# The real Frame without its camera images (Frame field 4: five JPEGs and 1920x1280 panoptic
+# PNGs, 2 MB): whole, one conversion under ASan takes over the 10 s per-input timeout on a loaded
+# machine, so every mutation of it would be a "hang". Kept: the real calibrations, pose, 75 laser
+# labels and projected labels, walked at the protobuf wire level (no schema needed).
+def strip_field(message, number):
+    out, at = bytearray(), 0
+    def varint(at):
+        value, shift = 0, 0
+        while True:
+            b = message[at]; at += 1
+            value |= (b & 0x7F) << shift; shift += 7
+            if b < 0x80: return value, at
+    while at < len(message):
+        start = at
+        key, at = varint(at)
+        kind = key & 7
+        if kind == 0: _, at = varint(at)
+        elif kind == 1: at += 8
+        elif kind == 5: at += 4
+        elif kind == 2:
+            length, at = varint(at)
+            at += length
+        else: raise ValueError("wire type %d" % kind)
+        if key >> 3 != number:
+            out += message[start:at]
+    return bytes(out)
 os.makedirs(os.path.join(seeds, "fuzz_waymo_frame"), exist_ok=True)
-open(os.path.join(seeds, "fuzz_waymo_frame", "pvps_frame"), "wb").write(rec[12:-4])
+open(os.path.join(seeds, "fuzz_waymo_frame", "pvps_frame_no_images"), "wb").write(
+    strip_field(rec[12:-4], 4))
 for png in glob.glob(os.path.join(w, "derived/camera_panoptic/FRONT_*.png"))[:1]:
     put("fuzz_image", png, prefix=b"\0")
 n = os.path.join(shared, "nuscenes")
@@ -124,7 +151,13 @@ run_one() {
   # 2 MB, nuScenes tables) may grow to them; larger inputs would only slow every execution.
   local max_len=65536
   case "${h}" in fuzz_waymo_frame | fuzz_nuscenes_*) max_len=2200000 ;; esac
-  nice -n "${NICE}" "${BUILD}/fuzz/${h}" -max_total_time="${SECONDS_EACH}" -timeout="${TIMEOUT_S}" \
+  # The harnesses that convert a (thinned) real sample per input take 1-3 s of CPU under ASan,
+  # several times that in wall time on a loaded machine: their hang limit is longer.
+  local timeout_s="${TIMEOUT_S}"
+  case "${h}" in fuzz_waymo_frame | fuzz_nuscenes_* | fuzz_av2_tables)
+    timeout_s="${ZOPP_FUZZ_SAMPLE_TIMEOUT_S:-60}" ;;
+  esac
+  nice -n "${NICE}" "${BUILD}/fuzz/${h}" -max_total_time="${SECONDS_EACH}" -timeout="${timeout_s}" \
     -rss_limit_mb="${RSS_MB}" -malloc_limit_mb="${MALLOC_MB}" -max_len="${max_len}" \
     -print_final_stats=1 -artifact_prefix="${DATA}/artifacts/${h}/" \
     "${DATA}/corpus/${h}" "${DATA}/seeds/${h}" >"${log}" 2>&1 || rc=$?
