@@ -16,7 +16,10 @@ SANITIZERS="${1:-address,undefined}"
 shift || true
 if [[ "${SANITIZERS}" == thread ]]; then
   BUILD="${ZOPP_SANITIZE_BUILD:-build-tsan}"
-  DEFAULT_TESTS=(lift_tests synth_tests eval_tests)  # TBB-parallel code, no libtorch
+  # The in-process suites of TBB-parallel code with their 1-vs-2-thread identity tests (DBSCAN,
+  # the synthetic world's renderers, the vision oracle and association, the ground fit); the
+  # suites that start zopp would need the whole tree built with TSan (docs/reliability.md).
+  DEFAULT_TESTS=(lift_tests synth_tests vision_tests ground_tests)
 else
   BUILD="${ZOPP_SANITIZE_BUILD:-build-asan}"
   DEFAULT_TESTS=(core_tests io_tests eval_tests)
@@ -28,8 +31,14 @@ fi
 
 export CCACHE_BASEDIR="${PWD}"
 export CCACHE_NOHASHDIR=1
+BUILD_TYPE=()
+if [[ "${SANITIZERS}" == thread ]]; then
+  # -O1 -g1: TSan's reports need line numbers, not full debug info (quicker to build than the
+  # default -O2 -g).
+  BUILD_TYPE=(-DCMAKE_BUILD_TYPE=TSan "-DCMAKE_CXX_FLAGS_TSAN=-O1 -g1")
+fi
 cmake -S . -B "${BUILD}" -G Ninja -DZOPP_SANITIZE="${SANITIZERS}" -DZOPP_BUILD_TESTS=ON \
-  -DZOPP_BUILD_BENCHMARKS=OFF -DZOPP_WERROR="${ZOPP_WERROR:-OFF}" >/dev/null
+  -DZOPP_BUILD_BENCHMARKS=OFF -DZOPP_WERROR="${ZOPP_WERROR:-OFF}" "${BUILD_TYPE[@]}" >/dev/null
 cmake --build "${BUILD}" --target "${TESTS[@]}" -j "$(nproc)"
 
 # verify_asan_link_order=0: the bad-environment tests preload a fault-injection library into
