@@ -79,7 +79,7 @@ zopp_add_test(convert_tests
   SOURCES io/convert/waymo_convert_test.cpp io/convert/nuscenes_convert_test.cpp
           io/convert/av2_convert_test.cpp io/convert/kitti_convert_test.cpp
           io/convert/kitti_tracking_test.cpp io/convert/generic_convert_test.cpp
-          io/convert/sample_boxes_test.cpp
+          io/convert/sample_boxes_test.cpp io/convert/fuzz_findings_test.cpp
   DEPS zopp::io_convert ZLIB::ZLIB)
 add_dependencies(convert_tests zopp)
 

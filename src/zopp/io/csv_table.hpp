@@ -5,6 +5,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -56,9 +57,14 @@ class CsvTable {
     [[nodiscard]] std::int64_t integer(std::size_t row, std::size_t col) const {
         const std::string& cell = rows_[row][col];
         char* end = nullptr;
+        errno = 0;
         const long long value = std::strtoll(cell.c_str(), &end, 10);
         if (cell.empty() || end != cell.c_str() + cell.size()) {
             fail(row, "column " + header_[col] + ": \"" + cell + "\" is not an integer");
+        }
+        // strtoll saturates at the int64 limits: a caller's arithmetic on them would overflow.
+        if (errno == ERANGE) {
+            fail(row, "column " + header_[col] + ": \"" + cell + "\" is out of the int64 range");
         }
         return value;
     }

@@ -2,6 +2,7 @@
 #include "zopp/io/av2/av2_convert.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <map>
@@ -83,8 +84,9 @@ void convert_av2(const std::filesystem::path& input,
         if (entry.path().extension() != ".bin") continue;
         const std::string stem = entry.path().stem().string();
         char* end = nullptr;
+        errno = 0;
         const long long ts = std::strtoll(stem.c_str(), &end, 10);
-        if (stem.empty() || end != stem.c_str() + stem.size()) {
+        if (stem.empty() || end != stem.c_str() + stem.size() || errno == ERANGE || ts < 0) {
             throw InputError(entry.path(), "sweep file name is not a timestamp in ns");
         }
         sweeps.push_back({ts, entry.path()});
@@ -116,8 +118,10 @@ void convert_av2(const std::filesystem::path& input,
         std::size_t best = poses_table.size();
         std::int64_t best_dt = kPoseToleranceNs + 1;
         for (std::size_t r = 0; r < poses_table.size(); ++r) {
-            const std::int64_t dt =
-                std::llabs(poses_table.integer(r, pose_ts) - sweeps[f].timestamp_ns);
+            // Both timestamps non-negative: their difference cannot overflow (fuzz_av2_tables).
+            const std::int64_t pose_ns = poses_table.integer(r, pose_ts);
+            if (pose_ns < 0) poses_table.fail(r, "timestamp_ns must not be negative");
+            const std::int64_t dt = std::llabs(pose_ns - sweeps[f].timestamp_ns);
             if (dt < best_dt) {
                 best_dt = dt;
                 best = r;
