@@ -45,10 +45,25 @@ cmake --build "${BUILD}" --target "${TESTS[@]}" -j "$(nproc)"
 # the zopp they start. Leak checking stays on.
 export ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=1:verify_asan_link_order=0"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
-export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=${PWD}/scripts/tsan.supp"
+# TSan: every report of a run is kept (halt_on_error=0) in ${BUILD}/tsan-logs/ and sorted by
+# scripts/tsan_report.py, because with Debian's uninstrumented libtbb the reports that remain
+# after scripts/tsan.supp are the fork/join edges TSan cannot see (docs/reliability.md): each run
+# is read, not passed or failed on a count. Any report still makes the status 1.
+TSAN_LOGS="${PWD}/${BUILD}/tsan-logs"
+export TSAN_OPTIONS="halt_on_error=0:history_size=7:second_deadlock_stack=1:suppressions=${PWD}/scripts/tsan.supp:log_path=${TSAN_LOGS}/tsan"
 status=0
+if [[ "${SANITIZERS}" == thread ]]; then
+  rm -rf "${TSAN_LOGS}"
+  mkdir -p "${TSAN_LOGS}"
+fi
 for test in "${TESTS[@]}"; do
   echo "sanitize (${SANITIZERS}): ${test}" >&2
+  if [[ "${SANITIZERS}" == thread ]]; then
+    export TSAN_OPTIONS="${TSAN_OPTIONS%:log_path=*}:log_path=${TSAN_LOGS}/${test}"
+  fi
   "${BUILD}/bin/${test}" --gtest_brief=1 || status=1
 done
+if [[ "${SANITIZERS}" == thread ]] && compgen -G "${TSAN_LOGS}/*" >/dev/null; then
+  /usr/bin/python3 scripts/tsan_report.py "${TSAN_LOGS}"/*
+fi
 exit "${status}"
