@@ -372,8 +372,8 @@ const std::vector<Case>& catalogue() {
          kGeneric, ""},
         // a sensor name becomes a file name (frames/N/<name>.png): "../" must not leave the output
         {"RigCameraNameIsAPath",
-         rig_text("rig.json", rig_replace("\"name\": \"cam\"", "\"name\": \"../cam\"")),
-         kGeneric, ""},
+         rig_text("rig.json", rig_replace("\"name\": \"cam\"", "\"name\": \"../cam\"")), kGeneric,
+         ""},
         {"PosesCsvNaN",
          rig_text("poses.csv",
                   "frame,timestamp_s,x,y,z,qw,qx,qy,qz\na,100.0,0,nan,0,1,0,0,0\n"

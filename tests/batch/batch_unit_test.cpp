@@ -112,7 +112,8 @@ TEST(Manifest, ReadsEntriesAndNamesEveryProblem) {
     EXPECT_THAT(problem("sequences: [{path: seqs/a, name: 'x/y'}]"), HasSubstr("contains '/'"));
     // A job name becomes the folder runs/<name>: it must not climb out of the batch folder.
     EXPECT_THAT(problem("sequences: [{path: seqs/a, name: '../evil'}]"), HasSubstr("contains '/'"));
-    EXPECT_THAT(problem("sequences: [{path: seqs/a, name: '..'}]"), HasSubstr("is not a file name"));
+    EXPECT_THAT(problem("sequences: [{path: seqs/a, name: '..'}]"),
+                HasSubstr("is not a file name"));
     EXPECT_THAT(problem("sequences: [{convert: {from: kitti, input: raw}}]"), HasSubstr("kitti"));
     EXPECT_THAT(problem("sequences: [{convert: {from: waymo, input: nope}}]"),
                 HasSubstr("no such file"));

@@ -140,8 +140,10 @@ TEST(ViewHtml, HostileNamesAppearOnlyEscaped) {
                         "pwned)&#39; ../../etc"),
               std::string::npos);
     // In the page's JSON data every '<' is \u003c, so no tag can close or open the script.
-    EXPECT_NE(html.find(R"("sequence":"\u003cscript>alert(\"x\")\u003c/script> '$(touch pwned)' ../../etc")"),
-              std::string::npos);
+    EXPECT_NE(
+        html.find(
+            R"("sequence":"\u003cscript>alert(\"x\")\u003c/script> '$(touch pwned)' ../../etc")"),
+        std::string::npos);
 }
 
 }  // namespace

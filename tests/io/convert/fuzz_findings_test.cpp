@@ -43,9 +43,9 @@ void write_av2_log(const fs::path& log, const std::string& pose_timestamp) {
     io::write_text_atomic(derived / "calibration" / "egovehicle_SE3_sensor.csv",
                           "sensor_name,qw,qx,qy,qz,tx_m,ty_m,tz_m\n"
                           "up_lidar,1,0,0,0,1.3,0,1.9\ndown_lidar,1,0,0,0,1.3,0,1.6\n");
-    io::write_text_atomic(derived / "city_SE3_egovehicle.csv",
-                          "timestamp_ns,qw,qx,qy,qz,tx_m,ty_m,tz_m\n" + pose_timestamp +
-                              ",1,0,0,0,10,20,0\n");
+    io::write_text_atomic(
+        derived / "city_SE3_egovehicle.csv",
+        "timestamp_ns,qw,qx,qy,qz,tx_m,ty_m,tz_m\n" + pose_timestamp + ",1,0,0,0,10,20,0\n");
     io::write_text_atomic(derived / "annotations.csv",
                           "timestamp_ns,track_uuid,category,length_m,width_m,height_m,qw,qx,qy,"
                           "qz,tx_m,ty_m,tz_m,num_interior_pts\n" +
