@@ -82,8 +82,35 @@ def put(harness, src, name=None, prefix=b"", limit=None):
     open(os.path.join(seeds, harness, name or os.path.basename(src)), "wb").write(prefix + data)
 w = os.path.join(shared, "waymo/pvps_one_frame")
 rec = open(os.path.join(w, "pvps_data_one_frame.tfrecord"), "rb").read()
+# The real Frame without its camera images (Frame field 4: five JPEGs and 1920x1280 panoptic
+# PNGs, 2 MB): whole, one conversion under ASan takes over the 10 s per-input timeout on a loaded
+# machine, so every mutation of it would be a "hang". Kept: the real calibrations, pose, 75 laser
+# labels and projected labels, walked at the protobuf wire level (no schema needed).
+def strip_field(message, number):
+    out, at = bytearray(), 0
+    def varint(at):
+        value, shift = 0, 0
+        while True:
+            b = message[at]; at += 1
+            value |= (b & 0x7F) << shift; shift += 7
+            if b < 0x80: return value, at
+    while at < len(message):
+        start = at
+        key, at = varint(at)
+        kind = key & 7
+        if kind == 0: _, at = varint(at)
+        elif kind == 1: at += 8
+        elif kind == 5: at += 4
+        elif kind == 2:
+            length, at = varint(at)
+            at += length
+        else: raise ValueError("wire type %d" % kind)
+        if key >> 3 != number:
+            out += message[start:at]
+    return bytes(out)
 os.makedirs(os.path.join(seeds, "fuzz_waymo_frame"), exist_ok=True)
-open(os.path.join(seeds, "fuzz_waymo_frame", "pvps_frame"), "wb").write(rec[12:-4])
+open(os.path.join(seeds, "fuzz_waymo_frame", "pvps_frame_no_images"), "wb").write(
+    strip_field(rec[12:-4], 4))
 for png in glob.glob(os.path.join(w, "derived/camera_panoptic/FRONT_*.png"))[:1]:
     put("fuzz_image", png, prefix=b"\0")
 n = os.path.join(shared, "nuscenes")
@@ -102,6 +129,10 @@ put("fuzz_poses_csv", os.path.join(a, "derived/city_SE3_egovehicle.csv"), "av2_p
 PY
 fi
 
+# Seeds from zopp's CLI and more real-sample seeds (scripts/fuzz_seeds.sh).
+bash scripts/fuzz_seeds.sh "${DATA}/seeds" "${ZOPP_EXE}" 2>"${DATA}/logs/fuzz_seeds.log" ||
+  echo "fuzz.sh: fuzz_seeds.sh failed (${DATA}/logs/fuzz_seeds.log); the run goes on" >&2
+
 HARNESSES=("$@")
 if [[ ${#HARNESSES[@]} -eq 0 ]]; then
   mapfile -t HARNESSES < <(find "${BUILD}/fuzz" -maxdepth 1 -name 'fuzz_*' -type f -executable \
@@ -112,26 +143,40 @@ run_one() {
   local h="$1"
   mkdir -p "${DATA}/corpus/${h}" "${DATA}/artifacts/${h}" "${DATA}/seeds/${h}"
   local log="${DATA}/logs/${h}.log"
-  local rc=0
+  local stamp="${DATA}/logs/${h}.start"
+  touch "${stamp}"
+  local rc=0 started
+  started=$(date +%s)
   # Inputs up to 64 KiB, but the harnesses whose real seeds are whole files (a Waymo frame of
   # 2 MB, nuScenes tables) may grow to them; larger inputs would only slow every execution.
   local max_len=65536
   case "${h}" in fuzz_waymo_frame | fuzz_nuscenes_*) max_len=2200000 ;; esac
-  nice -n "${NICE}" "${BUILD}/fuzz/${h}" -max_total_time="${SECONDS_EACH}" -timeout="${TIMEOUT_S}" \
+  # The harnesses that convert a (thinned) real sample per input take 1-3 s of CPU under ASan,
+  # several times that in wall time on a loaded machine: their hang limit is longer.
+  local timeout_s="${TIMEOUT_S}"
+  case "${h}" in fuzz_waymo_frame | fuzz_nuscenes_* | fuzz_av2_tables)
+    timeout_s="${ZOPP_FUZZ_SAMPLE_TIMEOUT_S:-60}" ;;
+  esac
+  nice -n "${NICE}" "${BUILD}/fuzz/${h}" -max_total_time="${SECONDS_EACH}" -timeout="${timeout_s}" \
     -rss_limit_mb="${RSS_MB}" -malloc_limit_mb="${MALLOC_MB}" -max_len="${max_len}" \
     -print_final_stats=1 -artifact_prefix="${DATA}/artifacts/${h}/" \
     "${DATA}/corpus/${h}" "${DATA}/seeds/${h}" >"${log}" 2>&1 || rc=$?
-  local execs cov ft findings
+  local seconds=$(($(date +%s) - started))
+  local execs cov ft crashes hangs ooms
   execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "${log}" | tail -1 | awk '{print $2}')
   cov=$(grep -o 'cov: [0-9]*' "${log}" | tail -1 | awk '{print $2}')
   ft=$(grep -o 'ft: [0-9]*' "${log}" | tail -1 | awk '{print $2}')
-  findings=$(find "${DATA}/artifacts/${h}" -type f | wc -l)
-  printf '| %s | %s | %s | %s | %s | %s | %s |\n' "${h}" "${SECONDS_EACH}" "${execs:-0}" \
-    "${cov:-?}" "${ft:-?}" "${findings}" "${rc}"
+  # Findings of this run only (the artifact folder keeps earlier runs' too).
+  count() { find "${DATA}/artifacts/${h}" -type f -name "$1" -newer "${stamp}" | wc -l; }
+  crashes=$(($(count 'crash-*') + $(count 'leak-*')))
+  hangs=$(count 'timeout-*')
+  ooms=$(count 'oom-*')
+  printf '| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n' "${h}" "${seconds}" "${execs:-0}" \
+    "${cov:-?}" "${ft:-?}" "${crashes}" "${hangs}" "${ooms}" "${rc}"
 }
 
-echo "| harness | seconds | executions | coverage (edges) | features | findings | exit |"
-echo "|---|---|---|---|---|---|---|"
+echo "| harness | seconds | executions | coverage (edges) | features | crashes | hangs | OOMs | exit |"
+echo "|---|---|---|---|---|---|---|---|---|"
 JOBS="${ZOPP_FUZZ_JOBS:-1}"
 if [[ "${JOBS}" -le 1 ]]; then
   for h in "${HARNESSES[@]}"; do run_one "${h}"; done
