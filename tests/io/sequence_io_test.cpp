@@ -10,6 +10,7 @@
 #include "support/test_sequence.hpp"
 #include "zopp/io/atomic_file.hpp"
 #include "zopp/io/error.hpp"
+#include "zopp/io/gt_point_labels.hpp"
 #include "zopp/io/image_io.hpp"
 #include "zopp/io/json_fields.hpp"
 #include "zopp/io/lidar_io.hpp"
@@ -98,6 +99,28 @@ void replace_in_file(const std::filesystem::path& path,
     ASSERT_NE(at, std::string::npos) << from;
     text.replace(at, from.size(), to);
     write_text_atomic(path, text);
+}
+
+// gt_point_labels: written when given, read back; absent reads as "" (older sequences).
+TEST(SequenceIo, GtPointLabelsFieldIsOptional) {
+    test::TempDir dir;
+    test::write_test_sequence(dir.path(), 2);
+    EXPECT_EQ(read_gt_point_labels(dir.path()), "");
+    const core::SequenceInfo info = SequenceReader(dir.path()).info();
+    write_sequence_info(dir.path(), info, kPointLabelsFromBoxes);
+    EXPECT_EQ(read_gt_point_labels(dir.path()), kPointLabelsFromBoxes);
+    EXPECT_EQ(SequenceReader(dir.path()).info().name, info.name);
+    write_sequence_info(dir.path(), info, kPointLabelsAnnotated);
+    EXPECT_EQ(read_gt_point_labels(dir.path()), kPointLabelsAnnotated);
+}
+
+TEST(SequenceIoBadInput, UnknownGtPointLabels) {
+    EXPECT_EQ(error_of([](const auto& dir) {
+                  replace_in_file(dir / "sequence.json", "\"frame_count\"",
+                                  "\"gt_point_labels\": \"guessed\", \"frame_count\"");
+              }),
+              "sequence.json: gt_point_labels: must be \"annotated\" or \"from_boxes\", got "
+              "\"guessed\"");
 }
 
 TEST(SequenceIoBadInput, MissingSequenceJson) {

@@ -25,7 +25,7 @@ target_compile_features(zopp_waymo_proto PUBLIC cxx_std_20)
 # neither protobuf nor a converter.
 zopp_add_library(io
   SOURCES error.cpp atomic_file.cpp json_fields.cpp image_io.cpp sequence_io.cpp lidar_io.cpp
-          boxes_io.cpp points_io.cpp sequence_check.cpp mask_tracks_io.cpp npy.cpp npz.cpp
+          boxes_io.cpp points_io.cpp gt_point_labels.cpp sequence_check.cpp mask_tracks_io.cpp npy.cpp npz.cpp
           occupancy_io.cpp
   DEPS zopp::core nlohmann_json::nlohmann_json zopp_opencv::imgcodecs zopp_opencv::imgproc
        zopp_opencv::core ZLIB::ZLIB)

@@ -2,10 +2,12 @@
 #include "zopp/io/sequence_io.hpp"
 
 #include <cstdio>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
 #include "zopp/io/error.hpp"
+#include "zopp/io/gt_point_labels.hpp"
 #include "zopp/io/image_io.hpp"
 #include "zopp/io/json_fields.hpp"
 #include "zopp/io/lidar_io.hpp"
@@ -55,6 +57,18 @@ Json distortion_to_json(const core::Distortion& d) {
         return {{"model", "none"}, {"coefficients", Json::array()}};
     }
     return {{"model", "radtan"}, {"coefficients", {d.k1, d.k2, d.p1, d.p2, d.k3}}};
+}
+
+// gt_point_labels is optional (older sequences and the synthetic drive do not say); present, it
+// is one of the two documented values.
+std::string check_gt_point_labels(const JsonField& root) {
+    const std::optional<JsonField> field = root.optional("gt_point_labels");
+    if (!field) return {};
+    std::string value = field->string();
+    if (value != kPointLabelsAnnotated && value != kPointLabelsFromBoxes) {
+        field->fail("must be \"annotated\" or \"from_boxes\", got \"" + value + "\"");
+    }
+    return value;
 }
 
 }  // namespace
@@ -134,7 +148,14 @@ core::SequenceInfo read_sequence_info(const std::filesystem::path& sequence) {
     if (info.lidars.empty() && info.cameras.empty()) {
         root.fail("no sensors: lidars and cameras are both empty");
     }
+    check_gt_point_labels(root);
     return info;
+}
+
+std::string read_gt_point_labels(const std::filesystem::path& sequence) {
+    const std::filesystem::path path = sequence / "sequence.json";
+    const Json document = load_json_file(path, kSequenceFormat);
+    return check_gt_point_labels(root_field(path, document));
 }
 
 std::vector<core::FramePose> read_poses(const std::filesystem::path& sequence,
@@ -167,7 +188,9 @@ std::vector<core::FramePose> read_poses(const std::filesystem::path& sequence,
     return poses;
 }
 
-void write_sequence_info(const std::filesystem::path& sequence, const core::SequenceInfo& info) {
+namespace {
+
+Json sequence_json(const core::SequenceInfo& info) {
     Json lidars = Json::array();
     for (const core::LidarSensor& lidar : info.lidars) {
         lidars.push_back({{"name", lidar.name},
@@ -183,12 +206,28 @@ void write_sequence_info(const std::filesystem::path& sequence, const core::Sequ
                            {"distortion", distortion_to_json(camera.model.distortion())},
                            {"T_vehicle_camera", matrix_to_json(camera.T_vehicle_camera.matrix())}});
     }
-    const Json document = {{"format", kSequenceFormat},
-                           {"name", info.name},
-                           {"frame_count", info.frame_count},
-                           {"frame_rate_hz", info.frame_rate_hz},
-                           {"lidars", lidars},
-                           {"cameras", cameras}};
+    return {{"format", kSequenceFormat},
+            {"name", info.name},
+            {"frame_count", info.frame_count},
+            {"frame_rate_hz", info.frame_rate_hz},
+            {"lidars", lidars},
+            {"cameras", cameras}};
+}
+
+}  // namespace
+
+void write_sequence_info(const std::filesystem::path& sequence, const core::SequenceInfo& info) {
+    write_json_atomic(sequence / "sequence.json", sequence_json(info));
+}
+
+void write_sequence_info(const std::filesystem::path& sequence,
+                         const core::SequenceInfo& info,
+                         std::string_view gt_point_labels) {
+    if (gt_point_labels != kPointLabelsAnnotated && gt_point_labels != kPointLabelsFromBoxes) {
+        throw std::invalid_argument("gt_point_labels must be annotated or from_boxes");
+    }
+    Json document = sequence_json(info);
+    document["gt_point_labels"] = gt_point_labels;
     write_json_atomic(sequence / "sequence.json", document);
 }
 

@@ -17,9 +17,12 @@
 #include "support/temp_dir.hpp"
 #include "zopp/core/image.hpp"
 #include "zopp/io/atomic_file.hpp"
+#include "zopp/io/boxes_io.hpp"
 #include "zopp/io/convert/convert.hpp"
 #include "zopp/io/error.hpp"
+#include "zopp/io/gt_point_labels.hpp"
 #include "zopp/io/image_io.hpp"
+#include "zopp/io/points_io.hpp"
 #include "zopp/io/sequence_io.hpp"
 
 namespace zopp {
@@ -143,6 +146,55 @@ TEST(GenericConvert, RigPosesPointsAndImages) {
     EXPECT_EQ(status, "0");
 }
 
+// Truth boxes in the vehicle frame (frames numbered in time order: a = 0, b = 1): a car around
+// top's first point of frame a, vehicle (0, 10, 0.8); a pedestrian turned 90 degrees (its 0.8 m
+// length along y) around front's first point, vehicle (8.5, 0, 0.5), in both frames. front's
+// second point (9.5, 1, 0) lies 1 m beside it, outside.
+const char* kBoxes = R"({"format": "zopp-boxes/1", "tracks": [
+  {"id": 4, "class": "car", "motion": "static", "boxes": [
+    {"frame": 0, "center": [0, 10, 0.8], "size": [4, 2, 1.5], "heading": 0, "score": 1,
+     "num_points": 0}]},
+  {"id": 9, "class": "pedestrian", "motion": "static", "boxes": [
+    {"frame": 0, "center": [8.5, 0, 0.5], "size": [0.8, 0.6, 1.8], "heading": 1.5707963,
+     "score": 1, "num_points": 0},
+    {"frame": 1, "center": [8.5, 0, 0.5], "size": [0.8, 0.6, 1.8], "heading": 1.5707963,
+     "score": 1, "num_points": 0}]}]})";
+
+// With boxes.json: gt/boxes.json, and gt/points/ from the boxes (points in sequence.json's LiDAR
+// order: top's, then front's), and sequence.json says so.
+TEST(GenericConvert, PointLabelsFromTruthBoxes) {
+    test::TempDir dir;
+    write_rig(dir / "rig");
+    io::write_text_atomic(dir / "rig" / "boxes.json", kBoxes);
+    (void)io::convert_dataset("generic", dir / "rig", dir / "out");
+    EXPECT_EQ(io::read_gt_point_labels(dir / "out"), io::kPointLabelsFromBoxes);
+    const auto car = static_cast<std::uint16_t>(core::ClassId::kCar);
+    const auto ped = static_cast<std::uint16_t>(core::ClassId::kPedestrian);
+    // {class, instance} per point: top 0, top 1, front 0, front 1.
+    const std::vector<std::vector<std::pair<std::uint16_t, std::uint32_t>>> expected = {
+        {{car, 4}, {0, 0}, {ped, 9}, {0, 0}}, {{0, 0}, {0, 0}, {ped, 9}, {0, 0}}};
+    for (std::size_t f = 0; f < 2; ++f) {
+        SCOPED_TRACE(f);
+        const std::vector<core::PointLabel> labels =
+            io::read_point_labels(dir / "out" / "gt" / "points" / (io::frame_stem(f) + ".bin"), 4);
+        for (std::size_t p = 0; p < 4; ++p) {
+            EXPECT_EQ(labels[p].class_id, expected[f][p].first) << "point " << p;
+            EXPECT_EQ(labels[p].instance_id, expected[f][p].second) << "point " << p;
+        }
+    }
+    // Ids kept; num_points counted from the points (every LiDAR), whatever the input said.
+    const std::vector<core::Track> tracks = io::read_boxes(dir / "out" / "gt" / "boxes.json", 2);
+    ASSERT_EQ(tracks.size(), 2U);
+    EXPECT_EQ(tracks[0].id, 4U);
+    EXPECT_EQ(tracks[0].boxes[0].num_points, 1U);
+    EXPECT_EQ(tracks[1].boxes[1].num_points, 1U);
+    // Without boxes.json: no gt/, and no gt_point_labels.
+    write_rig(dir / "plain");
+    (void)io::convert_dataset("generic", dir / "plain", dir / "out_plain");
+    EXPECT_FALSE(std::filesystem::exists(dir / "out_plain" / "gt"));
+    EXPECT_EQ(io::read_gt_point_labels(dir / "out_plain"), "");
+}
+
 // Converts the rig after change(), expecting one InputError line holding file and problem.
 template <typename Change>
 void expect_error(Change change, const std::string& file, const std::string& problem) {
@@ -210,6 +262,13 @@ TEST(GenericConvert, BadInputIsOneLineNamingTheFile) {
                                   "b,1,0,0,0,2,0,0,0\n");
         },
         "poses.csv", "row 3: qw, qx, qy, qz is not a unit quaternion");
+    expect_error(
+        [](const auto& root) {
+            std::string boxes = kBoxes;
+            boxes.replace(boxes.find("\"frame\": 1"), 10, "\"frame\": 2");
+            io::write_text_atomic(root / "boxes.json", boxes);
+        },
+        "boxes.json", "frame 2 beyond");
 }
 
 }  // namespace

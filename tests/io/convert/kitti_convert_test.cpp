@@ -17,7 +17,9 @@
 #include "zopp/io/boxes_io.hpp"
 #include "zopp/io/convert/convert.hpp"
 #include "zopp/io/error.hpp"
+#include "zopp/io/gt_point_labels.hpp"
 #include "zopp/io/image_io.hpp"
+#include "zopp/io/points_io.hpp"
 #include "zopp/io/sequence_io.hpp"
 
 namespace zopp {
@@ -190,6 +192,73 @@ TEST(KittiConvert, OneSequencePerFrameWithBottomCentreBoxes) {
     const std::string status = std::to_string(
         std::system((std::string(ZOPP_EXE) + " info " + seq.string() + " >/dev/null").c_str()));
     EXPECT_EQ(status, "0");
+}
+
+// KITTI has boxes, no point labels: gt/points/ holds the class and track of the box each point
+// lies in. Known answers: the fixture's car grid (all inside the car), the two far points, plus
+// points added here at the pedestrian's centre, just inside the car's front face and just outside
+// it (0.05 m either side of l/2 along the car's length).
+TEST(KittiConvert, PointLabelsFromTheBoxes) {
+    test::TempDir dir;
+    std::size_t points_in_car = 0;
+    write_fixture(dir / "training", &points_in_car);
+    const Calib c = parse_fixture();
+    const Eigen::Matrix4d velo_from_rect = (c.R0 * c.Tr).inverse();
+    const Object& car = kObjects[0];
+    const Object& pedestrian = kObjects[1];
+    const std::vector<Eigen::Vector3d> extra_rect = {
+        pedestrian.bottom_rect - Eigen::Vector3d(0, pedestrian.h / 2, 0),
+        car.bottom_rect + Eigen::Vector3d(0, -car.h / 2, car.l / 2 - 0.05),
+        car.bottom_rect + Eigen::Vector3d(0, -car.h / 2, car.l / 2 + 0.05)};
+    const std::filesystem::path scan = dir / "training" / "velodyne" / "000007.bin";
+    std::vector<std::uint8_t> bytes = io::read_file_bytes(scan);
+    for (const Eigen::Vector3d& p_rect : extra_rect) {
+        const Eigen::Vector4d p = velo_from_rect * p_rect.homogeneous();
+        const float v[4] = {static_cast<float>(p.x()), static_cast<float>(p.y()),
+                            static_cast<float>(p.z()), 0.3F};
+        const auto* raw = reinterpret_cast<const std::uint8_t*>(v);
+        bytes.insert(bytes.end(), raw, raw + sizeof(v));
+    }
+    io::write_file_atomic(scan, bytes);
+    io::convert_dataset("kitti", dir / "training", dir / "out");
+
+    const std::filesystem::path seq = dir / "out" / "000007";
+    const std::size_t n = points_in_car + 2 + extra_rect.size();
+    const std::vector<core::PointLabel> labels =
+        io::read_point_labels(seq / "gt" / "points" / "000000.bin", n);
+    const auto car_id = static_cast<std::uint16_t>(core::ClassId::kCar);
+    for (std::size_t p = 0; p < points_in_car; ++p) {
+        EXPECT_EQ(labels[p].class_id, car_id) << "point " << p;
+        EXPECT_EQ(labels[p].instance_id, 1U) << "point " << p;
+    }
+    for (std::size_t p = points_in_car; p < points_in_car + 2; ++p) {  // far away
+        EXPECT_EQ(labels[p].class_id, 0U);
+        EXPECT_EQ(labels[p].instance_id, 0U);
+    }
+    const std::size_t e = points_in_car + 2;
+    EXPECT_EQ(labels[e].class_id, static_cast<std::uint16_t>(core::ClassId::kPedestrian));
+    EXPECT_EQ(labels[e].instance_id, 2U);
+    EXPECT_EQ(labels[e + 1].class_id, car_id);
+    EXPECT_EQ(labels[e + 1].instance_id, 1U);
+    EXPECT_EQ(labels[e + 2].class_id, 0U);
+    EXPECT_EQ(labels[e + 2].instance_id, 0U);
+    EXPECT_EQ(io::read_gt_point_labels(seq), io::kPointLabelsFromBoxes);
+    // The boxes' point counts agree with the labels.
+    const std::vector<core::Track> tracks = io::read_boxes(seq / "gt" / "boxes.json", 1);
+    EXPECT_EQ(tracks[0].boxes[0].num_points, points_in_car + 1);
+    EXPECT_EQ(tracks[1].boxes[0].num_points, 1U);
+}
+
+// Without label_2/ there are no boxes: neither gt/points/ nor the gt_point_labels field.
+TEST(KittiConvert, NoLabelsNoPointLabels) {
+    test::TempDir dir;
+    std::size_t n = 0;
+    write_fixture(dir / "testing", &n);
+    std::filesystem::remove_all(dir / "testing" / "label_2");
+    io::convert_dataset("kitti", dir / "testing", dir / "out");
+    const std::filesystem::path seq = dir / "out" / "000007";
+    EXPECT_FALSE(std::filesystem::exists(seq / "gt" / "points"));
+    EXPECT_EQ(io::read_gt_point_labels(seq), "");
 }
 
 TEST(KittiConvert, MissingCalibrationIsAClearError) {

@@ -12,13 +12,16 @@
 
 #include <gtest/gtest.h>
 
+#include "support/run_zopp.hpp"
 #include "support/temp_dir.hpp"
 #include "zopp/core/image.hpp"
 #include "zopp/io/atomic_file.hpp"
 #include "zopp/io/boxes_io.hpp"
 #include "zopp/io/convert/convert.hpp"
 #include "zopp/io/error.hpp"
+#include "zopp/io/gt_point_labels.hpp"
 #include "zopp/io/image_io.hpp"
+#include "zopp/io/points_io.hpp"
 #include "zopp/io/sequence_io.hpp"
 
 namespace zopp {
@@ -293,6 +296,89 @@ TEST(KittiTracking, SequencesWithPosesTracksAndCameras) {
     EXPECT_LT(max_error_px, 1e-3);
     EXPECT_LT(max_centre_error_m, 1e-4);
     EXPECT_LT(max_pose_error_m, 1e-3);
+}
+
+// gt/points/ from the boxes, frame by frame, with the zopp track ids of gt/boxes.json. Known
+// answers: every frame's 45 grid points lie in the car (track 1), the two far points in nothing;
+// a point added at the pedestrian's centre in frame 1 (KITTI track 2, zopp's 3 by first
+// appearance) takes the pedestrian's class and id.
+TEST(KittiTracking, PointLabelsFromTheBoxes) {
+    test::TempDir dir;
+    write_fixture(dir / "training");
+    const Calib c = fixture_calib();
+    const Object& pedestrian = kObjects[2];
+    const Eigen::Vector4d p =
+        velo_from_rect(c) *
+        (*pedestrian.bottom_rect[1] - Eigen::Vector3d(0, pedestrian.h / 2, 0)).homogeneous();
+    const std::filesystem::path scan = dir / "training" / "velodyne" / "0000" / "000001.bin";
+    std::vector<std::uint8_t> bytes = io::read_file_bytes(scan);
+    const float v[4] = {static_cast<float>(p.x()), static_cast<float>(p.y()),
+                        static_cast<float>(p.z()), 0.3F};
+    bytes.insert(bytes.end(), reinterpret_cast<const std::uint8_t*>(v),
+                 reinterpret_cast<const std::uint8_t*>(v) + sizeof(v));
+    io::write_file_atomic(scan, bytes);
+    io::convert_dataset("kitti", dir / "training", dir / "out");
+
+    const std::filesystem::path seq = dir / "out" / "0000";
+    EXPECT_EQ(io::read_gt_point_labels(seq), io::kPointLabelsFromBoxes);
+    const auto car = static_cast<std::uint16_t>(core::ClassId::kCar);
+    for (std::size_t f = 0; f < kFrames; ++f) {
+        SCOPED_TRACE(f);
+        const std::size_t n = f == 1 ? 48 : 47;
+        char stem[16];
+        std::snprintf(stem, sizeof(stem), "%06zu.bin", f);
+        const std::vector<core::PointLabel> labels =
+            io::read_point_labels(seq / "gt" / "points" / stem, n);
+        for (std::size_t i = 0; i < 45; ++i) {
+            EXPECT_EQ(labels[i].class_id, car);
+            EXPECT_EQ(labels[i].instance_id, 1U);
+        }
+        for (std::size_t i = 45; i < 47; ++i) {
+            EXPECT_EQ(labels[i].class_id, 0U);
+            EXPECT_EQ(labels[i].instance_id, 0U);
+        }
+        if (f == 1) {
+            EXPECT_EQ(labels[47].class_id, static_cast<std::uint16_t>(core::ClassId::kPedestrian));
+            EXPECT_EQ(labels[47].instance_id, 3U);
+        }
+    }
+}
+
+// The supported mode end to end: a converted KITTI sequence's box-derived labels drive the boxes
+// stage alone (`zopp run SEQ --from boxes --until boxes --set boxes.labels=truth`). Known answer:
+// the car's 45 points in every frame give one car track whose boxes stay near the truth car.
+// The grid is the car's central 1.4 m (of 3.9 m) along its length, and completion grows a partial
+// view to the class prior away from the sensor, moving the centre by up to half the difference
+// (1.6 m measured): the centre is checked within 2 m, the heading's axis within 30 degrees.
+TEST(KittiTracking, BoxesStageRunsOnTheDerivedLabels) {
+    test::TempDir dir;
+    write_fixture(dir / "training");
+    io::convert_dataset("kitti", dir / "training", dir / "out");
+    const std::filesystem::path seq = dir / "out" / "0000";
+    const test::CliResult r =
+        test::run_zopp(dir, "run " + seq.string() + " --out " + (dir / "run").string() +
+                                " --from boxes --until boxes --set boxes.labels=truth");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::vector<core::Track> truth = io::read_boxes(seq / "gt" / "boxes.json", kFrames);
+    const std::vector<core::Track> pred = io::read_boxes(dir / "run" / "boxes.json", kFrames);
+    std::size_t car_tracks = 0;
+    for (const core::Track& track : pred) {
+        if (track.class_id != core::ClassId::kCar) continue;
+        ++car_tracks;
+        EXPECT_EQ(track.id, 1U);  // the instance id of the labels: truth track 1
+        ASSERT_FALSE(track.boxes.empty());
+        for (const core::TrackBox& box : track.boxes) {
+            const core::Box3& t = truth[0].boxes[box.frame].box;
+            const double offset_m = (box.box.center - t.center).head<2>().norm();
+            std::printf("[ measure  ] kitti truth-label boxes: frame %zu centre %.2f m off\n",
+                        box.frame, offset_m);
+            EXPECT_LT(offset_m, 2.0) << "frame " << box.frame;
+            const double axis =
+                std::abs(std::remainder(box.box.heading_rad - t.heading_rad, std::numbers::pi));
+            EXPECT_LT(axis, std::numbers::pi / 6) << "frame " << box.frame;
+        }
+    }
+    EXPECT_EQ(car_tracks, 1U);
 }
 
 void expect_input_error(const std::filesystem::path& root,

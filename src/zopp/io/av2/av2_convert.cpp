@@ -9,13 +9,13 @@
 #include <string>
 #include <vector>
 
-#include "zopp/core/box.hpp"
 #include "zopp/core/labels.hpp"
 #include "zopp/core/sequence.hpp"
 #include "zopp/io/atomic_file.hpp"
 #include "zopp/io/boxes_io.hpp"
 #include "zopp/io/csv_table.hpp"
 #include "zopp/io/error.hpp"
+#include "zopp/io/gt_point_labels.hpp"
 #include "zopp/io/json_fields.hpp"
 #include "zopp/io/lidar_io.hpp"
 #include "zopp/io/points_io.hpp"
@@ -140,8 +140,7 @@ void convert_av2(const std::filesystem::path& input,
         frame_of_ts[sweeps[f].timestamp_ns] = f;
     std::vector<core::Track> tracks;
     std::map<std::string, std::size_t> track_of_uuid;
-    std::vector<std::vector<std::pair<core::Box3, std::uint32_t>>> frame_boxes(sweeps.size());
-    std::vector<std::vector<core::ClassId>> frame_box_classes(sweeps.size());
+    std::vector<std::vector<LabelBox>> frame_boxes(sweeps.size());
     std::vector<Eigen::Vector3d> first_world;
     std::vector<double> first_time;
     std::vector<double> max_speed;
@@ -174,8 +173,7 @@ void convert_av2(const std::filesystem::path& input,
             first_time.push_back(poses[frame->second].timestamp_s);
             max_speed.push_back(0.0);
         }
-        frame_boxes[frame->second].emplace_back(box.box, tracks[it->second].id);
-        frame_box_classes[frame->second].push_back(*class_id);
+        frame_boxes[frame->second].push_back({box.box, *class_id, tracks[it->second].id});
         tracks[it->second].boxes.push_back(box);
         const double dt = poses[frame->second].timestamp_s - first_time[it->second];
         if (dt > 0.0) {
@@ -212,9 +210,6 @@ void convert_av2(const std::filesystem::path& input,
                 {xyz[0], xyz[1], xyz[2], static_cast<float>(intensity)});
         }
         std::vector<core::PointLabel> labels;
-        std::vector<core::PointInBox> testers;
-        for (const auto& [box, id] : frame_boxes[f])
-            testers.emplace_back(box);
         for (std::size_t l = 0; l < 2; ++l) {
             if (clouds[l].empty()) {
                 throw InputError(sweeps[f].path, "no points of " + info.lidars[l].name);
@@ -223,25 +218,13 @@ void convert_av2(const std::filesystem::path& input,
                 throw InputError(sweeps[f].path, "a point is not finite");
             }
             write_lidar_file(lidar_file(out, f, info.lidars[l].name), clouds[l]);
-            // Per-point labels from the cuboids (AV2 has no human per-point labels): the class
-            // and track of the first cuboid that contains the point.
-            for (std::size_t p = 0; p < clouds[l].size(); ++p) {
-                core::PointLabel label;
-                const Eigen::Vector3d point = clouds[l].xyz(p).cast<double>();
-                for (std::size_t b = 0; b < testers.size(); ++b) {
-                    if (testers[b](point)) {
-                        label.class_id = static_cast<std::uint16_t>(frame_box_classes[f][b]);
-                        label.instance_id = frame_boxes[f][b].second;
-                        break;
-                    }
-                }
-                labels.push_back(label);
-            }
+            // Per-point labels from the cuboids (AV2 has no human per-point labels).
+            append_labels_from_boxes(clouds[l], frame_boxes[f], labels);
         }
         write_point_labels(out / "gt" / "points" / (frame_stem(f) + ".bin"), labels);
         report(progress, static_cast<double>(f + 1) / static_cast<double>(sweeps.size()));
     }
-    write_sequence_info(out, info);
+    write_sequence_info(out, info, kPointLabelsFromBoxes);
     write_poses(out, poses);
     write_boxes(out / "gt" / "boxes.json", tracks);
 }

@@ -5,16 +5,20 @@
 #include <map>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "zopp/core/sequence.hpp"
 #include "zopp/io/atomic_file.hpp"
+#include "zopp/io/boxes_io.hpp"
 #include "zopp/io/csv_table.hpp"
 #include "zopp/io/error.hpp"
+#include "zopp/io/gt_point_labels.hpp"
 #include "zopp/io/image_io.hpp"
 #include "zopp/io/json_fields.hpp"
 #include "zopp/io/lidar_io.hpp"
 #include "zopp/io/pointcloud/point_file.hpp"
+#include "zopp/io/points_io.hpp"
 #include "zopp/io/sequence_fields.hpp"
 #include "zopp/io/sequence_io.hpp"
 
@@ -137,6 +141,57 @@ std::filesystem::path sensor_file(const std::filesystem::path& folder,
     return found[0];
 }
 
+// The frame's point files, moved into the vehicle frame (zopp's LiDAR files are in it) and
+// written; the clouds are returned for the truth labels.
+std::vector<core::PointCloud> convert_lidars(const std::filesystem::path& folder,
+                                             std::size_t f,
+                                             const core::SequenceInfo& info,
+                                             const std::filesystem::path& out,
+                                             GenericConvertStats& stats) {
+    std::vector<core::PointCloud> clouds;
+    for (const core::LidarSensor& lidar : info.lidars) {
+        const std::filesystem::path file =
+            sensor_file(folder, lidar.name, {".ply", ".pcd", ".bin"}, "point file for LiDAR");
+        pointcloud::PointFile points = pointcloud::read_point_file(file);
+        if (points.non_finite_dropped > 0) {
+            if (stats.files_with_non_finite == 0) stats.first_non_finite = file;
+            ++stats.files_with_non_finite;
+            stats.non_finite_dropped += points.non_finite_dropped;
+        }
+        for (core::PointXYZI& p : points.cloud.points) {
+            const Eigen::Vector3d v = lidar.T_vehicle_lidar * Eigen::Vector3f(p.x, p.y, p.z);
+            p.x = static_cast<float>(v.x());
+            p.y = static_cast<float>(v.y());
+            p.z = static_cast<float>(v.z());
+        }
+        write_lidar_file(lidar_file(out, f, lidar.name), points.cloud);
+        clouds.push_back(std::move(points.cloud));
+    }
+    return clouds;
+}
+
+// The frame's images, checked against rig.json's sizes and copied unchanged (no re-encoding; a
+// sequence names JPEGs .jpg).
+void copy_images(const std::filesystem::path& folder,
+                 std::size_t f,
+                 const core::SequenceInfo& info,
+                 const std::filesystem::path& out) {
+    for (const core::CameraSensor& camera : info.cameras) {
+        const std::filesystem::path image =
+            sensor_file(folder, camera.name, {".jpg", ".jpeg", ".png"}, "image for camera");
+        const ImageSize size = read_image_size(image);
+        if (size.width_px != camera.model.width_px() ||
+            size.height_px != camera.model.height_px()) {
+            throw InputError(image, "is " + std::to_string(size.width_px) + "x" +
+                                        std::to_string(size.height_px) + ", rig.json says " +
+                                        std::to_string(camera.model.width_px()) + "x" +
+                                        std::to_string(camera.model.height_px()));
+        }
+        const std::string extension = image.extension() == ".png" ? ".png" : ".jpg";
+        write_file_atomic(frame_folder(out, f) / (camera.name + extension), read_file_bytes(image));
+    }
+}
+
 }  // namespace
 
 GenericConvertStats convert_generic(const std::filesystem::path& input,
@@ -170,48 +225,39 @@ GenericConvertStats convert_generic(const std::filesystem::path& input,
                                  : kDefaultFrameRateHz;
     }
 
+    // Optional truth boxes (boxes.json, zopp-boxes/1, frames numbered as above): copied to
+    // gt/boxes.json, and gt/points/ derived from them (the points inside each box).
+    const std::filesystem::path boxes_path = input / "boxes.json";
+    const bool has_boxes = std::filesystem::exists(boxes_path);
+    std::vector<core::Track> tracks;
+    if (has_boxes) tracks = read_boxes(boxes_path, rows.size());
+    if (has_boxes && info.lidars.empty()) {
+        throw InputError(boxes_path, "truth boxes need a LiDAR: rig.json has none");
+    }
+
     GenericConvertStats stats;
     std::vector<core::FramePose> poses;
     for (std::size_t f = 0; f < rows.size(); ++f) {
         const std::filesystem::path folder = frames / rows[f].frame;
-        for (const core::LidarSensor& lidar : info.lidars) {
-            const std::filesystem::path file =
-                sensor_file(folder, lidar.name, {".ply", ".pcd", ".bin"}, "point file for LiDAR");
-            pointcloud::PointFile points = pointcloud::read_point_file(file);
-            if (points.non_finite_dropped > 0) {
-                if (stats.files_with_non_finite == 0) stats.first_non_finite = file;
-                ++stats.files_with_non_finite;
-                stats.non_finite_dropped += points.non_finite_dropped;
-            }
-            // zopp's LiDAR files are in the vehicle frame.
-            for (core::PointXYZI& p : points.cloud.points) {
-                const Eigen::Vector3d v = lidar.T_vehicle_lidar * Eigen::Vector3f(p.x, p.y, p.z);
-                p.x = static_cast<float>(v.x());
-                p.y = static_cast<float>(v.y());
-                p.z = static_cast<float>(v.z());
-            }
-            write_lidar_file(lidar_file(out, f, lidar.name), points.cloud);
-        }
-        for (const core::CameraSensor& camera : info.cameras) {
-            const std::filesystem::path image =
-                sensor_file(folder, camera.name, {".jpg", ".jpeg", ".png"}, "image for camera");
-            const ImageSize size = read_image_size(image);
-            if (size.width_px != camera.model.width_px() ||
-                size.height_px != camera.model.height_px()) {
-                throw InputError(image, "is " + std::to_string(size.width_px) + "x" +
-                                            std::to_string(size.height_px) + ", rig.json says " +
-                                            std::to_string(camera.model.width_px()) + "x" +
-                                            std::to_string(camera.model.height_px()));
-            }
-            // The bytes unchanged (no re-encoding); a sequence names JPEGs .jpg.
-            const std::string extension = image.extension() == ".png" ? ".png" : ".jpg";
-            write_file_atomic(frame_folder(out, f) / (camera.name + extension),
-                              read_file_bytes(image));
+        const std::vector<core::PointCloud> clouds = convert_lidars(folder, f, info, out, stats);
+        copy_images(folder, f, info, out);
+        if (has_boxes) {
+            const std::vector<LabelBox> boxes = label_boxes_of_frame(tracks, f);
+            std::vector<core::PointLabel> labels;
+            for (const core::PointCloud& cloud : clouds)
+                append_labels_from_boxes(cloud, boxes, labels);
+            write_point_labels(out / "gt" / "points" / (frame_stem(f) + ".bin"), labels);
+            count_points_in_boxes(clouds, f, tracks);
         }
         poses.push_back({f, rows[f].timestamp_s, rows[f].T_world_vehicle});
         report(progress, static_cast<double>(f + 1) / static_cast<double>(rows.size()));
     }
-    write_sequence_info(out, info);
+    if (has_boxes) {
+        write_boxes(out / "gt" / "boxes.json", tracks);
+        write_sequence_info(out, info, kPointLabelsFromBoxes);
+    } else {
+        write_sequence_info(out, info);
+    }
     write_poses(out, poses);
     return stats;
 }

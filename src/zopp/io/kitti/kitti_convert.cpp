@@ -12,9 +12,11 @@
 #include "zopp/io/atomic_file.hpp"
 #include "zopp/io/boxes_io.hpp"
 #include "zopp/io/error.hpp"
+#include "zopp/io/gt_point_labels.hpp"
 #include "zopp/io/image_io.hpp"
 #include "zopp/io/kitti/kitti_format.hpp"
 #include "zopp/io/lidar_io.hpp"
+#include "zopp/io/points_io.hpp"
 #include "zopp/io/sequence_io.hpp"
 
 namespace zopp::io::kitti {
@@ -109,13 +111,20 @@ void convert_kitti(const std::filesystem::path& input,
         }
         const core::PointCloud cloud = read_velodyne(velodyne / (id + ".bin"));
         write_lidar_file(lidar_file(sequence, 0, kLidarName), cloud);
-        write_sequence_info(sequence, info);
         write_poses(sequence, {core::FramePose{0, 0.0, core::SE3()}});
         const std::filesystem::path label = input / "label_2" / (id + ".txt");
-        if (std::filesystem::exists(label)) {
-            const core::SE3 T_vehicle_rect = T_vehicle_velodyne * calib.T_rect_velo.inverse();
-            write_boxes(sequence / "gt" / "boxes.json", read_labels(label, T_vehicle_rect, cloud));
+        if (!std::filesystem::exists(label)) {
+            write_sequence_info(sequence, info);
+            continue;
         }
+        // KITTI has boxes but no per-point labels: gt/points/ are the points inside the boxes.
+        const core::SE3 T_vehicle_rect = T_vehicle_velodyne * calib.T_rect_velo.inverse();
+        const std::vector<core::Track> tracks = read_labels(label, T_vehicle_rect, cloud);
+        std::vector<core::PointLabel> labels;
+        append_labels_from_boxes(cloud, label_boxes_of_frame(tracks, 0), labels);
+        write_point_labels(sequence / "gt" / "points" / (frame_stem(0) + ".bin"), labels);
+        write_boxes(sequence / "gt" / "boxes.json", tracks);
+        write_sequence_info(sequence, info, kPointLabelsFromBoxes);
     }
 }
 

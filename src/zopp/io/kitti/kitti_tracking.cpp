@@ -24,10 +24,12 @@
 #include "zopp/io/atomic_file.hpp"
 #include "zopp/io/boxes_io.hpp"
 #include "zopp/io/error.hpp"
+#include "zopp/io/gt_point_labels.hpp"
 #include "zopp/io/image_io.hpp"
 #include "zopp/io/kitti/kitti_convert.hpp"
 #include "zopp/io/kitti/kitti_format.hpp"
 #include "zopp/io/lidar_io.hpp"
+#include "zopp/io/points_io.hpp"
 #include "zopp/io/sequence_io.hpp"
 
 namespace zopp::io::kitti {
@@ -117,6 +119,7 @@ struct FrameLabel {
     long kitti_track = 0;
     core::ClassId class_id = core::ClassId::kUnlabeled;
     core::TrackBox box;
+    std::uint32_t track_id = 0;  // zopp's: 1, 2, ... by first appearance
 };
 
 // label_02/<seq>.txt: "frame track_id" then the object layout's 15 fields (and a score in
@@ -150,7 +153,57 @@ std::vector<FrameLabel> read_tracking_labels(const std::filesystem::path& path,
     // By frame, keeping the file's order within a frame, so that ids follow first appearance.
     std::stable_sort(labels.begin(), labels.end(),
                      [](const FrameLabel& a, const FrameLabel& b) { return a.frame < b.frame; });
+    std::map<long, std::uint32_t> id_of;
+    for (FrameLabel& label : labels) {
+        label.track_id =
+            id_of.emplace(label.kitti_track, static_cast<std::uint32_t>(id_of.size() + 1))
+                .first->second;
+    }
     return labels;
+}
+
+// The tracks of the labels (by frame, ids assigned): KITTI track ids -> 1, 2, ... by first
+// appearance; motion from the box centre's displacement in the world frame, as the other readers.
+std::vector<core::Track> tracks_of(const std::vector<FrameLabel>& labels,
+                                   const std::vector<core::FramePose>& poses,
+                                   const std::vector<std::size_t>& kitti_frames,
+                                   const std::filesystem::path& label_path) {
+    std::vector<core::Track> tracks;
+    std::map<long, std::size_t> track_of;
+    std::vector<Eigen::Vector3d> first_world;
+    std::vector<double> first_time;
+    std::vector<double> max_speed;
+    for (const FrameLabel& label : labels) {
+        auto [it, inserted] = track_of.emplace(label.kitti_track, tracks.size());
+        const Eigen::Vector3d world = poses[label.frame].T_world_vehicle * label.box.box.center;
+        const double time = poses[label.frame].timestamp_s;
+        if (inserted) {
+            core::Track track;
+            track.id = label.track_id;
+            track.class_id = label.class_id;
+            tracks.push_back(track);
+            first_world.push_back(world);
+            first_time.push_back(time);
+            max_speed.push_back(0.0);
+        }
+        core::Track& track = tracks[it->second];
+        if (!track.boxes.empty() && track.boxes.back().frame == label.frame) {
+            throw InputError(label_path, "track " + std::to_string(label.kitti_track) +
+                                             " has two boxes in frame " +
+                                             std::to_string(kitti_frames[label.frame]));
+        }
+        track.boxes.push_back(label.box);
+        const double dt = time - first_time[it->second];
+        if (dt > 0.0) {
+            max_speed[it->second] = std::max(
+                max_speed[it->second], (world - first_world[it->second]).head<2>().norm() / dt);
+        }
+    }
+    for (std::size_t i = 0; i < tracks.size(); ++i) {
+        tracks[i].motion = max_speed[i] > kDynamicSpeedMps ? core::MotionState::kDynamic
+                                                           : core::MotionState::kStatic;
+    }
+    return tracks;
 }
 
 void convert_sequence(const std::filesystem::path& input,
@@ -239,55 +292,29 @@ void convert_sequence(const std::filesystem::path& input,
             write_file_atomic(frame_folder(out, f) / (std::string(kCameraName) + ".png"),
                               read_file_bytes(image));
         }
+        std::vector<LabelBox> frame_boxes;
         for (; next_label < labels.size() && labels[next_label].frame == f; ++next_label) {
             FrameLabel& label = labels[next_label];
             label.box.frame = f;
             label.box.num_points = count_points_in(label.box.box, cloud);
+            frame_boxes.push_back({label.box.box, label.class_id, label.track_id});
+        }
+        if (has_labels) {
+            // KITTI has boxes but no per-point labels: the points inside the frame's boxes.
+            std::vector<core::PointLabel> point_labels;
+            append_labels_from_boxes(cloud, frame_boxes, point_labels);
+            write_point_labels(out / "gt" / "points" / (frame_stem(f) + ".bin"), point_labels);
         }
         frame_done();
     }
 
     if (has_labels) {
-        // KITTI track ids -> 1, 2, ... by first appearance; motion from the box centre's
-        // displacement in the world frame, as the other readers.
-        std::vector<core::Track> tracks;
-        std::map<long, std::size_t> track_of;
-        std::vector<Eigen::Vector3d> first_world;
-        std::vector<double> first_time;
-        std::vector<double> max_speed;
-        for (const FrameLabel& label : labels) {
-            auto [it, inserted] = track_of.emplace(label.kitti_track, tracks.size());
-            const Eigen::Vector3d world = poses[label.frame].T_world_vehicle * label.box.box.center;
-            const double time = poses[label.frame].timestamp_s;
-            if (inserted) {
-                core::Track track;
-                track.id = static_cast<std::uint32_t>(tracks.size() + 1);
-                track.class_id = label.class_id;
-                tracks.push_back(track);
-                first_world.push_back(world);
-                first_time.push_back(time);
-                max_speed.push_back(0.0);
-            }
-            core::Track& track = tracks[it->second];
-            if (!track.boxes.empty() && track.boxes.back().frame == label.frame) {
-                throw InputError(label_path, "track " + std::to_string(label.kitti_track) +
-                                                 " has two boxes in frame " +
-                                                 std::to_string(kitti_frames[label.frame]));
-            }
-            track.boxes.push_back(label.box);
-            const double dt = time - first_time[it->second];
-            if (dt > 0.0) {
-                max_speed[it->second] = std::max(
-                    max_speed[it->second], (world - first_world[it->second]).head<2>().norm() / dt);
-            }
-        }
-        for (std::size_t i = 0; i < tracks.size(); ++i) {
-            tracks[i].motion = max_speed[i] > kDynamicSpeedMps ? core::MotionState::kDynamic
-                                                               : core::MotionState::kStatic;
-        }
+        const std::vector<core::Track> tracks = tracks_of(labels, poses, kitti_frames, label_path);
         write_boxes(out / "gt" / "boxes.json", tracks);
+        write_sequence_info(out, info, kPointLabelsFromBoxes);
+    } else {
+        write_sequence_info(out, info);
     }
-    write_sequence_info(out, info);
     write_poses(out, poses);
 }
 

@@ -18,6 +18,7 @@
 #include "zopp/io/atomic_file.hpp"
 #include "zopp/io/boxes_io.hpp"
 #include "zopp/io/error.hpp"
+#include "zopp/io/gt_point_labels.hpp"
 #include "zopp/io/image_io.hpp"
 #include "zopp/io/json_fields.hpp"
 #include "zopp/io/lidar_io.hpp"
@@ -391,7 +392,7 @@ void convert_keyframes(const std::filesystem::path& input,
                                ? core::MotionState::kDynamic
                                : core::MotionState::kStatic;
     }
-    write_sequence_info(out, info);
+    write_sequence_info(out, info, kPointLabelsAnnotated);  // lidarseg classes
     write_poses(out, poses);
     write_boxes(out / "gt" / "boxes.json", tracks);
 }
