@@ -19,6 +19,7 @@
 #include "zopp/io/atomic_file.hpp"
 #include "zopp/io/boxes_io.hpp"
 #include "zopp/io/convert/convert.hpp"
+#include "zopp/io/gt_point_labels.hpp"
 #include "zopp/io/points_io.hpp"
 #include "zopp/io/sequence_io.hpp"
 
@@ -69,6 +70,7 @@ TEST(Av2Sample, SweepsCuboidsAndPointLabels) {
     test::TempDir dir;
     io::convert_dataset("av2", kLog, dir / "seq");
     const io::SequenceReader sequence(dir / "seq");
+    EXPECT_EQ(io::read_gt_point_labels(dir / "seq"), io::kPointLabelsFromBoxes);
     ASSERT_EQ(sequence.frame_count(), 2U);
     ASSERT_EQ(sequence.info().lidars.size(), 2U);
     EXPECT_NEAR(sequence.poses()[1].timestamp_s - sequence.poses()[0].timestamp_s, 0.100196, 1e-6);

@@ -18,6 +18,7 @@
 #include "zopp/io/boxes_io.hpp"
 #include "zopp/io/convert/convert.hpp"
 #include "zopp/io/error.hpp"
+#include "zopp/io/gt_point_labels.hpp"
 #include "zopp/io/json_fields.hpp"
 #include "zopp/io/points_io.hpp"
 #include "zopp/io/sequence_io.hpp"
@@ -160,6 +161,7 @@ TEST(NuscenesSeq11, TracksPointLabelsAndPoses) {
     test::TempDir dir;
     io::convert_dataset("nuscenes", kSeq11, dir / "seq");
     const io::SequenceReader sequence(dir / "seq");
+    EXPECT_EQ(io::read_gt_point_labels(dir / "seq"), io::kPointLabelsAnnotated);  // lidarseg
     ASSERT_EQ(sequence.frame_count(), 11U);
     EXPECT_TRUE(sequence.info().cameras.empty());
     const double duration = sequence.poses().back().timestamp_s - sequence.poses()[0].timestamp_s;
