@@ -136,17 +136,27 @@ void BM_Letterbox(benchmark::State& state) {
 }
 BENCHMARK(BM_Letterbox)->Unit(benchmark::kMillisecond);
 
-void BM_SelectDetections(benchmark::State& state) {
+// A detector's raw output: 900 boxes (pixels), scores and labels, spread over the image.
+struct RawDetections {
     std::vector<float> boxes;
     std::vector<float> scores;
     std::vector<std::int64_t> labels;
+};
+
+RawDetections raw_detections() {
+    RawDetections raw;
     for (int i = 0; i < 900; ++i) {
         const auto x = static_cast<float>((i * 37) % 900);
         const auto y = static_cast<float>((i * 53) % 500);
-        boxes.insert(boxes.end(), {x, y, x + 60, y + 40});
-        scores.push_back(static_cast<float>((i * 7919) % 1000) / 1000.0F);
-        labels.push_back(i % 5);
+        raw.boxes.insert(raw.boxes.end(), {x, y, x + 60, y + 40});
+        raw.scores.push_back(static_cast<float>((i * 7919) % 1000) / 1000.0F);
+        raw.labels.push_back(i % 5);
     }
+    return raw;
+}
+
+void BM_SelectDetections(benchmark::State& state) {
+    const auto [boxes, scores, labels] = raw_detections();
     for (auto _ : state)
         benchmark::DoNotOptimize(zopp::vision::select_detections(boxes, scores, scores, labels,
                                                                  kS / 1920.0, kW, kH, {}));
@@ -218,16 +228,7 @@ void BM_PerImage(benchmark::State& state) {
     std::vector<zopp::vision::Detection2D> detections;
     for (const auto& t : tracks)
         detections.push_back({t.box, 0.9F, 0});
-    std::vector<float> boxes;
-    std::vector<float> scores;
-    std::vector<std::int64_t> labels;
-    for (int i = 0; i < 900; ++i) {
-        const auto x = static_cast<float>((i * 37) % 900);
-        const auto y = static_cast<float>((i * 53) % 500);
-        boxes.insert(boxes.end(), {x, y, x + 60, y + 40});
-        scores.push_back(static_cast<float>((i * 7919) % 1000) / 1000.0F);
-        labels.push_back(i % 5);
-    }
+    const auto [boxes, scores, labels] = raw_detections();
     Replay prompter(tracks);
     const auto tracker = zopp::vision::make_mask_tracker({}, kM, kM * kM * 0.66);
     zopp::core::Image16 masks{kW, kH, {}};
