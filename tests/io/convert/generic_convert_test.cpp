@@ -262,6 +262,15 @@ TEST(GenericConvert, BadInputIsOneLineNamingTheFile) {
                                   "b,1,0,0,0,2,0,0,0\n");
         },
         "poses.csv", "row 3: qw, qx, qy, qz is not a unit quaternion");
+    // A frame name is a folder name, never a path: "../frames/b" leads to the real folder b, and
+    // is still refused (a name like "../../x" must not reach outside frames/).
+    expect_error(
+        [](const auto& root) {
+            io::write_text_atomic(root / "poses.csv",
+                                  "frame,timestamp_s,x,y,z,qw,qx,qy,qz\na,0,0,0,0,1,0,0,0\n"
+                                  "../frames/b,1,0,0,0,1,0,0,0\n");
+        },
+        "poses.csv", "row 3: frame \"../frames/b\" has no folder frames/../frames/b/");
     expect_error(
         [](const auto& root) {
             std::string boxes = kBoxes;
