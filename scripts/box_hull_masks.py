@@ -6,8 +6,8 @@ Usage: box_hull_masks.py SEQ OUT
 
 SEQ is a zopp sequence with gt/boxes.json (e.g. `zopp convert --from nuscenes`). For every frame
 and camera, each truth box's 8 corners (clipped to the camera's near plane) are projected, and
-their convex hull is painted with the box's track id, far to near (by the distance of the box
-centre from the camera), so that a nearer box covers a farther one as in the image. OUT gets
+their convex hull is painted with the box's track id; where hulls overlap, a pixel shows the box
+its ray enters first (a depth buffer of the boxes), as a perfect detector shows the nearest object. OUT gets
 SAM-Track's own layout (docs/vision.md, import_format samtrack): OUT/<CAMERA>/NNNNN.png (8-bit
 palette PNG, pixel = object id, 0 = background) and OUT/<CAMERA>/objects.json (id -> class name).
 Run it through the pipeline with
@@ -88,34 +88,57 @@ def convex_hull(points):
     return np.array(half(pts)[:-1] + half(reversed(pts))[:-1])
 
 
-def paint_hull(image, hull, value):
-    """Sets the pixels whose centre lies inside the convex polygon `hull` (pixel centres at
-    integer coordinates, zopp's convention)."""
+def hull_pixels(hull, w, h):
+    """The pixels (u, v arrays) whose centre lies inside the convex polygon `hull` (pixel
+    centres at integer coordinates, zopp's convention)."""
+    none = (np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64))
     if len(hull) < 3:
-        return
-    h, w = image.shape
+        return none
     u0 = max(int(np.floor(hull[:, 0].min())), 0)
     u1 = min(int(np.ceil(hull[:, 0].max())), w - 1)
     v0 = max(int(np.floor(hull[:, 1].min())), 0)
     v1 = min(int(np.ceil(hull[:, 1].max())), h - 1)
     if u0 > u1 or v0 > v1:
-        return
+        return none
     uu, vv = np.meshgrid(np.arange(u0, u1 + 1), np.arange(v0, v1 + 1))
     inside = np.ones(uu.shape, dtype=bool)
     for i in range(len(hull)):
         (ax, ay), (bx, by) = hull[i], hull[(i + 1) % len(hull)]
         inside &= (bx - ax) * (vv - ay) - (by - ay) * (uu - ax) >= 0
-    image[v0:v1 + 1, u0:u1 + 1][inside] = value
+    return uu[inside], vv[inside]
+
+
+def ray_box_depth(u, v, K, T_camera_vehicle, box, fallback):
+    """Per pixel, the camera depth (z) at which its ray enters the box (slab test in the box's
+    frame); `fallback` where rounding at the silhouette's edge makes the ray miss it."""
+    fx, fy, cx, cy = K
+    d_cam = np.stack([(u - cx) / fx, (v - cy) / fy, np.ones(len(u))], axis=1)
+    R_vc = T_camera_vehicle[:3, :3].T  # camera -> vehicle rotation
+    origin = -R_vc @ T_camera_vehicle[:3, 3]  # the camera centre in the vehicle frame
+    c, s = np.cos(box["heading"]), np.sin(box["heading"])
+    R_bv = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])  # vehicle -> box axes
+    o = R_bv @ (origin - np.array(box["center"]))
+    d = d_cam @ (R_bv @ R_vc).T
+    half = np.array(box["size"]) / 2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t0 = (-half - o) / d
+        t1 = (half - o) / d
+    t_near = np.nanmax(np.minimum(t0, t1), axis=1)
+    t_far = np.nanmin(np.maximum(t0, t1), axis=1)
+    return np.where(t_near <= t_far, np.maximum(t_near, 0.0), fallback)
 
 
 def camera_mask(camera, boxes):
-    """One camera's mask: the boxes' hulls, far to near."""
+    """One camera's mask: every pixel of a box's hull shows the box whose surface its ray meets
+    first (a depth buffer of the boxes), as a perfect instance segmenter shows the nearest
+    object. Ordering whole hulls by their centres' distance (the first version) painted a box
+    with no LiDAR return over a visible one beside it at the same range."""
     w, h = camera["width"], camera["height"]
     fx, fy, cx, cy = camera["K"]
     T_camera_vehicle = np.linalg.inv(np.array(camera["T_vehicle_camera"]))
     image = np.zeros((h, w), dtype=np.uint8)
-    order = []
-    for track_id, box in boxes:
+    depth = np.full((h, w), np.inf)
+    for track_id, box in sorted(boxes, key=lambda b: b[0]):
         corners = box_corners(box["center"], box["size"], box["heading"])
         cam = corners @ T_camera_vehicle[:3, :3].T + T_camera_vehicle[:3, 3]
         centre = T_camera_vehicle[:3, :3] @ np.array(box["center"]) + T_camera_vehicle[:3, 3]
@@ -123,9 +146,11 @@ def camera_mask(camera, boxes):
         if len(pts) < 3:
             continue
         uv = np.stack([fx * pts[:, 0] / pts[:, 2] + cx, fy * pts[:, 1] / pts[:, 2] + cy], axis=1)
-        order.append((-np.linalg.norm(centre), track_id, convex_hull(uv)))
-    for _, track_id, hull in sorted(order, key=lambda o: (o[0], o[1])):
-        paint_hull(image, hull, track_id)
+        u, v = hull_pixels(convex_hull(uv), w, h)
+        z = ray_box_depth(u, v, camera["K"], T_camera_vehicle, box, max(centre[2], NEAR_M))
+        nearer = z < depth[v, u]  # ties: the lower track id, painted first
+        depth[v[nearer], u[nearer]] = z[nearer]
+        image[v[nearer], u[nearer]] = track_id
     return image
 
 

@@ -9,7 +9,7 @@ SEQ: the zopp sequence with gt/boxes.json; RUN: a `zopp run SEQ --set vision.bac
 stage ran). Prints, summed over frames (docs/lift.md "Box-hull input"):
   object_points   LiDAR points inside a truth box (upright box test, vehicle frame)
   in_own_mask     of those, the points that project (nearest pixel) onto their own box's hull in
-                  some camera, as the painter drew it (far to near): what lift can keep at best
+                  some camera, as the painter drew it (nearest box per pixel): what lift can keep at best
   kept            of in_own_mask, the points lift labels with their box's global id
   stray           points lift gives an object's id that lie outside that object's truth box
   stray_ground    of those, the ones below the object's box bottom + 0.3 m

@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # End to end on the nuScenes keyframe with box-hull masks (docs/lift.md "The box-hull input"):
 # convert, paint the truth boxes as SAM-Track masks, run every stage to boxes, and check the lift
-# figures against floors set from the measured values (session 5, with the size filter: kept 688
-# of 806, stray 228, stray in no box 91, stray at ground level 41, pedestrians >= 5 points boxed
-# 7 of 9, vehicle AP3D@0.5 25.0) by a margin of about one in ten: the figures are counts on one
-# frame, where one object's worth of points (a pedestrian: 5-15) moves them. The AP floor is one
-# vehicle below the measured value (one of the 12 vehicles with points moves it by ~8).
+# figures against floors set from the measured values (session 6, depth-buffered painter: in own
+# mask 852, kept 731, stray 183, stray in no box 91, stray at ground level 32, pedestrians >= 5
+# points boxed 7 of 9, vehicle AP3D@0.5 25.0) by a margin of about one in ten: the figures are
+# counts on one frame, where one object's worth of points (a pedestrian: 5-15) moves them. The AP
+# floor is one vehicle below the measured value (one of the 12 vehicles with points moves it by
+# ~8). Then the measuring tools are checked against each other: the truth labels of
+# box_hull_truth_labels.py (lift at its best) must score every in-own-mask point kept but those of
+# boxes whose masks association merged (8 barrier points), and no stray.
 # Skips (77) where ../shared/data is absent.
 set -eu
 zopp="$1"; data="$2/nuscenes/scene-0061_keyframe_mmdet3d_demo"; scripts="$3"
@@ -16,14 +19,22 @@ tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 "$zopp" run "$tmp/nus" --out "$tmp/run" --until boxes --set vision.backend=import \
   --set vision.import_path="$tmp/masks" >/dev/null 2>&1
 /usr/bin/python3 "$scripts/lift_box_hull_check.py" "$tmp/nus" "$tmp/run" --json "$tmp/m.json"
-/usr/bin/python3 - "$tmp/m.json" <<'PY'
+cp -r "$tmp/run" "$tmp/truth" && rm "$tmp/truth/boxes.json"
+/usr/bin/python3 "$scripts/box_hull_truth_labels.py" "$tmp/nus" "$tmp/truth" 2>/dev/null
+/usr/bin/python3 "$scripts/lift_box_hull_check.py" "$tmp/nus" "$tmp/truth" --json "$tmp/t.json" \
+  >/dev/null
+/usr/bin/python3 - "$tmp/m.json" "$tmp/t.json" <<'PY'
 import json, sys
 m = json.load(open(sys.argv[1]))
-checks = [("in_own_mask", m["in_own_mask"] == 806), ("kept >= 620", m["kept"] >= 620),
-          ("stray <= 250", m["stray"] <= 250), ("stray_no_box <= 100", m["stray_no_box"] <= 100),
-          ("stray_ground <= 45", m["stray_ground"] <= 45), ("peds_5_boxed >= 6", m["peds_5_boxed"] >= 6),
-          ("vehicle_ap3d_05 >= 16", (m["vehicle_ap3d_05"] or 0) >= 16)]
+t = json.load(open(sys.argv[2]))
+checks = [("in_own_mask == 852", m["in_own_mask"] == 852), ("kept >= 660", m["kept"] >= 660),
+          ("stray <= 200", m["stray"] <= 200), ("stray_no_box <= 100", m["stray_no_box"] <= 100),
+          ("stray_ground <= 36", m["stray_ground"] <= 36), ("peds_5_boxed >= 6", m["peds_5_boxed"] >= 6),
+          ("vehicle_ap3d_05 >= 16", (m["vehicle_ap3d_05"] or 0) >= 16),
+          ("truth labels: kept >= in_own_mask - 8", t["kept"] >= t["in_own_mask"] - 8),
+          ("truth labels: stray == 0", t["stray"] == 0)]
 bad = [name for name, ok in checks if not ok]
 print("box-hull lift figures:", m)
+print("truth labels:", {k: t[k] for k in ("in_own_mask", "kept", "stray")})
 sys.exit(f"failed: {bad}" if bad else 0)
 PY
