@@ -102,6 +102,10 @@ add_test(NAME lift_box_hull_nuscenes_keyframe
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/lift/box_hull_e2e.sh" "$<TARGET_FILE:zopp>"
                  "${ZOPP_SHARED_DATA}" "${PROJECT_SOURCE_DIR}/scripts")
 set_tests_properties(lift_box_hull_nuscenes_keyframe PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+add_test(NAME lift_box_hull_painter
+         COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/lift/box_hull_painter_test.py"
+                 "${PROJECT_SOURCE_DIR}/scripts")
+set_tests_properties(lift_box_hull_painter PROPERTIES LABELS unit)
 zopp_add_test(boxes_tests
   SOURCES boxes/boxes_test.cpp boxes/boxes_stage_test.cpp boxes/motion_accuracy_test.cpp
           boxes/sparse_beam_test.cpp boxes/boxes_accuracy_test.cpp boxes/trim_test.cpp
