@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # End to end on the nuScenes keyframe with box-hull masks (docs/lift.md "The box-hull input"):
 # convert, paint the truth boxes as SAM-Track masks, run every stage to boxes, and check the lift
-# figures against floors set from the measured values (session 6, depth-buffered painter: in own
-# mask 852, kept 731, stray 183, stray in no box 91, stray at ground level 32, pedestrians >= 5
-# points boxed 7 of 9, vehicle AP3D@0.5 25.0) by a margin of about one in ten: the figures are
+# figures against floors set from the measured values (session 6, depth-buffered painter and the
+# depth-gap filter: in own mask 852, kept 731, stray 161, stray in no box 74, stray at ground
+# level 26, pedestrians >= 5 points boxed 7 of 9, vehicle AP3D@0.5 25.0) by a margin of about one in ten: the figures are
 # counts on one frame, where one object's worth of points (a pedestrian: 5-15) moves them. The AP
 # floor is one vehicle below the measured value (one of the 12 vehicles with points moves it by
 # ~8). Then the measuring tools are checked against each other: the truth labels of
@@ -28,8 +28,8 @@ import json, sys
 m = json.load(open(sys.argv[1]))
 t = json.load(open(sys.argv[2]))
 checks = [("in_own_mask == 852", m["in_own_mask"] == 852), ("kept >= 660", m["kept"] >= 660),
-          ("stray <= 200", m["stray"] <= 200), ("stray_no_box <= 100", m["stray_no_box"] <= 100),
-          ("stray_ground <= 36", m["stray_ground"] <= 36), ("peds_5_boxed >= 6", m["peds_5_boxed"] >= 6),
+          ("stray <= 177", m["stray"] <= 177), ("stray_no_box <= 82", m["stray_no_box"] <= 82),
+          ("stray_ground <= 29", m["stray_ground"] <= 29), ("peds_5_boxed >= 6", m["peds_5_boxed"] >= 6),
           ("vehicle_ap3d_05 >= 16", (m["vehicle_ap3d_05"] or 0) >= 16),
           ("truth labels: kept >= in_own_mask - 8", t["kept"] >= t["in_own_mask"] - 8),
           ("truth labels: stray == 0", t["stray"] == 0)]

@@ -166,6 +166,11 @@ TEST(LiftConfig, DefaultsComeFromTheStructAndBadValuesAreRefused) {
     const lift::LiftConfig off = lift_config_from_json(bad);
     EXPECT_FALSE(off.size_filter);
     EXPECT_DOUBLE_EQ(off.size_margin, 2.0);
+    // The depth-gap filter: on by default, and the key switches it.
+    EXPECT_EQ(d.at("depth_gap_filter"), true);
+    EXPECT_TRUE(c.depth_gap_filter);
+    bad["depth_gap_filter"] = false;
+    EXPECT_FALSE(lift_config_from_json(bad).depth_gap_filter);
     EXPECT_TRUE(default_run_config().contains("lift"));
 }
 

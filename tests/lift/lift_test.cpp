@@ -237,17 +237,31 @@ TEST(Lift, DbscanKeepsTheCarAndThreadCountDoesNotMatter) {
     EXPECT_EQ(one.counts.instances, 1U);
     // With every cluster kept (the default), DBSCAN only drops noise: the rim's cluster stays
     // unless the size filter sheds it (the car's angular extent at the wall's depth, 10 m
-    // further, is a car far larger than any car).
+    // further, is a car far larger than any car) or the depth-gap filter does (10 m behind the
+    // car's face, deeper than any car's 6.4 m footprint diagonal).
     config.dbscan_keep = ClusterKeep::kAll;
     config.size_filter = false;
+    config.depth_gap_filter = false;
     const LiftResult all = lift_points(scene.points, cameras, config);
     EXPECT_GT(scene.wall_points_labeled_car(all), 0U);
     EXPECT_EQ(all.counts.size_removed, 0U);
+    EXPECT_EQ(all.counts.behind_removed, 0U);
     config.size_filter = true;
     const LiftResult sized = lift_points(scene.points, cameras, config);
     EXPECT_EQ(scene.wall_points_labeled_car(sized), 0U);
     EXPECT_EQ(sized.counts.size_removed, scene.wall_points_labeled_car(all));
     EXPECT_EQ(scene.car_points_labeled_car(sized), scene.car_points_labeled_car(all));
+    config.size_filter = false;
+    config.depth_gap_filter = true;
+    const LiftResult gap = lift_points(scene.points, cameras, config);
+    EXPECT_EQ(scene.wall_points_labeled_car(gap), 0U);
+    EXPECT_EQ(gap.counts.behind_removed, scene.wall_points_labeled_car(all));
+    EXPECT_EQ(scene.car_points_labeled_car(gap), scene.car_points_labeled_car(all));
+    // Both on (the defaults): the size filter, which runs first, takes the wall.
+    config.size_filter = true;
+    const LiftResult both = lift_points(scene.points, cameras, config);
+    EXPECT_EQ(both.counts.size_removed, scene.wall_points_labeled_car(all));
+    EXPECT_EQ(both.counts.behind_removed, 0U);
 }
 
 // A far car (60 m) as a LiDAR sees it: returns 0.2 m apart along a ring, rings 0.35 m apart.

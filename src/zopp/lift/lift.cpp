@@ -69,14 +69,16 @@ struct LiftWorkspace::Buffers {
     std::vector<std::uint32_t> instance_ids;  // dense index -> global id
     std::vector<std::uint32_t> instance_start;
     std::vector<std::uint32_t> instance_points;
-    std::vector<std::uint8_t> dbscan_removed;  // 1: DBSCAN noise (or not the largest), 2: size
+    std::vector<std::uint8_t> dbscan_removed;  // 1: DBSCAN noise (or not the largest), 2: size,
+                                               // 3: depth gap
     std::vector<std::uint8_t> ground_exclude;
     std::vector<std::uint8_t> has_points;  // per instance: some point keeps its label
     struct Cluster {
         std::vector<Eigen::Vector3f> xyz;
         std::vector<std::uint32_t> sizes;
         KDistanceWorkspace knn;
-        std::vector<std::uint8_t> rejected;  // per cluster, by the size filter
+        std::vector<std::uint8_t> rejected;  // per cluster: 1 size filter, 2 depth-gap filter
+        std::vector<std::uint8_t> behind;    // the size filter's verdicts before the depth gap
         SizeFilterWorkspace size;
         DbscanResult result;
         DbscanWorkspace workspace;
@@ -233,11 +235,18 @@ void dbscan_instance(std::span<const core::PointXYZI> points,
                   config.dbscan_eps_per_m * range_sum_m / static_cast<double>(end - begin)});
     dbscan(cl.xyz, dbscan_config, cl.result, cl.workspace);
     cl.rejected.assign(static_cast<std::size_t>(cl.result.num_clusters), 0U);
+    const ClassExtent extent =
+        max_class_extent(static_cast<core::ClassId>(ws.instance_class[ws.instance_points[begin]]));
     if (config.size_filter) {
-        const auto cls = static_cast<core::ClassId>(ws.instance_class[ws.instance_points[begin]]);
         (void)reject_oversized_clusters(cl.xyz, cl.result.labels, cl.result.num_clusters, viewpoint,
-                                        max_class_extent(cls), config.size_margin, cl.rejected,
-                                        cl.size);
+                                        extent, config.size_margin, cl.rejected, cl.size);
+    }
+    if (config.depth_gap_filter) {  // marks 2 in `rejected`: its points count as behind_removed
+        cl.behind.assign(cl.rejected.begin(), cl.rejected.end());
+        (void)reject_clusters_behind(cl.xyz, cl.result.labels, cl.result.num_clusters, viewpoint,
+                                     extent, cl.rejected, cl.size);
+        for (std::size_t c = 0; c < cl.rejected.size(); ++c)
+            if (cl.rejected[c] != 0 && cl.behind[c] == 0) cl.rejected[c] = 2;
     }
     std::int32_t keep = kNone;  // kNone with kAll: every cluster
     if (config.dbscan_keep == ClusterKeep::kLargest) {
@@ -257,8 +266,8 @@ void dbscan_instance(std::span<const core::PointXYZI> points,
         const bool kept = label >= 0 && (keep == kNone || label == keep);
         if (!kept) {
             ws.dbscan_removed[ws.instance_points[s]] = 1;
-        } else if (cl.rejected[static_cast<std::size_t>(label)] != 0) {
-            ws.dbscan_removed[ws.instance_points[s]] = 2;
+        } else if (const std::uint8_t r = cl.rejected[static_cast<std::size_t>(label)]; r != 0) {
+            ws.dbscan_removed[ws.instance_points[s]] = r == 2 ? 3 : 2;
         }
     }
 }
@@ -408,6 +417,7 @@ void write_labels(std::size_t n, LiftResult& result, LiftWorkspace::Buffers& ws)
         } else {
             counts.dbscan_removed += ws.dbscan_removed[i] == 1 ? 1U : 0U;
             counts.size_removed += ws.dbscan_removed[i] == 2 ? 1U : 0U;
+            counts.behind_removed += ws.dbscan_removed[i] == 3 ? 1U : 0U;
             label.class_id = ws.stuff_class[i];
         }
         counts.labeled += label.class_id != 0 ? 1 : 0;

@@ -78,6 +78,11 @@ struct LiftConfig {
     /// angle set by its near end makes look larger than it is (a 10 m truck seen obliquely from
     /// 12 m: x 1.6 at its far end, less its height's headroom under the limit).
     double size_margin = 1.5;
+    /// Depth-gap consistency (size_filter.hpp, reject_clusters_behind): after the size filter, a
+    /// cluster more than the class's largest footprint diagonal behind another cluster of the
+    /// instance with at least as many points is background seen through the mask (no object of
+    /// the class is that deep) and loses the label.
+    bool depth_gap_filter = true;
 };
 
 /// One camera's masks for the frame.
@@ -98,6 +103,7 @@ struct LiftCounts {
     std::size_t ground_removed = 0;    ///< instance points within the clearance of the ground
     std::size_t dbscan_removed = 0;    ///< points whose instance label DBSCAN dropped
     std::size_t size_removed = 0;      ///< points of clusters the size filter rejected
+    std::size_t behind_removed = 0;    ///< points of clusters the depth-gap filter rejected
     std::size_t instances = 0;         ///< distinct instance ids with points
     ParallaxFilterStats parallax;      ///< summed over cameras and masks
 };

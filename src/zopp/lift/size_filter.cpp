@@ -52,4 +52,42 @@ std::size_t reject_oversized_clusters(std::span<const Eigen::Vector3f> points,
     return count;
 }
 
+std::size_t reject_clusters_behind(std::span<const Eigen::Vector3f> points,
+                                   std::span<const std::int32_t> labels,
+                                   std::int32_t num_clusters,
+                                   const Eigen::Vector3f& viewpoint,
+                                   const ClassExtent& extent,
+                                   std::vector<std::uint8_t>& rejected,
+                                   SizeFilterWorkspace& ws) {
+    const auto clusters = static_cast<std::size_t>(std::max(num_clusters, 0));
+    if (clusters < 2 || std::isinf(extent.diagonal_m)) return 0;
+    ws.cluster_min_range_m.assign(clusters, std::numeric_limits<float>::infinity());
+    ws.cluster_points.assign(clusters, 0U);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        if (labels[i] < 0) continue;
+        const auto c = static_cast<std::size_t>(labels[i]);
+        const Eigen::Vector3f d = points[i] - viewpoint;
+        ws.cluster_min_range_m[c] =
+            std::min(ws.cluster_min_range_m[c], std::sqrt(d.x() * d.x() + d.y() * d.y()));
+        ++ws.cluster_points[c];
+    }
+    // The reference: the largest cluster the size filter kept (ties: the lower label), the
+    // mask's object as dbscan_keep: largest reads it. A nearer small cluster (a noisy mask's
+    // touch on something in front) must not shadow the object's own pieces behind it.
+    std::size_t ref = clusters;
+    for (std::size_t c = 0; c < clusters; ++c)
+        if (rejected[c] == 0 && (ref == clusters || ws.cluster_points[c] > ws.cluster_points[ref]))
+            ref = c;
+    if (ref == clusters) return 0;
+    std::size_t count = 0;
+    for (std::size_t c = 0; c < clusters; ++c) {
+        if (rejected[c] != 0 ||
+            !(ws.cluster_min_range_m[c] - ws.cluster_min_range_m[ref] > extent.diagonal_m))
+            continue;
+        rejected[c] = 1;
+        ++count;
+    }
+    return count;
+}
+
 }  // namespace zopp::lift

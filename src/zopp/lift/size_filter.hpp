@@ -22,6 +22,7 @@ namespace zopp::lift {
 /// Reusable per-call buffers (no allocation once grown).
 struct SizeFilterWorkspace {
     std::vector<float> cluster_min_range_m;
+    std::vector<std::uint32_t> cluster_points;
 };
 
 /// For DBSCAN labels of one instance's points (-1 noise, 0 .. num_clusters - 1), sets
@@ -39,5 +40,20 @@ std::size_t reject_oversized_clusters(std::span<const Eigen::Vector3f> points,
                                       double margin,
                                       std::vector<std::uint8_t>& rejected,
                                       SizeFilterWorkspace& workspace);
+
+/// Depth-gap consistency (docs/lift.md, session 6): no object of the class is deeper than its
+/// footprint's diagonal, so a cluster whose nearest point lies more than extent.diagonal_m
+/// (horizontal distance from `viewpoint`) behind the nearest point of the instance's largest
+/// cluster (the largest not rejected yet; ties: the lower label) cannot be part of that object:
+/// it is background seen through the mask's rim. Sets rejected[c] = 1 for those clusters
+/// (others untouched; `rejected` holds num_clusters entries, e.g. from
+/// reject_oversized_clusters). Returns the number it rejected.
+std::size_t reject_clusters_behind(std::span<const Eigen::Vector3f> points,
+                                   std::span<const std::int32_t> labels,
+                                   std::int32_t num_clusters,
+                                   const Eigen::Vector3f& viewpoint,
+                                   const ClassExtent& extent,
+                                   std::vector<std::uint8_t>& rejected,
+                                   SizeFilterWorkspace& workspace);
 
 }  // namespace zopp::lift

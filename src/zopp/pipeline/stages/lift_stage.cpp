@@ -95,6 +95,7 @@ void LiftStage::run(StageContext& context) const {
         total.dbscan_removed += c.dbscan_removed;
         total.ground_removed += c.ground_removed;
         total.size_removed += c.size_removed;
+        total.behind_removed += c.behind_removed;
         total.instances += c.instances;
         total.parallax.windows_split += c.parallax.windows_split;
         total.parallax.rect_many_near += c.parallax.rect_many_near;
@@ -114,6 +115,7 @@ void LiftStage::run(StageContext& context) const {
     count("points_dbscan_removed", total.dbscan_removed);
     count("points_ground_removed", total.ground_removed);
     count("points_size_removed", total.size_removed);
+    count("points_behind_removed", total.behind_removed);
     count("instances_per_frame_sum", total.instances);
     count("parallax_windows_split", total.parallax.windows_split);
     count("parallax_rect_many_near", total.parallax.rect_many_near);
@@ -143,7 +145,8 @@ nlohmann::json lift_default_config() {
             {"ground_max_slope", d.ground.max_slope},
             {"ground_inlier_tol_m", d.ground.inlier_tol_m},
             {"size_filter", d.size_filter},
-            {"size_margin", d.size_margin}};
+            {"size_margin", d.size_margin},
+            {"depth_gap_filter", d.depth_gap_filter}};
 }
 
 lift::LiftConfig lift_config_from_json(const nlohmann::json& s) {
@@ -194,6 +197,7 @@ lift::LiftConfig lift_config_from_json(const nlohmann::json& s) {
     c.ground.inlier_tol_m = non_negative("ground_inlier_tol_m");
     c.size_filter = s.at("size_filter").get<bool>();
     c.size_margin = non_negative("size_margin");
+    c.depth_gap_filter = s.at("depth_gap_filter").get<bool>();
     if (!(c.size_margin >= 1.0)) {
         throw std::invalid_argument("lift.size_margin: must be at least 1 (the class's limit)");
     }
