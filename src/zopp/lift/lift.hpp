@@ -5,8 +5,9 @@
 // the labels of all cameras are combined (the same global id seen by two cameras is one object,
 // "we could directly combine the object points together with the same instance ID"); each
 // instance's points near the ground (zopp::ground) lose the label; the rest are cleaned with
-// DBSCAN in 3D, and clusters whose depth makes the object larger than its class can be lose it
-// too (size_filter.hpp). Things take their track's class and global
+// DBSCAN in 3D, and clusters whose depth makes the object larger than its class can be, or that
+// lie further behind the instance's largest cluster than its class can be deep, lose it too
+// (size_filter.hpp). Things take their track's class and global
 // id, stuff the class of the 2D semantic mask; points no camera sees stay unlabeled.
 #pragma once
 
