@@ -3,7 +3,6 @@
 #include "zopp/ground/ground_model.hpp"
 
 #include <cmath>
-#include <cstdlib>
 #include <random>
 #include <vector>
 
@@ -93,42 +92,6 @@ TEST(GroundModel, ValidAtEveryRange) {
     EXPECT_NEAR(g.ground_height_m(400.0, 0.0), road_z(180.0), 0.1);  // the edge is held
 }
 
-TEST(GroundModel, FarBoxBetweenSparseRingsGetsTheRoadNotTheHedges) {
-    // What a 32-beam sensor sees at 40-80 m (nuScenes seq11): a road falling 1.5 % (z = -1.8 -
-    // 0.015 x), dense to 40 m, then only two rings crossing it (at 62 m and 74 m, 0.2 deg
-    // apart, the far one shadowed by a car at x 66-70.5), and hedges along both sides (y 5.5
-    // to 7.5) whose foliage from 0.9 m to 1.6 m above the road the upper beams hit all the way
-    // out, their foot unseen. Far from the dense road the slope cone admits the hedge (0.15 x
-    // 6 m + tol > 0.9 m), and a hedge cell's own windows hold hedge only; the fill window
-    // around the car holds both levels, and the ground is the lower one.
-    auto road = [](double x) { return -1.8 - 0.015 * x; };
-    Scene s;
-    for (double x = -30.0; x <= 40.0; x += 0.4)
-        for (double y = -5.6; y <= 5.6; y += 0.4)
-            add(s, x, y, road(x));
-    for (const double range_m : {62.0, 74.0}) {
-        for (double a = -6.0; a <= 6.0; a += 0.2) {
-            const double x = range_m * std::cos(a * M_PI / 180.0);
-            const double y = range_m * std::sin(a * M_PI / 180.0);
-            const bool shadow = range_m > 70.0 && std::abs(y) < 1.5;
-            if (std::abs(y) < 5.0 && !shadow) add(s, x, y, road(x));
-        }
-    }
-    for (double x = 42.0; x <= 90.0; x += 0.5)
-        for (double y = 5.5; y <= 7.5; y += 0.5)
-            for (double dz = 0.9; dz <= 1.6; dz += 0.35) {
-                add(s, x, y, road(x) + dz);
-                add(s, x, -y, road(x) + dz);
-            }
-    for (double x = 66.0; x <= 70.5; x += 0.5)  // the car's rear face and roof, masked
-        for (double y = -0.9; y <= 0.9; y += 0.3)
-            add(s, x, y, road(x) + 0.8, true);
-    const GroundModel g = build_ground_model(s.points, GroundConfig{}, s.is_car);
-    EXPECT_NEAR(g.ground_height_m(68.25, 0.0), road(68.25), 0.08);
-    EXPECT_NEAR(g.ground_height_m(64.0, 0.0), road(64.0), 0.08);  // the car's near side
-    EXPECT_NEAR(g.ground_height_m(20.0, 0.0), road(20.0), 0.02);
-}
-
 TEST(GroundModel, PitBelowTheRoadIsIgnored) {
     Scene s;
     for (double x = -10.0; x <= 10.0; x += 0.5)
@@ -170,7 +133,7 @@ TEST(SurfaceFit, PlaneFillIsExactOnAPlane) {
                                                0.02 * static_cast<double>(j));
             keep[j * nx + i] = (i < 4 && j < 4) ? 1 : 0;  // only one corner is observed
         }
-    const std::vector<float> f = fill_planes(z, keep, nx, ny, 6, 0.15, 0.15);
+    const std::vector<float> f = fill_planes(z, keep, nx, ny, 6, 0.15);
     // Exact but for the ridge that levels one-line windows (0.1 % of the grade's pull).
     for (std::size_t k = 0; k < z.size(); ++k)
         EXPECT_NEAR(f[k], z[k], 2e-3) << k;

@@ -112,13 +112,12 @@ GroundModel build_ground_model(std::span<const core::PointXYZI> points,
     std::vector<std::uint8_t> keep = within(z, envelope, config.inlier_tol_m);
     // The check's planes span a wider window (four times the cells) than the fill's, so that the
     // road around an object outweighs the object's own lowest returns.
-    const std::vector<float> planes = fill_planes(z, keep, g.nx, g.ny, 4 * config.fit_min_cells,
-                                                  rise_per_cell, config.inlier_tol_m);
+    const std::vector<float> planes =
+        fill_planes(z, keep, g.nx, g.ny, 4 * config.fit_min_cells, rise_per_cell);
     const std::vector<std::uint8_t> refit = within(z, planes, config.inlier_tol_m);
     for (std::size_t k = 0; k < keep.size(); ++k)
         keep[k] = keep[k] != 0 && refit[k] != 0 ? 1 : 0;
-    g.height_m =
-        fill_planes(z, keep, g.nx, g.ny, config.fit_min_cells, rise_per_cell, config.inlier_tol_m);
+    g.height_m = fill_planes(z, keep, g.nx, g.ny, config.fit_min_cells, rise_per_cell);
     if (std::count(keep.begin(), keep.end(), std::uint8_t{1}) == 0) g.height_m.clear();
     g.kept = std::move(keep);
     return g;

@@ -24,17 +24,13 @@ void drop_pits(std::vector<float>& z, std::size_t nx, std::size_t ny, double dep
 
 /// Fills every cell from the least-squares plane z = a + b x + c y of the kept cells (z finite
 /// where keep is 1) in the smallest square window (half-width 1, 2, 4, ... cells) holding at
-/// least min_cells of them; the plane's grade is clamped to max_grade (rise per cell). Where the
-/// window's cells straddle two levels (their RMS residual exceeds tol_m / 2: a sparse far road
-/// ring beside a hedge or a verge a metre higher) the plane is the lower level's: the plane of
-/// the cells below the first one, then of those at most tol_m above that (twice). Cells no
+/// least min_cells of them; the plane's grade is clamped to max_grade (rise per cell). Cells no
 /// window reaches stay NaN only when no cell is kept.
 [[nodiscard]] std::vector<float> fill_planes(std::span<const float> z,
                                              std::span<const std::uint8_t> keep,
                                              std::size_t nx,
                                              std::size_t ny,
                                              std::size_t min_cells,
-                                             double max_grade,
-                                             double tol_m);
+                                             double max_grade);
 
 }  // namespace zopp::ground
