@@ -38,14 +38,19 @@ zopp_add_library(io_samtrack SOURCES samtrack_io.cpp DEPS zopp::io PNG::PNG)
 
 # zopp::io_points: point-file formats (PCD, PLY, raw float32 .bin), for converters and users.
 zopp_add_library(io_points
-  SOURCES pointcloud/point_file.cpp pointcloud/ply.cpp pointcloud/pcd.cpp
+  SOURCES pointcloud/point_file.cpp pointcloud/ply.cpp pointcloud/lzf.cpp pointcloud/pcd_header.cpp pointcloud/pcd.cpp
   DEPS zopp::io)
 
 # The dataset converters, one library each; waymo is the only one that links protobuf.
 zopp_add_library(io_waymo
-  SOURCES waymo/crc32c.cpp waymo/tfrecord.cpp waymo/range_image.cpp waymo/waymo_convert.cpp
+  SOURCES waymo/crc32c.cpp waymo/tfrecord.cpp waymo/range_image.cpp waymo/waymo_record.cpp
+          waymo/waymo_calibration.cpp waymo/waymo_lidar.cpp waymo/waymo_labels.cpp
+          waymo/waymo_panoptic.cpp waymo/waymo_convert.cpp
   DEPS zopp::io zopp_waymo_proto)
-zopp_add_library(io_nuscenes SOURCES nuscenes/nuscenes_convert.cpp DEPS zopp::io)
+zopp_add_library(io_nuscenes
+  SOURCES nuscenes/nuscenes_common.cpp nuscenes/nuscenes_mmdet3d.cpp nuscenes/nuscenes_keyframes.cpp
+          nuscenes/nuscenes_convert.cpp
+  DEPS zopp::io)
 zopp_add_library(io_av2 SOURCES av2/av2_convert.cpp DEPS zopp::io)
 zopp_add_library(io_kitti
   SOURCES kitti/kitti_format.cpp kitti/kitti_convert.cpp kitti/kitti_tracking.cpp
