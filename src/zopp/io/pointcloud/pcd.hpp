@@ -5,11 +5,9 @@
 // decompressed here). VIEWPOINT is the sensor's pose for the points, which are taken as they are.
 #pragma once
 
-#include <cstddef>
-#include <cstdint>
 #include <filesystem>
-#include <vector>
 
+#include "zopp/io/pointcloud/lzf.hpp"
 #include "zopp/io/pointcloud/point_file.hpp"
 
 namespace zopp::io::pointcloud {
@@ -17,13 +15,5 @@ namespace zopp::io::pointcloud {
 /// Reads a PCD file. Throws InputError (naming the file and the header line or point at fault)
 /// for a bad header, no x, y, z fields, or data that ends early.
 [[nodiscard]] PointFile read_pcd(const std::filesystem::path& path);
-
-/// LZF decompression (the format of liblzf, which PCD's binary_compressed uses): exactly
-/// output_size bytes from input. Throws InputError naming path if input is corrupt or decodes to
-/// another size.
-[[nodiscard]] std::vector<std::uint8_t> lzf_decompress(const std::filesystem::path& path,
-                                                       const std::uint8_t* input,
-                                                       std::size_t input_size,
-                                                       std::size_t output_size);
 
 }  // namespace zopp::io::pointcloud

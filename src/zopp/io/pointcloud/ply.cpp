@@ -2,6 +2,7 @@
 #include "zopp/io/pointcloud/ply.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cstdlib>
 #include <optional>
@@ -93,176 +94,235 @@ class DataReader {
     Encoding encoding_;
 };
 
-}  // namespace
+// The header's text lines up to "end_header", counted for error messages.
+class HeaderLines {
+  public:
+    HeaderLines(const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes)
+        : path_(path), bytes_(bytes) {}
 
-PointFile read_ply(const std::filesystem::path& path) {
-    const std::vector<std::uint8_t> bytes = read_file_bytes(path);
-    // The header: text lines up to "end_header".
-    std::size_t offset = 0;
-    std::size_t line_number = 0;
-    const auto next_line = [&]() {
-        const std::size_t start = offset;
-        while (offset < bytes.size() && bytes[offset] != '\n')
-            ++offset;
-        if (offset == bytes.size()) throw InputError(path, "PLY header has no end_header line");
-        std::string line(bytes.begin() + static_cast<std::ptrdiff_t>(start),
-                         bytes.begin() + static_cast<std::ptrdiff_t>(offset));
-        ++offset;
-        ++line_number;
+    std::string next() {
+        const std::size_t start = offset_;
+        while (offset_ < bytes_.size() && bytes_[offset_] != '\n')
+            ++offset_;
+        if (offset_ == bytes_.size()) throw InputError(path_, "PLY header has no end_header line");
+        std::string line(bytes_.begin() + static_cast<std::ptrdiff_t>(start),
+                         bytes_.begin() + static_cast<std::ptrdiff_t>(offset_));
+        ++offset_;
+        ++line_number_;
         if (!line.empty() && line.back() == '\r') line.pop_back();
         return line;
-    };
-    const auto header_error = [&](const std::string& problem) {
-        return InputError(path, "header line " + std::to_string(line_number) + ": " + problem);
-    };
-    if (bytes.size() < 4 || next_line() != "ply") throw InputError(path, "not a PLY file");
+    }
+    [[nodiscard]] InputError error(const std::string& problem) const {
+        return InputError(path_, "header line " + std::to_string(line_number_) + ": " + problem);
+    }
+    [[nodiscard]] std::size_t offset() const { return offset_; }
+
+  private:
+    const std::filesystem::path& path_;
+    const std::vector<std::uint8_t>& bytes_;
+    std::size_t offset_ = 0;
+    std::size_t line_number_ = 0;
+};
+
+struct Header {
     std::optional<Encoding> encoding;
     std::vector<Element> elements;
+    std::size_t data_offset = 0;  // the first byte after end_header
+};
+
+Encoding encoding_of(std::istringstream& words, const HeaderLines& lines) {
+    std::string name;
+    std::string version;
+    words >> name >> version;
+    Encoding encoding = Encoding::kAscii;
+    if (name == "ascii") {
+        encoding = Encoding::kAscii;
+    } else if (name == "binary_little_endian") {
+        encoding = Encoding::kLittleEndian;
+    } else if (name == "binary_big_endian") {
+        encoding = Encoding::kBigEndian;
+    } else {
+        throw lines.error("unknown format \"" + name + "\"");
+    }
+    if (version != "1.0") throw lines.error("unknown version \"" + version + "\"");
+    return encoding;
+}
+
+Property property_of(std::istringstream& words, const HeaderLines& lines) {
+    Property property;
+    std::string type;
+    words >> type;
+    if (type == "list") {
+        std::string count_type;
+        property.is_list = true;
+        words >> count_type >> type;
+        const std::optional<Scalar> c = scalar_of(count_type);
+        if (!c) throw lines.error("unknown list count type \"" + count_type + "\"");
+        property.count_type = *c;
+    }
+    const std::optional<Scalar> t = scalar_of(type);
+    if (!t) throw lines.error("unknown property type \"" + type + "\"");
+    property.type = *t;
+    if (!(words >> property.name)) throw lines.error("property without a name");
+    return property;
+}
+
+// The header: "ply", then format, element and property lines up to "end_header".
+Header read_header(const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes) {
+    HeaderLines lines(path, bytes);
+    if (bytes.size() < 4 || lines.next() != "ply") throw InputError(path, "not a PLY file");
+    Header h;
     while (true) {
-        std::istringstream words(next_line());
+        std::istringstream words(lines.next());
         std::string keyword;
         if (!(words >> keyword) || keyword == "comment" || keyword == "obj_info") continue;
         if (keyword == "end_header") break;
         if (keyword == "format") {
-            std::string name;
-            std::string version;
-            words >> name >> version;
-            if (name == "ascii") {
-                encoding = Encoding::kAscii;
-            } else if (name == "binary_little_endian") {
-                encoding = Encoding::kLittleEndian;
-            } else if (name == "binary_big_endian") {
-                encoding = Encoding::kBigEndian;
-            } else {
-                throw header_error("unknown format \"" + name + "\"");
-            }
-            if (version != "1.0") throw header_error("unknown version \"" + version + "\"");
+            h.encoding = encoding_of(words, lines);
         } else if (keyword == "element") {
             Element element;
             long long count = -1;
             if (!(words >> element.name >> count) || count < 0) {
-                throw header_error("expected \"element NAME COUNT\"");
+                throw lines.error("expected \"element NAME COUNT\"");
             }
             element.count = static_cast<std::size_t>(count);
-            elements.push_back(element);
+            h.elements.push_back(element);
         } else if (keyword == "property") {
-            if (elements.empty()) throw header_error("property before any element");
-            Property property;
-            std::string type;
-            words >> type;
-            if (type == "list") {
-                std::string count_type;
-                property.is_list = true;
-                words >> count_type >> type;
-                const std::optional<Scalar> c = scalar_of(count_type);
-                if (!c) throw header_error("unknown list count type \"" + count_type + "\"");
-                property.count_type = *c;
-            }
-            const std::optional<Scalar> t = scalar_of(type);
-            if (!t) throw header_error("unknown property type \"" + type + "\"");
-            property.type = *t;
-            if (!(words >> property.name)) throw header_error("property without a name");
-            elements.back().properties.push_back(property);
+            if (h.elements.empty()) throw lines.error("property before any element");
+            h.elements.back().properties.push_back(property_of(words, lines));
         } else {
-            throw header_error("unknown keyword \"" + keyword + "\"");
+            throw lines.error("unknown keyword \"" + keyword + "\"");
         }
     }
-    if (!encoding) throw InputError(path, "PLY header has no format line");
+    if (!h.encoding) throw InputError(path, "PLY header has no format line");
+    h.data_offset = lines.offset();
+    return h;
+}
 
-    DataReader data(path, bytes, offset, *encoding);
-    PointFile file;
-    for (const Element& element : elements) {
-        const bool vertex = element.name == "vertex";
-        // Which property is which coordinate (-1: absent).
-        int xyzi[4] = {-1, -1, -1, -1};
-        if (vertex) {
-            for (std::size_t p = 0; p < element.properties.size(); ++p) {
-                const Property& property = element.properties[p];
-                const int slot = property.name == "x"                              ? 0
-                                 : property.name == "y"                            ? 1
-                                 : property.name == "z"                            ? 2
-                                 : is_intensity_name(property.name) && xyzi[3] < 0 ? 3
-                                                                                   : -1;
-                if (slot < 0) continue;
-                if (property.is_list) {
-                    throw InputError(path, "vertex property " + property.name + " is a list");
-                }
-                xyzi[slot] = static_cast<int>(p);
-            }
-            if (xyzi[0] < 0 || xyzi[1] < 0 || xyzi[2] < 0) {
-                throw InputError(path, "the vertex element has no x, y and z properties");
-            }
-            // No more than the file could hold: a header claiming 2^60 vertices is refused by
-            // the data check below, not by an allocation.
-            file.cloud.points.reserve(std::min(element.count, data.remaining()));
-            // Binary vertices without lists are fixed-size records: decoded in place, at the
-            // speed of the PCD reader (the value-by-value path below is 3-4x slower).
-            const bool fixed = std::none_of(element.properties.begin(), element.properties.end(),
-                                            [](const Property& p) { return p.is_list; });
-            if (fixed && *encoding != Encoding::kAscii) {
-                std::vector<std::size_t> offsets;
-                std::size_t record = 0;
-                for (const Property& property : element.properties) {
-                    offsets.push_back(record);
-                    record += scalar_bytes(property.type);
-                }
-                if (data.remaining() / record < element.count) {
-                    throw InputError(path, "truncated: the data ends in vertex " +
-                                               std::to_string(data.remaining() / record) + " of " +
+using Slots = std::array<int, 4>;  // which property is x, y, z, intensity (-1: absent)
+
+Slots vertex_slots(const std::filesystem::path& path, const Element& element) {
+    Slots xyzi{-1, -1, -1, -1};
+    for (std::size_t p = 0; p < element.properties.size(); ++p) {
+        const Property& property = element.properties[p];
+        const int slot = property.name == "x"                              ? 0
+                         : property.name == "y"                            ? 1
+                         : property.name == "z"                            ? 2
+                         : is_intensity_name(property.name) && xyzi[3] < 0 ? 3
+                                                                           : -1;
+        if (slot < 0) continue;
+        if (property.is_list) {
+            throw InputError(path, "vertex property " + property.name + " is a list");
+        }
+        xyzi[static_cast<std::size_t>(slot)] = static_cast<int>(p);
+    }
+    if (xyzi[0] < 0 || xyzi[1] < 0 || xyzi[2] < 0) {
+        throw InputError(path, "the vertex element has no x, y and z properties");
+    }
+    return xyzi;
+}
+
+// Binary vertices without lists are fixed-size records: decoded in place, at the speed of the
+// PCD reader (the value-by-value path of read_rows is 3-4x slower).
+void read_fixed_vertices(const std::filesystem::path& path,
+                         const Element& element,
+                         const Slots& xyzi,
+                         bool big,
+                         DataReader& data,
+                         PointFile& file) {
+    std::vector<std::size_t> offsets;
+    std::size_t record = 0;
+    for (const Property& property : element.properties) {
+        offsets.push_back(record);
+        record += scalar_bytes(property.type);
+    }
+    if (data.remaining() / record < element.count) {
+        throw InputError(path, "truncated: the data ends in vertex " +
+                                   std::to_string(data.remaining() / record) + " of " +
+                                   std::to_string(element.count));
+    }
+    const std::uint8_t* at = data.position();
+    for (std::size_t row = 0; row < element.count; ++row, at += record) {
+        double values[4] = {0.0, 0.0, 0.0, 0.0};
+        for (std::size_t slot = 0; slot < 4; ++slot) {
+            if (xyzi[slot] < 0) continue;
+            const auto p = static_cast<std::size_t>(xyzi[slot]);
+            values[slot] = decode_scalar(element.properties[p].type, at + offsets[p], big);
+        }
+        add_point(file, values[0], values[1], values[2], values[3]);
+    }
+    data.skip(element.count * record);
+}
+
+// An element's rows value by value (ascii, or with lists); the vertices' points into file.
+void read_rows(const std::filesystem::path& path,
+               const Element& element,
+               const Slots& xyzi,
+               bool vertex,
+               DataReader& data,
+               PointFile& file) {
+    // An element without properties holds no data, whatever its count (a loop over 2^60
+    // empty rows would never end).
+    const std::size_t rows = element.properties.empty() ? 0 : element.count;
+    for (std::size_t row = 0; row < rows; ++row) {
+        double values[4] = {0.0, 0.0, 0.0, 0.0};
+        for (std::size_t p = 0; p < element.properties.size(); ++p) {
+            const Property& property = element.properties[p];
+            const auto value = [&](Scalar type) {
+                const std::optional<double> v = data.next(type);
+                if (!v) {
+                    throw InputError(path, "truncated: the data ends in " + element.name + " " +
+                                               std::to_string(row) + " of " +
                                                std::to_string(element.count));
                 }
-                const bool big = *encoding == Encoding::kBigEndian;
-                const std::uint8_t* at = data.position();
-                for (std::size_t row = 0; row < element.count; ++row, at += record) {
-                    double values[4] = {0.0, 0.0, 0.0, 0.0};
-                    for (int slot = 0; slot < 4; ++slot) {
-                        if (xyzi[slot] < 0) continue;
-                        const auto p = static_cast<std::size_t>(xyzi[slot]);
-                        values[slot] =
-                            decode_scalar(element.properties[p].type, at + offsets[p], big);
-                    }
-                    add_point(file, values[0], values[1], values[2], values[3]);
+                return *v;
+            };
+            if (property.is_list) {
+                const double n = value(property.count_type);
+                if (!(n >= 0.0)) throw InputError(path, "negative list length");
+                // Each entry takes at least a byte: a longer list runs past the data (and a
+                // float count beyond size_t would not even convert).
+                if (n > static_cast<double>(data.remaining())) {
+                    throw InputError(path, "truncated: a list of " + element.name + " " +
+                                               std::to_string(row) + " runs past the data");
                 }
-                data.skip(element.count * record);
+                for (std::size_t k = 0; k < static_cast<std::size_t>(n); ++k)
+                    (void)value(property.type);
+                continue;
+            }
+            const double v = value(property.type);
+            for (std::size_t slot = 0; slot < 4; ++slot) {
+                if (xyzi[slot] == static_cast<int>(p)) values[slot] = v;
+            }
+        }
+        if (vertex) add_point(file, values[0], values[1], values[2], values[3]);
+    }
+}
+
+}  // namespace
+
+PointFile read_ply(const std::filesystem::path& path) {
+    const std::vector<std::uint8_t> bytes = read_file_bytes(path);
+    const Header header = read_header(path, bytes);
+    DataReader data(path, bytes, header.data_offset, *header.encoding);
+    PointFile file;
+    for (const Element& element : header.elements) {
+        const bool vertex = element.name == "vertex";
+        Slots xyzi{-1, -1, -1, -1};
+        if (vertex) {
+            xyzi = vertex_slots(path, element);
+            // No more than the file could hold: a header claiming 2^60 vertices is refused by
+            // the data check, not by an allocation.
+            file.cloud.points.reserve(std::min(element.count, data.remaining()));
+            const bool fixed = std::none_of(element.properties.begin(), element.properties.end(),
+                                            [](const Property& p) { return p.is_list; });
+            if (fixed && *header.encoding != Encoding::kAscii) {
+                read_fixed_vertices(path, element, xyzi, *header.encoding == Encoding::kBigEndian,
+                                    data, file);
                 return file;
             }
         }
-        // An element without properties holds no data, whatever its count (a loop over 2^60
-        // empty rows would never end).
-        const std::size_t rows = element.properties.empty() ? 0 : element.count;
-        for (std::size_t row = 0; row < rows; ++row) {
-            double values[4] = {0.0, 0.0, 0.0, 0.0};
-            for (std::size_t p = 0; p < element.properties.size(); ++p) {
-                const Property& property = element.properties[p];
-                const auto value = [&](Scalar type) {
-                    const std::optional<double> v = data.next(type);
-                    if (!v) {
-                        throw InputError(path, "truncated: the data ends in " + element.name + " " +
-                                                   std::to_string(row) + " of " +
-                                                   std::to_string(element.count));
-                    }
-                    return *v;
-                };
-                if (property.is_list) {
-                    const double n = value(property.count_type);
-                    if (!(n >= 0.0)) throw InputError(path, "negative list length");
-                    // Each entry takes at least a byte: a longer list runs past the data (and a
-                    // float count beyond size_t would not even convert).
-                    if (n > static_cast<double>(data.remaining())) {
-                        throw InputError(path, "truncated: a list of " + element.name + " " +
-                                                   std::to_string(row) + " runs past the data");
-                    }
-                    for (std::size_t k = 0; k < static_cast<std::size_t>(n); ++k)
-                        (void)value(property.type);
-                    continue;
-                }
-                const double v = value(property.type);
-                for (int slot = 0; slot < 4; ++slot) {
-                    if (xyzi[slot] == static_cast<int>(p)) values[slot] = v;
-                }
-            }
-            if (vertex) add_point(file, values[0], values[1], values[2], values[3]);
-        }
+        read_rows(path, element, xyzi, vertex, data, file);
         if (vertex) return file;  // the elements after the vertices (faces, ...) are not needed
     }
     throw InputError(path, "no vertex element");
