@@ -177,6 +177,139 @@ std::string timings_table(const std::filesystem::path& run_dir) {
     return html + "</table>" + timing_charts_html(*record, order);
 }
 
+// The truth (SEQ/gt, if any) and the run (if given), checked to belong to the sequence.
+std::vector<Source> load_sources(const RenderOptions& options, const core::SequenceInfo& info) {
+    if (options.run) {
+        if (!std::filesystem::is_directory(*options.run)) {
+            throw io::InputError(*options.run, "not a folder (expected a run folder)");
+        }
+        check_run_matches_sequence(*options.run, options.sequence);
+    }
+    std::vector<Source> sources;
+    if (std::filesystem::is_directory(options.sequence / "gt")) {
+        sources.push_back(load_source("truth", options.sequence / "gt", info));
+    }
+    if (options.run) sources.push_back(load_source("run", *options.run, info));
+    return sources;
+}
+
+// Cameras: one panel per source, stacked (the raw image alone if there is none).
+void render_cameras(const core::Frame& frame,
+                    const core::SequenceInfo& info,
+                    const std::vector<Source>& sources,
+                    std::size_t f,
+                    const std::filesystem::path& dir,
+                    std::vector<render::CameraOverlay>& overlays) {
+    for (std::size_t c = 0; c < info.cameras.size(); ++c) {
+        std::vector<core::Image8> panels;
+        for (std::size_t s = 0; s < sources.size(); ++s) {
+            const std::optional<render::IdMask> mask = mask_of(sources[s], info, c, f);
+            overlays[s].mask = mask ? &*mask : nullptr;
+            panels.push_back(
+                render::draw_camera_view(frame.images[c], info.cameras[c], overlays[s]));
+            overlays[s].mask = nullptr;
+        }
+        if (panels.empty()) panels.push_back(frame.images[c]);
+        io::write_image8(dir / (info.cameras[c].name + ".png"), render::stacked(panels));
+    }
+}
+
+// Bird's-eye views side by side (the cameras are done with the overlays, which move here).
+void render_bev(const core::Frame& frame,
+                const io::SequenceReader& sequence,
+                const std::vector<Source>& sources,
+                std::size_t f,
+                const std::filesystem::path& dir,
+                std::vector<render::CameraOverlay>& overlays) {
+    std::vector<core::Image8> bev;
+    for (std::size_t s = 0; s < sources.size(); ++s) {
+        render::BevOverlay overlay{std::move(overlays[s].points), std::move(overlays[s].boxes),
+                                   trails_at(sources[s], sequence.poses(), f),
+                                   sources[s].name + "  frame " + std::to_string(f)};
+        bev.push_back(render::draw_bev(overlay));
+    }
+    if (bev.empty())
+        bev.push_back(render::draw_bev({colored_points(frame, std::nullopt), {}, {}, "lidar"}));
+    io::write_image8(dir / "bev.png", render::side_by_side(bev));
+}
+
+// Occupancy slices where a source has them.
+void render_occupancy(const std::vector<Source>& sources,
+                      std::size_t f,
+                      const std::filesystem::path& dir) {
+    std::vector<core::Image8> occupancy;
+    for (const Source& source : sources) {
+        const auto path = source.dir / "occupancy" / (io::frame_stem(f) + ".npz");
+        if (std::filesystem::exists(path)) {
+            occupancy.push_back(render::draw_occupancy_top_down(io::read_occupancy(path)));
+        }
+    }
+    if (!occupancy.empty())
+        io::write_image8(dir / "occupancy.png", render::side_by_side(occupancy));
+}
+
+// Every picture of frame f: the cameras, the bird's-eye view, the occupancy.
+void render_frame(const RenderOptions& options,
+                  const io::SequenceReader& sequence,
+                  const std::vector<Source>& sources,
+                  std::size_t f) {
+    const core::SequenceInfo& info = sequence.info();
+    const core::Frame frame = sequence.read_frame(f);
+    const std::filesystem::path dir = options.out / io::frame_stem(f);
+    std::vector<std::optional<std::vector<core::PointLabel>>> labels;
+    for (const Source& source : sources)
+        labels.push_back(labels_of(source, f, frame.num_points()));
+    // Each source's points and boxes, built once for all its cameras and its BEV.
+    std::vector<render::CameraOverlay> overlays(sources.size());
+    for (std::size_t s = 0; s < sources.size(); ++s) {
+        overlays[s].points = colored_points(frame, labels[s]);
+        overlays[s].boxes = boxes_at(sources[s], f);
+    }
+    render_cameras(frame, info, sources, f, dir, overlays);
+    render_bev(frame, sequence, sources, f, dir, overlays);
+    render_occupancy(sources, f, dir);
+}
+
+// The report: metrics (RUN/metrics.json, as zopp demo writes it), stage timings, pictures.
+std::string index_html(const RenderOptions& options,
+                       const core::SequenceInfo& info,
+                       const std::vector<Source>& sources,
+                       const std::vector<std::size_t>& frames) {
+    std::string html =
+        "<!doctype html><html><head><meta charset=\"utf-8\"><title>zopp: " +
+        html_escape(info.name) +
+        "</title><style>body{font-family:sans-serif;background:#111;color:#ddd;margin:2em}"
+        "img{max-width:100%;margin:4px 0}table{border-collapse:collapse}td,th{border:1px solid "
+        "#444;"
+        "padding:2px 8px}pre{background:#1b1b1b;padding:1em}"
+        ".charts{display:flex;flex-wrap:wrap;gap:8px;margin:8px 0}</style></head><body>";
+    html += "<h1>" + html_escape(info.name) + "</h1><p>" + std::to_string(info.frame_count) +
+            " frames, " + std::to_string(info.cameras.size()) + " cameras, " +
+            std::to_string(info.lidars.size()) + " LiDAR(s). Camera panels: " +
+            (sources.empty() ? "images only" : sources.front().name) +
+            (sources.size() > 1 ? " above, run below" : "") + ".</p>";
+    if (options.run && std::filesystem::exists(*options.run / "metrics.json")) {
+        const io::Json metrics = io::load_json_file(*options.run / "metrics.json", kMetricsFormat);
+        // The charts, then the tables they draw (docs/report.md).
+        html += "<h2>Metrics</h2>" + metrics_charts_html(metrics) + "<pre>" +
+                html_escape(format_metrics_tables(metrics)) + "</pre>";
+    }
+    if (options.run) html += timings_table(*options.run);
+    for (const std::size_t f : frames) {
+        const std::string stem = io::frame_stem(f);
+        html += "<h2>Frame " + std::to_string(f) + "</h2><img src=\"" + stem + "/bev.png\">";
+        if (std::filesystem::exists(options.out / stem / "occupancy.png")) {
+            html += "<img src=\"" + stem + "/occupancy.png\">";
+        }
+        for (const core::CameraSensor& camera : info.cameras) {
+            html += "<div>" + html_escape(camera.name) + "</div><img src=\"" + stem + "/" +
+                    camera.name + ".png\">";
+        }
+    }
+    html += "</body></html>\n";
+    return html;
+}
+
 }  // namespace
 
 std::vector<std::size_t> parse_frame_list(const std::string& text, std::size_t frame_count) {
@@ -216,17 +349,7 @@ std::vector<std::size_t> parse_frame_list(const std::string& text, std::size_t f
 RenderReport render_run(const RenderOptions& options) {
     const io::SequenceReader sequence(options.sequence);
     const core::SequenceInfo& info = sequence.info();
-    if (options.run) {
-        if (!std::filesystem::is_directory(*options.run)) {
-            throw io::InputError(*options.run, "not a folder (expected a run folder)");
-        }
-        check_run_matches_sequence(*options.run, options.sequence);
-    }
-    std::vector<Source> sources;
-    if (std::filesystem::is_directory(options.sequence / "gt")) {
-        sources.push_back(load_source("truth", options.sequence / "gt", info));
-    }
-    if (options.run) sources.push_back(load_source("run", *options.run, info));
+    const std::vector<Source> sources = load_sources(options, info);
     std::vector<std::size_t> frames = options.frames;
     if (frames.empty()) {
         for (std::size_t f = 0; f < info.frame_count; ++f)
@@ -235,89 +358,10 @@ RenderReport render_run(const RenderOptions& options) {
 
     ProgressBar progress("render", frames.size(), options.show_progress);
     for_frames(frames.size(), &progress, [&](std::size_t k) {  // the first bad frame in the list
-        const std::size_t f = frames[k];
-        const core::Frame frame = sequence.read_frame(f);
-        const std::filesystem::path dir = options.out / io::frame_stem(f);
-        std::vector<std::optional<std::vector<core::PointLabel>>> labels;
-        for (const Source& source : sources)
-            labels.push_back(labels_of(source, f, frame.num_points()));
-        // Each source's points and boxes, built once for all its cameras and its BEV.
-        std::vector<render::CameraOverlay> overlays(sources.size());
-        for (std::size_t s = 0; s < sources.size(); ++s) {
-            overlays[s].points = colored_points(frame, labels[s]);
-            overlays[s].boxes = boxes_at(sources[s], f);
-        }
-        // Cameras: one panel per source, stacked (the raw image alone if there is none).
-        for (std::size_t c = 0; c < info.cameras.size(); ++c) {
-            std::vector<core::Image8> panels;
-            for (std::size_t s = 0; s < sources.size(); ++s) {
-                const std::optional<render::IdMask> mask = mask_of(sources[s], info, c, f);
-                overlays[s].mask = mask ? &*mask : nullptr;
-                panels.push_back(
-                    render::draw_camera_view(frame.images[c], info.cameras[c], overlays[s]));
-                overlays[s].mask = nullptr;
-            }
-            if (panels.empty()) panels.push_back(frame.images[c]);
-            io::write_image8(dir / (info.cameras[c].name + ".png"), render::stacked(panels));
-        }
-        // Bird's-eye views side by side (the cameras are done with the overlays).
-        std::vector<core::Image8> bev;
-        for (std::size_t s = 0; s < sources.size(); ++s) {
-            render::BevOverlay overlay{std::move(overlays[s].points), std::move(overlays[s].boxes),
-                                       trails_at(sources[s], sequence.poses(), f),
-                                       sources[s].name + "  frame " + std::to_string(f)};
-            bev.push_back(render::draw_bev(overlay));
-        }
-        if (bev.empty())
-            bev.push_back(render::draw_bev({colored_points(frame, std::nullopt), {}, {}, "lidar"}));
-        io::write_image8(dir / "bev.png", render::side_by_side(bev));
-        // Occupancy slices where a source has them.
-        std::vector<core::Image8> occupancy;
-        for (const Source& source : sources) {
-            const auto path = source.dir / "occupancy" / (io::frame_stem(f) + ".npz");
-            if (std::filesystem::exists(path)) {
-                occupancy.push_back(render::draw_occupancy_top_down(io::read_occupancy(path)));
-            }
-        }
-        if (!occupancy.empty())
-            io::write_image8(dir / "occupancy.png", render::side_by_side(occupancy));
+        render_frame(options, sequence, sources, frames[k]);
     });
     progress.finish();
-
-    // The report: metrics (RUN/metrics.json, as zopp demo writes it), stage timings, pictures.
-    std::string html =
-        "<!doctype html><html><head><meta charset=\"utf-8\"><title>zopp: " +
-        html_escape(info.name) +
-        "</title><style>body{font-family:sans-serif;background:#111;color:#ddd;margin:2em}"
-        "img{max-width:100%;margin:4px 0}table{border-collapse:collapse}td,th{border:1px solid "
-        "#444;"
-        "padding:2px 8px}pre{background:#1b1b1b;padding:1em}"
-        ".charts{display:flex;flex-wrap:wrap;gap:8px;margin:8px 0}</style></head><body>";
-    html += "<h1>" + html_escape(info.name) + "</h1><p>" + std::to_string(info.frame_count) +
-            " frames, " + std::to_string(info.cameras.size()) + " cameras, " +
-            std::to_string(info.lidars.size()) + " LiDAR(s). Camera panels: " +
-            (sources.empty() ? "images only" : sources.front().name) +
-            (sources.size() > 1 ? " above, run below" : "") + ".</p>";
-    if (options.run && std::filesystem::exists(*options.run / "metrics.json")) {
-        const io::Json metrics = io::load_json_file(*options.run / "metrics.json", kMetricsFormat);
-        // The charts, then the tables they draw (docs/report.md).
-        html += "<h2>Metrics</h2>" + metrics_charts_html(metrics) + "<pre>" +
-                html_escape(format_metrics_tables(metrics)) + "</pre>";
-    }
-    if (options.run) html += timings_table(*options.run);
-    for (const std::size_t f : frames) {
-        const std::string stem = io::frame_stem(f);
-        html += "<h2>Frame " + std::to_string(f) + "</h2><img src=\"" + stem + "/bev.png\">";
-        if (std::filesystem::exists(options.out / stem / "occupancy.png")) {
-            html += "<img src=\"" + stem + "/occupancy.png\">";
-        }
-        for (const core::CameraSensor& camera : info.cameras) {
-            html += "<div>" + html_escape(camera.name) + "</div><img src=\"" + stem + "/" +
-                    camera.name + ".png\">";
-        }
-    }
-    html += "</body></html>\n";
-    io::write_text_atomic(options.out / "index.html", html);
+    io::write_text_atomic(options.out / "index.html", index_html(options, info, sources, frames));
     return {frames.size() * (info.cameras.size() + 1), options.out / "index.html"};
 }
 

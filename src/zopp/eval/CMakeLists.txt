@@ -2,7 +2,7 @@
 zopp_add_library(eval
   SOURCES iou.cpp average_precision.cpp overlap_graph.cpp detection.cpp
           distance_detection.cpp
-          tracking.cpp segmentation.cpp occupancy_metrics.cpp
+          tracking.cpp hota.cpp segmentation.cpp occupancy_metrics.cpp
           association_metrics.cpp
           motion_accuracy.cpp
           camera_fov.cpp

@@ -67,12 +67,13 @@ bool outputs_exist(const Stage& stage,
     return true;
 }
 
-}  // namespace
+// The stages --from forces (from first_forced on) and the last one --until lets run.
+struct StageRange {
+    std::size_t first_forced = 0;
+    std::size_t last = 0;
+};
 
-RunReport run_pipeline(std::span<const Stage* const> stages,
-                       const RunOptions& options,
-                       const std::function<void(const StageOutcome&)>& on_stage) {
-    const auto run_start = std::chrono::steady_clock::now();
+StageRange stage_range(std::span<const Stage* const> stages, const RunOptions& options) {
     if (stages.empty()) throw std::invalid_argument("no stages to run");
     const std::size_t first_forced =
         options.from ? stage_index(stages, *options.from, "--from") : stages.size();
@@ -82,38 +83,35 @@ RunReport run_pipeline(std::span<const Stage* const> stages,
         throw std::invalid_argument("--from " + *options.from + " comes after --until " +
                                     *options.until);
     }
+    return {first_forced, last};
+}
 
-    const io::SequenceReader sequence(options.sequence);
-    RunReport report;
-    if (options.precheck) {
-        // Before any stage, so that a bad file deep in the log costs a second, not the minutes
-        // of the stages before the one that reads it; and before run.json is touched.
-        const auto check_start = std::chrono::steady_clock::now();
-        const io::PrecheckReport checked = io::precheck_sequence(sequence);
-        report.precheck_files = checked.lidar_files + checked.image_files;
-        report.precheck_seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - check_start).count();
-        if (options.on_precheck)
-            options.on_precheck(report.precheck_seconds, report.precheck_files);
-    }
+// Before any stage, so that a bad file deep in the log costs a second, not the minutes
+// of the stages before the one that reads it; and before run.json is touched.
+void precheck(const io::SequenceReader& sequence, const RunOptions& options, RunReport& report) {
+    const auto check_start = std::chrono::steady_clock::now();
+    const io::PrecheckReport checked = io::precheck_sequence(sequence);
+    report.precheck_files = checked.lidar_files + checked.image_files;
+    report.precheck_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - check_start).count();
+    if (options.on_precheck) options.on_precheck(report.precheck_seconds, report.precheck_files);
+}
+
+// The run's record: this run's settings, and the records (and so the outputs) of every stage
+// of the previous run whose inputs are unchanged.
+RunRecord start_record(const io::SequenceReader& sequence,
+                       const RunOptions& options,
+                       const std::string& sequence_fp,
+                       const std::vector<std::string>& fingerprints,
+                       const std::optional<RunRecord>& previous,
+                       std::span<const Stage* const> stages) {
     RunRecord record;
     record.zopp_version = kVersion;
     record.sequence_path = std::filesystem::absolute(options.sequence).lexically_normal().string();
     record.sequence_name = sequence.info().name;
-    record.sequence_fingerprint = sequence_fingerprint(options.sequence);
+    record.sequence_fingerprint = sequence_fp;
     record.config = options.config;
     record.threads = options.threads;
-
-    const std::optional<RunRecord> previous = read_run_record(options.out);
-    if (previous && previous->sequence_fingerprint != record.sequence_fingerprint) {
-        throw io::InputError(options.out / "run.json",
-                             "this run folder belongs to another sequence ('" +
-                                 previous->sequence_name + "' at " + previous->sequence_path +
-                                 "): choose a new --out");
-    }
-    const std::vector<std::string> fingerprints =
-        chain_fingerprints(stages, options.config, record.sequence_fingerprint);
-    // Keep the records (and so the outputs) of every stage whose inputs are unchanged.
     if (previous) {
         for (std::size_t i = 0; i < stages.size(); ++i) {
             const auto it = previous->stages.find(std::string(stages[i]->name()));
@@ -122,8 +120,56 @@ RunReport run_pipeline(std::span<const Stage* const> stages,
             }
         }
     }
+    return record;
+}
 
-    for (std::size_t i = 0; i <= last; ++i) {
+// Runs one stage, timed, its record written before (not done) and after (done).
+void run_stage(const Stage& stage,
+               const io::SequenceReader& sequence,
+               const RunOptions& options,
+               const std::string& fingerprint,
+               RunRecord& record,
+               StageOutcome& outcome) {
+    const std::string& name = outcome.name;
+    record.stages.erase(name);
+    write_run_record(options.out, record);  // the stage is not done until it says so
+    StageContext context{sequence, options.out, options.config, options.show_progress, {}};
+    FrameTimings frame_timings(sequence.frame_count());
+    const auto start = std::chrono::steady_clock::now();
+    {
+        const ScopedFrameTimings timing_scope(frame_timings);
+        stage.run(context);
+    }
+    outcome.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    outcome.counts = context.counts;
+    record.stages[name] = {fingerprint, outcome.seconds, outcome.counts,
+                           frame_seconds_of(frame_timings)};
+    write_run_record(options.out, record);
+}
+
+}  // namespace
+
+RunReport run_pipeline(std::span<const Stage* const> stages,
+                       const RunOptions& options,
+                       const std::function<void(const StageOutcome&)>& on_stage) {
+    const auto run_start = std::chrono::steady_clock::now();
+    const StageRange range = stage_range(stages, options);
+    const io::SequenceReader sequence(options.sequence);
+    RunReport report;
+    if (options.precheck) precheck(sequence, options, report);
+    const std::string sequence_fp = sequence_fingerprint(options.sequence);
+    const std::optional<RunRecord> previous = read_run_record(options.out);
+    if (previous && previous->sequence_fingerprint != sequence_fp) {
+        throw io::InputError(options.out / "run.json",
+                             "this run folder belongs to another sequence ('" +
+                                 previous->sequence_name + "' at " + previous->sequence_path +
+                                 "): choose a new --out");
+    }
+    const std::vector<std::string> fingerprints =
+        chain_fingerprints(stages, options.config, sequence_fp);
+    RunRecord record = start_record(sequence, options, sequence_fp, fingerprints, previous, stages);
+    for (std::size_t i = 0; i <= range.last; ++i) {
         const Stage& stage = *stages[i];
         const std::string name(stage.name());
         StageOutcome outcome;
@@ -131,35 +177,17 @@ RunReport run_pipeline(std::span<const Stage* const> stages,
         const auto done = record.stages.find(name);
         const bool reusable =
             done != record.stages.end() && outputs_exist(stage, sequence.info(), options.out);
-        if (i < first_forced && reusable) {
+        if (i < range.first_forced && reusable) {
             outcome.reused = true;
             outcome.counts = done->second.counts;
+        } else if (i < range.first_forced && options.from) {
+            // A stage before --from is never run: whatever of its outputs the folder holds
+            // (written by another tool, or copied in) is what the stages after it read
+            // (docs/architecture.md: any stage can be fed by a file another tool produced).
+            // A missing input is then the reading stage's clear error.
+            outcome.external = true;
         } else {
-            if (i < first_forced && options.from) {
-                // A stage before --from is never run: whatever of its outputs the folder holds
-                // (written by another tool, or copied in) is what the stages after it read
-                // (docs/architecture.md: any stage can be fed by a file another tool produced).
-                // A missing input is then the reading stage's clear error.
-                outcome.external = true;
-                if (on_stage) on_stage(outcome);
-                report.stages.push_back(std::move(outcome));
-                continue;
-            }
-            record.stages.erase(name);
-            write_run_record(options.out, record);  // the stage is not done until it says so
-            StageContext context{sequence, options.out, options.config, options.show_progress, {}};
-            FrameTimings frame_timings(sequence.frame_count());
-            const auto start = std::chrono::steady_clock::now();
-            {
-                const ScopedFrameTimings timing_scope(frame_timings);
-                stage.run(context);
-            }
-            outcome.seconds =
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            outcome.counts = context.counts;
-            record.stages[name] = {fingerprints[i], outcome.seconds, outcome.counts,
-                                   frame_seconds_of(frame_timings)};
-            write_run_record(options.out, record);
+            run_stage(stage, sequence, options, fingerprints[i], record, outcome);
         }
         if (on_stage) on_stage(outcome);
         report.stages.push_back(std::move(outcome));

@@ -47,35 +47,9 @@ struct Sweep {
     std::filesystem::path path;
 };
 
-}  // namespace
-
-std::optional<core::ClassId> class_of_category(std::string_view c) {
-    using core::ClassId;
-    if (c == "REGULAR_VEHICLE") return ClassId::kCar;
-    if (c == "BOX_TRUCK" || c == "TRUCK" || c == "TRUCK_CAB") return ClassId::kTruck;
-    if (c == "BUS" || c == "SCHOOL_BUS" || c == "ARTICULATED_BUS") return ClassId::kBus;
-    if (c == "LARGE_VEHICLE" || c == "VEHICULAR_TRAILER" || c == "MESSAGE_BOARD_TRAILER" ||
-        c == "TRAFFIC_LIGHT_TRAILER" || c == "RAILED_VEHICLE") {
-        return ClassId::kOtherVehicle;
-    }
-    if (c == "PEDESTRIAN" || c == "OFFICIAL_SIGNALER") return ClassId::kPedestrian;
-    if (c == "BICYCLIST" || c == "WHEELED_RIDER") return ClassId::kBicyclist;
-    if (c == "MOTORCYCLIST") return ClassId::kMotorcyclist;
-    if (c == "BICYCLE") return ClassId::kBicycle;
-    if (c == "MOTORCYCLE") return ClassId::kMotorcycle;
-    if (c == "SIGN" || c == "STOP_SIGN" || c == "MOBILE_PEDESTRIAN_CROSSING_SIGN") {
-        return ClassId::kSign;
-    }
-    if (c == "CONSTRUCTION_CONE" || c == "CONSTRUCTION_BARREL") return ClassId::kConstructionCone;
-    if (c == "BOLLARD") return ClassId::kPole;
-    return std::nullopt;  // ANIMAL, DOG, STROLLER, WHEELCHAIR, WHEELED_DEVICE
-}
-
-void convert_av2(const std::filesystem::path& input,
-                 const std::filesystem::path& out,
-                 const ConvertProgress& progress) {
-    const std::filesystem::path derived = input / "derived";
-    const std::filesystem::path sweeps_folder = derived / "sensors" / "lidar";
+// The sweeps of derived/sensors/lidar/, <timestamp_ns>.bin, in time order.
+std::vector<Sweep> list_sweeps(const std::filesystem::path& input,
+                               const std::filesystem::path& sweeps_folder) {
     if (!std::filesystem::is_directory(sweeps_folder)) {
         throw InputError(input, "not an Argoverse 2 log folder: no derived/sensors/lidar/");
     }
@@ -94,23 +68,29 @@ void convert_av2(const std::filesystem::path& input,
     if (sweeps.empty()) throw InputError(sweeps_folder, "no <timestamp_ns>.bin sweeps");
     std::sort(sweeps.begin(), sweeps.end(),
               [](const Sweep& a, const Sweep& b) { return a.timestamp_ns < b.timestamp_ns; });
+    return sweeps;
+}
 
-    core::SequenceInfo info;
-    info.name = "av2-" + input.filename().string();
-    info.frame_count = sweeps.size();
-    info.frame_rate_hz = 10.0;
+// up_lidar and down_lidar from the calibration's egovehicle_SE3_sensor.csv.
+std::vector<core::LidarSensor> read_lidars(const std::filesystem::path& derived) {
+    std::vector<core::LidarSensor> lidars;
     const CsvTable sensors(derived / "calibration" / "egovehicle_SE3_sensor.csv");
     for (const char* lidar : {"up_lidar", "down_lidar"}) {
         bool found = false;
         for (std::size_t r = 0; r < sensors.size(); ++r) {
             if (sensors.text(r, sensors.column("sensor_name")) == lidar) {
-                info.lidars.push_back({lidar, row_pose(sensors, r)});
+                lidars.push_back({lidar, row_pose(sensors, r)});
                 found = true;
             }
         }
         if (!found) throw InputError(sensors.path(), std::string("no row for ") + lidar);
     }
+    return lidars;
+}
 
+// Each sweep's ego pose: the nearest row of city_SE3_egovehicle.csv, within 5 ms.
+std::vector<core::FramePose> match_poses(const std::filesystem::path& derived,
+                                         const std::vector<Sweep>& sweeps) {
     const CsvTable poses_table(derived / "city_SE3_egovehicle.csv");
     const std::size_t pose_ts = poses_table.column("timestamp_ns");
     std::vector<core::FramePose> poses;
@@ -134,17 +114,30 @@ void convert_av2(const std::filesystem::path& input,
         poses.push_back(
             {f, static_cast<double>(sweeps[f].timestamp_ns) * 1e-9, row_pose(poses_table, best)});
     }
+    return poses;
+}
 
-    // Cuboids at each sweep's timestamp: centre and object->ego rotation in the egovehicle frame
-    // (x forward, y left, z up: zopp's vehicle frame), centre at the box centre.
+// The tracks by uuid, each sweep's boxes (for the point labels), and the motion states.
+struct Cuboids {
+    std::vector<core::Track> tracks;
+    std::vector<std::vector<LabelBox>> frame_boxes;
+};
+
+// Cuboids at each sweep's timestamp: centre and object->ego rotation in the egovehicle frame
+// (x forward, y left, z up: zopp's vehicle frame), centre at the box centre.
+Cuboids read_cuboids(const std::filesystem::path& derived,
+                     const std::vector<Sweep>& sweeps,
+                     const std::vector<core::FramePose>& poses) {
     const CsvTable cuboids(derived / "annotations.csv");
     const std::size_t c_ts = cuboids.column("timestamp_ns");
     std::map<std::int64_t, std::size_t> frame_of_ts;
     for (std::size_t f = 0; f < sweeps.size(); ++f)
         frame_of_ts[sweeps[f].timestamp_ns] = f;
-    std::vector<core::Track> tracks;
+    Cuboids out;
+    std::vector<core::Track>& tracks = out.tracks;
+    std::vector<std::vector<LabelBox>>& frame_boxes = out.frame_boxes;
+    frame_boxes.resize(sweeps.size());
     std::map<std::string, std::size_t> track_of_uuid;
-    std::vector<std::vector<LabelBox>> frame_boxes(sweeps.size());
     std::vector<Eigen::Vector3d> first_world;
     std::vector<double> first_time;
     std::vector<double> max_speed;
@@ -192,45 +185,94 @@ void convert_av2(const std::filesystem::path& input,
         tracks[i].motion = max_speed[i] > kDynamicSpeedMps ? core::MotionState::kDynamic
                                                            : core::MotionState::kStatic;
     }
+    return out;
+}
 
+// A sweep's points (already in the egovehicle frame) split by laser into the two LiDARs, and
+// their labels from the cuboids (AV2 has no human per-point labels).
+void write_sweep(const std::filesystem::path& out,
+                 const Sweep& sweep,
+                 std::size_t f,
+                 const core::SequenceInfo& info,
+                 const std::vector<LabelBox>& boxes) {
+    const std::vector<std::uint8_t> raw = read_file_bytes(sweep.path);
+    if (raw.empty() || raw.size() % kRecordBytes != 0) {
+        throw InputError(sweep.path, "expected 20-byte point records");
+    }
+    // Points are already in the egovehicle frame; split by laser into the two LiDARs.
+    std::array<core::PointCloud, 2> clouds;
+    for (std::size_t offset = 0; offset < raw.size(); offset += kRecordBytes) {
+        float xyz[3];
+        std::memcpy(xyz, raw.data() + offset, sizeof(xyz));
+        const std::uint8_t intensity = raw[offset + 12];
+        const std::uint8_t laser = raw[offset + 13];
+        if (laser >= 2 * kLasersPerLidar) {
+            throw InputError(sweep.path, "point " + std::to_string(offset / kRecordBytes) +
+                                             ": laser_number " + std::to_string(laser) +
+                                             " is not 0..63");
+        }
+        clouds[laser < kLasersPerLidar ? 0 : 1].points.push_back(
+            {xyz[0], xyz[1], xyz[2], static_cast<float>(intensity)});
+    }
+    std::vector<core::PointLabel> labels;
+    for (std::size_t l = 0; l < 2; ++l) {
+        if (clouds[l].empty()) {
+            throw InputError(sweep.path, "no points of " + info.lidars[l].name);
+        }
+        if (core::first_non_finite(clouds[l].points) != clouds[l].size()) {
+            throw InputError(sweep.path, "a point is not finite");
+        }
+        write_lidar_file(lidar_file(out, f, info.lidars[l].name), clouds[l]);
+        // Per-point labels from the cuboids (AV2 has no human per-point labels).
+        append_labels_from_boxes(clouds[l], boxes, labels);
+    }
+    write_point_labels(out / "gt" / "points" / (frame_stem(f) + ".bin"), labels);
+}
+
+}  // namespace
+
+std::optional<core::ClassId> class_of_category(std::string_view c) {
+    using core::ClassId;
+    if (c == "REGULAR_VEHICLE") return ClassId::kCar;
+    if (c == "BOX_TRUCK" || c == "TRUCK" || c == "TRUCK_CAB") return ClassId::kTruck;
+    if (c == "BUS" || c == "SCHOOL_BUS" || c == "ARTICULATED_BUS") return ClassId::kBus;
+    if (c == "LARGE_VEHICLE" || c == "VEHICULAR_TRAILER" || c == "MESSAGE_BOARD_TRAILER" ||
+        c == "TRAFFIC_LIGHT_TRAILER" || c == "RAILED_VEHICLE") {
+        return ClassId::kOtherVehicle;
+    }
+    if (c == "PEDESTRIAN" || c == "OFFICIAL_SIGNALER") return ClassId::kPedestrian;
+    if (c == "BICYCLIST" || c == "WHEELED_RIDER") return ClassId::kBicyclist;
+    if (c == "MOTORCYCLIST") return ClassId::kMotorcyclist;
+    if (c == "BICYCLE") return ClassId::kBicycle;
+    if (c == "MOTORCYCLE") return ClassId::kMotorcycle;
+    if (c == "SIGN" || c == "STOP_SIGN" || c == "MOBILE_PEDESTRIAN_CROSSING_SIGN") {
+        return ClassId::kSign;
+    }
+    if (c == "CONSTRUCTION_CONE" || c == "CONSTRUCTION_BARREL") return ClassId::kConstructionCone;
+    if (c == "BOLLARD") return ClassId::kPole;
+    return std::nullopt;  // ANIMAL, DOG, STROLLER, WHEELCHAIR, WHEELED_DEVICE
+}
+
+void convert_av2(const std::filesystem::path& input,
+                 const std::filesystem::path& out,
+                 const ConvertProgress& progress) {
+    const std::filesystem::path derived = input / "derived";
+    const std::filesystem::path sweeps_folder = derived / "sensors" / "lidar";
+    const std::vector<Sweep> sweeps = list_sweeps(input, sweeps_folder);
+    core::SequenceInfo info;
+    info.name = "av2-" + input.filename().string();
+    info.frame_count = sweeps.size();
+    info.frame_rate_hz = 10.0;
+    info.lidars = read_lidars(derived);
+    const std::vector<core::FramePose> poses = match_poses(derived, sweeps);
+    const Cuboids cuboids = read_cuboids(derived, sweeps, poses);
     for (std::size_t f = 0; f < sweeps.size(); ++f) {
-        const std::vector<std::uint8_t> raw = read_file_bytes(sweeps[f].path);
-        if (raw.empty() || raw.size() % kRecordBytes != 0) {
-            throw InputError(sweeps[f].path, "expected 20-byte point records");
-        }
-        // Points are already in the egovehicle frame; split by laser into the two LiDARs.
-        std::array<core::PointCloud, 2> clouds;
-        for (std::size_t offset = 0; offset < raw.size(); offset += kRecordBytes) {
-            float xyz[3];
-            std::memcpy(xyz, raw.data() + offset, sizeof(xyz));
-            const std::uint8_t intensity = raw[offset + 12];
-            const std::uint8_t laser = raw[offset + 13];
-            if (laser >= 2 * kLasersPerLidar) {
-                throw InputError(sweeps[f].path, "point " + std::to_string(offset / kRecordBytes) +
-                                                     ": laser_number " + std::to_string(laser) +
-                                                     " is not 0..63");
-            }
-            clouds[laser < kLasersPerLidar ? 0 : 1].points.push_back(
-                {xyz[0], xyz[1], xyz[2], static_cast<float>(intensity)});
-        }
-        std::vector<core::PointLabel> labels;
-        for (std::size_t l = 0; l < 2; ++l) {
-            if (clouds[l].empty()) {
-                throw InputError(sweeps[f].path, "no points of " + info.lidars[l].name);
-            }
-            if (core::first_non_finite(clouds[l].points) != clouds[l].size()) {
-                throw InputError(sweeps[f].path, "a point is not finite");
-            }
-            write_lidar_file(lidar_file(out, f, info.lidars[l].name), clouds[l]);
-            // Per-point labels from the cuboids (AV2 has no human per-point labels).
-            append_labels_from_boxes(clouds[l], frame_boxes[f], labels);
-        }
-        write_point_labels(out / "gt" / "points" / (frame_stem(f) + ".bin"), labels);
+        write_sweep(out, sweeps[f], f, info, cuboids.frame_boxes[f]);
         report(progress, static_cast<double>(f + 1) / static_cast<double>(sweeps.size()));
     }
     write_sequence_info(out, info, kPointLabelsFromBoxes);
     write_poses(out, poses);
-    write_boxes(out / "gt" / "boxes.json", tracks);
+    write_boxes(out / "gt" / "boxes.json", cuboids.tracks);
 }
 
 }  // namespace zopp::io::av2

@@ -206,19 +206,17 @@ std::vector<core::Track> tracks_of(const std::vector<FrameLabel>& labels,
     return tracks;
 }
 
-void convert_sequence(const std::filesystem::path& input,
-                      const std::string& seq,
-                      const std::filesystem::path& out,
-                      const std::function<void()>& frame_done) {
-    const CalibFile calib(input / "calib" / (seq + ".txt"));
-    const CameraCalibration camera = read_camera_calibration(calib, "R_rect", "Tr_velo_cam");
-    const core::SE3 T_imu_velo = calib.rigid("Tr_imu_velo").inverse();
-    const core::SE3 T_vehicle_velodyne = T_vehicle_velo();
-
-    // Frames: the Velodyne scans, in frame order (a frame without a scan is left out; the
-    // timestamps keep the gap).
-    const std::filesystem::path scans = input / "velodyne" / seq;
+// Frames: the Velodyne scans, in frame order (a frame without a scan is left out; the
+// timestamps keep the gap).
+struct Scans {
     std::vector<std::size_t> kitti_frames;
+    std::vector<std::string> stems;  // the file names' own spelling ("000042")
+    std::map<std::size_t, std::size_t> frame_of;
+};
+
+Scans list_scans(const std::filesystem::path& scans) {
+    Scans out;
+    std::vector<std::size_t>& kitti_frames = out.kitti_frames;
     for (const auto& entry : std::filesystem::directory_iterator(scans)) {
         if (entry.path().extension() != ".bin") continue;
         const std::optional<std::size_t> frame = frame_number(entry.path().stem().string());
@@ -227,18 +225,21 @@ void convert_sequence(const std::filesystem::path& input,
     }
     if (kitti_frames.empty()) throw InputError(scans, "no <frame>.bin scans");
     std::sort(kitti_frames.begin(), kitti_frames.end());
-    std::vector<std::string> stems;  // the file names' own spelling ("000042")
-    std::map<std::size_t, std::size_t> frame_of;
     for (const std::size_t f : kitti_frames) {
-        frame_of[f] = stems.size();
+        out.frame_of[f] = out.stems.size();
         char stem[32];
         std::snprintf(stem, sizeof(stem), "%06zu", f);
-        stems.emplace_back(stem);
+        out.stems.emplace_back(stem);
     }
+    return out;
+}
 
-    // Poses: the oxts IMU pose, through the IMU -> Velodyne -> vehicle calibration, with the first
-    // converted frame's vehicle pose as the world origin (so poses start at the identity).
-    const std::filesystem::path oxts_path = input / "oxts" / (seq + ".txt");
+// Poses: the oxts IMU pose, through the IMU -> Velodyne -> vehicle calibration, with the first
+// converted frame's vehicle pose as the world origin (so poses start at the identity).
+std::vector<core::FramePose> sequence_poses(const std::filesystem::path& oxts_path,
+                                            const std::vector<std::size_t>& kitti_frames,
+                                            const core::SE3& T_imu_velo,
+                                            const core::SE3& T_vehicle_velodyne) {
     const std::vector<core::SE3> imu_poses = read_oxts_poses(oxts_path);
     if (kitti_frames.back() >= imu_poses.size()) {
         throw InputError(oxts_path, std::to_string(imu_poses.size()) + " lines, but frame " +
@@ -251,6 +252,55 @@ void convert_sequence(const std::filesystem::path& input,
         poses.push_back({i, static_cast<double>(kitti_frames[i]) / kFrameRateHz,
                          T_origin_inv * imu_poses[kitti_frames[i]] * T_imu_vehicle});
     }
+    return poses;
+}
+
+// The camera image of frame f, copied byte for byte; its size must be the first image's.
+void write_image(const std::filesystem::path& image,
+                 const std::filesystem::path& out,
+                 std::size_t f,
+                 const core::CameraSensor& camera) {
+    const ImageSize size = read_image_size(image);
+    if (size.width_px != camera.model.width_px() || size.height_px != camera.model.height_px()) {
+        throw InputError(image, "is " + std::to_string(size.width_px) + "x" +
+                                    std::to_string(size.height_px) + ", the first image " +
+                                    std::to_string(camera.model.width_px()) + "x" +
+                                    std::to_string(camera.model.height_px()));
+    }
+    write_file_atomic(frame_folder(out, f) / (std::string(kCameraName) + ".png"),
+                      read_file_bytes(image));
+}
+
+// Frame f's labels (from next_label on, labels being by frame): their frame, point counts, and
+// the frame's boxes for the point labels.
+std::vector<LabelBox> label_frame(std::size_t f,
+                                  const core::PointCloud& cloud,
+                                  std::vector<FrameLabel>& labels,
+                                  std::size_t& next_label) {
+    std::vector<LabelBox> frame_boxes;
+    for (; next_label < labels.size() && labels[next_label].frame == f; ++next_label) {
+        FrameLabel& label = labels[next_label];
+        label.box.frame = f;
+        label.box.num_points = count_points_in(label.box.box, cloud);
+        frame_boxes.push_back({label.box.box, label.class_id, label.track_id});
+    }
+    return frame_boxes;
+}
+
+void convert_sequence(const std::filesystem::path& input,
+                      const std::string& seq,
+                      const std::filesystem::path& out,
+                      const std::function<void()>& frame_done) {
+    const CalibFile calib(input / "calib" / (seq + ".txt"));
+    const CameraCalibration camera = read_camera_calibration(calib, "R_rect", "Tr_velo_cam");
+    const core::SE3 T_imu_velo = calib.rigid("Tr_imu_velo").inverse();
+    const core::SE3 T_vehicle_velodyne = T_vehicle_velo();
+    const std::filesystem::path scans = input / "velodyne" / seq;
+    const Scans scan = list_scans(scans);
+    const std::vector<std::size_t>& kitti_frames = scan.kitti_frames;
+    const std::vector<std::string>& stems = scan.stems;
+    const std::vector<core::FramePose> poses = sequence_poses(
+        input / "oxts" / (seq + ".txt"), kitti_frames, T_imu_velo, T_vehicle_velodyne);
 
     core::SequenceInfo info;
     info.name = "kitti-tracking-" + seq;
@@ -271,7 +321,7 @@ void convert_sequence(const std::filesystem::path& input,
     const std::filesystem::path label_path = input / "label_02" / (seq + ".txt");
     const bool has_labels = std::filesystem::exists(label_path);
     if (has_labels) {
-        labels = read_tracking_labels(label_path, frame_of,
+        labels = read_tracking_labels(label_path, scan.frame_of,
                                       T_vehicle_velodyne * camera.T_rect_velo.inverse());
     }
 
@@ -279,26 +329,8 @@ void convert_sequence(const std::filesystem::path& input,
     for (std::size_t f = 0; f < kitti_frames.size(); ++f) {
         const core::PointCloud cloud = read_velodyne(scans / (stems[f] + ".bin"));
         write_lidar_file(lidar_file(out, f, kLidarName), cloud);
-        if (has_images) {
-            const std::filesystem::path image = images / (stems[f] + ".png");
-            const ImageSize size = read_image_size(image);
-            if (size.width_px != info.cameras[0].model.width_px() ||
-                size.height_px != info.cameras[0].model.height_px()) {
-                throw InputError(image, "is " + std::to_string(size.width_px) + "x" +
-                                            std::to_string(size.height_px) + ", the first image " +
-                                            std::to_string(info.cameras[0].model.width_px()) + "x" +
-                                            std::to_string(info.cameras[0].model.height_px()));
-            }
-            write_file_atomic(frame_folder(out, f) / (std::string(kCameraName) + ".png"),
-                              read_file_bytes(image));
-        }
-        std::vector<LabelBox> frame_boxes;
-        for (; next_label < labels.size() && labels[next_label].frame == f; ++next_label) {
-            FrameLabel& label = labels[next_label];
-            label.box.frame = f;
-            label.box.num_points = count_points_in(label.box.box, cloud);
-            frame_boxes.push_back({label.box.box, label.class_id, label.track_id});
-        }
+        if (has_images) write_image(images / (stems[f] + ".png"), out, f, info.cameras[0]);
+        const std::vector<LabelBox> frame_boxes = label_frame(f, cloud, labels, next_label);
         if (has_labels) {
             // KITTI has boxes but no per-point labels: the points inside the frame's boxes.
             std::vector<core::PointLabel> point_labels;

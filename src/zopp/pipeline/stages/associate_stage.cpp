@@ -29,6 +29,77 @@ double azimuth_of_pixel(const core::CameraSensor& camera, double u, double v) {
     return std::atan2(d.y(), d.x());
 }
 
+// Each track's leftmost and rightmost mask pixel (and their rows) in one image.
+struct Extent {
+    int min_x = INT32_MAX, min_x_row = 0, max_x = -1, max_x_row = 0;
+};
+
+std::map<std::uint16_t, Extent> mask_extents(const io::Image16& instance) {
+    const int w = instance.width_px;
+    const int h = instance.height_px;
+    std::map<std::uint16_t, Extent> extents;
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            const std::uint16_t id =
+                instance.pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
+                                static_cast<std::size_t>(x)];
+            if (id == 0) continue;
+            Extent& e = extents[id];
+            if (x < e.min_x) {
+                e.min_x = x;
+                e.min_x_row = y;
+            }
+            if (x > e.max_x) {
+                e.max_x = x;
+                e.max_x_row = y;
+            }
+        }
+    }
+    return extents;
+}
+
+// (3d) The indices of the points that project into each track's mask.
+std::map<std::uint16_t, std::vector<std::uint32_t>> mask_hits(
+    const core::CameraSensor& camera,
+    const io::Image16& instance,
+    const std::vector<core::PointXYZI>& points) {
+    const int w = instance.width_px;
+    std::map<std::uint16_t, std::vector<std::uint32_t>> hits;
+    const core::SE3 T_camera_vehicle = camera.T_vehicle_camera.inverse();
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        const Eigen::Vector3d p =
+            T_camera_vehicle * Eigen::Vector3f(points[i].x, points[i].y, points[i].z);
+        const auto pixel = camera.model.project(p);
+        if (!pixel || !camera.model.in_image(*pixel)) continue;
+        const auto x = static_cast<std::size_t>(std::lround(pixel->x()));
+        const auto y = static_cast<std::size_t>(std::lround(pixel->y()));
+        const std::uint16_t id = instance.pixels[y * static_cast<std::size_t>(w) + x];
+        if (id != 0) hits[id].push_back(static_cast<std::uint32_t>(i));
+    }
+    return hits;
+}
+
+// The per-axis median of the points' world positions.
+Eigen::Vector3d median_world(const std::vector<std::uint32_t>& indices,
+                             const std::vector<core::PointXYZI>& points,
+                             const core::SE3& T_world_vehicle) {
+    Eigen::Vector3d median = Eigen::Vector3d::Zero();
+    std::array<std::vector<double>, 3> axes;
+    for (const std::uint32_t i : indices) {
+        const Eigen::Vector3d pw =
+            T_world_vehicle * Eigen::Vector3f(points[i].x, points[i].y, points[i].z);
+        for (int k = 0; k < 3; ++k)
+            axes[static_cast<std::size_t>(k)].push_back(pw[k]);
+    }
+    for (int k = 0; k < 3; ++k) {
+        auto& axis = axes[static_cast<std::size_t>(k)];
+        std::nth_element(axis.begin(), axis.begin() + static_cast<std::ptrdiff_t>(axis.size() / 2),
+                         axis.end());
+        median[k] = axis[axis.size() / 2];
+    }
+    return median;
+}
+
 // The observations of every track in frame f: the panoramic extent of its mask and (3d) the
 // LiDAR points that project into it.
 std::vector<FrameObservation> observe_frame(const io::SequenceReader& sequence,
@@ -49,45 +120,10 @@ std::vector<FrameObservation> observe_frame(const io::SequenceReader& sequence,
     for (std::size_t c = 0; c < info.cameras.size(); ++c) {
         const core::CameraSensor& camera = info.cameras[c];
         const io::CameraMasks masks = io::read_camera_masks(masks_dir, info, c, f, &table);
-        const int w = masks.instance.width_px;
-        const int h = masks.instance.height_px;
-        struct Extent {
-            int min_x = INT32_MAX, min_x_row = 0, max_x = -1, max_x_row = 0;
-        };
-        std::map<std::uint16_t, Extent> extents;
-        for (int y = 0; y < h; ++y) {
-            for (int x = 0; x < w; ++x) {
-                const std::uint16_t id =
-                    masks.instance
-                        .pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
-                                static_cast<std::size_t>(x)];
-                if (id == 0) continue;
-                Extent& e = extents[id];
-                if (x < e.min_x) {
-                    e.min_x = x;
-                    e.min_x_row = y;
-                }
-                if (x > e.max_x) {
-                    e.max_x = x;
-                    e.max_x_row = y;
-                }
-            }
-        }
+        const std::map<std::uint16_t, Extent> extents = mask_extents(masks.instance);
         if (extents.empty()) continue;
         std::map<std::uint16_t, std::vector<std::uint32_t>> hits;
-        if (with_points) {
-            const core::SE3 T_camera_vehicle = camera.T_vehicle_camera.inverse();
-            for (std::size_t i = 0; i < points.size(); ++i) {
-                const Eigen::Vector3d p =
-                    T_camera_vehicle * Eigen::Vector3f(points[i].x, points[i].y, points[i].z);
-                const auto pixel = camera.model.project(p);
-                if (!pixel || !camera.model.in_image(*pixel)) continue;
-                const auto x = static_cast<std::size_t>(std::lround(pixel->x()));
-                const auto y = static_cast<std::size_t>(std::lround(pixel->y()));
-                const std::uint16_t id = masks.instance.pixels[y * static_cast<std::size_t>(w) + x];
-                if (id != 0) hits[id].push_back(static_cast<std::uint32_t>(i));
-            }
-        }
+        if (with_points) hits = mask_hits(camera, masks.instance, points);
         for (const auto& [id, e] : extents) {
             FrameObservation fo;
             fo.camera = c;
@@ -99,20 +135,7 @@ std::vector<FrameObservation> observe_frame(const io::SequenceReader& sequence,
             o.azimuth_right_rad = azimuth_of_pixel(camera, e.max_x + 0.5, e.max_x_row);
             if (const auto it = hits.find(id); it != hits.end()) {
                 o.points = it->second;
-                std::array<std::vector<double>, 3> axes;
-                for (const std::uint32_t i : o.points) {
-                    const Eigen::Vector3d pw =
-                        T_world_vehicle * Eigen::Vector3f(points[i].x, points[i].y, points[i].z);
-                    for (int k = 0; k < 3; ++k)
-                        axes[static_cast<std::size_t>(k)].push_back(pw[k]);
-                }
-                for (int k = 0; k < 3; ++k) {
-                    auto& axis = axes[static_cast<std::size_t>(k)];
-                    std::nth_element(axis.begin(),
-                                     axis.begin() + static_cast<std::ptrdiff_t>(axis.size() / 2),
-                                     axis.end());
-                    o.median_world[k] = axis[axis.size() / 2];
-                }
+                o.median_world = median_world(o.points, points, T_world_vehicle);
             }
             out.push_back(std::move(fo));
         }
