@@ -11,6 +11,7 @@
 #include "zopp/io/error.hpp"
 #include "zopp/pipeline/stages/associate_stage.hpp"
 #include "zopp/pipeline/stages/occupancy_stage.hpp"
+#include "zopp/pipeline/synth_scenario.hpp"
 
 namespace {
 
@@ -38,6 +39,37 @@ TEST(ConfigDocs, AssociateTableIsGeneratedFromTheKeys) {
     EXPECT_EQ(generated_block("vision.md", "association_config_table"),
               zopp::pipeline::association_config_table())
         << "docs/vision.md: replace the table between the markers with the text above";
+}
+
+TEST(ConfigDocs, ScenarioTablesAreGeneratedFromTheKeys) {
+    EXPECT_EQ(generated_block("synth.md", "scenario_config_tables"),
+              zopp::pipeline::scenario_config_tables())
+        << "docs/synth.md: replace the tables between the markers with the text above";
+}
+
+TEST(ConfigDocs, ScenarioKeysReadBackAndNameTheFile) {
+    // Every key of every section written is read back to the same value; an int out of range is
+    // an error naming the file and "section.key".
+    using zopp::pipeline::scenario_from_json;
+    using zopp::pipeline::scenario_to_json;
+    nlohmann::json tree = scenario_to_json({});
+    tree["frames"] = 7;
+    tree["lidar"]["beams"] = 16;
+    tree["cameras"]["k1"] = 0.0;
+    const zopp::synth::Scenario scenario = scenario_from_json(tree, "s.yaml");
+    EXPECT_EQ(scenario.frames, 7);
+    EXPECT_EQ(scenario.lidar.beams, 16);
+    EXPECT_EQ(scenario_to_json(scenario), tree);
+    tree["lidar"]["beams"] = 1LL << 40;
+    try {
+        (void)scenario_from_json(tree, "s.yaml");
+        FAIL() << "no error";
+    } catch (const zopp::io::InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("s.yaml"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("lidar.beams: integer out of range"),
+                  std::string::npos)
+            << e.what();
+    }
 }
 
 TEST(ConfigDocs, BothDirectionsComeFromOneTable) {

@@ -10,10 +10,14 @@
 // from which everything else is generated: the section as JSON (its defaults are the struct's),
 // the struct from JSON (a missing key keeps its default; a wrong type or an unknown name is an
 // error naming "section.key"), and the Markdown table of the docs (a test compares it with the
-// stage's doc). Fields are bool, int, double, std::string or an enum with a name table.
+// stage's doc). Fields are bool, int, double, std::string or an enum with a name table. Synth
+// scenarios (pipeline/synth_scenario.cpp) use the same tables, one per section.
 #pragma once
 
 #include <array>
+#include <cstdint>
+#include <filesystem>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -46,8 +50,27 @@ std::string list_of(const EnumNames<E, N>& names) {
     return out;
 }
 
-inline io::InputError error(std::string_view section, const char* key, const std::string& what) {
-    return io::InputError("config", std::string(section) + "." + key + ": " + what);
+inline io::InputError error(const std::filesystem::path& source,
+                            std::string_view section,
+                            const char* key,
+                            const std::string& what) {
+    // The top level of a file (section "") names the key alone.
+    const std::string where = section.empty() ? std::string(key) : std::string(section) + "." + key;
+    return io::InputError(source, where + ": " + what);
+}
+
+// An int field from an integer value, refused outside int's range (rather than wrapped).
+inline int int_value(const nlohmann::json& v,
+                     const std::filesystem::path& source,
+                     std::string_view section,
+                     const char* key) {
+    const bool fits =
+        v.is_number_unsigned()
+            ? v.get<std::uint64_t>() <= static_cast<std::uint64_t>(std::numeric_limits<int>::max())
+            : v.get<std::int64_t>() >= std::numeric_limits<int>::min() &&
+                  v.get<std::int64_t>() <= std::numeric_limits<int>::max();
+    if (!fits) throw error(source, section, key, "integer out of range");
+    return static_cast<int>(v.get<std::int64_t>());
 }
 
 struct ToJson {
@@ -65,19 +88,22 @@ struct ToJson {
 struct FromJson {
     const nlohmann::json& section;
     std::string_view name;
+    std::filesystem::path source = "config";  ///< the file errors name
     template <typename T>
     void operator()(const char* key, T& value, const char* /*meaning*/) {
         if (!section.contains(key)) return;  // the default
         const nlohmann::json& v = section.at(key);
         if constexpr (std::is_same_v<T, bool>) {
-            if (!v.is_boolean()) throw error(name, key, "expected true or false");
+            if (!v.is_boolean()) throw error(source, name, key, "expected true or false");
         } else if constexpr (std::is_same_v<T, int>) {
-            if (!v.is_number_integer()) throw error(name, key, "expected an integer");
+            if (!v.is_number_integer()) throw error(source, name, key, "expected an integer");
+            value = int_value(v, source, name, key);
+            return;
         } else if constexpr (std::is_same_v<T, std::string>) {
-            if (!v.is_string()) throw error(name, key, "expected a string");
+            if (!v.is_string()) throw error(source, name, key, "expected a string");
         } else {
             static_assert(std::is_same_v<T, double>, "config fields: bool, int, double, string");
-            if (!v.is_number()) throw error(name, key, "expected a number");
+            if (!v.is_number()) throw error(source, name, key, "expected a number");
         }
         value = v.get<T>();
     }
@@ -92,7 +118,7 @@ struct FromJson {
                 return;
             }
         }
-        throw error(name, key, "unknown value '" + text + "' (" + list_of(names) + ")");
+        throw error(source, name, key, "unknown value '" + text + "' (" + list_of(names) + ")");
     }
 };
 
@@ -100,11 +126,13 @@ struct ToMarkdown {
     std::string& rows;
     template <typename T>
     void operator()(const char* key, const T& value, const char* meaning) {
-        rows += "| `" + std::string(key) + "` | " + nlohmann::json(value).dump() + " | " +
-                meaning + " |\n";
+        rows += "| `" + std::string(key) + "` | " + nlohmann::json(value).dump() + " | " + meaning +
+                " |\n";
     }
     template <typename E, std::size_t N>
-    void operator()(const char* key, const E& value, const EnumNames<E, N>& names,
+    void operator()(const char* key,
+                    const E& value,
+                    const EnumNames<E, N>& names,
                     const char* meaning) {
         (*this)(key, std::string(name_of(value, names)), meaning);
     }
@@ -121,15 +149,28 @@ template <typename Config, typename Table>
     return section;
 }
 
+/// Reads the section's keys into config (name: for errors, "name.key: ..."; "" for a file's top
+/// level); missing keys keep what config holds. Throws io::InputError naming source on a bad
+/// value.
+template <typename Config, typename Table>
+void read_config_keys(const nlohmann::json& section,
+                      std::string_view name,
+                      Config& config,
+                      Table&& table,
+                      const std::filesystem::path& source = "config") {
+    if (!section.is_object())
+        throw io::InputError(source, std::string(name) + ": expected a section of settings");
+    table(config, config_table_detail::FromJson{section, name, source});
+}
+
 /// The struct from a section (name: for errors, "name.key: ..."); missing keys keep the
 /// struct's default. Throws io::InputError (file "config") on a bad value.
 template <typename Config, typename Table>
-[[nodiscard]] Config config_from_json(const nlohmann::json& section, std::string_view name,
+[[nodiscard]] Config config_from_json(const nlohmann::json& section,
+                                      std::string_view name,
                                       Table&& table) {
-    if (!section.is_object())
-        throw io::InputError("config", std::string(name) + ": expected a section of settings");
     Config config;
-    table(config, config_table_detail::FromJson{section, name});
+    read_config_keys(section, name, config, table);
     return config;
 }
 

@@ -24,6 +24,10 @@ namespace zopp::pipeline {
 [[nodiscard]] synth::Scenario scenario_from_json(const nlohmann::json& tree,
                                                  const std::filesystem::path& source);
 
+/// The Markdown tables of docs/synth.md: one per section, key, default and meaning (a test
+/// compares them with the doc).
+[[nodiscard]] std::string scenario_config_tables();
+
 /// Names of the built-in scenarios ("default", "dense", "sparse-far").
 [[nodiscard]] std::vector<std::string> builtin_scenario_names();
 

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // A scenario: every parameter of the synthetic world and its sensors. The defaults are the
 // built-in `default` scenario (scenarios/default.yaml restates them with comments); other
-// scenarios are files laid over these defaults. visit_scenario() lists every key once, so the
-// configuration tree, the reader and the documentation cannot drift apart.
+// scenarios are files laid over these defaults. The key tables of pipeline/synth_scenario.cpp name
+// every key once, so the configuration tree, the reader and the documentation cannot drift apart.
 #pragma once
 
 #include <cstdint>
@@ -137,108 +137,6 @@ struct Scenario {
     OccupancyConfig occupancy;
     TruthConfig truth;
 };
-
-/// Calls visitor(section, key, field) for every setting, section "" for the top level. Fields are
-/// int, double or std::string.
-template <typename ScenarioT, typename Visitor>
-void visit_scenario(ScenarioT& s, Visitor&& v) {
-    v("", "name", s.name);
-    v("", "frames", s.frames);
-    v("", "frame_rate_hz", s.frame_rate_hz);
-    auto& st = s.street;
-    v("street", "lanes_per_direction", st.lanes_per_direction);
-    v("street", "lane_width_m", st.lane_width_m);
-    v("street", "parking_lane_width_m", st.parking_lane_width_m);
-    v("street", "curb_height_m", st.curb_height_m);
-    v("street", "curb_width_m", st.curb_width_m);
-    v("street", "sidewalk_width_m", st.sidewalk_width_m);
-    v("street", "walkable_width_m", st.walkable_width_m);
-    v("street", "cross_street_spacing_m", st.cross_street_spacing_m);
-    v("street", "cross_street_width_m", st.cross_street_width_m);
-    v("street", "first_cross_street_m", st.first_cross_street_m);
-    v("street", "building_setback_max_m", st.building_setback_max_m);
-    v("street", "building_height_min_m", st.building_height_min_m);
-    v("street", "building_height_max_m", st.building_height_max_m);
-    v("street", "building_length_min_m", st.building_length_min_m);
-    v("street", "building_length_max_m", st.building_length_max_m);
-    v("street", "building_gap_max_m", st.building_gap_max_m);
-    v("street", "tree_pit_size_m", st.tree_pit_size_m);
-    v("street", "lane_marker_width_m", st.lane_marker_width_m);
-    auto& e = s.ego;
-    v("ego", "speed_mps", e.speed_mps);
-    v("ego", "lane", e.lane);
-    v("ego", "lateral_wobble_m", e.lateral_wobble_m);
-    v("ego", "wobble_period_s", e.wobble_period_s);
-    auto& p = s.population;
-    v("population", "view_behind_m", p.view_behind_m);
-    v("population", "view_ahead_m", p.view_ahead_m);
-    v("population", "parked_vehicles", p.parked_vehicles);
-    v("population", "moving_vehicles", p.moving_vehicles);
-    v("population", "oncoming_fraction", p.oncoming_fraction);
-    v("population", "turning_fraction", p.turning_fraction);
-    v("population", "stopping_fraction", p.stopping_fraction);
-    v("population", "lane_change_fraction", p.lane_change_fraction);
-    v("population", "pedestrians", p.pedestrians);
-    v("population", "crossing_fraction", p.crossing_fraction);
-    v("population", "standing_fraction", p.standing_fraction);
-    v("population", "cyclists", p.cyclists);
-    v("population", "motorcyclists", p.motorcyclists);
-    v("population", "parked_bicycles", p.parked_bicycles);
-    v("population", "trees", p.trees);
-    v("population", "bushes", p.bushes);
-    v("population", "poles", p.poles);
-    v("population", "signs", p.signs);
-    v("population", "cones", p.cones);
-    v("population", "truck_fraction", p.truck_fraction);
-    v("population", "bus_fraction", p.bus_fraction);
-    v("population", "other_vehicle_fraction", p.other_vehicle_fraction);
-    v("population", "vehicle_speed_min_mps", p.vehicle_speed_min_mps);
-    v("population", "vehicle_speed_max_mps", p.vehicle_speed_max_mps);
-    v("population", "distance_scale", p.distance_scale);
-    auto& l = s.lidar;
-    v("lidar", "name", l.name);
-    v("lidar", "x_m", l.x_m);
-    v("lidar", "height_m", l.height_m);
-    v("lidar", "beams", l.beams);
-    v("lidar", "min_elevation_deg", l.min_elevation_deg);
-    v("lidar", "max_elevation_deg", l.max_elevation_deg);
-    v("lidar", "azimuth_steps", l.azimuth_steps);
-    v("lidar", "max_range_m", l.max_range_m);
-    v("lidar", "min_range_m", l.min_range_m);
-    v("lidar", "range_noise_m", l.range_noise_m);
-    v("lidar", "dropout", l.dropout);
-    v("lidar", "intensity_noise", l.intensity_noise);
-    auto& c = s.cameras;
-    v("cameras", "width_px", c.width_px);
-    v("cameras", "height_px", c.height_px);
-    v("cameras", "x_m", c.x_m);
-    v("cameras", "height_m", c.height_m);
-    v("cameras", "front_hfov_deg", c.front_hfov_deg);
-    v("cameras", "side_hfov_deg", c.side_hfov_deg);
-    v("cameras", "front_side_yaw_deg", c.front_side_yaw_deg);
-    v("cameras", "side_yaw_deg", c.side_yaw_deg);
-    v("cameras", "k1", c.k1);
-    v("cameras", "k2", c.k2);
-    v("cameras", "p1", c.p1);
-    v("cameras", "p2", c.p2);
-    v("cameras", "k3", c.k3);
-    v("cameras", "texture_noise", c.texture_noise);
-    v("cameras", "pixel_noise", c.pixel_noise);
-    v("cameras", "sun_elevation_deg", c.sun_elevation_deg);
-    v("cameras", "sun_azimuth_deg", c.sun_azimuth_deg);
-    auto& o = s.occupancy;
-    v("occupancy", "voxel_m", o.voxel_m);
-    v("occupancy", "min_x_m", o.min_x_m);
-    v("occupancy", "min_y_m", o.min_y_m);
-    v("occupancy", "min_z_m", o.min_z_m);
-    v("occupancy", "max_x_m", o.max_x_m);
-    v("occupancy", "max_y_m", o.max_y_m);
-    v("occupancy", "max_z_m", o.max_z_m);
-    v("occupancy", "camera_ray_stride_px", o.camera_ray_stride_px);
-    auto& t = s.truth;
-    v("truth", "box_range_m", t.box_range_m);
-    v("truth", "parallax_margin_m", t.parallax_margin_m);
-}
 
 /// The first problem of a scenario ("lidar.beams: must be at least 1"), or empty if it is usable.
 [[nodiscard]] std::string validate_scenario(const Scenario& scenario);
