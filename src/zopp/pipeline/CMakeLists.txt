@@ -12,6 +12,9 @@ zopp_add_library(pipeline
           synth_scenario.cpp
           # The stage adapters, one per line, in pipeline order.
           stages/vision_stage.cpp
+          stages/vision_stage_config.cpp
+          stages/vision_stage_oracle.cpp
+          stages/vision_stage_import.cpp
           stages/vision_stage_torch.cpp
           stages/associate_stage.cpp
           stages/lift_stage.cpp
