@@ -5,6 +5,10 @@
 // bookkeeping for 20 tracks on SAM's 256 x 256 mask grid, and mask upsampling to the camera.
 // BM_PerImage is their sum as the stage runs them per image (buffers reused across frames, one
 // detection frame in ten); BM_EncodeMasks is the masks' PNG writing, reported beside it.
+// This VM's speed drifts (the same binary read 22.3 and 47.8 ms per image within half an hour),
+// so two figures that do not depend on the host's moment come beside the times: the
+// instructions per image (BM_PerImage20 under callgrind, bench/vision_instructions.sh) and
+// BM_PerImageRatio, the per-image time over a fixed reference kernel's, timed alternately.
 //
 // The JPEG is a real 1920 x 1280 camera image, Waymo's FRONT of ../shared/data, where the
 // samples are present; otherwise a smooth synthetic one of the same size. BM_DecodeJpegNoise
@@ -13,7 +17,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <string>
+#include <time.h>
 #include <unistd.h>
 
 #include <benchmark/benchmark.h>
@@ -61,23 +67,32 @@ zopp::core::Image8 smooth_image() {
     return image;
 }
 
-// The JPEG the decode benchmarks read, written once per process.
+// The JPEG the decode benchmarks read, written once per process. The path is never destroyed:
+// the atexit handler that removes the file runs after function-local statics are destroyed.
 std::filesystem::path camera_jpeg() {
-    static const std::filesystem::path path = [] {
+    static const std::filesystem::path* const path = [] {
         const std::filesystem::path real = std::filesystem::path(ZOPP_SHARED_DATA) /
                                            "waymo/pvps_one_frame/derived/images/FRONT.jpg";
-        const std::filesystem::path copy =
+        auto* copy = new std::filesystem::path(
             std::filesystem::temp_directory_path() /
-            ("zopp_vision_bench_camera_" + std::to_string(::getpid()) + ".jpg");
+            ("zopp_vision_bench_camera_" + std::to_string(::getpid()) + ".jpg"));
         if (std::filesystem::exists(real)) {
-            zopp::io::write_file_atomic(copy, zopp::io::read_file_bytes(real));
+            zopp::io::write_file_atomic(*copy, zopp::io::read_file_bytes(real));
         } else {
-            zopp::io::write_image8(copy, smooth_image());
+            zopp::io::write_image8(*copy, smooth_image());
         }
         std::atexit([] { std::filesystem::remove(camera_jpeg()); });
         return copy;
     }();
-    return path;
+    return *path;
+}
+
+// Which image camera_jpeg() holds.
+std::string camera_source() {
+    return std::filesystem::exists(std::filesystem::path(ZOPP_SHARED_DATA) /
+                                   "waymo/pvps_one_frame/derived/images/FRONT.jpg")
+               ? "Waymo FRONT"
+               : "synthetic";
 }
 
 // kTracks square objects on the grid, each a logit mask (what the decoder would return).
@@ -103,10 +118,8 @@ void BM_DecodeJpeg(benchmark::State& state) {
         zopp::io::read_image8(path, image);  // storage reused, as the stage does per camera
         benchmark::DoNotOptimize(image.pixels.data());
     }
-    state.SetLabel(std::to_string(image.width_px) + "x" + std::to_string(image.height_px) +
-                   (std::filesystem::exists(std::filesystem::path(ZOPP_SHARED_DATA) / "waymo")
-                        ? " Waymo FRONT"
-                        : " synthetic"));
+    state.SetLabel(std::to_string(image.width_px) + "x" + std::to_string(image.height_px) + " " +
+                   camera_source());
 }
 BENCHMARK(BM_DecodeJpeg)->Unit(benchmark::kMillisecond);
 
@@ -214,42 +227,105 @@ void BM_RenderMasks(benchmark::State& state) {
 }
 BENCHMARK(BM_RenderMasks)->Unit(benchmark::kMillisecond);
 
-// Everything above in the order the stage runs it for one camera image: decode, the
-// segmenter's letterbox every frame, the detector's letterbox and detection selection one
-// frame in ten, the tracker's step, the masks upsampled to the camera (buffers reused).
-void BM_PerImage(benchmark::State& state) {
-    const std::filesystem::path path = camera_jpeg();
-    const auto transform = zopp::vision::make_image_transform(kW, kH, kS);
-    std::vector<float> seg_input(3 * kS * kS);
-    std::vector<float> det_input(3 * kS * kS);
+// The state of zopp's per-image work, kept across frames as the stage keeps it (buffers reused).
+struct PerImageWork {
+    std::filesystem::path path = camera_jpeg();
+    zopp::vision::ImageTransform transform = zopp::vision::make_image_transform(kW, kH, kS);
+    std::vector<float> seg_input = std::vector<float>(3 * kS * kS);
+    std::vector<float> det_input = std::vector<float>(3 * kS * kS);
     std::vector<float> scratch;
     zopp::core::Image8 image;
-    const auto tracks = test_tracks();
+    std::vector<zopp::vision::TrackMask> tracks = test_tracks();
     std::vector<zopp::vision::Detection2D> detections;
-    for (const auto& t : tracks)
-        detections.push_back({t.box, 0.9F, 0});
-    const auto [boxes, scores, labels] = raw_detections();
-    Replay prompter(tracks);
-    const auto tracker = zopp::vision::make_mask_tracker({}, kM, kM * kM * 0.66);
+    RawDetections raw = raw_detections();
+    Replay prompter{tracks};
+    std::unique_ptr<zopp::vision::MaskTracker> tracker =
+        zopp::vision::make_mask_tracker({}, kM, kM* kM * 0.66);
     zopp::core::Image16 masks{kW, kH, {}};
     std::vector<float> best;
-    const double grid_per_px = static_cast<double>(kM) / kW;
     std::size_t frame = 0;
-    for (auto _ : state) {
-        const bool detect = frame++ % 10 == 0;
-        zopp::io::read_image8(path, image);
-        zopp::vision::fill_input(image, transform, seg_input, scratch);
-        if (detect) {
-            zopp::vision::fill_input(image, transform, det_input, scratch);
-            benchmark::DoNotOptimize(zopp::vision::select_detections(boxes, scores, scores, labels,
-                                                                     kS / 1920.0, kW, kH, {}));
-        }
-        const auto shown = tracker->step(prompter, detect ? &detections : nullptr);
-        zopp::vision::render_instances(shown, kM, grid_per_px, masks, best);
-        benchmark::DoNotOptimize(masks.pixels.data());
+    PerImageWork() {
+        for (const auto& t : tracks)
+            detections.push_back({t.box, 0.9F, 0});
     }
+};
+
+// Everything above in the order the stage runs it for one camera image: decode, the
+// segmenter's letterbox every frame, the detector's letterbox and detection selection one
+// frame in ten, the tracker's step, the masks upsampled to the camera. Not inlined: the
+// instruction count (bench/vision_instructions.sh) collects exactly this function.
+[[gnu::noinline]] void per_image_step(PerImageWork& w) {
+    const bool detect = w.frame++ % 10 == 0;
+    zopp::io::read_image8(w.path, w.image);
+    zopp::vision::fill_input(w.image, w.transform, w.seg_input, w.scratch);
+    if (detect) {
+        zopp::vision::fill_input(w.image, w.transform, w.det_input, w.scratch);
+        benchmark::DoNotOptimize(zopp::vision::select_detections(
+            w.raw.boxes, w.raw.scores, w.raw.scores, w.raw.labels, kS / 1920.0, kW, kH, {}));
+    }
+    const auto shown = w.tracker->step(w.prompter, detect ? &w.detections : nullptr);
+    zopp::vision::render_instances(shown, kM, static_cast<double>(kM) / kW, w.masks, w.best);
+    benchmark::DoNotOptimize(w.masks.pixels.data());
+}
+
+void BM_PerImage(benchmark::State& state) {
+    PerImageWork work;
+    for (auto _ : state)
+        per_image_step(work);
 }
 BENCHMARK(BM_PerImage)->Unit(benchmark::kMillisecond);
+
+// Exactly 20 images (two detection frames): what bench/vision_instructions.sh runs under
+// callgrind to count the instructions per image, a figure that does not depend on the host.
+void BM_PerImage20(benchmark::State& state) {
+    PerImageWork work;
+    for (auto _ : state)
+        per_image_step(work);
+    state.SetLabel(camera_source());
+}
+BENCHMARK(BM_PerImage20)->Iterations(20)->Unit(benchmark::kMillisecond);
+
+// A fixed reference kernel (SAXPY over 8 Mi floats, 64 MiB streamed: SIMD float work and memory
+// traffic, as the letterbox and the upsampling are) that no change to zopp touches. Not inlined,
+// like per_image_step.
+[[gnu::noinline]] void reference_kernel(std::vector<float>& x, std::vector<float>& y) {
+    for (std::size_t i = 0; i < x.size(); ++i)
+        y[i] = 0.999F * y[i] + x[i];
+    benchmark::DoNotOptimize(y.data());
+}
+
+// This thread's CPU time (seconds): time the scheduler gave the thread to others is not counted.
+double thread_cpu_s() {
+    timespec t{};
+    ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// The per-image work and the reference kernel, alternated in one process so that both see the
+// host at the same moment: the counter "ratio" = per-image CPU time / reference CPU time is what
+// stays put while this VM's speed drifts (its absolute times moved by up to 2x between two
+// readings).
+void BM_PerImageRatio(benchmark::State& state) {
+    PerImageWork work;
+    std::vector<float> x(std::size_t{8} << 20, 1.0F);
+    std::vector<float> y(x.size(), 0.0F);
+    double image_s = 0.0;
+    double reference_s = 0.0;
+    for (auto _ : state) {
+        const double t0 = thread_cpu_s();
+        per_image_step(work);
+        const double t1 = thread_cpu_s();
+        reference_kernel(x, y);
+        const double t2 = thread_cpu_s();
+        image_s += t1 - t0;
+        reference_s += t2 - t1;
+    }
+    const auto n = static_cast<double>(state.iterations());
+    state.counters["image_ms"] = 1e3 * image_s / n;
+    state.counters["reference_ms"] = 1e3 * reference_s / n;
+    state.counters["ratio"] = image_s / reference_s;
+}
+BENCHMARK(BM_PerImageRatio)->Unit(benchmark::kMillisecond);
 
 // The two mask PNGs the stage writes per image (16-bit instance ids, 8-bit classes), encoded
 // and written atomically (fsync included) as the stage writes them: not in the list,

@@ -32,6 +32,7 @@ PACKAGES=(
   python3-protobuf                           # tests: Waymo export read back by Python protobuf
   chromium libjs-three                       # zopp view: the browser test, three.js inlined
   slurm-wlm munge                            # zopp batch: the test's one-node Slurm cluster
+  valgrind                                   # bench/vision_instructions.sh: instructions per image (callgrind)
 )
 
 if [[ "${ZOPP_SKIP_APT:-0}" != 1 ]]; then

@@ -97,9 +97,11 @@ TEST(Letterbox, FastPathGivesTheReferenceBits) {
     struct Case {
         int width, height, channels, size;
     };
-    // Shrinks (1920 -> 1024 as SAM's input, odd factors), an enlargement, grey, a tall image.
+    // Shrinks (1920 -> 1024 as SAM's input, odd factors), an enlargement, grey, a tall image;
+    // their tap counts are 5, 5, 3, 7 and 7 (fill_input's unrolled cases), and the last one's 11
+    // (its general loop).
     for (const Case c : {Case{192, 128, 3, 102}, Case{97, 61, 3, 64}, Case{40, 30, 3, 64},
-                         Case{83, 50, 1, 32}, Case{45, 90, 3, 37}}) {
+                         Case{83, 50, 1, 32}, Case{45, 90, 3, 37}, Case{200, 120, 3, 40}}) {
         zopp::core::Image8 image{c.width, c.height, c.channels, {}};
         image.pixels.resize(static_cast<std::size_t>(c.width * c.height * c.channels));
         std::uint32_t state = 12345;

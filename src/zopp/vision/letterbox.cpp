@@ -5,6 +5,10 @@
 #include <cmath>
 #include <cstring>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace zopp::vision {
 
 Letterbox make_letterbox(int camera_width_px, int camera_height_px, int size) {
@@ -85,13 +89,29 @@ void row_to_float(const std::uint8_t* src, std::size_t width, std::size_t channe
     }
     const std::size_t n = width * 3;
     std::size_t i = 0;
-    for (; i + 16 <= n; i += 16) {  // widened to int32 first: SSE2 converts those 4 at a time
+#if defined(__SSE2__)
+    // Bytes unpacked against zero to 16 then 32 bits, four int32 -> float conversions: GCC
+    // scalarises the generic __builtin_convertvector below on SSE2 (4.4 instructions a byte in
+    // callgrind against about 1 here). Exact either way: every byte is a float integer.
+    const __m128i zero = _mm_setzero_si128();
+    for (; i + 16 <= n; i += 16) {
+        const __m128i bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + i));
+        const __m128i lo = _mm_unpacklo_epi8(bytes, zero);
+        const __m128i hi = _mm_unpackhi_epi8(bytes, zero);
+        _mm_storeu_ps(row + i, _mm_cvtepi32_ps(_mm_unpacklo_epi16(lo, zero)));
+        _mm_storeu_ps(row + i + 4, _mm_cvtepi32_ps(_mm_unpackhi_epi16(lo, zero)));
+        _mm_storeu_ps(row + i + 8, _mm_cvtepi32_ps(_mm_unpacklo_epi16(hi, zero)));
+        _mm_storeu_ps(row + i + 12, _mm_cvtepi32_ps(_mm_unpackhi_epi16(hi, zero)));
+    }
+#else
+    for (; i + 16 <= n; i += 16) {  // widened to int32 first, then converted
         Bytes16 bytes;
         std::memcpy(&bytes, src + i, sizeof bytes);
         const Float16 values =
             __builtin_convertvector(__builtin_convertvector(bytes, Int16), Float16);
         std::memcpy(row + i, &values, sizeof values);
     }
+#endif
     for (; i < n; ++i)
         row[i] = static_cast<float>(src[i]);
 }
@@ -102,38 +122,74 @@ void row_to_float(const std::uint8_t* src, std::size_t width, std::size_t channe
 // taps: those past count[o] have weight 0 and add +0.0, which leaves the sum unchanged (the same
 // float operations in the same order as a loop over count[o] taps); row is padded by max_taps
 // pixels for them.
-void resample_row(const float* row, const ResampleAxis& axis, float* dst) {
-    const auto taps = static_cast<std::size_t>(axis.max_taps);
+template <std::size_t Taps>  // Taps = 0: axis.max_taps, known at run time only
+void resample_row_taps(const float* row, const ResampleAxis& axis, float* dst) {
+    const std::size_t taps = Taps != 0 ? Taps : static_cast<std::size_t>(axis.max_taps);
     const std::size_t outputs = axis.first.size();
     for (std::size_t o = 0; o < outputs; ++o) {
         const float* p = row + static_cast<std::size_t>(axis.first[o]) * 3;
         const float* w = axis.weights.data() + o * taps;
         Float4 sum = splat(0.0F);
+#pragma GCC unroll 8
         for (std::size_t t = 0; t < taps; ++t)
             sum += splat(w[t]) * load4(p + t * 3);
         store4(dst + o * 3, sum);
     }
 }
 
+// The common tap counts as constants, so that the compiler unrolls the tap loop (the loop
+// itself was a fifth of the letterbox's instructions); the same operations in the same order.
+void resample_row(const float* row, const ResampleAxis& axis, float* dst) {
+    switch (axis.max_taps) {
+        case 3:
+            return resample_row_taps<3>(row, axis, dst);  // enlargements
+        case 5:
+            return resample_row_taps<5>(row, axis, dst);  // 1920 or 1600 -> 1024
+        case 7:
+            return resample_row_taps<7>(row, axis, dst);  // 1920 -> 800
+        default:
+            return resample_row_taps<0>(row, axis, dst);
+    }
+}
+
 // One output row of the vertical pass into sums: the taps in order over whole rows (rows[t] is
 // tap t's resampled source row), then divided by 255 (the clamp to [0, 1] is the caller's).
-void resample_column(const std::vector<const float*>& rows,
-                     const float* w,
-                     std::size_t line,
-                     float* sums) {
-    const std::size_t count = rows.size();
+template <std::size_t Count>  // Count = 0: rows.size(), known at run time only
+void resample_column_taps(const std::vector<const float*>& rows,
+                          const float* w,
+                          std::size_t line,
+                          float* sums) {
+    const std::size_t count = Count != 0 ? Count : rows.size();
+    const float* const* r = rows.data();
     std::size_t i = 0;
     for (; i + 4 <= line; i += 4) {
         Float4 sum = splat(0.0F);
+#pragma GCC unroll 8
         for (std::size_t t = 0; t < count; ++t)
-            sum += splat(w[t]) * load4(rows[t] + i);
+            sum += splat(w[t]) * load4(r[t] + i);
         store4(sums + i, sum / splat(255.0F));
     }
     for (; i < line; ++i) {
         float sum = 0.0F;
         for (std::size_t t = 0; t < count; ++t)
-            sum += w[t] * rows[t][i];
+            sum += w[t] * r[t][i];
         sums[i] = sum / 255.0F;
+    }
+}
+
+void resample_column(const std::vector<const float*>& rows,
+                     const float* w,
+                     std::size_t line,
+                     float* sums) {
+    switch (rows.size()) {
+        case 3:
+            return resample_column_taps<3>(rows, w, line, sums);
+        case 4:
+            return resample_column_taps<4>(rows, w, line, sums);
+        case 5:
+            return resample_column_taps<5>(rows, w, line, sums);
+        default:
+            return resample_column_taps<0>(rows, w, line, sums);
     }
 }
 
