@@ -26,6 +26,16 @@ prompt's largest token probability, for the text threshold)}. zopp applies box_t
 text_threshold and per-prompt NMS (vision.detection). Differences from upstream's predict():
 a square letterboxed input instead of "shorter side 800, longer at most 1333" (use --size to
 trade speed for small objects), and the padding is part of the image (no NestedTensor mask).
+
+Not yet run against the upstream code: zopp's machines have no Hugging Face transformers (the
+BERT text encoder's classes, and the bert-base-uncased tokenizer that upstream's from_pretrained
+fetches from the hub when the model is built), nor timm, addict, yapf, supervision or
+pycocotools, which groundingdino.py and util/inference.py import. What it calls was checked by
+reading 856dde2: load_model(config, checkpoint, device), preprocess_caption, model.tokenizer
+(a fast tokenizer: offsets), forward(samples, captions=[...]) taking a plain [B,3,H,W] tensor
+(wrapped by upstream's tracing-safe nested_tensor_from_tensor_list), pred_logits [B, 900, 256]
+(tokens past the caption at -inf) and pred_boxes normalised cx, cy, w, h; on a CPU the
+deformable attention takes its pure-torch path (multi_scale_deformable_attn_pytorch).
 """
 import argparse
 
