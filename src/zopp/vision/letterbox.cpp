@@ -47,6 +47,9 @@ ResampleAxis make_resample_axis(int source_px, int target_px) {
         axis.first[oi] = lo;
         axis.count[oi] = n;
     }
+    axis.weights4.resize(axis.weights.size() * 4);
+    for (std::size_t i = 0; i < axis.weights.size(); ++i)
+        std::fill_n(axis.weights4.begin() + static_cast<std::ptrdiff_t>(i * 4), 4, axis.weights[i]);
     return axis;
 }
 
@@ -128,11 +131,11 @@ void resample_row_taps(const float* row, const ResampleAxis& axis, float* dst) {
     const std::size_t outputs = axis.first.size();
     for (std::size_t o = 0; o < outputs; ++o) {
         const float* p = row + static_cast<std::size_t>(axis.first[o]) * 3;
-        const float* w = axis.weights.data() + o * taps;
+        const float* w4 = axis.weights4.data() + o * taps * 4;
         Float4 sum = splat(0.0F);
 #pragma GCC unroll 8
         for (std::size_t t = 0; t < taps; ++t)
-            sum += splat(w[t]) * load4(p + t * 3);
+            sum += load4(w4 + t * 4) * load4(p + t * 3);
         store4(dst + o * 3, sum);
     }
 }

@@ -29,6 +29,9 @@ struct ResampleAxis {
     std::vector<int> first;      ///< per output pixel, the first source pixel
     std::vector<int> count;      ///< per output pixel, the number of taps
     std::vector<float> weights;  ///< taps, max_taps per output pixel
+    /// The same weights, each repeated 4 times: one vector register per tap, loaded instead of
+    /// broadcast per tap in the horizontal pass (the broadcasts were a sixth of its work).
+    std::vector<float> weights4;
     int max_taps = 0;
 };
 [[nodiscard]] ResampleAxis make_resample_axis(int source_px, int target_px);
