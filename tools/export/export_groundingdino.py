@@ -27,15 +27,18 @@ text_threshold and per-prompt NMS (vision.detection). Differences from upstream'
 a square letterboxed input instead of "shorter side 800, longer at most 1333" (use --size to
 trade speed for small objects), and the padding is part of the image (no NestedTensor mask).
 
-Not yet run against the upstream code: zopp's machines have no Hugging Face transformers (the
-BERT text encoder's classes, and the bert-base-uncased tokenizer that upstream's from_pretrained
-fetches from the hub when the model is built), nor timm, addict, yapf, supervision or
-pycocotools, which groundingdino.py and util/inference.py import. What it calls was checked by
-reading 856dde2: load_model(config, checkpoint, device), preprocess_caption, model.tokenizer
-(a fast tokenizer: offsets), forward(samples, captions=[...]) taking a plain [B,3,H,W] tensor
-(wrapped by upstream's tracing-safe nested_tensor_from_tensor_list), pred_logits [B, 900, 256]
-(tokens past the caption at -inf) and pred_boxes normalised cx, cy, w, h; on a CPU the
-deformable attention takes its pure-torch path (multi_scale_deformable_attn_pytorch).
+Checked against the upstream source at 856dde2 with random weights of the real Swin-T OGC
+architecture (Debian's python3-torch 1.13; no weights are reachable here):
+  PYTHONPATH=GroundingDINO python3 tools/export/check_with_standins.py \
+      tools/export/export_groundingdino.py --config .../GroundingDINO_SwinT_OGC.py \
+      --random-weights --size 800 --prompt car --prompt truck --prompt pedestrian \
+      --prompt "traffic cone" --out gdino.pt
+traced, matched the eager model on two images, and wrote a 693 MB file that `zopp models
+check` accepts. This machine has no Hugging Face transformers, so the text encoder there was
+check_with_standins.py's BERT-base of the real sizes (12 layers, 768 wide) and a word-level
+tokenizer with BERT's special-token ids, not upstream's; timm, torchvision, addict, yapf,
+supervision, OpenCV, PIL, matplotlib and pycocotools were stood in for too. One fix came of it:
+gradient checkpointing is turned off before the model is built (load_upstream).
 """
 import argparse
 
@@ -100,19 +103,44 @@ def positive_map(tokenizer, caption, prompts):
     return result
 
 
+def load_upstream(config, checkpoint):
+    """upstream's util.inference.load_model on the CPU, without that module's imports
+    (supervision, OpenCV, PIL: only its image helpers need them), with gradient checkpointing
+    off: the OGC config turns it on (use_checkpoint, use_transformer_ckpt), and a trace records
+    torch.utils.checkpoint as a Python autograd function, which a TorchScript file cannot hold.
+    Checkpointing changes no weight and no result, only what training keeps in memory."""
+    from groundingdino.models import build_model
+    from groundingdino.util.misc import clean_state_dict
+    from groundingdino.util.slconfig import SLConfig
+
+    args = SLConfig.fromfile(config)
+    args.device = "cpu"
+    args.use_checkpoint = False
+    args.use_transformer_ckpt = False
+    model = build_model(args)
+    if checkpoint:
+        state = torch.load(checkpoint, map_location="cpu")
+        model.load_state_dict(clean_state_dict(state["model"]), strict=False)
+    return model.eval()
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--config", required=True)
-    parser.add_argument("--checkpoint", required=True)
+    weights = parser.add_mutually_exclusive_group(required=True)
+    weights.add_argument("--checkpoint", help="the upstream checkpoint (groundingdino_swint_ogc.pth)")
+    weights.add_argument("--random-weights", action="store_true",
+                         help="no checkpoint: the architecture with random weights (a check of "
+                              "the export path only)")
     parser.add_argument("--prompt", action="append", required=True, help="repeat per prompt")
     parser.add_argument("--size", type=int, default=800)
     parser.add_argument("--out", required=True)
     args = parser.parse_args()
-    from groundingdino.util.inference import load_model, preprocess_caption  # upstream
-
-    model = load_model(args.config, args.checkpoint, device="cpu").eval()
+    torch.manual_seed(0)
+    model = load_upstream(args.config, args.checkpoint)
     prompts = [p.lower().strip() for p in args.prompt]
-    caption = preprocess_caption(" . ".join(prompts))
+    caption = " . ".join(prompts)  # then upstream's preprocess_caption: a final "."
+    caption = caption if caption.endswith(".") else caption + "."
     pmap = positive_map(model.tokenizer, caption, prompts)
     with torch.no_grad():
         example = torch.rand(1, 3, args.size, args.size)

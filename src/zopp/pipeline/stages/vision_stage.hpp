@@ -8,6 +8,8 @@
 #pragma once
 
 #include <memory>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -23,8 +25,11 @@ namespace zopp::pipeline {
 /// taxonomy's default prompts. Throws io::InputError for a class name not in the taxonomy.
 [[nodiscard]] std::vector<vision::Prompt> prompts_from_config(const nlohmann::json& config);
 
-/// The JSON form of a noise profile, and back (every key required).
+/// The JSON form of a noise profile, and back (pipeline/config_table.hpp: a missing key keeps
+/// NoiseProfile's default, the samtrack profile's value; a wrong type is an io::InputError naming
+/// "vision.profiles.NAME.key").
 [[nodiscard]] nlohmann::json noise_profile_to_json(const vision::NoiseProfile& profile);
-[[nodiscard]] vision::NoiseProfile noise_profile_from_json(const nlohmann::json& json);
+[[nodiscard]] vision::NoiseProfile noise_profile_from_json(const nlohmann::json& json,
+                                                           std::string_view name = "custom");
 
 }  // namespace zopp::pipeline

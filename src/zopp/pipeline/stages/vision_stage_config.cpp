@@ -74,9 +74,9 @@ Json noise_profile_to_json(const vision::NoiseProfile& p) {
     return config_to_json(p, [](vision::NoiseProfile& c, auto&& visit) { for_each_key(c, visit); });
 }
 
-vision::NoiseProfile noise_profile_from_json(const Json& j) {
+vision::NoiseProfile noise_profile_from_json(const Json& j, std::string_view name) {
     return config_from_json<vision::NoiseProfile>(
-        j, "vision.profiles",
+        j, "vision.profiles." + std::string(name),
         [](vision::NoiseProfile& c, auto&& visit) { for_each_key(c, visit); });
 }
 
