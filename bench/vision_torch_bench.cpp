@@ -6,9 +6,10 @@
 // BM_PerImage is their sum as the stage runs them per image (buffers reused across frames, one
 // detection frame in ten); BM_EncodeMasks is the masks' PNG writing, reported beside it.
 // This VM's speed drifts (the same binary read 22.3 and 47.8 ms per image within half an hour),
-// so two figures that do not depend on the host's moment come beside the times: the
-// instructions per image (BM_PerImage20 under callgrind, bench/vision_instructions.sh) and
-// BM_PerImageRatio, the per-image time over a fixed reference kernel's, timed alternately.
+// so the figure to compare is the instructions per image (BM_PerImage20 under callgrind,
+// bench/vision_instructions.sh). BM_PerImageRatio, the per-image time over a fixed reference
+// kernel's timed alternately, was meant as a second one, but it moved too (5.1-5.4 and
+// 6.4-7.6 half an hour apart, docs/vision.md): a diagnostic only.
 //
 // The JPEG is a real 1920 x 1280 camera image, Waymo's FRONT of ../shared/data, where the
 // samples are present; otherwise a smooth synthetic one of the same size. BM_DecodeJpegNoise
@@ -302,9 +303,9 @@ double thread_cpu_s() {
 }
 
 // The per-image work and the reference kernel, alternated in one process so that both see the
-// host at the same moment: the counter "ratio" = per-image CPU time / reference CPU time is what
-// stays put while this VM's speed drifts (its absolute times moved by up to 2x between two
-// readings).
+// host at the same moment: the counter "ratio" = per-image CPU time / reference CPU time. On
+// this VM the host's slow phases slow the per-image work more than the streaming reference, so
+// the ratio drifts too, less than the times (docs/vision.md).
 void BM_PerImageRatio(benchmark::State& state) {
     PerImageWork work;
     std::vector<float> x(std::size_t{8} << 20, 1.0F);
