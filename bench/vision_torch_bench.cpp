@@ -305,7 +305,7 @@ double thread_cpu_s() {
 // The per-image work and the reference kernel, alternated in one process so that both see the
 // host at the same moment: the counter "ratio" = per-image CPU time / reference CPU time. On
 // this VM the host's slow phases slow the per-image work more than the streaming reference, so
-// the ratio drifts too, less than the times (docs/vision.md).
+// the ratio drifts too (docs/vision.md).
 void BM_PerImageRatio(benchmark::State& state) {
     PerImageWork work;
     std::vector<float> x(std::size_t{8} << 20, 1.0F);
