@@ -7,6 +7,7 @@
 #include <numbers>
 #include <span>
 
+#include "zopp/boxes/track_assembly.hpp"
 #include "zopp/io/boxes_io.hpp"
 #include "zopp/io/error.hpp"
 #include "zopp/io/points_io.hpp"
@@ -57,6 +58,49 @@ std::filesystem::path labels_dir(const StageContext& context) {
     return dir;
 }
 
+// run.json's counts of the boxes stage (BoxesCounts: the documented fallbacks) and what was
+// learned of the log's sizes.
+void write_counts(const boxes::AssembledTracks& assembled,
+                  const boxes::BoxesResult& result,
+                  std::map<std::string, double>& counts) {
+    const boxes::BoxesCounts& c = result.counts;
+    counts["object_points"] = static_cast<double>(assembled.object_points);
+    counts["tracks"] = static_cast<double>(c.tracks);
+    counts["static_tracks"] = static_cast<double>(c.static_tracks);
+    counts["dynamic_tracks"] = static_cast<double>(c.dynamic_tracks);
+    counts["boxes"] = static_cast<double>(c.boxes);
+    counts["single_frame_tracks"] = static_cast<double>(c.single_frame_tracks);
+    counts["few_point_fits"] = static_cast<double>(c.few_point_fits);
+    counts["collinear_fits"] = static_cast<double>(c.collinear_fits);
+    counts["no_ground_boxes"] = static_cast<double>(c.no_ground_boxes);
+    counts["smoothing_outliers"] = static_cast<double>(c.smoothing_outliers);
+    counts["completed_fits"] = static_cast<double>(c.completed_fits);
+    counts["heading_without_motion"] = static_cast<double>(c.heading_without_motion);
+    counts["stuff_instances"] = static_cast<double>(assembled.stuff_instances);
+    counts["outlier_points"] = static_cast<double>(c.outlier_points);
+    counts["unsupported_points"] = static_cast<double>(c.unsupported_points);
+    counts["extended_boxes"] = static_cast<double>(c.extended_boxes);
+    counts["clipped_top_fits"] = static_cast<double>(c.clipped_top_fits);
+    counts["axis_from_view"] = static_cast<double>(c.axis_from_view);
+    // What was learned of the log's sizes (boxes/learned_priors.hpp): per class with a prior,
+    // the well-observed objects, whether the prior is the log's (1) or the table's (0), and the
+    // prior in use.
+    for (std::size_t k = 1; k < core::kNumClasses; ++k) {
+        const boxes::LearnedClass& l = result.priors[k];
+        if (!l.prior.valid()) continue;
+        const std::string key =
+            "prior." + std::string(core::class_name(static_cast<core::ClassId>(k)));
+        counts[key + ".objects"] = static_cast<double>(l.objects);
+        counts[key + ".learned"] = l.learned ? 1.0 : 0.0;
+        counts[key + ".length_m"] = l.prior.length_m;
+        counts[key + ".width_m"] = l.prior.width_m;
+        counts[key + ".height_m"] = l.prior.height_m;
+        counts[key + ".length_sd_m"] = l.prior.length_sd_m;
+        counts[key + ".width_sd_m"] = l.prior.width_sd_m;
+        counts[key + ".height_sd_m"] = l.prior.height_sd_m;
+    }
+}
+
 class BoxesStage final : public Stage {
   public:
     std::string_view name() const override { return "boxes"; }
@@ -87,12 +131,7 @@ void BoxesStage::run(StageContext& context) const {
     // parallel into their own slots, then merged in frame order (thread-count independent; so
     // is the error reported when several frames are bad: the lowest one's).
     const std::size_t n = info.frame_count;
-    struct FrameData {
-        std::map<std::uint32_t, std::vector<Eigen::Vector3d>> objects;
-        std::map<std::uint32_t, std::array<std::size_t, core::kNumClasses>> votes;
-        std::size_t labeled_points = 0;
-    };
-    std::vector<FrameData> data(n);
+    std::vector<boxes::FrameInstances> data(n);
     std::vector<boxes::FrameContext> frames(n);
     const Eigen::Vector3d sensor = info.lidars.empty()
                                        ? Eigen::Vector3d::Zero()
@@ -114,17 +153,7 @@ void BoxesStage::run(StageContext& context) const {
                                                  std::to_string(i) + " (run the lift stage first)");
         const std::vector<core::PointLabel> labels =
             io::read_point_labels(label_file, cloud.size());
-        FrameData& d = data[i];
-        for (std::size_t k = 0; k < cloud.size(); ++k) {
-            const core::PointLabel& l = labels[k];
-            if (l.instance_id == 0) continue;
-            const core::PointXYZI& p = cloud[k];
-            d.objects[l.instance_id].emplace_back(p.x, p.y, p.z);
-            auto [it, inserted] = d.votes.try_emplace(l.instance_id);
-            if (inserted) it->second.fill(0);
-            ++it->second[l.class_id];
-            ++d.labeled_points;
-        }
+        data[i] = boxes::group_instances(cloud, labels);
         f.T_world_vehicle = sequence.poses()[i].T_world_vehicle;
         f.timestamp_s = sequence.poses()[i].timestamp_s;
         f.sensor_vehicle = sensor;
@@ -143,96 +172,13 @@ void BoxesStage::run(StageContext& context) const {
     progress.finish();
 
     // Tracks: one per instance id, frames in order, class = majority over its points' thing
-    // classes (points of stuff classes carry no vote).
-    std::map<std::uint32_t, boxes::TrackPoints> by_id;
-    std::map<std::uint32_t, std::array<std::size_t, core::kNumClasses>> votes;
-    std::size_t object_points = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-        for (auto& [id, points] : data[i].objects) {
-            boxes::TrackPoints& t = by_id[id];
-            t.id = id;
-            t.frames.push_back({i, std::move(points)});
-        }
-        for (const auto& [id, v] : data[i].votes) {
-            auto [it, inserted] = votes.try_emplace(id);
-            if (inserted) it->second.fill(0);
-            for (std::size_t c = 0; c < core::kNumClasses; ++c)
-                it->second[c] += v[c];
-        }
-        object_points += data[i].labeled_points;
-        data[i] = {};
-    }
-    std::vector<boxes::TrackPoints> tracks;
-    std::size_t stuff_instances = 0;
-    for (auto& [id, t] : by_id) {
-        const auto& v = votes.at(id);
-        std::size_t best = 0, best_votes = 0;
-        for (std::size_t c = 0; c < core::kNumClasses; ++c) {
-            if (!core::is_thing(static_cast<core::ClassId>(c))) continue;
-            if (v[c] > best_votes) {
-                best_votes = v[c];
-                best = c;
-            }
-        }
-        if (best_votes == 0) {
-            ++stuff_instances;  // an instance id on stuff points only: no box
-            continue;
-        }
-        // A rider and its bicycle or motorcycle share one instance (Waymo's cyclist box): the
-        // track is the rider's whenever riders make a tenth of its thing points.
-        std::size_t thing_votes = 0;
-        for (std::size_t c = 0; c < core::kNumClasses; ++c)
-            if (core::is_thing(static_cast<core::ClassId>(c))) thing_votes += v[c];
-        const std::size_t cyclist = v[static_cast<std::size_t>(core::ClassId::kBicyclist)];
-        const std::size_t motorcyclist = v[static_cast<std::size_t>(core::ClassId::kMotorcyclist)];
-        if (10 * (cyclist + motorcyclist) >= thing_votes) {
-            best = static_cast<std::size_t>(cyclist >= motorcyclist ? core::ClassId::kBicyclist
-                                                                    : core::ClassId::kMotorcyclist);
-        }
-        t.class_id = static_cast<core::ClassId>(best);
-        tracks.push_back(std::move(t));
-    }
-
-    const boxes::BoxesResult result = boxes::interpret_boxes(tracks, frames, config, *completer);
+    // classes (boxes/track_assembly.hpp).
+    const boxes::AssembledTracks assembled = boxes::assemble_tracks(data);
+    const boxes::BoxesResult result =
+        boxes::interpret_boxes(assembled.tracks, frames, config, *completer);
     io::write_boxes(context.run_dir / "boxes.json", result.tracks);
 
-    const boxes::BoxesCounts& c = result.counts;
-    auto& counts = context.counts;
-    counts["object_points"] = static_cast<double>(object_points);
-    counts["tracks"] = static_cast<double>(c.tracks);
-    counts["static_tracks"] = static_cast<double>(c.static_tracks);
-    counts["dynamic_tracks"] = static_cast<double>(c.dynamic_tracks);
-    counts["boxes"] = static_cast<double>(c.boxes);
-    counts["single_frame_tracks"] = static_cast<double>(c.single_frame_tracks);
-    counts["few_point_fits"] = static_cast<double>(c.few_point_fits);
-    counts["collinear_fits"] = static_cast<double>(c.collinear_fits);
-    counts["no_ground_boxes"] = static_cast<double>(c.no_ground_boxes);
-    counts["smoothing_outliers"] = static_cast<double>(c.smoothing_outliers);
-    counts["completed_fits"] = static_cast<double>(c.completed_fits);
-    counts["heading_without_motion"] = static_cast<double>(c.heading_without_motion);
-    counts["stuff_instances"] = static_cast<double>(stuff_instances);
-    counts["outlier_points"] = static_cast<double>(c.outlier_points);
-    counts["unsupported_points"] = static_cast<double>(c.unsupported_points);
-    counts["extended_boxes"] = static_cast<double>(c.extended_boxes);
-    counts["clipped_top_fits"] = static_cast<double>(c.clipped_top_fits);
-    counts["axis_from_view"] = static_cast<double>(c.axis_from_view);
-    // What was learned of the log's sizes (boxes/learned_priors.hpp): per class with a prior,
-    // the well-observed objects, whether the prior is the log's (1) or the table's (0), and the
-    // prior in use.
-    for (std::size_t k = 1; k < core::kNumClasses; ++k) {
-        const boxes::LearnedClass& l = result.priors[k];
-        if (!l.prior.valid()) continue;
-        const std::string key =
-            "prior." + std::string(core::class_name(static_cast<core::ClassId>(k)));
-        counts[key + ".objects"] = static_cast<double>(l.objects);
-        counts[key + ".learned"] = l.learned ? 1.0 : 0.0;
-        counts[key + ".length_m"] = l.prior.length_m;
-        counts[key + ".width_m"] = l.prior.width_m;
-        counts[key + ".height_m"] = l.prior.height_m;
-        counts[key + ".length_sd_m"] = l.prior.length_sd_m;
-        counts[key + ".width_sd_m"] = l.prior.width_sd_m;
-        counts[key + ".height_sd_m"] = l.prior.height_sd_m;
-    }
+    write_counts(assembled, result, context.counts);
 }
 
 }  // namespace

@@ -1,0 +1,132 @@
+// SPDX-License-Identifier: MIT
+#include "zopp/boxes/static_track.hpp"
+
+#include <algorithm>
+
+#include "zopp/boxes/extension.hpp"
+#include "zopp/boxes/support_filter.hpp"
+#include "zopp/boxes/trim.hpp"
+#include "zopp/boxes/vertical.hpp"
+
+namespace zopp::boxes::detail {
+
+namespace {
+
+// Classes with a shorter prior length skip the multi-frame support filter (pedestrians).
+constexpr double kSupportMinLength_m = 1.5;
+
+// The static box in every frame: observed frames at their own bottom, the others where the
+// static extension finds the object's returns in it (BoxesConfig::static_extend).
+void emit_static_boxes(const TrackPoints& track,
+                       const core::Box3& box,
+                       const StaticVertical& v,
+                       double score,
+                       std::span<const FrameContext> frames,
+                       const BoxesConfig& config,
+                       TrackOut& out) {
+    std::size_t j = 0;  // the next observed frame
+    for (std::size_t fi = 0; fi < frames.size(); ++fi) {
+        if (j < track.frames.size() && track.frames[j].frame == fi) {
+            if (!v.grounded[j]) ++out.counts.no_ground_boxes;
+            emit_world_box(out, box, frames[fi], fi, track.frames[j].points.size(), score);
+            // z from the frame's own bottom: a pose's z error (nuScenes poses keep the road's
+            // pitch at z = 0) moves the world box, not the object in the frame.
+            out.track.boxes.back().box.center.z() = v.bottom_vehicle[j] + 0.5 * v.height;
+            ++j;
+            continue;
+        }
+        // The static extension (BoxesConfig::static_extend).
+        if (!config.static_extend || frames[fi].obstacles.empty()) continue;
+        const std::size_t returns = returns_in_box(
+            core::transform_box(frames[fi].T_world_vehicle.inverse(), box), frames[fi], config);
+        if (returns < extension_min_returns(config)) continue;
+        ++out.counts.extended_boxes;
+        emit_world_box(out, box, frames[fi], fi, returns, score);
+    }
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> initial_box_inliers(const std::vector<Eigen::Vector3d>& all,
+                                                 const BoxesConfig& config,
+                                                 Scratch& s) {
+    std::vector<Eigen::Vector3d> inliers = all;
+    if (all.size() < config.min_fit_points) return inliers;
+    const std::size_t stride = std::max<std::size_t>(
+        1, all.size() / std::max<std::size_t>(1, config.initial_fit_max_points));
+    s.bev.clear();
+    for (std::size_t i = 0; i < all.size(); i += stride)
+        s.bev.push_back(all[i].head<2>());
+    const Rect2 r = *fit_lshape(s.bev, config.lshape);
+    std::vector<double> a, b, z;
+    for (const Eigen::Vector3d& p : all) {
+        const Eigen::Vector2d q = to_local(p.head<2>(), r.center, r.yaw_rad);
+        a.push_back(q.x());
+        b.push_back(q.y());
+        z.push_back(p.z());
+    }
+    // Trimmed only where each end's trim is a handful of points (>= 5): below that the
+    // extreme points are as likely a sparse face (the few returns of a car's side seen at
+    // a grazing angle) as a stray return, and the per-frame largest cluster and the support
+    // filter have already dropped the scattered ones. Gaps, not counts, decide (trim.hpp).
+    const double t = static_cast<double>(all.size()) * config.outlier_trim_fraction >= 5.0
+                         ? config.outlier_trim_fraction
+                         : 0.0;
+    const double g = config.outlier_gap_m, m = config.outlier_margin_m;
+    const TrimmedInterval ia = trimmed_interval(a, t, g, m), ib = trimmed_interval(b, t, g, m);
+    const TrimmedInterval iz = trimmed_interval(z, t, g, m);
+    const double a0 = ia.lo, a1 = ia.hi, b0 = ib.lo, b1 = ib.hi, z0 = iz.lo, z1 = iz.hi;
+    // trimmed_interval sorted a, b, z: the points are tested against their projections again.
+    inliers.clear();
+    for (const Eigen::Vector3d& p : all) {
+        const Eigen::Vector2d q = to_local(p.head<2>(), r.center, r.yaw_rad);
+        if (q.x() >= a0 && q.x() <= a1 && q.y() >= b0 && q.y() <= b1 && p.z() >= z0 && p.z() <= z1)
+            inliers.push_back(p);
+    }
+    if (inliers.empty()) inliers = all;
+    return inliers;
+}
+
+void process_static(const TrackPoints& track,
+                    std::span<const std::vector<Eigen::Vector3d>> world,
+                    std::span<const FrameContext> frames,
+                    const BoxesConfig& config,
+                    const completion::PointCompleter& completer,
+                    Scratch& s,
+                    TrackOut& out) {
+    std::vector<Eigen::Vector3d> all;
+    std::vector<Eigen::Vector2d> views;
+    std::size_t best_frame = 0, best_count = 0;
+    for (std::size_t j = 0; j < track.frames.size(); ++j) {
+        all.insert(all.end(), world[j].begin(), world[j].end());
+        const FrameContext& f = frames[track.frames[j].frame];
+        views.push_back((f.T_world_vehicle * f.sensor_vehicle).head<2>());
+        if (world[j].size() > best_count) {
+            best_count = world[j].size();
+            best_frame = j;
+        }
+    }
+    // Only for objects of some length: a pedestrian is a handful of voxels, where the sparse
+    // returns of a frame or two are the object itself (measured: docs/boxes.md).
+    const completion::SizePrior prior = config.priors[static_cast<std::size_t>(track.class_id)];
+    if (prior.valid() && prior.length_m >= kSupportMinLength_m)
+        supported_points(world, config, all, out.counts, s);
+    // Initial box on a stride subsample, with trimmed extents: outliers fall outside it.
+    const std::vector<Eigen::Vector3d> inliers = initial_box_inliers(all, config, s);
+    // The road's direction near the object: the ego's heading in the frame that saw it best.
+    const double road_axis = frames[track.frames[best_frame].frame].T_world_vehicle.yaw_rad();
+    Fit fit =
+        fit_object(inliers, views, track.class_id, std::nullopt, config, completer, s, road_axis);
+    count_fit(fit, out.counts);
+    apply_fallback_size(fit, track.class_id, config);
+    const StaticVertical v = static_vertical(track, frames, fit, config, out.counts);
+    core::Box3 box;
+    box.center = {fit.center.x(), fit.center.y(), v.bottom_world + 0.5 * v.height};
+    box.size = {fit.length_m, fit.width_m, v.height};
+    box.heading_rad =
+        static_heading(fit.yaw_rad, fit.center, frames[track.frames[best_frame].frame]);
+    const double score = score_of(all.size(), track.frames.size(), config);
+    emit_static_boxes(track, box, v, score, frames, config, out);
+}
+
+}  // namespace zopp::boxes::detail

@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: MIT
+#include "zopp/boxes/vertical.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "zopp/boxes/beams.hpp"
+
+namespace zopp::boxes::detail {
+
+std::optional<double> ground_near(const FrameContext& frame,
+                                  const Eigen::Vector2d& center_vehicle) {
+    if (frame.ground.empty()) return std::nullopt;
+    return frame.ground.ground_height_m(center_vehicle.x(), center_vehicle.y());
+}
+
+double box_bottom(double z_min,
+                  double z_max,
+                  std::optional<double> ground,
+                  double prior_height_m,
+                  const BoxesConfig& config) {
+    if (!ground) return z_min;
+    if (z_min - *ground <= config.ground_snap_m) return std::min(z_min, *ground);
+    if (prior_height_m > 0.0 && z_max - *ground <= 1.5 * prior_height_m) return *ground;
+    return z_min;
+}
+
+HeightInterval view_height(std::span<const Eigen::Vector3d> points_vehicle,
+                           double bottom_z,
+                           const FrameContext& frame,
+                           const BoxesConfig& config) {
+    HeightInterval h;
+    if (points_vehicle.empty()) return h;
+    const Eigen::Vector3d* top = &points_vehicle[0];
+    for (const Eigen::Vector3d& p : points_vehicle)
+        if (p.z() > top->z()) top = &p;
+    h.at_least_m = std::max(0.0, top->z() - bottom_z);
+    const bool beams = std::any_of(frame.lidars.begin(), frame.lidars.end(),
+                                   [](const LidarBeams& l) { return !l.elevations_rad.empty(); });
+    if (beams) {
+        const double ceiling = beam_ceiling_z(*top, frame.lidars, config.beams.gap_rad);
+        if (std::isfinite(ceiling)) h.at_most_m = std::max(h.at_least_m, ceiling - bottom_z);
+    } else if (points_vehicle.size() >= config.min_fit_points) {
+        h.at_most_m = h.at_least_m;
+    }
+    return h;
+}
+
+double object_height(std::span<const HeightInterval> views,
+                     core::ClassId class_id,
+                     const BoxesConfig& config,
+                     BoxesCounts& counts) {
+    const HeightInterval i = combine_intervals(views, config.anchor_quantile);
+    const completion::SizePrior raw = config.priors[static_cast<std::size_t>(class_id)];
+    const completion::SizePrior p = completion::with_spreads(raw);
+    const HeightPrior prior =
+        raw.height_m > 0.0 ? HeightPrior{p.height_m, p.height_sd_m} : HeightPrior{};
+    if (!std::isfinite(i.at_most_m) && prior.mean_m > i.at_least_m) ++counts.clipped_top_fits;
+    return std::max(config.min_size_m, expected_height(i.at_least_m, i.at_most_m, prior));
+}
+
+StaticVertical static_vertical(const TrackPoints& track,
+                               std::span<const FrameContext> frames,
+                               const Fit& fit,
+                               const BoxesConfig& config,
+                               BoxesCounts& counts) {
+    const double prior_height_m = config.priors[static_cast<std::size_t>(track.class_id)].height_m;
+    StaticVertical v;
+    std::vector<HeightInterval> views;
+    std::vector<double> world_bottoms;
+    for (const ObjectFrame& of : track.frames) {
+        const FrameContext& f = frames[of.frame];
+        const Eigen::Vector3d c_v =
+            f.T_world_vehicle.inverse() * Eigen::Vector3d(fit.center.x(), fit.center.y(), 0.0);
+        double z_min = std::numeric_limits<double>::infinity(), z_max = -z_min;
+        for (const Eigen::Vector3d& p : of.points) {
+            z_min = std::min(z_min, p.z());
+            z_max = std::max(z_max, p.z());
+        }
+        const std::optional<double> g = ground_near(f, c_v.head<2>());
+        const double bottom = box_bottom(z_min, z_max, g, prior_height_m, config);
+        v.bottom_vehicle.push_back(bottom);
+        v.grounded.push_back(g.has_value() ? 1 : 0);
+        views.push_back(view_height(of.points, bottom, f, config));
+        world_bottoms.push_back(
+            (f.T_world_vehicle * Eigen::Vector3d(c_v.x(), c_v.y(), bottom)).z());
+    }
+    v.height = object_height(views, track.class_id, config, counts);
+    v.bottom_world = quantile(world_bottoms, 0.5);
+    return v;
+}
+
+}  // namespace zopp::boxes::detail

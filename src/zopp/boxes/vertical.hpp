@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: MIT
+// The vertical extent of a box (paper 3.3.2 leaves it to the points): the bottom on the local
+// ground, the height from each view's interval (the highest return, and the next beam above it
+// as a ceiling: height.hpp, beams.hpp) and the class's height distribution where the top is
+// clipped or unseen. Pure.
+#pragma once
+
+#include <optional>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "zopp/boxes/fit.hpp"
+#include "zopp/boxes/height.hpp"
+#include "zopp/boxes/interpret.hpp"
+
+namespace zopp::boxes::detail {
+
+/// Ground height (vehicle frame of `frame`) under a footprint's centre, if the frame has a
+/// ground model. The model (zopp::ground) is valid at every range: cells the object shadows, or
+/// that hold walls and hedges, take the plane of the road around them.
+std::optional<double> ground_near(const FrameContext& frame, const Eigen::Vector2d& center_vehicle);
+
+// The bottom goes down to the ground when the lowest point is near it, or when the object is
+// of a class that stands on the ground and its top is within 1.5 typical heights of it (only
+// the roof of a car behind another car is seen).
+double box_bottom(double z_min,
+                  double z_max,
+                  std::optional<double> ground,
+                  double prior_height_m,
+                  const BoxesConfig& config);
+
+// The height interval one view gives (height.hpp): at least the highest return above the
+// bottom; at most where the next beam above that return passes (the object would have returned
+// it). Without beam elevations, the returns alone (at most the highest return too), except for
+// a few-point view, which says nothing of the top.
+HeightInterval view_height(std::span<const Eigen::Vector3d> points_vehicle,
+                           double bottom_z,
+                           const FrameContext& frame,
+                           const BoxesConfig& config);
+
+// One height per object from its views' intervals and its class's height distribution.
+double object_height(std::span<const HeightInterval> views,
+                     core::ClassId class_id,
+                     const BoxesConfig& config,
+                     BoxesCounts& counts);
+
+// The vertical extent of a static object: per observed frame its bottom (vehicle frame) from the
+// frame's own returns and ground, and the height interval of that view; one height from all
+// views; the world bottom (for the frames it is extended into) the median of the frames'.
+struct StaticVertical {
+    std::vector<double> bottom_vehicle;
+    std::vector<char> grounded;
+    double bottom_world = 0.0;
+    double height = 0.0;
+};
+StaticVertical static_vertical(const TrackPoints& track,
+                               std::span<const FrameContext> frames,
+                               const Fit& fit,
+                               const BoxesConfig& config,
+                               BoxesCounts& counts);
+
+}  // namespace zopp::boxes::detail
