@@ -42,6 +42,26 @@ TEST(Trim, DropsStraysBeyondAGap) {
     EXPECT_NEAR(t.hi, 4.7, 1e-6);
 }
 
+// A neighbour the mask bled onto: a car parked 1 m behind the far face, 150 returns (more than
+// the 1% trimmed, so the quantile lies inside it and the gap walk keeps it all): the interval,
+// longer than a car can be, is cut at the 1 m gap; a long continuous face is never cut.
+TEST(Trim, AnOversizedExtentIsCutAtItsWidestGap) {
+    std::vector<double> v = dense_near_sparse_far();
+    for (int i = 0; i < 150; ++i)
+        v.push_back(5.6 + 0.01 * i);
+    const TrimmedInterval t = trimmed_interval(v, 0.01, 0.3, 0.1);
+    EXPECT_GT(t.hi, 7.0);
+    const TrimmedInterval cut = split_oversized(v, t, 6.0, 0.3, 0.1);
+    EXPECT_NEAR(cut.lo, -0.1, 1e-9);
+    EXPECT_NEAR(cut.hi, 4.7, 1e-6);
+    // Within the bound, or no gap wider than gap_m: unchanged.
+    const TrimmedInterval fits = split_oversized(v, t, 8.0, 0.3, 0.1);
+    EXPECT_EQ(fits.hi, t.hi);
+    std::vector<double> face = dense_near_sparse_far();
+    const TrimmedInterval f = trimmed_interval(face, 0.01, 0.3, 0.1);
+    EXPECT_EQ(split_oversized(face, f, 2.0, 0.3, 0.1).hi, f.hi);
+}
+
 TEST(Trim, EmptyAndNoTrim) {
     std::vector<double> none;
     const TrimmedInterval e = trimmed_interval(none, 0.01, 0.3, 0.1);

@@ -14,6 +14,12 @@ namespace {
 
 // Classes with a shorter prior length skip the multi-frame support filter (pedestrians).
 constexpr double kSupportMinLength_m = 1.5;
+// An object is at most this times its class's mean size: the largest members of a class are
+// about 1.3 times its mean (passenger cars 4.5 m, the longest saloons and SUVs 5.3-5.9 m; a box
+// truck of 7 m against 10 m trucks is shorter, not longer), and the mean may be learned from the
+// log's few objects, whose spread is too narrow to bound the class. A longer aggregate holds
+// something else.
+constexpr double kMaxSizeRatio = 1.5;
 
 // The static box in every frame: observed frames at their own bottom, the others where the
 // static extension finds the object's returns in it (BoxesConfig::static_extend).
@@ -48,6 +54,7 @@ void emit_static_boxes(const TrackPoints& track,
 }  // namespace
 
 std::vector<Eigen::Vector3d> initial_box_inliers(const std::vector<Eigen::Vector3d>& all,
+                                                 const completion::SizePrior& prior,
                                                  const BoxesConfig& config,
                                                  Scratch& s) {
     std::vector<Eigen::Vector3d> inliers = all;
@@ -73,8 +80,16 @@ std::vector<Eigen::Vector3d> initial_box_inliers(const std::vector<Eigen::Vector
                          ? config.outlier_trim_fraction
                          : 0.0;
     const double g = config.outlier_gap_m, m = config.outlier_margin_m;
-    const TrimmedInterval ia = trimmed_interval(a, t, g, m), ib = trimmed_interval(b, t, g, m);
+    TrimmedInterval ia = trimmed_interval(a, t, g, m), ib = trimmed_interval(b, t, g, m);
     const TrimmedInterval iz = trimmed_interval(z, t, g, m);
+    // Longer or wider than the class can be: a neighbour is in the aggregate (trim.hpp).
+    if (prior.valid()) {
+        const double max_length = kMaxSizeRatio * prior.length_m;
+        const double max_width = kMaxSizeRatio * prior.width_m;
+        const bool a_long = ia.hi - ia.lo >= ib.hi - ib.lo;
+        ia = split_oversized(a, ia, a_long ? max_length : max_width, g, m);
+        ib = split_oversized(b, ib, a_long ? max_width : max_length, g, m);
+    }
     const double a0 = ia.lo, a1 = ia.hi, b0 = ib.lo, b1 = ib.hi, z0 = iz.lo, z1 = iz.hi;
     // trimmed_interval sorted a, b, z: the points are tested against their projections again.
     inliers.clear();
@@ -112,7 +127,7 @@ void process_static(const TrackPoints& track,
     if (prior.valid() && prior.length_m >= kSupportMinLength_m)
         supported_points(world, config, all, out.counts, s);
     // Initial box on a stride subsample, with trimmed extents: outliers fall outside it.
-    const std::vector<Eigen::Vector3d> inliers = initial_box_inliers(all, config, s);
+    const std::vector<Eigen::Vector3d> inliers = initial_box_inliers(all, prior, config, s);
     // The road's direction near the object: the ego's heading in the frame that saw it best.
     const double road_axis = frames[track.frames[best_frame].frame].T_world_vehicle.yaw_rad();
     Fit fit =

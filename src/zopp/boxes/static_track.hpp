@@ -17,8 +17,10 @@
 namespace zopp::boxes::detail {
 
 /// The points inside the initial box of an aggregate (an L-shape on a stride subsample, its
-/// extents trimmed: trim.hpp); all of them when there are too few to fit, or none is inside.
+/// extents trimmed and cut to the class's plausible size: trim.hpp); all of them when there are
+/// too few to fit, or none is inside. prior: the class's (invalid: no size cut).
 std::vector<Eigen::Vector3d> initial_box_inliers(const std::vector<Eigen::Vector3d>& all,
+                                                 const completion::SizePrior& prior,
                                                  const BoxesConfig& config,
                                                  Scratch& s);
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <span>
 
 namespace zopp::boxes {
 
@@ -26,6 +27,34 @@ TrimmedInterval trimmed_interval(std::vector<double>& values,
             ++hi;
     }
     return {values[lo] - margin_m, values[hi] + margin_m};
+}
+
+TrimmedInterval split_oversized(std::span<const double> sorted,
+                                TrimmedInterval interval,
+                                double max_extent_m,
+                                double gap_m,
+                                double margin_m) {
+    if (sorted.empty() || gap_m <= 0.0) return interval;
+    const double median = sorted[sorted.size() / 2];
+    while (interval.hi - interval.lo - 2.0 * margin_m > max_extent_m) {
+        // The widest gap between neighbours inside the interval.
+        double widest = 0.0;
+        std::size_t at = 0;
+        for (std::size_t i = 0; i + 1 < sorted.size(); ++i) {
+            if (sorted[i] < interval.lo + margin_m || sorted[i + 1] > interval.hi - margin_m)
+                continue;
+            if (sorted[i + 1] - sorted[i] > widest) {
+                widest = sorted[i + 1] - sorted[i];
+                at = i;
+            }
+        }
+        if (widest <= gap_m) break;  // one continuous surface: nothing to split
+        if (sorted[at] >= median)
+            interval.hi = sorted[at] + margin_m;
+        else
+            interval.lo = sorted[at + 1] - margin_m;
+    }
+    return interval;
 }
 
 }  // namespace zopp::boxes

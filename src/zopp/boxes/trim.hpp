@@ -11,6 +11,7 @@
 // is not the surface. Pure.
 #pragma once
 
+#include <span>
 #include <vector>
 
 namespace zopp::boxes {
@@ -27,5 +28,17 @@ struct TrimmedInterval {
                                                double fraction,
                                                double gap_m,
                                                double margin_m);
+
+/// An interval of `sorted` (ascending; from trimmed_interval with the same margin_m) longer than
+/// the object can be (max_extent_m: its class's mean plus three spreads) holds a neighbour that
+/// the mask bled onto (a car parked 1 m behind, a bicyclist beside it; both on the synthetic
+/// drive's lift labels, each more than the trimmed fraction of the points): it is cut at its
+/// widest gap between neighbours, keeping the side that holds the median, until it fits or no
+/// gap is wider than gap_m (one continuous surface is never cut).
+[[nodiscard]] TrimmedInterval split_oversized(std::span<const double> sorted,
+                                              TrimmedInterval interval,
+                                              double max_extent_m,
+                                              double gap_m,
+                                              double margin_m);
 
 }  // namespace zopp::boxes
