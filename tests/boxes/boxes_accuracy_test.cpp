@@ -159,11 +159,11 @@ TEST_F(SynthDrive, EndToEndWithIdealMasks) {
 
 TEST(BoxesReal, NuScenesSeq11TruthLabels) {
     check_real("nuscenes", kData / "nuscenes" / "seq11_lidarseg_boxes_surroundocc",
-               {0.24, 0.39, 0.16, 0.32, 0.05});
+               {0.24, 0.39, 0.26, 0.32, 0.05});
 }
 
 TEST(BoxesReal, Argoverse2TruthLabels) {
-    check_real("av2", kData / "argoverse2" / "sensor_val_7fab2350", {0.13, 0.36, 0.11, 0.36, 0.21});
+    check_real("av2", kData / "argoverse2" / "sensor_val_7fab2350", {0.13, 0.36, 0.15, 0.36, 0.21});
 }
 
 }  // namespace

@@ -673,5 +673,48 @@ TEST(Interpret, IndependentOfThreadCount) {
     }
 }
 
+// A person's returns come from the torso (0.25-0.3 m deep) at the centre of an annotated box
+// that also holds the limbs' sweep: the box is centred on the body, not pushed away from the
+// sensor behind the visible surface by half the prior depth (0.33 m too far on the nuScenes
+// keyframe). Standing (static) and walking (dynamic), returns from the torso's near half.
+std::vector<Eigen::Vector3d> torso_returns(const Eigen::Vector2d& c_w, const FrameContext& f) {
+    const Eigen::Vector2d s = (f.T_world_vehicle * f.sensor_vehicle).head<2>();
+    const double facing = std::atan2(s.y() - c_w.y(), s.x() - c_w.x());
+    std::vector<Eigen::Vector3d> out;
+    for (int k = -6; k <= 6; ++k) {
+        const double a = facing + 0.25 * k;  // the half of a 0.15 m radius torso facing it
+        for (double z = 0.3; z <= 1.7; z += 0.1) {
+            const Eigen::Vector3d p_w(c_w.x() + 0.15 * std::cos(a), c_w.y() + 0.15 * std::sin(a),
+                                      z);
+            out.push_back(f.T_world_vehicle.inverse() * p_w);
+        }
+    }
+    return out;
+}
+
+TEST(Interpret, APedestrianIsCentredOnItsBody) {
+    const auto frames = frames_of(20, 6.0);
+    for (const double speed : {0.0, 1.4}) {
+        TrackPoints t;
+        t.id = 3;
+        t.class_id = core::ClassId::kPedestrian;
+        for (std::size_t i = 0; i < frames.size(); ++i) {
+            const Eigen::Vector2d c(14.0 + speed * frames[i].timestamp_s, -4.0);
+            t.frames.push_back({i, torso_returns(c, frames[i])});
+        }
+        const BoxesResult r = interpret_boxes(std::vector<TrackPoints>{t}, frames, {},
+                                              *completion::make_completer({}));
+        ASSERT_EQ(r.tracks.size(), 1U);
+        EXPECT_EQ(r.tracks[0].motion,
+                  speed > 0.0 ? core::MotionState::kDynamic : core::MotionState::kStatic);
+        for (const core::TrackBox& b : r.tracks[0].boxes) {
+            const Eigen::Vector3d c = frames[b.frame].T_world_vehicle * b.box.center;
+            const double truth_x = 14.0 + speed * frames[b.frame].timestamp_s;
+            EXPECT_NEAR(c.x(), truth_x, 0.1) << speed << " frame " << b.frame;
+            EXPECT_NEAR(c.y(), -4.0, 0.1) << speed << " frame " << b.frame;
+        }
+    }
+}
+
 }  // namespace
 }  // namespace zopp::boxes

@@ -93,8 +93,11 @@ Refits refit_with_anchor(const TrackPoints& track,
         const Fit& fit = initial.fits[j];
         const Eigen::Vector2d sensor =
             to_local(f.sensor_vehicle.head<2>(), fit.center, fit.yaw_rad);
-        const Eigen::Vector2d local(place_on_faces(fit.lo_x, fit.hi_x, sensor.x(), anchor.length_m),
-                                    place_on_faces(fit.lo_y, fit.hi_y, sensor.y(), anchor.width_m));
+        const Eigen::Vector2d local =
+            body_centred(track.class_id)
+                ? Eigen::Vector2d(0.5 * (fit.lo_x + fit.hi_x), 0.5 * (fit.lo_y + fit.hi_y))
+                : Eigen::Vector2d(place_on_faces(fit.lo_x, fit.hi_x, sensor.x(), anchor.length_m),
+                                  place_on_faces(fit.lo_y, fit.hi_y, sensor.y(), anchor.width_m));
         const Eigen::Vector2d c_v = from_local(local, fit.center, fit.yaw_rad);
         const Eigen::Vector3d c_w = f.T_world_vehicle * Eigen::Vector3d(c_v.x(), c_v.y(), 0.0);
         r.centers[j] = c_w.head<2>();

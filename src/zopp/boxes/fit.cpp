@@ -130,7 +130,10 @@ void complete_extents(const Rect2& rect,
     }
     fit.length_m = hi_x - lo_x;
     fit.width_m = hi_y - lo_y;
-    const Eigen::Vector2d mid(0.5 * (lo_x + hi_x), 0.5 * (lo_y + hi_y));
+    const Eigen::Vector2d mid =
+        body_centred(class_id)
+            ? Eigen::Vector2d(0.5 * (fit.lo_x + fit.hi_x), 0.5 * (fit.lo_y + fit.hi_y))
+            : Eigen::Vector2d(0.5 * (lo_x + hi_x), 0.5 * (lo_y + hi_y));
     // Re-express the observed extremes relative to the new centre.
     fit.lo_x -= mid.x();
     fit.hi_x -= mid.x();

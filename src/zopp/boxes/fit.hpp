@@ -55,6 +55,14 @@ inline bool elongated_class(const completion::SizePrior& prior) {
     return prior.valid() && prior.length_m >= 1.5 * prior.width_m;
 }
 
+// A class whose box encloses a body and the sweep of its limbs (pedestrians: annotated footprints
+// 0.9-1.0 m about a torso 0.25 m deep): the returns come from the body at the box's centre, not
+// from the box's faces, so the box is centred on them rather than pushed away from the sensor
+// behind a visible face.
+inline bool body_centred(core::ClassId class_id) {
+    return class_id == core::ClassId::kPedestrian;
+}
+
 inline Eigen::Vector2d to_local(const Eigen::Vector2d& p, const Eigen::Vector2d& c, double yaw) {
     const double cs = std::cos(yaw), sn = std::sin(yaw);
     const Eigen::Vector2d d = p - c;
