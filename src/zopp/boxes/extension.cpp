@@ -21,6 +21,7 @@ std::size_t extension_min_returns(const BoxesConfig& config) {
 
 std::optional<Located> locate_on_returns(const core::Box3& predicted_world,
                                          const FrameContext& f,
+                                         bool centred,
                                          const BoxesConfig& config,
                                          Scratch& s) {
     const std::size_t min_returns = extension_min_returns(config);
@@ -41,8 +42,10 @@ std::optional<Located> locate_on_returns(const core::Box3& predicted_world,
     }
     const Eigen::Vector2d sensor = to_local(f.sensor_vehicle.head<2>(), c0, yaw);
     core::Box3 located_v = box_v;
-    const Eigen::Vector2d local(place_on_faces(lo_x, hi_x, sensor.x(), box_v.size.x()),
-                                place_on_faces(lo_y, hi_y, sensor.y(), box_v.size.y()));
+    const Eigen::Vector2d local =
+        centred ? Eigen::Vector2d(0.5 * (lo_x + hi_x), 0.5 * (lo_y + hi_y))
+                : Eigen::Vector2d(place_on_faces(lo_x, hi_x, sensor.x(), box_v.size.x()),
+                                  place_on_faces(lo_y, hi_y, sensor.y(), box_v.size.y()));
     located_v.center.head<2>() = from_local(local, c0, yaw);
     const std::size_t returns = returns_in_box(located_v, f, config);
     if (returns < min_returns) return std::nullopt;
@@ -58,6 +61,7 @@ void extend_dynamic(const TrackPoints& track,
                     TrackOut& out) {
     const std::size_t n = track.frames.size();
     if (n < 2 || world_boxes.size() != n) return;
+    const bool centred = body_centred(track.class_id);
     const auto emit = [&](const Located& l, std::size_t fi) {
         ++out.counts.extended_boxes;
         // Ranked below the observed boxes: the position comes from a prediction.
@@ -79,7 +83,7 @@ void extend_dynamic(const TrackPoints& track,
             if (f.obstacles.empty()) break;
             core::Box3 predicted = last;
             predicted.center.head<2>() += velocity * (f.timestamp_s - t_last);
-            const std::optional<Located> l = locate_on_returns(predicted, f, config, s);
+            const std::optional<Located> l = locate_on_returns(predicted, f, centred, config, s);
             if (!l) {
                 if (++misses >= 2) break;
                 continue;
@@ -101,7 +105,8 @@ void extend_dynamic(const TrackPoints& track,
             const double w = (f.timestamp_s - ta) / (tb - ta);
             core::Box3 predicted = world_boxes[j];
             predicted.center = (1.0 - w) * world_boxes[j].center + w * world_boxes[j + 1].center;
-            if (const std::optional<Located> l = locate_on_returns(predicted, f, config, s))
+            if (const std::optional<Located> l =
+                    locate_on_returns(predicted, f, centred, config, s))
                 emit(*l, fi);
         }
     }

@@ -30,13 +30,15 @@ std::size_t extension_min_returns(const BoxesConfig& config);
 // Where on its path a dynamic object is in a frame without its labels: the predicted world box
 // moved onto the frame's LiDAR returns near it (within dynamic_search_margin_m of its footprint,
 // above the clearance), keeping the faces those returns show and extending away from the sensor
-// as the refit with the anchor does. nullopt with too few returns.
+// as the refit with the anchor does (centred: on the returns, for body_centred classes). nullopt
+// with too few returns.
 struct Located {
     core::Box3 box_world;
     std::size_t returns = 0;
 };
 std::optional<Located> locate_on_returns(const core::Box3& predicted_world,
                                          const FrameContext& f,
+                                         bool centred,
                                          const BoxesConfig& config,
                                          Scratch& s);
 
