@@ -4,5 +4,5 @@
 zopp_add_library(lift
   SOURCES projection.cpp parallax_filter.cpp dbscan.cpp neighbourhood.cpp class_extent.cpp
     size_filter.cpp
-    lift.cpp
+    lift_workspace.cpp lift_cameras.cpp lift_instances.cpp lift.cpp
   DEPS zopp::ground zopp::core TBB::tbb)
