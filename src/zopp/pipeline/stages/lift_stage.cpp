@@ -40,6 +40,90 @@ class LiftStage final : public Stage {
     void run(StageContext& context) const override;
 };
 
+// The frame's LiDARs, concatenated in the sequence's order (non-finite points kept: the lift
+// skips and counts them).
+void read_frame_points(const io::SequenceReader& sequence,
+                       std::size_t f,
+                       std::vector<core::PointXYZI>& points) {
+    points.clear();
+    for (const core::LidarSensor& lidar : sequence.info().lidars) {
+        const core::PointCloud cloud = io::read_lidar_file(
+            io::lidar_file(sequence.path(), f, lidar.name), /*allow_non_finite=*/true);
+        points.insert(points.end(), cloud.points.begin(), cloud.points.end());
+    }
+}
+
+// The cameras' PNGs decode in parallel; the first bad camera (in order) is reported.
+void read_frame_masks(const std::filesystem::path& masks_dir,
+                      const core::SequenceInfo& info,
+                      const core::MaskTrackTable& table,
+                      std::size_t f,
+                      std::vector<io::CameraMasks>& masks,
+                      std::vector<std::exception_ptr>& errors) {
+    tbb::parallel_for(std::size_t{0}, info.cameras.size(), [&](std::size_t c) {
+        try {
+            errors[c] = nullptr;
+            masks[c] = io::read_camera_masks(masks_dir, info, c, f, &table);
+        } catch (...) {
+            errors[c] = std::current_exception();
+        }
+    });
+    for (const std::exception_ptr& error : errors)
+        if (error) std::rethrow_exception(error);
+}
+
+// The lift's view of each camera: its calibration, this frame's masks and its tracks.
+void bind_cameras(const core::SequenceInfo& info,
+                  const core::MaskTrackTable& table,
+                  const std::vector<io::CameraMasks>& masks,
+                  std::vector<lift::LiftCamera>& cameras) {
+    for (std::size_t c = 0; c < info.cameras.size(); ++c) {
+        cameras[c].sensor = &info.cameras[c];
+        cameras[c].instance = masks[c].instance.pixels;
+        cameras[c].semantic = masks[c].semantic.pixels;
+        cameras[c].tracks = c < table.cameras.size()
+                                ? std::span<const core::MaskTrack>(table.cameras[c])
+                                : std::span<const core::MaskTrack>();
+    }
+}
+
+void add_counts(const lift::LiftCounts& c, lift::LiftCounts& total) {
+    total.points += c.points;
+    total.non_finite += c.non_finite;
+    total.in_view += c.in_view;
+    total.labeled += c.labeled;
+    total.thing_points += c.thing_points;
+    total.parallax_removed += c.parallax_removed;
+    total.dbscan_removed += c.dbscan_removed;
+    total.ground_removed += c.ground_removed;
+    total.size_removed += c.size_removed;
+    total.behind_removed += c.behind_removed;
+    total.instances += c.instances;
+    total.parallax.windows_split += c.parallax.windows_split;
+    total.parallax.rect_many_near += c.parallax.rect_many_near;
+    total.parallax.rect_single_near += c.parallax.rect_single_near;
+}
+
+void record_counts(const lift::LiftCounts& total, StageContext& context) {
+    auto count = [&](const char* key, std::size_t value) {
+        context.counts[key] = static_cast<double>(value);
+    };
+    count("points", total.points);
+    count("points_non_finite_skipped", total.non_finite);
+    count("points_in_view", total.in_view);
+    count("points_labeled", total.labeled);
+    count("points_things", total.thing_points);
+    count("points_parallax_removed", total.parallax_removed);
+    count("points_dbscan_removed", total.dbscan_removed);
+    count("points_ground_removed", total.ground_removed);
+    count("points_size_removed", total.size_removed);
+    count("points_behind_removed", total.behind_removed);
+    count("instances_per_frame_sum", total.instances);
+    count("parallax_windows_split", total.parallax.windows_split);
+    count("parallax_rect_many_near", total.parallax.rect_many_near);
+    count("parallax_rect_single_near", total.parallax.rect_single_near);
+}
+
 void LiftStage::run(StageContext& context) const {
     const lift::LiftConfig config = lift_config_from_json(context.config.at("lift"));
     const io::SequenceReader& sequence = context.sequence;
@@ -58,68 +142,16 @@ void LiftStage::run(StageContext& context) const {
     std::vector<lift::LiftCamera> cameras(info.cameras.size());
     ProgressBar progress("lift", info.frame_count, context.show_progress);
     for (std::size_t f = 0; f < info.frame_count; ++f) {
-        points.clear();
-        for (const core::LidarSensor& lidar : info.lidars) {
-            const core::PointCloud cloud = io::read_lidar_file(
-                io::lidar_file(sequence.path(), f, lidar.name), /*allow_non_finite=*/true);
-            points.insert(points.end(), cloud.points.begin(), cloud.points.end());
-        }
-        // The cameras' PNGs decode in parallel; the first bad camera (in order) is reported.
-        tbb::parallel_for(std::size_t{0}, info.cameras.size(), [&](std::size_t c) {
-            try {
-                errors[c] = nullptr;
-                masks[c] = io::read_camera_masks(masks_dir, info, c, f, &table);
-            } catch (...) {
-                errors[c] = std::current_exception();
-            }
-        });
-        for (const std::exception_ptr& error : errors)
-            if (error) std::rethrow_exception(error);
-        for (std::size_t c = 0; c < info.cameras.size(); ++c) {
-            cameras[c].sensor = &info.cameras[c];
-            cameras[c].instance = masks[c].instance.pixels;
-            cameras[c].semantic = masks[c].semantic.pixels;
-            cameras[c].tracks = c < table.cameras.size()
-                                    ? std::span<const core::MaskTrack>(table.cameras[c])
-                                    : std::span<const core::MaskTrack>();
-        }
+        read_frame_points(sequence, f, points);
+        read_frame_masks(masks_dir, info, table, f, masks, errors);
+        bind_cameras(info, table, masks, cameras);
         lift::lift_points(points, cameras, config, result, workspace);
         io::write_point_labels(points_dir / (io::frame_stem(f) + ".bin"), result.labels);
-        const lift::LiftCounts& c = result.counts;
-        total.points += c.points;
-        total.non_finite += c.non_finite;
-        total.in_view += c.in_view;
-        total.labeled += c.labeled;
-        total.thing_points += c.thing_points;
-        total.parallax_removed += c.parallax_removed;
-        total.dbscan_removed += c.dbscan_removed;
-        total.ground_removed += c.ground_removed;
-        total.size_removed += c.size_removed;
-        total.behind_removed += c.behind_removed;
-        total.instances += c.instances;
-        total.parallax.windows_split += c.parallax.windows_split;
-        total.parallax.rect_many_near += c.parallax.rect_many_near;
-        total.parallax.rect_single_near += c.parallax.rect_single_near;
+        add_counts(result.counts, total);
         progress.advance();
     }
     progress.finish();
-    auto count = [&](const char* key, std::size_t value) {
-        context.counts[key] = static_cast<double>(value);
-    };
-    count("points", total.points);
-    count("points_non_finite_skipped", total.non_finite);
-    count("points_in_view", total.in_view);
-    count("points_labeled", total.labeled);
-    count("points_things", total.thing_points);
-    count("points_parallax_removed", total.parallax_removed);
-    count("points_dbscan_removed", total.dbscan_removed);
-    count("points_ground_removed", total.ground_removed);
-    count("points_size_removed", total.size_removed);
-    count("points_behind_removed", total.behind_removed);
-    count("instances_per_frame_sum", total.instances);
-    count("parallax_windows_split", total.parallax.windows_split);
-    count("parallax_rect_many_near", total.parallax.rect_many_near);
-    count("parallax_rect_single_near", total.parallax.rect_single_near);
+    record_counts(total, context);
 }
 
 }  // namespace
