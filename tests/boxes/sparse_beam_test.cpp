@@ -3,11 +3,16 @@
 // as nuScenes' HDL-32E, 1.84 m up): ray-cast returns from a car, the road and a ring of
 // buildings, so that the beams are estimated from the cloud as on a real sensor. Known answers:
 // the beam elevations; a car seen end-on from 30 m gets its length along the line of sight and
-// a height within 0.15 m although its roof falls between two beams.
+// a height within 0.15 m although its roof falls between two beams; the same car end-on, in the
+// next lane, turned 15 degrees and broadside (cross traffic), at 10 and 20 Hz azimuth steps, from
+// one frame and from a short static track, gets its heading within 5 degrees (mod 180) and its
+// height within 0.15 m.
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <optional>
+#include <ostream>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -60,29 +65,50 @@ struct Block {
     Eigen::Vector3d lo, hi;
 };
 
-// One revolution (0.2 degrees in azimuth) of the sensor at (0, 0, 1.84) over a flat road, an
-// axis-aligned car box [lo, hi], unlabelled blocks (walls) and buildings 60 m away, 30 m tall.
-Scan scan(const Eigen::Vector3d& lo,
-          const Eigen::Vector3d& hi,
-          const std::vector<Block>& blocks = {}) {
+// An upright car box: centre of its footprint (z = 0 is the road), size, heading.
+struct Car {
+    Eigen::Vector2d center;
+    Eigen::Vector3d size;
+    double yaw_rad = 0.0;
+};
+
+Car car_from_corners(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+    return {0.5 * (lo + hi).head<2>(), hi - lo, 0.0};
+}
+
+// Ray against the car: in the car's own frame it is an axis-aligned box.
+std::optional<double> hit_car(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Car& c) {
+    const double cs = std::cos(c.yaw_rad), sn = std::sin(c.yaw_rad);
+    const Eigen::Vector3d q(o.x() - c.center.x(), o.y() - c.center.y(), o.z());
+    const Eigen::Vector3d oc(cs * q.x() + sn * q.y(), -sn * q.x() + cs * q.y(), q.z());
+    const Eigen::Vector3d dc(cs * d.x() + sn * d.y(), -sn * d.x() + cs * d.y(), d.z());
+    const Eigen::Vector3d half(0.5 * c.size.x(), 0.5 * c.size.y(), 0.0);
+    return hit_box(oc, dc, -half, half + Eigen::Vector3d(0.0, 0.0, c.size.z()));
+}
+
+// One revolution (azimuth step az_step_deg) of the sensor at (0, 0, 1.84) over a flat road, a
+// car, unlabelled blocks (walls) and buildings 60 m away, 30 m tall. Only the faces the sensor
+// sees return (the first hit along each ray).
+Scan scan(const Car& car, const std::vector<Block>& blocks = {}, double az_step_deg = 0.2) {
     Scan s;
     const Eigen::Vector3d o(0.0, 0.0, kSensorZ);
+    const int steps = static_cast<int>(std::lround(360.0 / az_step_deg));
     for (const double e : hdl32_elevations()) {
-        for (int k = 0; k < 1800; ++k) {
-            const double az = k * 0.2 * kPi / 180.0;
+        for (int k = 0; k < steps; ++k) {
+            const double az = k * az_step_deg * kPi / 180.0;
             const Eigen::Vector3d d(std::cos(e) * std::cos(az), std::cos(e) * std::sin(az),
                                     std::sin(e));
             double t = 60.0 / std::cos(e);  // the buildings' wall
-            bool car = false;
+            bool is_car = false;
             if (d.z() < 0.0) t = std::min(t, -kSensorZ / d.z());  // the road
-            if (const auto tc = hit_box(o, d, lo, hi); tc && *tc < t) {
+            if (const auto tc = hit_car(o, d, car); tc && *tc < t) {
                 t = *tc;
-                car = true;
+                is_car = true;
             }
             for (const Block& b : blocks) {
                 if (const auto tb = hit_box(o, d, b.lo, b.hi); tb && *tb < t) {
                     t = *tb;
-                    car = false;
+                    is_car = false;
                 }
             }
             const Eigen::Vector3d p = o + t * d;
@@ -90,7 +116,7 @@ Scan scan(const Eigen::Vector3d& lo,
             s.cloud.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()),
                                static_cast<float>(p.z()), 0.0F});
             core::PointLabel l;
-            if (car) {
+            if (is_car) {
                 l.class_id = static_cast<std::uint16_t>(core::ClassId::kCar);
                 l.instance_id = 1;
                 s.car.push_back(p);
@@ -99,6 +125,12 @@ Scan scan(const Eigen::Vector3d& lo,
         }
     }
     return s;
+}
+
+Scan scan(const Eigen::Vector3d& lo,
+          const Eigen::Vector3d& hi,
+          const std::vector<Block>& blocks = {}) {
+    return scan(car_from_corners(lo, hi), blocks);
 }
 
 TEST(Beams, ElevationsOfASimulated32BeamSensorAreRecovered) {
@@ -159,6 +191,101 @@ TEST(SparseBeams, CarSeenEndOnFrom30mGetsItsYawAndHeight) {
     EXPECT_NEAR(b.size.y(), 1.8, 0.2);
     EXPECT_GT(b.size.x(), 3.5);  // completed along the line of sight
 }
+
+// A 4.5 x 1.8 x 1.5 m car about 30 m from a simulated 32-beam sensor, seen from one side only,
+// with the HDL-32E's azimuth steps at 10 Hz and 20 Hz (0.16 and 0.33 degrees). Known answers:
+// the heading (mod 180 degrees) within 5 degrees and the height within 0.15 m, from one frame
+// and from a short static track (a parked or waiting car the ego approaches at 4 m per frame
+// along its own heading, 0: the road axis). The 5 degrees: at 30 m the face's returns lie 0.08
+// to 0.17 m apart on two rings, and its ends are known to half a step, which tilts a 1.8 m face
+// by at most atan(0.17 / 1.8) = 5.4 degrees.
+struct ViewCase {
+    const char* name;
+    Car car;
+    double az_step_deg;
+};
+
+std::ostream& operator<<(std::ostream& os, const ViewCase& c) {
+    return os << c.name << " at " << c.az_step_deg << " deg";
+}
+
+constexpr double kDeg = kPi / 180.0;
+const Eigen::Vector3d kCarSize(4.5, 1.8, 1.5);
+
+std::vector<ViewCase> view_cases() {
+    std::vector<ViewCase> cases;
+    for (const double step : {0.16, 0.33}) {
+        // Its rear face 30 m ahead: only the 1.8 m rear face returns.
+        cases.push_back({"end_on", {{32.25, 0.0}, kCarSize, 0.0}, step});
+        // The next lane, 3.5 m to the left: the rear face and a grazing strip of its side.
+        cases.push_back({"end_on_next_lane", {{32.25, 3.5}, kCarSize, 0.0}, step});
+        // Turned 15 degrees off the line of sight: the rear face and 1.2 m of the side.
+        cases.push_back({"oblique_15", {{32.25, 0.0}, kCarSize, 15.0 * kDeg}, step});
+        // Cross traffic waiting at a junction, broadside: only the 4.5 m side face returns.
+        cases.push_back({"broadside", {{30.9, 0.0}, kCarSize, 90.0 * kDeg}, step});
+    }
+    return cases;
+}
+
+FrameContext frame_context(const Scan& s, double ego_x) {
+    FrameContext f;
+    f.T_world_vehicle = core::SE3::from_yaw(0.0, {ego_x, 0.0, 0.0});
+    f.sensor_vehicle = {0.0, 0.0, kSensorZ};
+    f.ground = ground::build_ground_model(s.cloud, s.labels, {});
+    const core::SE3 T_vehicle_lidar = core::SE3::from_yaw(0.0, {0.0, 0.0, kSensorZ});
+    f.lidars.push_back({T_vehicle_lidar, estimate_beam_elevations(s.cloud, T_vehicle_lidar, {})});
+    return f;
+}
+
+// The car's boxes when the ego stands at world x = 0, 4, ... (frames) and heads along +x.
+BoxesResult boxes_of_approach(const ViewCase& c, int frames) {
+    std::vector<FrameContext> contexts;
+    TrackPoints t;
+    t.id = 1;
+    t.class_id = core::ClassId::kCar;
+    for (int k = 0; k < frames; ++k) {
+        const double ego_x = 4.0 * k;
+        Car in_vehicle = c.car;
+        in_vehicle.center.x() -= ego_x;
+        const Scan s = scan(in_vehicle, {}, c.az_step_deg);
+        contexts.push_back(frame_context(s, ego_x));
+        t.frames.push_back({static_cast<std::size_t>(k), s.car});
+    }
+    const auto completer = completion::make_completer({});
+    return interpret_boxes(std::vector<TrackPoints>{t}, contexts, {}, *completer);
+}
+
+class PartialView : public ::testing::TestWithParam<ViewCase> {};
+
+void expect_yaw_and_height(const BoxesResult& r, const ViewCase& c) {
+    ASSERT_EQ(r.tracks.size(), 1U);
+    ASSERT_FALSE(r.tracks[0].boxes.empty());
+    for (const auto& tb : r.tracks[0].boxes) {
+        const core::Box3& b = tb.box;
+        const double yaw_gap = std::abs(std::remainder(b.heading_rad - c.car.yaw_rad, kPi));
+        EXPECT_LT(yaw_gap, 5.0 * kDeg) << "heading " << b.heading_rad / kDeg << " deg";
+        EXPECT_NEAR(b.size.z(), c.car.size.z(), 0.15);
+        EXPECT_GT(b.size.x(), b.size.y());  // length and width agree with the yaw
+    }
+}
+
+TEST_P(PartialView, OneFrameGetsTheYawAndHeight) {
+    expect_yaw_and_height(boxes_of_approach(GetParam(), 1), GetParam());
+}
+
+TEST_P(PartialView, ShortStaticTrackGetsTheYawAndHeight) {
+    const BoxesResult r = boxes_of_approach(GetParam(), 3);
+    ASSERT_EQ(r.counts.static_tracks, 1U);
+    expect_yaw_and_height(r, GetParam());
+}
+
+INSTANTIATE_TEST_SUITE_P(Car30m,
+                         PartialView,
+                         ::testing::ValuesIn(view_cases()),
+                         [](const ::testing::TestParamInfo<ViewCase>& p) {
+                             return std::string(p.param.name) +
+                                    (p.param.az_step_deg < 0.2 ? "_10Hz" : "_20Hz");
+                         });
 
 // A car parked beside a wall on a 0.5 m plinth, 15 m ahead and 2 m to the left: the cells beside
 // the car hold the plinth's and the wall's lowest returns, none of the road (the car shadows it).
