@@ -287,6 +287,28 @@ INSTANTIATE_TEST_SUITE_P(Car30m,
                                     (p.param.az_step_deg < 0.2 ? "_10Hz" : "_20Hz");
                          });
 
+// A car 100 m ahead seen by 3 returns of its rear face, the ego heading 40 degrees in the world
+// frame: under min_fit_points returns have no shape, and the world's x axis says nothing of the
+// car, so its length follows the road (the ego's heading), not the world's axes.
+TEST(SparseBeams, FewPointCarFollowsTheRoadNotTheWorldAxes) {
+    FrameContext f;
+    f.T_world_vehicle = core::SE3::from_yaw(40.0 * kDeg, {5.0, -3.0, 0.0});
+    f.sensor_vehicle = {0.0, 0.0, kSensorZ};
+    TrackPoints t;
+    t.id = 1;
+    t.class_id = core::ClassId::kCar;
+    t.frames.push_back({0, {{100.0, -0.6, 0.5}, {100.02, 0.0, 0.5}, {100.0, 0.6, 0.5}}});
+    const auto completer = completion::make_completer({});
+    const BoxesResult r =
+        interpret_boxes(std::vector<TrackPoints>{t}, std::vector<FrameContext>{f}, {}, *completer);
+    ASSERT_EQ(r.tracks.size(), 1U);
+    ASSERT_EQ(r.counts.few_point_fits, 1U);
+    const core::Box3& b = r.tracks[0].boxes.at(0).box;
+    EXPECT_LT(std::abs(std::remainder(b.heading_rad, kPi)), 1.0 * kDeg)
+        << "heading " << b.heading_rad / kDeg << " deg";
+    EXPECT_GT(b.size.x(), b.size.y());
+}
+
 // A car parked beside a wall on a 0.5 m plinth, 15 m ahead and 2 m to the left: the cells beside
 // the car hold the plinth's and the wall's lowest returns, none of the road (the car shadows it).
 // The box sits on the road, not on the plinth.

@@ -75,6 +75,11 @@ double length_axis_yaw(Rect2& rect,
                 rect, viewpoints, {p.length_m, p.width_m, p.length_sd_m, p.width_sd_m}, road_axis);
             yaw = choice.yaw_rad;
             fit.axis_from_view = !choice.longer_is_length;
+        } else if (fit.few_points && road_axis && elongated_class(prior)) {
+            // Under min_fit_points returns have no shape, and the frame's x axis (a city or
+            // global frame) says nothing of the object: the road's direction is the only
+            // evidence of a vehicle's axis.
+            yaw = *road_axis;
         } else if (rect.extent2_m > rect.extent1_m) {
             yaw = rect.yaw_rad + kPi / 2.0;
         }
@@ -160,7 +165,7 @@ Fit fit_object(std::span<const Eigen::Vector3d> points,
     Rect2 rect;
     if (points.size() < config.min_fit_points) {
         fit.few_points = true;
-        rect = rect_at_yaw(s.bev, long_axis_hint.value_or(0.0));
+        rect = rect_at_yaw(s.bev, long_axis_hint.value_or(road_axis.value_or(0.0)));
     } else {
         rect = *fit_lshape(s.bev, config.lshape);
     }
