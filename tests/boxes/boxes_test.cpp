@@ -2,12 +2,14 @@
 // Box interpretation with known answers: L-shape fits of exact rectangles, FPS, smoothing,
 // completion, motion state, and whole tracks (a passing static car, a moving car, degenerate
 // tracks), plus thread-count independence.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <random>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -17,6 +19,7 @@
 #include "zopp/boxes/lshape.hpp"
 #include "zopp/boxes/motion.hpp"
 #include "zopp/boxes/obstacles.hpp"
+#include "zopp/boxes/reexpress.hpp"
 #include "zopp/boxes/smoothing.hpp"
 #include "zopp/completion/completion.hpp"
 #include "zopp/core/angle.hpp"
@@ -272,6 +275,55 @@ TEST(Interpret, PassedParkedCarIsStaticWithOneWorldBox) {
         // Right of the ego: faces the ego's way.
         EXPECT_NEAR(b.box.heading_rad, 0.0, 0.02);
     }
+}
+
+// Poses with a poor z (docs/boxes.md): the log's poses put each frame 0.13 m higher than the last
+// (1.3 m over 11 frames) with a pitch error of +-0.5 degrees; the levelled poses (what
+// ground::level_poses recovers, tests/ground/pose_level_test.cpp) are the true ones. Fused
+// through the levelled poses and written through the log's, a parked car is one box in the log's
+// world (its truth's world): same centre, size and height in every frame. Fused through the
+// log's poses it smears: its per-frame boxes climb with the poses' error.
+TEST(Reexpress, ParkedCarFusedThroughLevelledPosesIsOneBoxInTheLogsWorld) {
+    const auto levelled = frames_of(11, 8.0);
+    auto logged = levelled;
+    std::vector<core::SE3> T_levelled, T_logged;
+    for (std::size_t i = 0; i < logged.size(); ++i) {
+        const double dz = 0.13 * (static_cast<double>(i) - 5.0);
+        const double pitch = (i % 2 == 0 ? 1.0 : -1.0) * 0.5 * std::numbers::pi / 180.0;
+        const Eigen::Matrix3d R = Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()).matrix();
+        logged[i].T_world_vehicle = levelled[i].T_world_vehicle * core::SE3(R, {0.0, 0.0, dz});
+        T_levelled.push_back(levelled[i].T_world_vehicle);
+        T_logged.push_back(logged[i].T_world_vehicle);
+    }
+    const std::vector<TrackPoints> tracks{car_track(levelled, 10.0, -4.5, 0.0)};
+    const auto completer = completion::make_completer({});
+    BoxesResult fused = interpret_boxes(tracks, levelled, {}, *completer);
+    reexpress_boxes(fused.tracks, T_levelled, T_logged);
+    ASSERT_EQ(fused.tracks.size(), 1U);
+    const core::Track& t = fused.tracks[0];
+    EXPECT_EQ(t.motion, core::MotionState::kStatic);
+    ASSERT_EQ(t.boxes.size(), 11U);
+    const core::Box3 first = core::transform_box(T_logged[0], t.boxes[0].box);
+    for (const core::TrackBox& b : t.boxes) {
+        const core::Box3 w = core::transform_box(T_logged[b.frame], b.box);
+        EXPECT_NEAR((w.center - first.center).norm(), 0.0, 0.01) << "frame " << b.frame;
+        EXPECT_NEAR((w.size - first.size).norm(), 0.0, 1e-9);
+        EXPECT_NEAR(core::wrap_angle_rad(w.heading_rad - first.heading_rad), 0.0, 0.01);
+    }
+    EXPECT_NEAR(first.center.x(), 10.0, 0.05);
+    EXPECT_NEAR(first.center.y(), -4.5, 0.05);
+    EXPECT_NEAR(first.size.x(), 4.5, 0.05);
+    // Through the log's poses alone the boxes follow each frame's points: they climb by the
+    // poses' error, 1.3 m over the drive.
+    const BoxesResult smeared = interpret_boxes(tracks, logged, {}, *completer);
+    ASSERT_EQ(smeared.tracks.size(), 1U);
+    double z_lo = 1e9, z_hi = -1e9;
+    for (const core::TrackBox& b : smeared.tracks[0].boxes) {
+        const double z = (T_logged[b.frame] * b.box.center).z();
+        z_lo = std::min(z_lo, z);
+        z_hi = std::max(z_hi, z);
+    }
+    EXPECT_GT(z_hi - z_lo, 0.5);
 }
 
 TEST(Interpret, CompletionRestoresTheHiddenWidth) {

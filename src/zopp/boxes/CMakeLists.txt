@@ -2,5 +2,5 @@
 zopp_add_library(boxes
   SOURCES lshape.cpp fps.cpp motion.cpp smoothing.cpp obstacles.cpp beams.cpp height.cpp axis_choice.cpp learned_priors.cpp trim.cpp
           fit.cpp vertical.cpp track_out.cpp clusters.cpp support_filter.cpp extension.cpp
-          static_track.cpp dynamic_track.cpp track_assembly.cpp interpret.cpp
+          static_track.cpp dynamic_track.cpp track_assembly.cpp interpret.cpp reexpress.cpp
   DEPS zopp::completion zopp::ground zopp::core TBB::tbb)

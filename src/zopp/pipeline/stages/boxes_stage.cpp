@@ -1,13 +1,16 @@
 // SPDX-License-Identifier: MIT
 #include "zopp/pipeline/stages/boxes_stage.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <numbers>
 #include <span>
 
+#include "zopp/boxes/reexpress.hpp"
 #include "zopp/boxes/track_assembly.hpp"
+#include "zopp/ground/pose_level.hpp"
 #include "zopp/io/boxes_io.hpp"
 #include "zopp/io/error.hpp"
 #include "zopp/io/points_io.hpp"
@@ -56,6 +59,47 @@ std::filesystem::path labels_dir(const StageContext& context) {
                              "missing: the boxes stage reads the lift stage's "
                              "per-point labels (run the lift stage first)");
     return dir;
+}
+
+// Poses with a poor z (boxes.level_poses; docs/boxes.md "Poses with a poor z"): nuScenes ego
+// poses have z = 0 and keep the road's pitch, so a static object fused in the world smears
+// vertically. "fuse": the frames are registered through their ground (ground/pose_level.hpp)
+// for the interpretation, and the boxes are written through the log's own poses, the world its
+// truth and every consumer use; "full": written through the levelled poses too; "off".
+enum class PoseLevelling { kOff, kFuse, kFull };
+
+PoseLevelling pose_levelling_of(const Json& config) {
+    std::string mode = "off";
+    read(section_of(config, "boxes"), "level_poses", mode);
+    if (mode == "off") return PoseLevelling::kOff;
+    if (mode == "fuse") return PoseLevelling::kFuse;
+    if (mode == "full") return PoseLevelling::kFull;
+    bad("boxes.level_poses", "unknown mode '" + mode + "' (off, fuse or full)");
+}
+
+// Levels the frames' poses in place; returns the log's own (empty where nothing was levelled).
+// Poses whose frames' ground already agrees within 5 cm RMS are left exactly alone (a synthetic
+// drive, a good INS). run.json says what was done: poses_levelled (0/1), the ground's RMS
+// disagreement before and after, and the largest height correction.
+std::vector<core::SE3> level_frame_poses(std::span<const ground::GroundModel> grounds,
+                                         std::vector<boxes::FrameContext>& frames,
+                                         std::map<std::string, double>& counts) {
+    std::vector<core::SE3> original;
+    for (const boxes::FrameContext& f : frames)
+        original.push_back(f.T_world_vehicle);
+    const ground::PoseLevelResult levelled =
+        ground::level_poses(grounds, original, ground::PoseLevelConfig{});
+    double max_dz_m = 0.0;
+    for (std::size_t i = 0; i < frames.size() && levelled.applied; ++i) {
+        frames[i].T_world_vehicle = levelled.T_world_vehicle[i];
+        max_dz_m = std::max(max_dz_m, std::abs(levelled.dz_m[i]));
+    }
+    counts["poses_levelled"] = levelled.applied ? 1.0 : 0.0;
+    counts["pose_ground_rms_before_mm"] = std::round(1000.0 * levelled.rms_before_m);
+    counts["pose_ground_rms_after_mm"] =
+        std::round(1000.0 * (levelled.applied ? levelled.rms_after_m : levelled.rms_before_m));
+    counts["pose_max_dz_mm"] = std::round(1000.0 * max_dz_m);
+    return levelled.applied ? original : std::vector<core::SE3>{};
 }
 
 // run.json's counts of the boxes stage (BoxesCounts: the documented fallbacks) and what was
@@ -119,6 +163,7 @@ void BoxesStage::run(StageContext& context) const {
     const core::SequenceInfo& info = sequence.info();
     const std::filesystem::path points_dir = labels_dir(context);
     const boxes::BoxesConfig config = boxes_config_from(context.config);
+    const PoseLevelling levelling = pose_levelling_of(context.config);
     const completion::CompletionConfig completion_config = completion_config_from(context.config);
     std::unique_ptr<completion::PointCompleter> completer;
     try {
@@ -133,6 +178,7 @@ void BoxesStage::run(StageContext& context) const {
     const std::size_t n = info.frame_count;
     std::vector<boxes::FrameInstances> data(n);
     std::vector<boxes::FrameContext> frames(n);
+    std::vector<ground::GroundModel> level_grounds(levelling == PoseLevelling::kOff ? 0 : n);
     const Eigen::Vector3d sensor = info.lidars.empty()
                                        ? Eigen::Vector3d::Zero()
                                        : info.lidars[0].T_vehicle_lidar.translation();
@@ -158,6 +204,8 @@ void BoxesStage::run(StageContext& context) const {
         f.timestamp_s = sequence.poses()[i].timestamp_s;
         f.sensor_vehicle = sensor;
         f.ground = ground::build_ground_model(cloud, labels, config.ground);
+        if (!level_grounds.empty())
+            level_grounds[i] = ground::build_level_ground(cloud, labels, {});
         // Every frame's context is kept until the tracks are boxed: keep only the heights that
         // boxes reads (ground_height_m), not the model's 5 bytes a cell of build evidence.
         // (Move-assigned: `= {}` would keep the capacity.)
@@ -170,12 +218,21 @@ void BoxesStage::run(StageContext& context) const {
             f.obstacles = boxes::ObstacleIndex(cloud, {});
     });
     progress.finish();
+    std::vector<core::SE3> original_poses;
+    if (levelling != PoseLevelling::kOff)
+        original_poses = level_frame_poses(level_grounds, frames, context.counts);
 
     // Tracks: one per instance id, frames in order, class = majority over its points' thing
     // classes (boxes/track_assembly.hpp).
     const boxes::AssembledTracks assembled = boxes::assemble_tracks(data);
-    const boxes::BoxesResult result =
+    boxes::BoxesResult result =
         boxes::interpret_boxes(assembled.tracks, frames, config, *completer);
+    if (levelling == PoseLevelling::kFuse && !original_poses.empty()) {
+        std::vector<core::SE3> used;
+        for (const boxes::FrameContext& f : frames)
+            used.push_back(f.T_world_vehicle);
+        boxes::reexpress_boxes(result.tracks, used, original_poses);
+    }
     io::write_boxes(context.run_dir / "boxes.json", result.tracks);
 
     write_counts(assembled, result, context.counts);
@@ -190,6 +247,7 @@ std::unique_ptr<Stage> make_boxes_stage() {
 Json boxes_config_json(const boxes::BoxesConfig& c) {
     return {
         {"labels", "run"},
+        {"level_poses", "off"},
         {"criterion", std::string(boxes::criterion_name(c.lshape.criterion))},
         {"angle_step_deg", c.lshape.angle_step_rad * kDegPerRad},
         {"closeness_d0_m", c.lshape.closeness_d0_m},
