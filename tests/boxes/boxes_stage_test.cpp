@@ -7,7 +7,11 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <set>
+#include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -70,6 +74,37 @@ TEST(BoxesStage, WritesTracksFromGroundTruthLabels) {
         ASSERT_NE(it, truth.end());
         EXPECT_EQ(t.class_id, it->class_id);
     }
+}
+
+// boxes.level_poses (docs/boxes.md, "Poses with a poor z"): on a sequence whose poses are
+// consistent the levelling is a no-op (boxes.json byte-identical to off, run.json says so); an
+// unknown mode is one config error.
+TEST(BoxesStage, LevelPosesLeavesConsistentPosesAloneAndRejectsUnknownModes) {
+    test::TempDir dir;
+    test::write_test_sequence(dir / "seq", 4);
+    test::write_test_ground_truth(dir / "seq", 4);
+    io::SequenceReader reader(dir / "seq");
+    const auto run_with = [&](const std::string& mode) {
+        const std::filesystem::path run = dir / ("run-" + mode);
+        std::filesystem::create_directories(run);
+        std::filesystem::copy(dir / "seq" / "gt" / "points", run / "points",
+                              std::filesystem::copy_options::recursive);
+        nlohmann::json config = default_run_config();
+        config["boxes"]["level_poses"] = mode;
+        StageContext context{reader, run, config, false, {}};
+        make_boxes_stage()->run(context);
+        std::ifstream in(run / "boxes.json", std::ios::binary);
+        return std::make_pair(std::string(std::istreambuf_iterator<char>(in), {}), context.counts);
+    };
+    const auto [off, off_counts] = run_with("off");
+    EXPECT_EQ(off_counts.count("poses_levelled"), 0U);
+    for (const std::string mode : {"full", "fuse"}) {
+        const auto [levelled, counts] = run_with(mode);
+        EXPECT_EQ(levelled, off) << mode;
+        EXPECT_EQ(counts.at("poses_levelled"), 0.0) << mode;
+        EXPECT_EQ(counts.at("pose_max_dz_mm"), 0.0) << mode;
+    }
+    EXPECT_THROW((void)run_with("maybe"), io::InputError);
 }
 
 TEST(BoxesStage, ConfigRoundTripsAndRejectsBadValues) {
