@@ -19,6 +19,7 @@ zopp_add_library(pipeline
           stages/associate_stage.cpp
           stages/lift_stage.cpp
           stages/boxes_stage.cpp
+          stages/boxes_stage_config.cpp
           stages/occupancy_stage.cpp
   DEPS zopp::io zopp::io_samtrack zopp::synth zopp::core yaml-cpp
        fmt::fmt TBB::tbb
