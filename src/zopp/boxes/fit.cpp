@@ -75,9 +75,6 @@ double length_axis_yaw(Rect2& rect,
                 rect, viewpoints, {p.length_m, p.width_m, p.length_sd_m, p.width_sd_m}, road_axis);
             yaw = choice.yaw_rad;
             fit.axis_from_view = !choice.longer_is_length;
-            const bool axis2 = choice.yaw_rad != rect.yaw_rad;
-            fit.axis_cost_chosen = axis2 ? choice.cost_axis2 : choice.cost_axis1;
-            fit.axis_cost_other = axis2 ? choice.cost_axis1 : choice.cost_axis2;
         } else if (fit.few_points && road_axis && elongated_class(prior)) {
             // Under min_fit_points returns have no shape, and the frame's x axis (a city or
             // global frame) says nothing of the object: the road's direction is the only

@@ -88,9 +88,6 @@ struct Fit {
     bool collinear = false;
     bool completed = false;
     bool axis_from_view = false;  ///< the length is not the longer side: the view said so
-    /// The long-axis choice's costs (axis_choice.hpp; 0 where the motion or too few points
-    /// decided): the chosen hypothesis' and the other's, so that the choice can be explained.
-    double axis_cost_chosen = 0.0, axis_cost_other = 0.0;
 };
 
 /// Buffers a track's fits reuse.

@@ -30,7 +30,8 @@ struct TrimmedInterval {
                                                double margin_m);
 
 /// An interval of `sorted` (ascending; from trimmed_interval with the same margin_m) longer than
-/// the object can be (max_extent_m: its class's mean plus three spreads) holds a neighbour that
+/// the object can be (max_extent_m: 1.5 times its class's mean size, static_track.cpp's
+/// kMaxSizeRatio) holds a neighbour that
 /// the mask bled onto (a car parked 1 m behind, a bicyclist beside it; both on the synthetic
 /// drive's lift labels, each more than the trimmed fraction of the points): it is cut at its
 /// widest gap between neighbours, keeping the side that holds the median, until it fits or no
