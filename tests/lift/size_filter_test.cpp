@@ -16,6 +16,19 @@ namespace {
 
 const Eigen::Vector3f kViewpoint(0.0F, 0.0F, 1.6F);
 
+// A 4.0 m tall truck side from (12, 2) to (19, 9), 21 columns x 6 rows: the near half cluster 0,
+// the far half (from 3.5 m behind the near end) cluster 1.
+void truck_side(std::vector<Eigen::Vector3f>& pts, std::vector<std::int32_t>& labels) {
+    for (int i = 0; i <= 20; ++i) {
+        const float t = static_cast<float>(i) / 20.0F;
+        for (int r = 0; r < 6; ++r) {
+            pts.emplace_back(12.0F + 7.0F * t, 2.0F + 7.0F * t,
+                             0.3F + 0.74F * static_cast<float>(r));
+            labels.push_back(t < 0.5F ? 0 : 1);
+        }
+    }
+}
+
 // A vertical patch of points at (x, y0..y1, z0..z1), `cols` x `rows`.
 void patch(std::vector<Eigen::Vector3f>& pts,
            std::vector<std::int32_t>& labels,
@@ -62,14 +75,7 @@ TEST(SizeFilter, FarEndOfAnObliqueTruckIsKept) {
     // is 1.6 times as far; its own cluster.
     std::vector<Eigen::Vector3f> pts;
     std::vector<std::int32_t> labels;
-    for (int i = 0; i <= 20; ++i) {
-        const float t = static_cast<float>(i) / 20.0F;
-        for (int r = 0; r < 6; ++r) {
-            pts.emplace_back(12.0F + 7.0F * t, 2.0F + 7.0F * t,
-                             0.3F + 0.74F * static_cast<float>(r));
-            labels.push_back(t < 0.5F ? 0 : 1);
-        }
-    }
+    truck_side(pts, labels);
     std::vector<std::uint8_t> rejected;
     SizeFilterWorkspace ws;
     EXPECT_EQ(reject_oversized_clusters(pts, labels, 2, kViewpoint,
@@ -158,14 +164,7 @@ TEST(DepthGap, FarEndOfAnObliqueTruckIsKept) {
     // 3.5 m behind the near one, well within a truck's 23 m.
     std::vector<Eigen::Vector3f> pts;
     std::vector<std::int32_t> labels;
-    for (int i = 0; i <= 20; ++i) {
-        const float t = static_cast<float>(i) / 20.0F;
-        for (int r = 0; r < 6; ++r) {
-            pts.emplace_back(12.0F + 7.0F * t, 2.0F + 7.0F * t,
-                             0.3F + 0.74F * static_cast<float>(r));
-            labels.push_back(t < 0.5F ? 0 : 1);
-        }
-    }
+    truck_side(pts, labels);
     std::vector<std::uint8_t> rejected(2, 0U);
     SizeFilterWorkspace ws;
     EXPECT_EQ(reject_clusters_behind(pts, labels, 2, kViewpoint,
