@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <numbers>
 #include <set>
 #include <string>
 #include <utility>
@@ -122,6 +123,52 @@ TEST(BoxesStage, ConfigRoundTripsAndRejectsBadValues) {
     bad = defaults;
     bad["completion"]["priors"]["road"] = {1.0, 1.0, 1.0};
     EXPECT_THROW((void)completion_config_from(bad), io::InputError);
+}
+
+// The key tables (pipeline/config_table.hpp): a missing key keeps the struct's default, a
+// degree key is kept in radians, and a wrong type, a negative count, an unknown name or a value
+// out of range is one error naming "section.key".
+TEST(BoxesStage, ConfigKeysNameTheirSectionAndKey) {
+    const nlohmann::json one = {
+        {"boxes", {{"angle_step_deg", 2.0}, {"motion", {{"icp_points", 8}}}}}};
+    const boxes::BoxesConfig c = boxes_config_from(one);
+    EXPECT_DOUBLE_EQ(c.lshape.angle_step_rad, 2.0 * std::numbers::pi / 180.0);
+    EXPECT_EQ(c.motion.icp_points, 8U);
+    EXPECT_EQ(c.fps_points, boxes::BoxesConfig{}.fps_points);
+    EXPECT_EQ(boxes_stage_keys_from(one).labels, LabelSource::kRun);
+    EXPECT_EQ(boxes_stage_keys_from({{"boxes", {{"labels", "truth"}}}}).labels,
+              LabelSource::kTruth);
+    const auto message = [](const nlohmann::json& config) -> std::string {
+        try {
+            (void)boxes_config_from(config);
+            (void)boxes_stage_keys_from(config);
+        } catch (const io::InputError& e) {
+            return e.what();
+        }
+        return "(no error)";
+    };
+    const auto names = [&](const nlohmann::json& config, const std::string& what) {
+        const std::string m = message(config);
+        EXPECT_NE(m.find(what), std::string::npos) << m;
+    };
+    names({{"boxes", {{"fps_points", -3}}}}, "boxes.fps_points: expected a non-negative integer");
+    names({{"boxes", {{"fps_points", 2}}}}, "boxes.fps_points: must be at least 4");
+    names({{"boxes", {{"static_extend", "yes"}}}}, "boxes.static_extend: expected true or false");
+    names({{"boxes", {{"criterion", "rectangle"}}}},
+          "boxes.criterion: unknown value 'rectangle' (area, closeness, variance)");
+    names({{"boxes", {{"labels", "lidar"}}}}, "boxes.labels: unknown value 'lidar' (run, truth)");
+    names({{"boxes", {{"motion", {{"icp_keep_fraction", 1.5}}}}}},
+          "boxes.motion.icp_keep_fraction: must be in (0, 1]");
+    names({{"boxes", {{"smoothing", {{"measurement_sigma_m", "x"}}}}}},
+          "boxes.smoothing.measurement_sigma_m: expected a number");
+    // Both directions agree on a changed config.
+    boxes::BoxesConfig changed;
+    changed.lshape.criterion = boxes::LShapeCriterion::kVariance;
+    changed.motion.icp_iterations = 3;
+    changed.smoothing.linear_fit_half_window = 5;
+    const nlohmann::json written = boxes_config_json(changed);
+    EXPECT_EQ(written.at("criterion"), "variance");
+    EXPECT_EQ(boxes_config_json(boxes_config_from({{"boxes", written}})), written);
 }
 
 }  // namespace

@@ -149,10 +149,10 @@ TEST(LiftConfig, DefaultsComeFromTheStructAndBadValuesAreRefused) {
     EXPECT_EQ(c.parallax.kernel_px, 15);
     nlohmann::json bad = d;
     bad["kernel_px"] = 0;
-    EXPECT_THROW((void)lift_config_from_json(bad), std::invalid_argument);
+    EXPECT_THROW((void)lift_config_from_json(bad), io::InputError);
     bad = d;
     bad["dbscan_keep"] = "some";
-    EXPECT_THROW((void)lift_config_from_json(bad), std::invalid_argument);
+    EXPECT_THROW((void)lift_config_from_json(bad), io::InputError);
     // The size filter: on, margin 1.5; a margin under 1 would reject objects within their
     // class's physical limit.
     EXPECT_EQ(d.at("size_filter"), true);
@@ -160,7 +160,7 @@ TEST(LiftConfig, DefaultsComeFromTheStructAndBadValuesAreRefused) {
     EXPECT_TRUE(c.size_filter);
     bad = d;
     bad["size_margin"] = 0.9;
-    EXPECT_THROW((void)lift_config_from_json(bad), std::invalid_argument);
+    EXPECT_THROW((void)lift_config_from_json(bad), io::InputError);
     bad["size_margin"] = 2.0;
     bad["size_filter"] = false;
     const lift::LiftConfig off = lift_config_from_json(bad);
@@ -172,6 +172,40 @@ TEST(LiftConfig, DefaultsComeFromTheStructAndBadValuesAreRefused) {
     bad["depth_gap_filter"] = false;
     EXPECT_FALSE(lift_config_from_json(bad).depth_gap_filter);
     EXPECT_TRUE(default_run_config().contains("lift"));
+}
+
+TEST(LiftConfig, MissingKeysKeepTheDefaultAndErrorsNameTheKey) {
+    // The for_each_key idiom (pipeline/config_table.hpp): a section that names one key changes
+    // that key alone; a wrong type, a negative count or an unknown name is one error naming
+    // "lift.KEY".
+    const lift::LiftConfig one = lift_config_from_json({{"dbscan_min_points", 7}});
+    EXPECT_EQ(one.dbscan.min_points, 7U);
+    EXPECT_EQ(one.parallax.kernel_px, lift::LiftConfig{}.parallax.kernel_px);
+    EXPECT_EQ(one.dbscan_keep, lift::LiftConfig{}.dbscan_keep);
+    const auto message = [](const nlohmann::json& section) -> std::string {
+        try {
+            (void)lift_config_from_json(section);
+        } catch (const io::InputError& e) {
+            return e.what();
+        }
+        return "(no error)";
+    };
+    EXPECT_NE(message({{"dbscan_min_points", -1}}).find("lift.dbscan_min_points"),
+              std::string::npos);
+    EXPECT_NE(message({{"ground_filter", 3}}).find("lift.ground_filter: expected true or false"),
+              std::string::npos);
+    EXPECT_NE(message({{"dbscan_keep", "some"}}).find("lift.dbscan_keep: unknown value 'some'"),
+              std::string::npos);
+    EXPECT_NE(message({{"dbscan_eps_quantile", 1.5}}).find("lift.dbscan_eps_quantile"),
+              std::string::npos);
+    // Both directions agree: every key written is read back to the same value.
+    lift::LiftConfig changed;
+    changed.dbscan.min_points = 9;
+    changed.dbscan_keep = lift::ClusterKeep::kLargest;
+    changed.ground.max_slope = 0.1;
+    const nlohmann::json written = lift_config_to_json(changed);
+    EXPECT_EQ(written.at("dbscan_keep"), "largest");
+    EXPECT_EQ(lift_config_to_json(lift_config_from_json(written)), written);
 }
 
 }  // namespace

@@ -10,6 +10,8 @@
 
 #include "zopp/io/error.hpp"
 #include "zopp/pipeline/stages/associate_stage.hpp"
+#include "zopp/pipeline/stages/boxes_stage.hpp"
+#include "zopp/pipeline/stages/lift_stage.hpp"
 #include "zopp/pipeline/stages/occupancy_stage.hpp"
 #include "zopp/pipeline/synth_scenario.hpp"
 
@@ -39,6 +41,17 @@ TEST(ConfigDocs, AssociateTableIsGeneratedFromTheKeys) {
     EXPECT_EQ(generated_block("vision.md", "association_config_table"),
               zopp::pipeline::association_config_table())
         << "docs/vision.md: replace the table between the markers with the text above";
+}
+
+TEST(ConfigDocs, BoxesTablesAreGeneratedFromTheKeys) {
+    EXPECT_EQ(generated_block("boxes.md", "boxes_config_tables"),
+              zopp::pipeline::boxes_config_tables())
+        << "docs/boxes.md: replace the tables between the markers with the text above";
+}
+
+TEST(ConfigDocs, LiftTableIsGeneratedFromTheKeys) {
+    EXPECT_EQ(generated_block("lift.md", "lift_config_table"), zopp::pipeline::lift_config_table())
+        << "docs/lift.md: replace the table between the markers with the text above";
 }
 
 TEST(ConfigDocs, ScenarioTablesAreGeneratedFromTheKeys) {

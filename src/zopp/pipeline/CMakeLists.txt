@@ -18,6 +18,7 @@ zopp_add_library(pipeline
           stages/vision_stage_torch.cpp
           stages/associate_stage.cpp
           stages/lift_stage.cpp
+          stages/lift_stage_config.cpp
           stages/boxes_stage.cpp
           stages/boxes_stage_config.cpp
           stages/occupancy_stage.cpp

@@ -10,14 +10,18 @@
 // from which everything else is generated: the section as JSON (its defaults are the struct's),
 // the struct from JSON (a missing key keeps its default; a wrong type or an unknown name is an
 // error naming "section.key"), and the Markdown table of the docs (a test compares it with the
-// stage's doc). Fields are bool, int, double, std::string or an enum with a name table. Synth
-// scenarios (pipeline/synth_scenario.cpp) use the same tables, one per section.
+// stage's doc). Fields are bool, int, std::size_t (a count), double, std::string, an enum with a
+// name table, or an angle kept in radians and written in degrees (Degrees). Synth scenarios
+// (pipeline/synth_scenario.cpp) use the same tables, one per section.
 #pragma once
 
 #include <array>
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -33,7 +37,14 @@ namespace zopp::pipeline {
 template <typename E, std::size_t N>
 using EnumNames = std::array<std::pair<const char*, E>, N>;
 
+/// A field kept in radians and configured in degrees: visit("step_deg", Degrees{c.step_rad}, ..).
+struct Degrees {
+    double& rad;
+};
+
 namespace config_table_detail {
+
+inline constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 template <typename E, std::size_t N>
 const char* name_of(E value, const EnumNames<E, N>& names) {
@@ -83,6 +94,9 @@ struct ToJson {
     void operator()(const char* key, const E& value, const EnumNames<E, N>& names, const char*) {
         section[key] = name_of(value, names);
     }
+    void operator()(const char* key, Degrees value, const char*) {
+        section[key] = value.rad * kDegPerRad;
+    }
 };
 
 struct FromJson {
@@ -99,10 +113,17 @@ struct FromJson {
             if (!v.is_number_integer()) throw error(source, name, key, "expected an integer");
             value = int_value(v, source, name, key);
             return;
+        } else if constexpr (std::is_same_v<T, std::size_t>) {
+            // A count: a non-negative integer (a negative one is refused, not wrapped).
+            if (!v.is_number_integer() || (!v.is_number_unsigned() && v.get<std::int64_t>() < 0))
+                throw error(source, name, key, "expected a non-negative integer");
+            value = v.get<std::size_t>();
+            return;
         } else if constexpr (std::is_same_v<T, std::string>) {
             if (!v.is_string()) throw error(source, name, key, "expected a string");
         } else {
-            static_assert(std::is_same_v<T, double>, "config fields: bool, int, double, string");
+            static_assert(std::is_same_v<T, double>,
+                          "config fields: bool, int, size_t, double, string");
             if (!v.is_number()) throw error(source, name, key, "expected a number");
         }
         value = v.get<T>();
@@ -120,6 +141,12 @@ struct FromJson {
         }
         throw error(source, name, key, "unknown value '" + text + "' (" + list_of(names) + ")");
     }
+    void operator()(const char* key, Degrees value, const char* meaning) {
+        if (!section.contains(key)) return;  // the default, exactly
+        double deg = 0.0;
+        (*this)(key, deg, meaning);
+        value.rad = deg / kDegPerRad;
+    }
 };
 
 struct ToMarkdown {
@@ -135,6 +162,10 @@ struct ToMarkdown {
                     const EnumNames<E, N>& names,
                     const char* meaning) {
         (*this)(key, std::string(name_of(value, names)), meaning);
+    }
+    void operator()(const char* key, Degrees value, const char* meaning) {
+        // Rounded for the reader: 15 degrees, not the radians' 14.999999999999998.
+        (*this)(key, std::round(value.rad * kDegPerRad * 1e9) / 1e9, meaning);
     }
 };
 

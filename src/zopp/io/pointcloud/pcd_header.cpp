@@ -31,7 +31,7 @@ std::vector<std::size_t> counts_of(std::istringstream& words,
         char* end = nullptr;
         const long long v = std::strtoll(token.c_str(), &end, 10);
         if (end != token.c_str() + token.size() || v < 0)
-            throw lines.header_error(key + ": \"" + token + "\" is not a count");
+            throw lines.error(key + ": \"" + token + "\" is not a count");
         values.push_back(static_cast<std::size_t>(v));
     }
     return values;
@@ -52,22 +52,22 @@ void parse_header_line(const std::string& key,
     } else if (key == "TYPE") {
         std::string t;
         while (words >> t) {
-            if (t.size() != 1) throw lines.header_error("TYPE: \"" + t + "\" is not I, U or F");
+            if (t.size() != 1) throw lines.error("TYPE: \"" + t + "\" is not I, U or F");
             h.types.push_back(t[0]);
         }
     } else if (key == "COUNT") {
         h.counts = counts_of(words, key, lines);
     } else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
         const std::vector<std::size_t> v = counts_of(words, key, lines);
-        if (v.size() != 1) throw lines.header_error(key + ": expected one number");
+        if (v.size() != 1) throw lines.error(key + ": expected one number");
         if (key == "WIDTH") h.width = v[0];
         if (key == "HEIGHT") h.height = v[0];
         if (key == "POINTS") h.points = v[0];
     } else if (key == "DATA") {
         words >> h.data_kind;
-        if (h.data_kind.empty()) throw lines.header_error("DATA without a kind");
+        if (h.data_kind.empty()) throw lines.error("DATA without a kind");
     } else {
-        throw lines.header_error("unknown key \"" + key + "\"");
+        throw lines.error("unknown key \"" + key + "\"");
     }
 }
 

@@ -13,6 +13,7 @@
 
 #include "zopp/io/error.hpp"
 #include "zopp/io/pointcloud/point_file.hpp"
+#include "zopp/io/pointcloud/text_lines.hpp"
 
 namespace zopp::io::pointcloud::detail {
 
@@ -25,36 +26,7 @@ struct Field {
     std::size_t offset = 0;  // bytes from the start of a point record (binary)
 };
 
-// The file's lines, one at a time, counted for error messages.
-class Lines {
-  public:
-    Lines(const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes)
-        : path_(path), bytes_(bytes) {}
-
-    std::optional<std::string> next() {
-        if (offset_ >= bytes_.size()) return std::nullopt;
-        const std::size_t start = offset_;
-        while (offset_ < bytes_.size() && bytes_[offset_] != '\n')
-            ++offset_;
-        std::string line(bytes_.begin() + static_cast<std::ptrdiff_t>(start),
-                         bytes_.begin() + static_cast<std::ptrdiff_t>(offset_));
-        if (offset_ < bytes_.size()) ++offset_;  // the newline
-        ++line_number_;
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        return line;
-    }
-    [[nodiscard]] InputError header_error(const std::string& problem) const {
-        return InputError(path_, "header line " + std::to_string(line_number_) + ": " + problem);
-    }
-    [[nodiscard]] std::size_t line_number() const { return line_number_; }
-    [[nodiscard]] std::size_t offset() const { return offset_; }
-
-  private:
-    const std::filesystem::path& path_;
-    const std::vector<std::uint8_t>& bytes_;
-    std::size_t offset_ = 0;
-    std::size_t line_number_ = 0;
-};
+using Lines = TextLines;
 
 struct Header {
     std::vector<Field> fields;

@@ -12,6 +12,7 @@
 
 #include "zopp/io/atomic_file.hpp"
 #include "zopp/io/error.hpp"
+#include "zopp/io/pointcloud/text_lines.hpp"
 
 namespace zopp::io::pointcloud {
 namespace {
@@ -94,35 +95,15 @@ class DataReader {
     Encoding encoding_;
 };
 
-// The header's text lines up to "end_header", counted for error messages.
-class HeaderLines {
-  public:
-    HeaderLines(const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes)
-        : path_(path), bytes_(bytes) {}
+using detail::TextLines;
 
-    std::string next() {
-        const std::size_t start = offset_;
-        while (offset_ < bytes_.size() && bytes_[offset_] != '\n')
-            ++offset_;
-        if (offset_ == bytes_.size()) throw InputError(path_, "PLY header has no end_header line");
-        std::string line(bytes_.begin() + static_cast<std::ptrdiff_t>(start),
-                         bytes_.begin() + static_cast<std::ptrdiff_t>(offset_));
-        ++offset_;
-        ++line_number_;
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        return line;
-    }
-    [[nodiscard]] InputError error(const std::string& problem) const {
-        return InputError(path_, "header line " + std::to_string(line_number_) + ": " + problem);
-    }
-    [[nodiscard]] std::size_t offset() const { return offset_; }
-
-  private:
-    const std::filesystem::path& path_;
-    const std::vector<std::uint8_t>& bytes_;
-    std::size_t offset_ = 0;
-    std::size_t line_number_ = 0;
-};
+// The next header line; the header ends only at "end_header" and its newline.
+std::string header_line(const std::filesystem::path& path, TextLines& lines) {
+    std::optional<std::string> line = lines.next();
+    if (!line || !lines.newline_terminated())
+        throw InputError(path, "PLY header has no end_header line");
+    return *line;
+}
 
 struct Header {
     std::optional<Encoding> encoding;
@@ -130,7 +111,7 @@ struct Header {
     std::size_t data_offset = 0;  // the first byte after end_header
 };
 
-Encoding encoding_of(std::istringstream& words, const HeaderLines& lines) {
+Encoding encoding_of(std::istringstream& words, const TextLines& lines) {
     std::string name;
     std::string version;
     words >> name >> version;
@@ -148,7 +129,7 @@ Encoding encoding_of(std::istringstream& words, const HeaderLines& lines) {
     return encoding;
 }
 
-Property property_of(std::istringstream& words, const HeaderLines& lines) {
+Property property_of(std::istringstream& words, const TextLines& lines) {
     Property property;
     std::string type;
     words >> type;
@@ -169,11 +150,12 @@ Property property_of(std::istringstream& words, const HeaderLines& lines) {
 
 // The header: "ply", then format, element and property lines up to "end_header".
 Header read_header(const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes) {
-    HeaderLines lines(path, bytes);
-    if (bytes.size() < 4 || lines.next() != "ply") throw InputError(path, "not a PLY file");
+    TextLines lines(path, bytes);
+    if (bytes.size() < 4 || header_line(path, lines) != "ply")
+        throw InputError(path, "not a PLY file");
     Header h;
     while (true) {
-        std::istringstream words(lines.next());
+        std::istringstream words(header_line(path, lines));
         std::string keyword;
         if (!(words >> keyword) || keyword == "comment" || keyword == "obj_info") continue;
         if (keyword == "end_header") break;

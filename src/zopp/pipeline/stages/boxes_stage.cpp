@@ -16,24 +16,18 @@
 #include "zopp/io/sequence_io.hpp"
 #include "zopp/pipeline/for_frames.hpp"
 #include "zopp/pipeline/progress.hpp"
-#include "zopp/pipeline/stages/boxes_stage_detail.hpp"
 
 namespace zopp::pipeline {
 
 namespace {
 
 using Json = nlohmann::json;
-using boxes_stage_detail::bad;
-using boxes_stage_detail::read;
-using boxes_stage_detail::section_of;
 
-// Where the per-point labels come from (boxes.labels): "run", the lift stage's RUN/points; or
-// "truth", the sequence's truth labels SEQ/gt/points (lidarseg, or the points inside the truth
-// boxes: formats.md), which measures the boxes stage alone (docs/boxes.md).
-std::filesystem::path labels_dir(const StageContext& context) {
-    std::string labels = "run";
-    read(section_of(context.config, "boxes"), "labels", labels);
-    if (labels == "truth") {
+// The folder of the per-point labels (boxes.labels, boxes_stage.hpp): the lift stage's
+// RUN/points, or the sequence's truth labels SEQ/gt/points (lidarseg, or the points inside the
+// truth boxes: formats.md).
+std::filesystem::path labels_dir(const StageContext& context, LabelSource labels) {
+    if (labels == LabelSource::kTruth) {
         const std::filesystem::path dir = context.sequence.path() / "gt" / "points";
         if (!std::filesystem::is_directory(dir))
             throw io::InputError(dir,
@@ -41,29 +35,12 @@ std::filesystem::path labels_dir(const StageContext& context) {
                                  "labels (this sequence has none)");
         return dir;
     }
-    if (labels != "run") bad("boxes.labels", "unknown source '" + labels + "' (run or truth)");
     const std::filesystem::path dir = context.run_dir / "points";
     if (!std::filesystem::is_directory(dir))
         throw io::InputError(dir,
                              "missing: the boxes stage reads the lift stage's "
                              "per-point labels (run the lift stage first)");
     return dir;
-}
-
-// Poses with a poor z (boxes.level_poses; docs/boxes.md "Poses with a poor z"): nuScenes ego
-// poses have z = 0 and keep the road's pitch, so a static object fused in the world smears
-// vertically. "fuse": the frames are registered through their ground (ground/pose_level.hpp)
-// for the interpretation, and the boxes are written through the log's own poses, the world its
-// truth and every consumer use; "full": written through the levelled poses too; "off".
-enum class PoseLevelling { kOff, kFuse, kFull };
-
-PoseLevelling pose_levelling_of(const Json& config) {
-    std::string mode = "off";
-    read(section_of(config, "boxes"), "level_poses", mode);
-    if (mode == "off") return PoseLevelling::kOff;
-    if (mode == "fuse") return PoseLevelling::kFuse;
-    if (mode == "full") return PoseLevelling::kFull;
-    bad("boxes.level_poses", "unknown mode '" + mode + "' (off, fuse or full)");
 }
 
 // Levels the frames' poses in place; returns the log's own (empty where nothing was levelled).
@@ -150,9 +127,10 @@ class BoxesStage final : public Stage {
 void BoxesStage::run(StageContext& context) const {
     const io::SequenceReader& sequence = context.sequence;
     const core::SequenceInfo& info = sequence.info();
-    const std::filesystem::path points_dir = labels_dir(context);
+    const BoxesStageKeys keys = boxes_stage_keys_from(context.config);
+    const std::filesystem::path points_dir = labels_dir(context, keys.labels);
     const boxes::BoxesConfig config = boxes_config_from(context.config);
-    const PoseLevelling levelling = pose_levelling_of(context.config);
+    const PoseLevelling levelling = keys.level_poses;
     const completion::CompletionConfig completion_config = completion_config_from(context.config);
     std::unique_ptr<completion::PointCompleter> completer;
     try {

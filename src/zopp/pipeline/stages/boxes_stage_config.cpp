@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: MIT
-// The boxes and completion stages' settings: config JSON to the stages' structs and back (the
-// translation the run fingerprint and run.json record).
-#include <cmath>
-#include <numbers>
+// The boxes and completion stages' settings (pipeline/config_table.hpp): each key is named once,
+// in a table per section, from which the JSON both ways (what the run fingerprint and run.json
+// record) and the tables of docs/boxes.md are generated; the values' ranges are checked after
+// reading.
 #include <string>
 
+#include "zopp/pipeline/config_table.hpp"
 #include "zopp/pipeline/stages/boxes_stage.hpp"
 #include "zopp/pipeline/stages/boxes_stage_detail.hpp"
 
@@ -14,86 +15,173 @@ namespace {
 
 using Json = nlohmann::json;
 using boxes_stage_detail::bad;
-using boxes_stage_detail::read;
 using boxes_stage_detail::section_of;
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
-// The boxes section's "motion" (paper 3.3's motion state) and "smoothing" subsections.
-void read_motion_and_smoothing(const Json& s, boxes::BoxesConfig& c) {
-    const Json m = section_of(s, "motion");
-    read(m, "static_max_displacement_m", c.motion.static_max_displacement_m);
-    read(m, "static_max_smear_m", c.motion.static_max_smear_m);
-    read(m, "icp_points", c.motion.icp_points);
-    read(m, "icp_iterations", c.motion.icp_iterations);
-    read(m, "icp_max_pair_m", c.motion.icp_max_pair_m);
-    read(m, "icp_min_points", c.motion.icp_min_points);
-    read(m, "icp_keep_fraction", c.motion.icp_keep_fraction);
-    if (!(c.motion.icp_keep_fraction > 0.0 && c.motion.icp_keep_fraction <= 1.0))
-        bad("boxes.motion.icp_keep_fraction", "must be in (0, 1]");
-    read(m, "step_median_half_window", c.motion.step_median_half_window);
-    if (c.motion.icp_points < 1) bad("boxes.motion.icp_points", "must be at least 1");
-    const Json sm = section_of(s, "smoothing");
-    read(sm, "linear_fit_half_window", c.smoothing.linear_fit_half_window);
-    read(sm, "linear_fit_outlier_m", c.smoothing.linear_fit_outlier_m);
-    read(sm, "process_accel_mps2", c.smoothing.process_accel_mps2);
-    read(sm, "measurement_sigma_m", c.smoothing.measurement_sigma_m);
-    if (!(c.smoothing.measurement_sigma_m > 0.0 && c.smoothing.process_accel_mps2 > 0.0))
-        bad("boxes.smoothing", "noise levels must be positive");
+// The boxes section: the stage's own keys, then the library's (boxes::BoxesConfig).
+struct BoxesSection {
+    BoxesStageKeys stage;
+    boxes::BoxesConfig boxes;
+};
+
+constexpr EnumNames<LabelSource, 2> kLabelNames{
+    {{"run", LabelSource::kRun}, {"truth", LabelSource::kTruth}}};
+constexpr EnumNames<PoseLevelling, 3> kLevellingNames{
+    {{"off", PoseLevelling::kOff}, {"fuse", PoseLevelling::kFuse}, {"full", PoseLevelling::kFull}}};
+constexpr EnumNames<boxes::LShapeCriterion, 3> kCriterionNames{
+    {{"area", boxes::LShapeCriterion::kArea},
+     {"closeness", boxes::LShapeCriterion::kCloseness},
+     {"variance", boxes::LShapeCriterion::kVariance}}};
+
+template <typename Visit>
+void for_each_key(BoxesSection& s, Visit&& visit) {
+    visit("labels", s.stage.labels, kLabelNames,
+          "where the per-point labels come from: `run` (RUN/points, the lift stage's) or `truth` "
+          "(SEQ/gt/points)");
+    visit("level_poses", s.stage.level_poses, kLevellingNames,
+          "poses with a poor z (\"Poses with a poor z\"): `off`; `full`, the frames registered "
+          "through their ground for the whole interpretation, boxes written through the levelled "
+          "poses; `fuse`, levelled for the interpretation, boxes written through the log's poses");
+    boxes::BoxesConfig& c = s.boxes;
+    visit("criterion", c.lshape.criterion, kCriterionNames, "L-shape criterion");
+    visit("angle_step_deg", Degrees{c.lshape.angle_step_rad}, "L-shape yaw step, in [0.01, 45]");
+    visit("closeness_d0_m", c.lshape.closeness_d0_m, "closeness floor d0");
+    visit("fps_points", c.fps_points,
+          "farthest-point samples per fit (clouds up to twice this are kept whole; >= 4)");
+    visit("initial_fit_max_points", c.initial_fit_max_points,
+          "stride-subsample bigger aggregates first");
+    visit("support_voxel_m", c.support_voxel_m, "static multi-frame support filter voxel (0: off)");
+    visit("support_min_frames", c.support_min_frames, "frames a support voxel needs");
+    visit("static_extend", c.static_extend, "static extension into frames without track points");
+    visit("extend_margin_m", c.extend_margin_m,
+          "both extensions: returns within this of the footprint count");
+    visit("dynamic_extend_frames", c.dynamic_extend_frames,
+          "dynamic extension: frames each way (0: off, gaps too)");
+    visit("dynamic_extend_score", c.dynamic_extend_score, "dynamic extension: score factor");
+    visit("dynamic_search_margin_m", c.dynamic_search_margin_m,
+          "dynamic extension: how far around the prediction its returns are looked for");
+    visit("direction_from_icp", c.direction_from_icp,
+          "vehicles' direction of travel also from the ICP steps");
+    visit("learn_priors", c.learning.enabled,
+          "size priors learned from the log's well-observed objects");
+    visit("learn_min_objects", c.learning.min_objects,
+          "fewer well-observed objects of a class: the table's spread");
+    visit("extend_min_points", c.extend_min_points, "both extensions: returns needed");
+    visit("extend_clearance_m", c.extend_clearance_m,
+          "both extensions: returns this far above the bottom count");
+    visit("outlier_trim_fraction", c.outlier_trim_fraction,
+          "static initial box between these quantiles, in [0, 0.5)");
+    visit("outlier_margin_m", c.outlier_margin_m, "margin of that box");
+    visit("outlier_gap_m", c.outlier_gap_m,
+          "the trim's bounds move back out over points within this gap of the body (0: plain "
+          "quantiles)");
+    visit("cluster_gap_m", c.cluster_gap_m, "per-frame largest-cluster cell size");
+    visit("anchor_quantile", c.anchor_quantile, "anchor size quantile of the initial boxes");
+    visit("min_fit_points", c.min_fit_points, "fewer: few-point fallback");
+    visit("min_size_m", c.min_size_m, "floor of every dimension");
+    visit("ground_snap_m", c.ground_snap_m, "bottom snaps to ground within this");
+    visit("ground_cell_m", c.ground.cell_m,
+          "the ground model under the boxes (zopp::ground, docs/lift.md): cell side, >= 0.1");
+    visit("ground_max_slope", c.ground.max_slope, "its steepest grade, rise over run");
+    visit("ground_inlier_tol_m", c.ground.inlier_tol_m,
+          "how far above its envelope a cell still counts as ground");
+    visit("heading_min_speed_mps", c.heading_min_speed_mps,
+          "slower frames take the nearest moving frame's heading");
+    visit("max_yaw_from_motion_deg", Degrees{c.max_yaw_from_motion_rad},
+          "dynamic fits: yaw farther from the motion is replaced by it");
+    visit("score_points_scale", c.score_points_scale,
+          "score = (1 - e^(-points/this)) (1 - e^(-frames/score_frames_scale))");
+    visit("score_frames_scale", c.score_frames_scale, "see score_points_scale");
+}
+
+template <typename Visit>
+void for_each_key(boxes::MotionConfig& c, Visit&& visit) {
+    visit("static_max_displacement_m", c.static_max_displacement_m,
+          "dynamic above this path displacement (and the smear)");
+    visit("static_max_smear_m", c.static_max_smear_m,
+          "dynamic above this smear (and the displacement; 0: ICP alone)");
+    visit("icp_points", c.icp_points, "farthest-point sample per frame for the ICP (>= 1)");
+    visit("icp_iterations", c.icp_iterations, "ICP iterations");
+    visit("icp_max_pair_m", c.icp_max_pair_m, "nearest-neighbour pairs farther apart are not used");
+    visit("icp_min_points", c.icp_min_points, "sparser frames are left out of the ICP chain");
+    visit("icp_keep_fraction", c.icp_keep_fraction, "trimmed ICP: the closest pairs used, (0, 1]");
+    visit("step_median_half_window", c.step_median_half_window, "median filter of the ICP steps");
+}
+
+template <typename Visit>
+void for_each_key(boxes::SmoothingConfig& c, Visit&& visit) {
+    visit("linear_fit_half_window", c.linear_fit_half_window, "frames each side of the line fit");
+    visit("linear_fit_outlier_m", c.linear_fit_outlier_m,
+          "a centre this far off the local line is replaced");
+    visit("process_accel_mps2", c.process_accel_mps2,
+          "Kalman: white-acceleration noise of the constant-velocity model");
+    visit("measurement_sigma_m", c.measurement_sigma_m, "Kalman: per-frame centre noise");
+}
+
+// The completion section's scalar keys; its priors table is read apart (read_priors).
+template <typename Visit>
+void for_each_key(completion::CompletionConfig& c, Visit&& visit) {
+    visit("enabled", c.enabled, "shape completion of partial views (paper 3.3)");
+    visit("method", c.method, "`geometric`, the only one");
+    visit("mirror_long_axis", c.mirror_long_axis, "left-right symmetry about the long axis");
+    visit("mirror_short_axis", c.mirror_short_axis,
+          "front-back symmetry, placed with the prior length");
+    visit("use_size_priors", c.use_size_priors, "place the mirror axes with the class priors");
+    visit("prior_fraction", c.prior_fraction,
+          "completed extent = this fraction of the prior, in (0, 2]");
+}
+
+constexpr auto kKeys = [](auto& c, auto&& visit) { for_each_key(c, visit); };
+
+void check_ranges(const boxes::BoxesConfig& c) {
+    auto require = [](bool ok, const char* key, const char* what) {
+        if (!ok) bad(std::string("boxes.") + key, what);
+    };
+    const double step_deg = c.lshape.angle_step_rad * config_table_detail::kDegPerRad;
+    require(step_deg >= 0.01 && step_deg <= 45.0, "angle_step_deg", "must be in [0.01, 45]");
+    require(c.fps_points >= 4, "fps_points", "must be at least 4");
+    require(c.support_voxel_m >= 0.0, "support_voxel_m", "must be >= 0 (0: off)");
+    require(c.outlier_trim_fraction >= 0.0 && c.outlier_trim_fraction < 0.5,
+            "outlier_trim_fraction", "must be in [0, 0.5)");
+    require(c.outlier_gap_m >= 0.0, "outlier_gap_m", "must be >= 0 (0: plain quantiles)");
+    require(c.anchor_quantile >= 0.0 && c.anchor_quantile <= 1.0, "anchor_quantile",
+            "must be in [0, 1]");
+    require(c.min_size_m > 0.0, "min_size_m", "must be positive");
+    require(c.ground.cell_m >= 0.1, "ground_cell_m", "must be at least 0.1");
+    require(c.ground.max_slope >= 0.0 && c.ground.inlier_tol_m >= 0.0, "ground_max_slope",
+            "ground slope and tolerance must be >= 0");
+    require(c.score_points_scale > 0.0 && c.score_frames_scale > 0.0, "score_points_scale",
+            "score scales must be positive");
+    require(c.motion.icp_keep_fraction > 0.0 && c.motion.icp_keep_fraction <= 1.0,
+            "motion.icp_keep_fraction", "must be in (0, 1]");
+    require(c.motion.icp_points >= 1, "motion.icp_points", "must be at least 1");
+    require(c.smoothing.measurement_sigma_m > 0.0 && c.smoothing.process_accel_mps2 > 0.0,
+            "smoothing", "noise levels must be positive");
+}
+
+// completion.priors: {class: [length, width, height]} over the table's defaults.
+void read_priors(const Json& section, completion::CompletionConfig& c) {
+    const Json priors = section_of(section, "priors");  // held: items() refers into it
+    for (const auto& [name, value] : priors.items()) {
+        const auto id = core::class_from_name(name);
+        if (!id || !core::is_thing(*id)) bad("completion.priors." + name, "not a thing class");
+        if (!value.is_array() || value.size() != 3 ||
+            !(value[0].is_number() && value[1].is_number() && value[2].is_number()))
+            bad("completion.priors." + name, "expected [length, width, height]");
+        const completion::SizePrior p{value[0].get<double>(), value[1].get<double>(),
+                                      value[2].get<double>()};
+        if (!(p.length_m > 0.0 && p.width_m > 0.0 && p.height_m > 0.0))
+            bad("completion.priors." + name, "sizes must be positive");
+        c.priors[static_cast<std::size_t>(*id)] = p;
+    }
 }
 
 }  // namespace
 
 Json boxes_config_json(const boxes::BoxesConfig& c) {
-    return {
-        {"labels", "run"},
-        {"level_poses", "off"},
-        {"criterion", std::string(boxes::criterion_name(c.lshape.criterion))},
-        {"angle_step_deg", c.lshape.angle_step_rad * kDegPerRad},
-        {"closeness_d0_m", c.lshape.closeness_d0_m},
-        {"fps_points", c.fps_points},
-        {"initial_fit_max_points", c.initial_fit_max_points},
-        {"support_voxel_m", c.support_voxel_m},
-        {"static_extend", c.static_extend},
-        {"extend_margin_m", c.extend_margin_m},
-        {"dynamic_extend_frames", c.dynamic_extend_frames},
-        {"dynamic_extend_score", c.dynamic_extend_score},
-        {"dynamic_search_margin_m", c.dynamic_search_margin_m},
-        {"direction_from_icp", c.direction_from_icp},
-        {"learn_priors", c.learning.enabled},
-        {"learn_min_objects", c.learning.min_objects},
-        {"extend_min_points", c.extend_min_points},
-        {"extend_clearance_m", c.extend_clearance_m},
-        {"support_min_frames", c.support_min_frames},
-        {"outlier_trim_fraction", c.outlier_trim_fraction},
-        {"outlier_margin_m", c.outlier_margin_m},
-        {"outlier_gap_m", c.outlier_gap_m},
-        {"cluster_gap_m", c.cluster_gap_m},
-        {"anchor_quantile", c.anchor_quantile},
-        {"min_fit_points", c.min_fit_points},
-        {"min_size_m", c.min_size_m},
-        {"ground_snap_m", c.ground_snap_m},
-        {"ground_cell_m", c.ground.cell_m},
-        {"ground_max_slope", c.ground.max_slope},
-        {"ground_inlier_tol_m", c.ground.inlier_tol_m},
-        {"heading_min_speed_mps", c.heading_min_speed_mps},
-        {"max_yaw_from_motion_deg", c.max_yaw_from_motion_rad * kDegPerRad},
-        {"score_points_scale", c.score_points_scale},
-        {"score_frames_scale", c.score_frames_scale},
-        {"motion",
-         {{"static_max_displacement_m", c.motion.static_max_displacement_m},
-          {"static_max_smear_m", c.motion.static_max_smear_m},
-          {"icp_points", c.motion.icp_points},
-          {"icp_iterations", c.motion.icp_iterations},
-          {"icp_max_pair_m", c.motion.icp_max_pair_m},
-          {"icp_min_points", c.motion.icp_min_points},
-          {"icp_keep_fraction", c.motion.icp_keep_fraction},
-          {"step_median_half_window", c.motion.step_median_half_window}}},
-        {"smoothing",
-         {{"linear_fit_half_window", c.smoothing.linear_fit_half_window},
-          {"linear_fit_outlier_m", c.smoothing.linear_fit_outlier_m},
-          {"process_accel_mps2", c.smoothing.process_accel_mps2},
-          {"measurement_sigma_m", c.smoothing.measurement_sigma_m}}},
-    };
+    Json section = config_to_json(BoxesSection{{}, c}, kKeys);
+    section["motion"] = config_to_json(c.motion, kKeys);
+    section["smoothing"] = config_to_json(c.smoothing, kKeys);
+    return section;
 }
 
 Json completion_config_json(const completion::CompletionConfig& c) {
@@ -104,104 +192,43 @@ Json completion_config_json(const completion::CompletionConfig& c) {
         priors[std::string(core::class_name(id))] = {c.priors[k].length_m, c.priors[k].width_m,
                                                      c.priors[k].height_m};
     }
-    return {{"enabled", c.enabled},
-            {"method", c.method},
-            {"mirror_long_axis", c.mirror_long_axis},
-            {"mirror_short_axis", c.mirror_short_axis},
-            {"use_size_priors", c.use_size_priors},
-            {"prior_fraction", c.prior_fraction},
-            {"priors", priors}};
+    Json section = config_to_json(c, kKeys);
+    section["priors"] = priors;
+    return section;
+}
+
+BoxesStageKeys boxes_stage_keys_from(const Json& config) {
+    BoxesSection s;
+    read_config_keys(section_of(config, "boxes"), "boxes", s, kKeys);
+    return s.stage;
 }
 
 boxes::BoxesConfig boxes_config_from(const Json& config) {
-    boxes::BoxesConfig c;
-    const Json s = section_of(config, "boxes");
-    std::string criterion(boxes::criterion_name(c.lshape.criterion));
-    read(s, "criterion", criterion);
-    const auto parsed = boxes::criterion_from_name(criterion);
-    if (!parsed)
-        bad("boxes.criterion",
-            "unknown criterion '" + criterion + "' (area, closeness or variance)");
-    c.lshape.criterion = *parsed;
-    double step_deg = c.lshape.angle_step_rad * kDegPerRad;
-    read(s, "angle_step_deg", step_deg);
-    if (!(step_deg >= 0.01 && step_deg <= 45.0))
-        bad("boxes.angle_step_deg", "must be in [0.01, 45]");
-    c.lshape.angle_step_rad = step_deg / kDegPerRad;
-    read(s, "closeness_d0_m", c.lshape.closeness_d0_m);
-    read(s, "fps_points", c.fps_points);
-    if (c.fps_points < 4) bad("boxes.fps_points", "must be at least 4");
-    read(s, "initial_fit_max_points", c.initial_fit_max_points);
-    read(s, "support_voxel_m", c.support_voxel_m);
-    read(s, "static_extend", c.static_extend);
-    read(s, "extend_margin_m", c.extend_margin_m);
-    read(s, "dynamic_extend_frames", c.dynamic_extend_frames);
-    read(s, "dynamic_extend_score", c.dynamic_extend_score);
-    read(s, "dynamic_search_margin_m", c.dynamic_search_margin_m);
-    read(s, "direction_from_icp", c.direction_from_icp);
-    read(s, "learn_priors", c.learning.enabled);
-    read(s, "learn_min_objects", c.learning.min_objects);
-    read(s, "extend_min_points", c.extend_min_points);
-    read(s, "extend_clearance_m", c.extend_clearance_m);
-    read(s, "support_min_frames", c.support_min_frames);
-    if (!(c.support_voxel_m >= 0.0)) bad("boxes.support_voxel_m", "must be >= 0 (0: off)");
-    read(s, "outlier_trim_fraction", c.outlier_trim_fraction);
-    if (!(c.outlier_trim_fraction >= 0.0 && c.outlier_trim_fraction < 0.5))
-        bad("boxes.outlier_trim_fraction", "must be in [0, 0.5)");
-    read(s, "outlier_margin_m", c.outlier_margin_m);
-    read(s, "outlier_gap_m", c.outlier_gap_m);
-    if (!(c.outlier_gap_m >= 0.0)) bad("boxes.outlier_gap_m", "must be >= 0 (0: plain quantiles)");
-    read(s, "cluster_gap_m", c.cluster_gap_m);
-    read(s, "anchor_quantile", c.anchor_quantile);
-    if (!(c.anchor_quantile >= 0.0 && c.anchor_quantile <= 1.0))
-        bad("boxes.anchor_quantile", "must be in [0, 1]");
-    read(s, "min_fit_points", c.min_fit_points);
-    read(s, "min_size_m", c.min_size_m);
-    if (!(c.min_size_m > 0.0)) bad("boxes.min_size_m", "must be positive");
-    read(s, "ground_snap_m", c.ground_snap_m);
-    read(s, "ground_cell_m", c.ground.cell_m);
-    if (!(c.ground.cell_m >= 0.1)) bad("boxes.ground_cell_m", "must be at least 0.1");
-    read(s, "ground_max_slope", c.ground.max_slope);
-    read(s, "ground_inlier_tol_m", c.ground.inlier_tol_m);
-    if (!(c.ground.max_slope >= 0.0 && c.ground.inlier_tol_m >= 0.0))
-        bad("boxes.ground_max_slope", "ground slope and tolerance must be >= 0");
-    read(s, "heading_min_speed_mps", c.heading_min_speed_mps);
-    double max_yaw_deg = c.max_yaw_from_motion_rad * kDegPerRad;
-    read(s, "max_yaw_from_motion_deg", max_yaw_deg);
-    c.max_yaw_from_motion_rad = max_yaw_deg / kDegPerRad;
-    read(s, "score_points_scale", c.score_points_scale);
-    read(s, "score_frames_scale", c.score_frames_scale);
-    if (!(c.score_points_scale > 0.0 && c.score_frames_scale > 0.0))
-        bad("boxes.score_points_scale", "score scales must be positive");
-    read_motion_and_smoothing(s, c);
-    c.priors = completion_config_from(config).priors;
-    return c;
+    BoxesSection s;
+    const Json section = section_of(config, "boxes");
+    read_config_keys(section, "boxes", s, kKeys);
+    read_config_keys(section_of(section, "motion"), "boxes.motion", s.boxes.motion, kKeys);
+    read_config_keys(section_of(section, "smoothing"), "boxes.smoothing", s.boxes.smoothing, kKeys);
+    check_ranges(s.boxes);
+    s.boxes.priors = completion_config_from(config).priors;
+    return s.boxes;
 }
 
 completion::CompletionConfig completion_config_from(const Json& config) {
     completion::CompletionConfig c;
-    const Json s = section_of(config, "completion");
-    read(s, "enabled", c.enabled);
-    read(s, "method", c.method);
-    read(s, "mirror_long_axis", c.mirror_long_axis);
-    read(s, "mirror_short_axis", c.mirror_short_axis);
-    read(s, "use_size_priors", c.use_size_priors);
-    read(s, "prior_fraction", c.prior_fraction);
+    const Json section = section_of(config, "completion");
+    read_config_keys(section, "completion", c, kKeys);
     if (!(c.prior_fraction > 0.0 && c.prior_fraction <= 2.0))
         bad("completion.prior_fraction", "must be in (0, 2]");
-    const Json priors = section_of(s, "priors");
-    for (const auto& [name, value] : priors.items()) {
-        const auto id = core::class_from_name(name);
-        if (!id || !core::is_thing(*id)) bad("completion.priors." + name, "not a thing class");
-        if (!value.is_array() || value.size() != 3)
-            bad("completion.priors." + name, "expected [length, width, height]");
-        const completion::SizePrior p{value[0].get<double>(), value[1].get<double>(),
-                                      value[2].get<double>()};
-        if (!(p.length_m > 0.0 && p.width_m > 0.0 && p.height_m > 0.0))
-            bad("completion.priors." + name, "sizes must be positive");
-        c.priors[static_cast<std::size_t>(*id)] = p;
-    }
+    read_priors(section, c);
     return c;
+}
+
+std::string boxes_config_tables() {
+    return "`boxes`:\n\n" + config_markdown_table<BoxesSection>(kKeys) + "\n`boxes.motion`:\n\n" +
+           config_markdown_table<boxes::MotionConfig>(kKeys) + "\n`boxes.smoothing`:\n\n" +
+           config_markdown_table<boxes::SmoothingConfig>(kKeys) + "\n`completion` (and `priors`, " +
+           "below):\n\n" + config_markdown_table<completion::CompletionConfig>(kKeys);
 }
 
 }  // namespace zopp::pipeline

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Small helpers shared by the boxes stage and its config translation (boxes_stage_config.cpp):
-// one config error line, an optional key, an optional section.
+// Small helpers of the boxes stage's config translation (boxes_stage_config.cpp): one config
+// error line, an optional section.
 #pragma once
 
 #include <string>
@@ -14,12 +14,6 @@ namespace zopp::pipeline::boxes_stage_detail {
 /// One error line naming the config key: "config: boxes.KEY: PROBLEM".
 [[noreturn]] inline void bad(const std::string& key, const std::string& problem) {
     throw io::InputError("config", key + ": " + problem);
-}
-
-/// value = section[key] where the section holds the key; unchanged (its default) otherwise.
-template <typename T>
-void read(const nlohmann::json& section, const char* key, T& value) {
-    if (section.is_object() && section.contains(key)) value = section.at(key).get<T>();
 }
 
 /// config[name], or an empty object.

@@ -19,10 +19,6 @@
 namespace zopp::pipeline {
 namespace {
 
-std::string keep_name(lift::ClusterKeep keep) {
-    return keep == lift::ClusterKeep::kLargest ? "largest" : "all";
-}
-
 class LiftStage final : public Stage {
   public:
     [[nodiscard]] std::string_view name() const override { return "lift"; }
@@ -155,95 +151,6 @@ void LiftStage::run(StageContext& context) const {
 }
 
 }  // namespace
-
-nlohmann::json lift_default_config() {
-    const lift::LiftConfig d;
-    return {{"parallax_filter", d.parallax_filter},
-            {"kernel_px", d.parallax.kernel_px},
-            {"step_h_px", d.parallax.step_h_px},
-            {"step_v_px", d.parallax.step_v_px},
-            {"depth_ratio", d.parallax.depth_ratio},
-            {"dbscan_filter", d.dbscan_filter},
-            {"dbscan_eps_m", d.dbscan.eps_m},
-            {"dbscan_eps_per_m", d.dbscan_eps_per_m},
-            {"dbscan_min_points", d.dbscan.min_points},
-            {"dbscan_keep", keep_name(d.dbscan_keep)},
-            {"dbscan_keep_small", d.dbscan_keep_small},
-            {"dbscan_eps_spacing", d.dbscan_eps_spacing},
-            {"dbscan_eps_quantile", d.dbscan_eps_quantile},
-            {"ground_filter", d.ground_filter},
-            {"ground_clearance_m", d.ground_clearance_m},
-            {"ground_cell_m", d.ground.cell_m},
-            {"ground_max_slope", d.ground.max_slope},
-            {"ground_inlier_tol_m", d.ground.inlier_tol_m},
-            {"size_filter", d.size_filter},
-            {"size_margin", d.size_margin},
-            {"depth_gap_filter", d.depth_gap_filter}};
-}
-
-lift::LiftConfig lift_config_from_json(const nlohmann::json& s) {
-    lift::LiftConfig c;
-    auto positive_int = [&](const char* key) {
-        const int value = s.at(key).get<int>();
-        if (value <= 0) {
-            throw std::invalid_argument(std::string("lift.") + key + ": must be positive, got " +
-                                        std::to_string(value));
-        }
-        return value;
-    };
-    c.parallax_filter = s.at("parallax_filter").get<bool>();
-    c.parallax.kernel_px = positive_int("kernel_px");
-    c.parallax.step_h_px = positive_int("step_h_px");
-    c.parallax.step_v_px = positive_int("step_v_px");
-    c.parallax.depth_ratio = s.at("depth_ratio").get<double>();
-    if (!(c.parallax.depth_ratio > 0.0)) {
-        throw std::invalid_argument("lift.depth_ratio: must be positive");
-    }
-    c.dbscan_filter = s.at("dbscan_filter").get<bool>();
-    c.dbscan.eps_m = s.at("dbscan_eps_m").get<double>();
-    if (!(c.dbscan.eps_m > 0.0)) throw std::invalid_argument("lift.dbscan_eps_m: must be positive");
-    c.dbscan.min_points = static_cast<std::size_t>(positive_int("dbscan_min_points"));
-    c.dbscan_eps_per_m = s.at("dbscan_eps_per_m").get<double>();
-    if (!(c.dbscan_eps_per_m >= 0.0)) {
-        throw std::invalid_argument("lift.dbscan_eps_per_m: must be zero or positive");
-    }
-    c.dbscan_keep_small = s.at("dbscan_keep_small").get<bool>();
-    auto non_negative = [&](const char* key) {
-        const double value = s.at(key).get<double>();
-        if (!(value >= 0.0)) {
-            throw std::invalid_argument(std::string("lift.") + key + ": must be zero or positive");
-        }
-        return value;
-    };
-    c.dbscan_eps_spacing = non_negative("dbscan_eps_spacing");
-    c.dbscan_eps_quantile = non_negative("dbscan_eps_quantile");
-    if (c.dbscan_eps_quantile > 1.0) {
-        throw std::invalid_argument("lift.dbscan_eps_quantile: must lie in [0, 1]");
-    }
-    c.ground_filter = s.at("ground_filter").get<bool>();
-    c.ground_clearance_m = non_negative("ground_clearance_m");
-    c.ground.cell_m = non_negative("ground_cell_m");
-    if (!(c.ground.cell_m > 0.0))
-        throw std::invalid_argument("lift.ground_cell_m: must be positive");
-    c.ground.max_slope = non_negative("ground_max_slope");
-    c.ground.inlier_tol_m = non_negative("ground_inlier_tol_m");
-    c.size_filter = s.at("size_filter").get<bool>();
-    c.size_margin = non_negative("size_margin");
-    c.depth_gap_filter = s.at("depth_gap_filter").get<bool>();
-    if (!(c.size_margin >= 1.0)) {
-        throw std::invalid_argument("lift.size_margin: must be at least 1 (the class's limit)");
-    }
-    const std::string keep = s.at("dbscan_keep").get<std::string>();
-    if (keep == "largest") {
-        c.dbscan_keep = lift::ClusterKeep::kLargest;
-    } else if (keep == "all") {
-        c.dbscan_keep = lift::ClusterKeep::kAll;
-    } else {
-        throw std::invalid_argument("lift.dbscan_keep: expected 'largest' or 'all', got '" + keep +
-                                    "'");
-    }
-    return c;
-}
 
 std::unique_ptr<Stage> make_lift_stage() {
     return std::make_unique<LiftStage>();

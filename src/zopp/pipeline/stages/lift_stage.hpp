@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -17,8 +18,13 @@ namespace zopp::pipeline {
 
 /// The "lift" section's defaults, made from lift::LiftConfig.
 [[nodiscard]] nlohmann::json lift_default_config();
-/// The "lift" section to a config struct. Throws std::invalid_argument naming the key on a value
+/// A config as its "lift" section, every key.
+[[nodiscard]] nlohmann::json lift_config_to_json(const lift::LiftConfig& config);
+/// The "lift" section to a config struct; a missing key keeps the struct's default. Throws
+/// io::InputError (file "config") naming "lift.KEY" on a wrong type, an unknown name or a value
 /// out of range.
 [[nodiscard]] lift::LiftConfig lift_config_from_json(const nlohmann::json& section);
+/// The docs' table of the section (docs/lift.md, between its generated markers).
+[[nodiscard]] std::string lift_config_table();
 
 }  // namespace zopp::pipeline
