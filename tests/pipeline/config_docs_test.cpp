@@ -13,6 +13,9 @@
 #include "zopp/pipeline/stages/boxes_stage.hpp"
 #include "zopp/pipeline/stages/lift_stage.hpp"
 #include "zopp/pipeline/stages/occupancy_stage.hpp"
+#include "zopp/pipeline/stages/vision_stage.hpp"
+#include "zopp/pipeline/stages/vision_stage_detail.hpp"
+#include "zopp/pipeline/stages/vision_stage_torch.hpp"
 #include "zopp/pipeline/synth_scenario.hpp"
 
 namespace {
@@ -47,6 +50,45 @@ TEST(ConfigDocs, BoxesTablesAreGeneratedFromTheKeys) {
     EXPECT_EQ(generated_block("boxes.md", "boxes_config_tables"),
               zopp::pipeline::boxes_config_tables())
         << "docs/boxes.md: replace the tables between the markers with the text above";
+}
+
+TEST(ConfigDocs, VisionTablesAreGeneratedFromTheKeys) {
+    EXPECT_EQ(generated_block("vision.md", "vision_config_tables"),
+              zopp::pipeline::vision_config_tables())
+        << "docs/vision.md: replace the tables between the markers with the text above";
+}
+
+TEST(ConfigDocs, VisionKeysReadBackAndNameTheKey) {
+    // The vision section's tables: a changed key reads back, a missing one keeps its default,
+    // a wrong type or unknown name is one error naming "vision[.sub].KEY".
+    using namespace zopp::pipeline;
+    nlohmann::json v = vision_detail::vision_defaults();
+    v["backend"] = "import";
+    v["import_path"] = "/some/dir";
+    v["tracker"]["lost_frames"] = 9;
+    const vision_detail::VisionSettings s = vision_detail::vision_settings_from(v);
+    EXPECT_EQ(s.backend, vision_detail::VisionBackend::kImport);
+    EXPECT_EQ(s.import_path, "/some/dir");
+    EXPECT_EQ(s.import_format, vision_detail::ImportFormat::kAuto);
+    EXPECT_EQ(torch_vision_config(v).tracker.lost_frames, 9);
+    EXPECT_EQ(torch_vision_config({{"device", "cuda"}}).tracker.lost_frames,
+              zopp::vision::TrackerConfig{}.lost_frames);
+    const auto message = [](const auto& read) -> std::string {
+        try {
+            read();
+        } catch (const zopp::io::InputError& e) {
+            return e.what();
+        }
+        return "(no error)";
+    };
+    EXPECT_NE(message([] {
+                  (void)vision_detail::vision_settings_from({{"backend", "gpu"}});
+              }).find("vision.backend: unknown value 'gpu' (auto, oracle, import, torch)"),
+              std::string::npos);
+    EXPECT_NE(message([] {
+                  (void)torch_vision_config({{"detection", {{"nms_iou", "high"}}}});
+              }).find("vision.detection.nms_iou: expected a number"),
+              std::string::npos);
 }
 
 TEST(ConfigDocs, LiftTableIsGeneratedFromTheKeys) {

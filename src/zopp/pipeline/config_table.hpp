@@ -10,9 +10,9 @@
 // from which everything else is generated: the section as JSON (its defaults are the struct's),
 // the struct from JSON (a missing key keeps its default; a wrong type or an unknown name is an
 // error naming "section.key"), and the Markdown table of the docs (a test compares it with the
-// stage's doc). Fields are bool, int, std::size_t (a count), double, std::string, an enum with a
-// name table, or an angle kept in radians and written in degrees (Degrees). Synth scenarios
-// (pipeline/synth_scenario.cpp) use the same tables, one per section.
+// stage's doc). Fields are bool, int, std::size_t (a count), double, std::string, a path, an
+// enum with a name table, or an angle kept in radians and written in degrees (Degrees). Synth
+// scenarios (pipeline/synth_scenario.cpp) use the same tables, one per section.
 #pragma once
 
 #include <array>
@@ -90,6 +90,9 @@ struct ToJson {
     void operator()(const char* key, const T& value, const char* /*meaning*/) {
         section[key] = value;
     }
+    void operator()(const char* key, const std::filesystem::path& value, const char*) {
+        section[key] = value.string();
+    }
     template <typename E, std::size_t N>
     void operator()(const char* key, const E& value, const EnumNames<E, N>& names, const char*) {
         section[key] = name_of(value, names);
@@ -121,9 +124,13 @@ struct FromJson {
             return;
         } else if constexpr (std::is_same_v<T, std::string>) {
             if (!v.is_string()) throw error(source, name, key, "expected a string");
+        } else if constexpr (std::is_same_v<T, std::filesystem::path>) {
+            if (!v.is_string()) throw error(source, name, key, "expected a path");
+            value = v.get<std::string>();
+            return;
         } else {
             static_assert(std::is_same_v<T, double>,
-                          "config fields: bool, int, size_t, double, string");
+                          "config fields: bool, int, size_t, double, string, path");
             if (!v.is_number()) throw error(source, name, key, "expected a number");
         }
         value = v.get<T>();
@@ -155,6 +162,9 @@ struct ToMarkdown {
     void operator()(const char* key, const T& value, const char* meaning) {
         rows += "| `" + std::string(key) + "` | " + nlohmann::json(value).dump() + " | " + meaning +
                 " |\n";
+    }
+    void operator()(const char* key, const std::filesystem::path& value, const char* meaning) {
+        (*this)(key, value.string(), meaning);
     }
     template <typename E, std::size_t N>
     void operator()(const char* key,

@@ -31,17 +31,8 @@ std::string folder_stamp(const std::filesystem::path& dir) {
     return text;
 }
 
-// A key of the vision section, or its default.
-struct Settings {
-    const Json& section;
-    const Json& defaults;
-    const Json& operator()(const char* key) const {
-        return section.contains(key) ? section[key] : defaults[key];
-    }
-};
-
 // vision.backend=auto: the oracle where the sequence has gt/masks, else what to do.
-std::string auto_backend(const StageContext& context) {
+VisionBackend auto_backend(const StageContext& context) {
     const std::filesystem::path gt_masks = context.sequence.path() / "gt" / "masks";
     if (!std::filesystem::exists(gt_masks / "tracks.json")) {
         throw io::InputError(
@@ -51,23 +42,22 @@ std::string auto_backend(const StageContext& context) {
             "pass its output with --set vision.backend=import --set "
             "vision.import_path=DIR (see docs/vision.md)");
     }
-    return "oracle";
+    return VisionBackend::kOracle;
 }
 
 void run_oracle_backend(StageContext& context,
-                        const Settings& get,
+                        const VisionSettings& settings,
+                        const Json& profiles,
                         const std::vector<vision::Prompt>& prompts,
                         const std::filesystem::path& masks_out) {
     const std::filesystem::path gt_masks = context.sequence.path() / "gt" / "masks";
-    const std::string profile_name = get("profile").get<std::string>();
-    const Json profiles = get("profiles");
-    if (!profiles.contains(profile_name)) {
-        throw io::InputError("config", "vision.profile: unknown profile '" + profile_name +
+    if (!profiles.contains(settings.profile)) {
+        throw io::InputError("config", "vision.profile: unknown profile '" + settings.profile +
                                            "' (ideal, samtrack, harsh)");
     }
     vision::OracleConfig oracle;
-    oracle.noise = noise_profile_from_json(profiles[profile_name]);
-    oracle.seed = get("seed").get<std::uint64_t>();
+    oracle.noise = noise_profile_from_json(profiles[settings.profile], settings.profile);
+    oracle.seed = settings.seed;
     oracle.prompts = prompts;
     if (!std::filesystem::exists(gt_masks / "tracks.json")) {
         throw io::InputError(gt_masks / "tracks.json",
@@ -75,15 +65,15 @@ void run_oracle_backend(StageContext& context,
                              "ground-truth masks");
     }
     context.counts["backend_oracle"] = 1;
-    context.counts["profile_" + profile_name] = 1;
+    context.counts["profile_" + settings.profile] = 1;
     run_oracle(context, oracle, masks_out);
 }
 
 void run_import_backend(StageContext& context,
-                        const Settings& get,
+                        const VisionSettings& settings,
                         const std::vector<vision::Prompt>& prompts,
                         const std::filesystem::path& masks_out) {
-    const std::filesystem::path dir = get("import_path").get<std::string>();
+    const std::filesystem::path& dir = settings.import_path;
     if (dir.empty()) {
         throw io::InputError("config",
                              "vision.import_path: set it to the folder of 2D "
@@ -92,19 +82,17 @@ void run_import_backend(StageContext& context,
     if (!std::filesystem::is_directory(dir)) {
         throw io::InputError(dir, "not a folder (vision.import_path)");
     }
-    std::string format = get("import_format").get<std::string>();
-    if (format == "auto")
-        format = std::filesystem::exists(dir / "tracks.json") ? "zopp" : "samtrack";
+    ImportFormat format = settings.import_format;
+    if (format == ImportFormat::kAuto)
+        format = std::filesystem::exists(dir / "tracks.json") ? ImportFormat::kZopp
+                                                              : ImportFormat::kSamTrack;
     context.counts["backend_import"] = 1;
-    if (format == "zopp") {
+    if (format == ImportFormat::kZopp) {
         context.counts["import_zopp"] = 1;
         import_zopp(context, dir, masks_out);
-    } else if (format == "samtrack") {
+    } else {
         context.counts["import_samtrack"] = 1;
         import_samtrack(context, dir, prompts, masks_out);
-    } else {
-        throw io::InputError("config", "vision.import_format: unknown format '" + format +
-                                           "' (auto, zopp, samtrack)");
     }
 }
 
@@ -141,21 +129,20 @@ class VisionStage final : public Stage {
         const Json defaults = vision_defaults();
         const Json section =
             context.config.contains("vision") ? context.config["vision"] : defaults;
-        const Settings get{section, defaults};
-        const std::string backend = get("backend").get<std::string>();
+        const VisionSettings settings = vision_settings_from(section);
         const std::filesystem::path masks_out = context.run_dir / "masks";
         const std::vector<vision::Prompt> prompts = prompts_from_config(context.config);
         context.counts["prompts"] = static_cast<double>(prompts.size());
-        const std::string used = backend == "auto" ? auto_backend(context) : backend;
-        if (used == "oracle") {
-            run_oracle_backend(context, get, prompts, masks_out);
-        } else if (used == "import") {
-            run_import_backend(context, get, prompts, masks_out);
-        } else if (used == "torch") {
-            run_torch_vision(context, torch_vision_config(section), prompts, masks_out);
+        const VisionBackend used =
+            settings.backend == VisionBackend::kAuto ? auto_backend(context) : settings.backend;
+        if (used == VisionBackend::kOracle) {
+            const Json& profiles =
+                section.contains("profiles") ? section["profiles"] : defaults["profiles"];
+            run_oracle_backend(context, settings, profiles, prompts, masks_out);
+        } else if (used == VisionBackend::kImport) {
+            run_import_backend(context, settings, prompts, masks_out);
         } else {
-            throw io::InputError("config", "vision.backend: unknown backend '" + backend +
-                                               "' (auto, oracle, import, torch)");
+            run_torch_vision(context, torch_vision_config(section), prompts, masks_out);
         }
         const core::MaskTrackTable table =
             io::read_mask_tracks(masks_out / "vision_tracks.json", context.sequence.info());

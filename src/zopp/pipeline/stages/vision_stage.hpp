@@ -32,4 +32,7 @@ namespace zopp::pipeline {
 [[nodiscard]] vision::NoiseProfile noise_profile_from_json(const nlohmann::json& json,
                                                            std::string_view name = "custom");
 
+/// The docs' tables of the vision section's keys (docs/vision.md, between its generated markers).
+[[nodiscard]] std::string vision_config_tables();
+
 }  // namespace zopp::pipeline

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -22,9 +23,28 @@
 
 namespace zopp::pipeline::vision_detail {
 
+/// vision.backend; auto: the oracle where the sequence has gt/masks, else an error saying what
+/// to configure.
+enum class VisionBackend { kAuto, kOracle, kImport, kTorch };
+/// vision.import_format; auto: zopp's layout where DIR/tracks.json exists, else SAM-Track's.
+enum class ImportFormat { kAuto, kZopp, kSamTrack };
+
+/// The vision section's keys of the backend choice, the oracle and the import (the noise
+/// profiles and the torch backend's keys have their own tables).
+struct VisionSettings {
+    VisionBackend backend = VisionBackend::kAuto;
+    std::string profile = "samtrack";   ///< the oracle's noise profile, a key of vision.profiles
+    std::uint64_t seed = 1;             ///< the oracle's random seed
+    std::filesystem::path import_path;  ///< the import's folder of 2D results
+    ImportFormat import_format = ImportFormat::kAuto;
+};
+
 /// The vision section's defaults: the oracle's and the import's keys, the built-in noise
 /// profiles and the torch backend's keys.
 [[nodiscard]] nlohmann::json vision_defaults();
+/// The section's settings (missing keys: the defaults). Throws io::InputError naming
+/// "vision.KEY" on a wrong type or an unknown name.
+[[nodiscard]] VisionSettings vision_settings_from(const nlohmann::json& section);
 
 // for_frames, with a failed write (a full disk, a folder removed under us) an InputError that
 // names the file like every other error.
