@@ -11,6 +11,9 @@ stage ran). Prints, summed over frames (docs/lift.md "Box-hull input"):
   in_own_mask     of those, the points that project (nearest pixel) onto their own box's hull in
                   some camera, as the painter drew it (nearest box per pixel): what lift can keep at best
   kept            of in_own_mask, the points lift labels with their box's global id
+  in_own_mask_above_band, kept_above_band  the same for the points at least 0.2 m (lift's
+                  ground clearance) above their box's bottom: closer to the ground than that a
+                  return is not told from the road at a LiDAR's range noise (docs/lift.md)
   stray           points lift gives an object's id that lie outside that object's truth box
   stray_ground    of those, the ones below the object's box bottom + 0.3 m
   stray_no_box    points lift gives an object id that lie in no truth box at all
@@ -34,6 +37,7 @@ import box_hull_masks as bh  # noqa: E402
 
 VEHICLE = {"car", "truck", "bus", "other_vehicle"}
 GROUND_BAND_M = 0.3
+CLEARANCE_M = 0.2  # lift.ground_clearance_m's default (docs/lift.md)
 
 
 def read_points(seq, info, frame):
@@ -155,8 +159,8 @@ def main(argv):
     by_frame, classes = bh.boxes_by_frame(bh.load_json(os.path.join(seq, "gt", "boxes.json")),
                                           frames)
     g2t = global_to_truth(run)
-    r = dict(object_points=0, in_own_mask=0, kept=0, stray=0, stray_ground=0, stray_no_box=0,
-             peds_5=0, peds_5_boxed=0, peds_5_in_mask=0, peds_5_in_mask_boxed=0)
+    r = dict(object_points=0, in_own_mask=0, kept=0, in_own_mask_above_band=0, kept_above_band=0,
+             stray=0, stray_ground=0, stray_no_box=0, peds_5=0, peds_5_boxed=0, peds_5_in_mask=0, peds_5_in_mask_boxed=0)
     pred_path = os.path.join(run, "boxes.json")
     pred = bh.load_json(pred_path)["tracks"] if os.path.exists(pred_path) else []
     boxed = {(b["frame"], g2t.get(t["id"])) for t in pred for b in t["boxes"]}
@@ -176,10 +180,13 @@ def main(argv):
             idx = np.nonzero(m)[0][own]
             r["in_own_mask"] += len(idx)
             r["kept"] += int((truth_of[idx] == tid).sum())
+            bottom = box["center"][2] - box["size"][2] / 2
+            above = idx[pts[idx, 2] >= bottom + CLEARANCE_M]
+            r["in_own_mask_above_band"] += len(above)
+            r["kept_above_band"] += int((truth_of[above] == tid).sum())
             labelled = np.nonzero(truth_of == tid)[0]
             stray = labelled[~m[labelled]]
             r["stray"] += len(stray)
-            bottom = box["center"][2] - box["size"][2] / 2
             r["stray_ground"] += int((pts[stray, 2] < bottom + GROUND_BAND_M).sum())
             group = "vehicle" if classes[tid] in VEHICLE else classes[tid]
             if n > 0 and group in truth_ap:

@@ -138,7 +138,7 @@ TEST(LiftGround, FixedRadiusLosesTheSparsePedestrianTheSpacingRadiusKeepsIt) {
     config.parallax_filter = false;
     config.dbscan_eps_spacing = 0.0;  // the paper's fixed 0.3 m radius
     const PedScene::Tally fixed = scene.tally(config);
-    config.dbscan_eps_spacing = 2.0;
+    config.dbscan_eps_spacing = LiftConfig{}.dbscan_eps_spacing;
     const PedScene::Tally spaced = scene.tally(config);
     EXPECT_LT(fixed.ped_kept * 2, fixed.ped) << fixed.ped_kept << " of " << fixed.ped;
     EXPECT_EQ(spaced.ped_kept, spaced.ped);

@@ -289,6 +289,38 @@ struct WholeImageMask {
     }
 };
 
+// An object's surfaces are sampled unevenly: the face towards the sensor densely, a surface at a
+// grazing angle (a roof, a truck's chassis) with rings 1 / cos a as far apart. A car side at 20 m
+// sampled every 0.2 m (the instance's median k-distance) and a roof patch behind it sampled every
+// 0.5 m (a surface at 66 degrees): with twice the median as radius (0.4 m) the roof is noise;
+// with three times it (0.6 m, the default) the roof is kept but for its four corners, whose
+// nearest core point is a diagonal (0.71 m) away.
+TEST(Lift, DbscanRadiusCoversAnObjectsSparserSurfaces) {
+    std::vector<core::PointXYZI> points;
+    for (int row = 0; row < 9; ++row)  // 3.8 x 1.6 m: the interior's 0.2 m is the median
+        for (int col = 0; col < 20; ++col)
+            points.push_back({20.0F, -1.9F + 0.2F * static_cast<float>(col),
+                              0.3F + 0.2F * static_cast<float>(row), 0.3F});
+    constexpr std::size_t kRoof = 16;
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j)
+            points.push_back({21.0F + 0.5F * static_cast<float>(i),
+                              -0.75F + 0.5F * static_cast<float>(j), 1.5F, 0.3F});
+    const WholeImageMask car(core::ClassId::kCar, 3);
+    const std::vector<LiftCamera> cameras = car.cameras();
+    LiftConfig config;
+    config.parallax_filter = false;
+    config.ground_filter = false;
+    config.dbscan_eps_spacing = 2.0;
+    const LiftResult twice = lift_points(points, cameras, config);
+    EXPECT_EQ(twice.counts.dbscan_removed, kRoof);
+    config.dbscan_eps_spacing = LiftConfig{}.dbscan_eps_spacing;
+    ASSERT_DOUBLE_EQ(config.dbscan_eps_spacing, 3.0);
+    const LiftResult thrice = lift_points(points, cameras, config);
+    EXPECT_EQ(thrice.counts.dbscan_removed, 4U);
+    EXPECT_EQ(thrice.counts.thing_points, points.size() - 4);
+}
+
 TEST(Lift, DbscanRadiusGrowsWithRangeSoFarCarsSurvive) {
     std::vector<core::PointXYZI> points;
     for (int row = 0; row < 4; ++row)
@@ -299,7 +331,7 @@ TEST(Lift, DbscanRadiusGrowsWithRangeSoFarCarsSurvive) {
     const std::vector<LiftCamera> cameras = car.cameras();
     LiftConfig config;
     config.parallax_filter = false;
-    ASSERT_DOUBLE_EQ(config.dbscan_eps_spacing, 2.0);
+    ASSERT_DOUBLE_EQ(config.dbscan_eps_spacing, 3.0);
     const LiftResult spaced = lift_points(points, cameras, config);
     EXPECT_EQ(spaced.counts.thing_points, points.size());
     EXPECT_EQ(spaced.counts.dbscan_removed, 0U);

@@ -42,10 +42,13 @@ struct LiftConfig {
     /// of the distances from its points to their (min_points - 1)-th nearest neighbour;
     /// neighbourhood.hpp). That
     /// k-distance is the sensor's sampling step on the object (ring spacing x range, more on
-    /// oblique surfaces), whatever the LiDAR; twice it because adjacent rings on a surface
-    /// inclined 60 degrees to the beam lie twice as far apart as on one facing it (1 / cos 60).
-    /// 0: off.
-    double dbscan_eps_spacing = 2.0;
+    /// oblique surfaces), whatever the LiDAR. The median measures the object's best-sampled
+    /// surfaces (the face towards the sensor); three times it because an object's other
+    /// surfaces are sampled more sparsely, adjacent rings on a surface inclined at angle a to
+    /// the beam lying 1 / cos a as far apart: 3 covers surfaces up to 70 degrees (a truck's
+    /// chassis and top edge, a car's roof from 20 m). The sweep 2 / 3 / 4 on the nuScenes
+    /// box-hull keyframe and synthetic seeds 1-10 is in docs/lift.md (session 7). 0: off.
+    double dbscan_eps_spacing = 3.0;
     /// Which quantile of the k-distances measures the object's spacing: the median, so that up
     /// to half of a mask's points may bleed onto sparser background. A lower quantile (0.25)
     /// sheds more of that bleed and more of the object (nuScenes box-hull keyframe: stray points
