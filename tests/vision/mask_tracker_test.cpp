@@ -224,6 +224,114 @@ TEST(MaskRender, PixelsGoToTheLargestLogit) {
     EXPECT_EQ(owner[7], 2);
 }
 
+// The plain per-pixel upsampling (each pixel's bilinear sample from its four cells, then the
+// largest-logit rule): render_instances' row caching and vector lanes must give the same ids.
+zopp::core::Image16 plain_render(
+    const std::vector<TrackMask>& tracks, int m, double grid_per_px, int width, int height) {
+    zopp::core::Image16 out{
+        width, height, std::vector<std::uint16_t>(static_cast<std::size_t>(width * height), 0)};
+    std::vector<float> best(out.pixels.size(), 0.0F);
+    const auto sample = [&](double g, int& lo, int& hi) {
+        g = std::clamp(g, 0.0, m - 1.0);
+        lo = static_cast<int>(g);
+        hi = std::min(lo + 1, m - 1);
+        return static_cast<float>(g - lo);
+    };
+    for (const TrackMask& t : tracks) {
+        const int x0 = std::max(0, static_cast<int>(std::floor((t.box.x0 - 1) / grid_per_px)));
+        const int y0 = std::max(0, static_cast<int>(std::floor((t.box.y0 - 1) / grid_per_px)));
+        const int x1 = std::min(width, static_cast<int>(std::ceil((t.box.x1 + 1) / grid_per_px)));
+        const int y1 = std::min(height, static_cast<int>(std::ceil((t.box.y1 + 1) / grid_per_px)));
+        for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x) {
+                int rl = 0, rh = 0, cl = 0, ch = 0;
+                const float rf = sample((y + 0.5) * grid_per_px - 0.5, rl, rh);
+                const float cf = sample((x + 0.5) * grid_per_px - 0.5, cl, ch);
+                const auto at = [&](int r, int c) {
+                    return t.logits[static_cast<std::size_t>(r * m + c)];
+                };
+                const float upper = at(rl, cl) + cf * (at(rl, ch) - at(rl, cl));
+                const float lower = at(rh, cl) + cf * (at(rh, ch) - at(rh, cl));
+                const float v = upper + rf * (lower - upper);
+                const auto p = static_cast<std::size_t>(y * width + x);
+                if (v > (out.pixels[p] ? best[p] : 0.0F)) {
+                    best[p] = v;
+                    out.pixels[p] = t.id;
+                }
+            }
+    }
+    return out;
+}
+
+// Overlapping tracks of smooth random logits, boxes of odd widths (vector tails), a shrink and
+// an enlargement of the grid.
+std::vector<TrackMask> random_tracks(int m, std::uint32_t seed) {
+    std::vector<TrackMask> tracks;
+    for (int k = 0; k < 6; ++k) {
+        std::vector<float> logits(static_cast<std::size_t>(m * m));
+        const float fx = 0.3F + 0.1F * static_cast<float>(k);
+        for (int y = 0; y < m; ++y)
+            for (int x = 0; x < m; ++x) {
+                seed = seed * 1664525U + 1013904223U;
+                logits[static_cast<std::size_t>(y * m + x)] =
+                    std::sin(fx * static_cast<float>(x)) + std::cos(0.2F * static_cast<float>(y)) +
+                    static_cast<float>(seed >> 24) / 512.0F - 0.6F;
+            }
+        const float x0 = static_cast<float>((7 * k) % (m / 2));
+        const float y0 = static_cast<float>((5 * k) % (m / 2));
+        tracks.push_back(
+            {static_cast<std::uint16_t>(k + 1),
+             0,
+             logits,
+             {x0, y0, x0 + static_cast<float>(m / 3 + k), y0 + static_cast<float>(m / 4 + k)}});
+    }
+    return tracks;
+}
+
+TEST(MaskRender, FastPathGivesThePlainIds) {
+    for (const double grid_per_px : {256.0 / 1920.0, 0.5, 1.7}) {
+        const int m = 48;
+        const std::vector<TrackMask> tracks = random_tracks(m, 99);
+        const auto width = static_cast<int>(std::lround(m / grid_per_px)) + 3;
+        const auto height = static_cast<int>(std::lround(m / grid_per_px * 0.7));
+        const zopp::core::Image16 expected = plain_render(tracks, m, grid_per_px, width, height);
+        // A dirty image and scratch: every pixel must be written, and stale logits not read.
+        zopp::core::Image16 out{width, height,
+                                std::vector<std::uint16_t>(expected.pixels.size(), 77)};
+        std::vector<float> best(expected.pixels.size() * 3, 1e9F);
+        zopp::vision::render_instances(tracks, m, grid_per_px, out, best);
+        ASSERT_EQ(out.pixels, expected.pixels) << grid_per_px;
+        std::size_t owned = 0;
+        for (const std::uint16_t id : out.pixels)
+            owned += id != 0;
+        EXPECT_GT(owned, expected.pixels.size() / 20);  // the case is not empty
+    }
+}
+
+TEST(MaskRender, OwnerMapIsThePlainLargestLogit) {
+    const int m = 37;  // cells not a multiple of 4 (the vector tail)
+    const std::vector<TrackMask> tracks = random_tracks(m, 7);
+    std::vector<const std::vector<float>*> masks;
+    for (const TrackMask& t : tracks)
+        masks.push_back(&t.logits);
+    const auto cells = static_cast<std::size_t>(m * m);
+    const std::vector<std::uint16_t> owner = zopp::vision::owner_map(masks, cells);
+    std::size_t owned = 0;
+    for (std::size_t c = 0; c < cells; ++c) {
+        std::uint16_t who = 0;
+        float best = 0.0F;
+        for (std::size_t k = 0; k < masks.size(); ++k)
+            if ((*masks[k])[c] > best) {
+                best = (*masks[k])[c];
+                who = static_cast<std::uint16_t>(k + 1);
+            }
+        ASSERT_EQ(owner[c], who) << c;
+        owned += who != 0;
+    }
+    EXPECT_GT(owned, cells / 4);
+    EXPECT_LT(owned, cells);
+}
+
 TEST(MaskRender, PooledFeatureIsTheMaskedMean) {
     // Two channels: channel 0 is 1 in the left half, channel 1 is 1 in the right half.
     std::vector<float> embedding(2 * 4 * 4, 0.0F);
@@ -241,6 +349,16 @@ TEST(MaskRender, PooledFeatureIsTheMaskedMean) {
     EXPECT_TRUE(
         zopp::vision::pooled_feature(embedding, 2, 4, 4, std::vector<std::uint8_t>(64, 0), 8)
             .empty());
+    // One cell in the last column and one past an empty 8-cell word: both counted (the scan
+    // skips empty words).
+    std::vector<std::uint8_t> sparse(12 * 12, 0);
+    sparse[11] = 1;          // row 0, column 11: channel 1
+    sparse[5 * 12 + 9] = 1;  // row 5, column 9: channel 1
+    sparse[7 * 12 + 0] = 1;  // row 7, column 0: channel 0
+    const auto g = zopp::vision::pooled_feature(embedding, 2, 4, 4, sparse, 12);
+    ASSERT_EQ(g.size(), 2u);
+    EXPECT_FLOAT_EQ(g[0], static_cast<float>(1 / std::sqrt(5.0)));
+    EXPECT_FLOAT_EQ(g[1], static_cast<float>(2 / std::sqrt(5.0)));
 }
 
 }  // namespace

@@ -54,9 +54,9 @@ TEST(Letterbox, ShrinkingAveragesInsteadOfAliasing) {
         EXPECT_NEAR(out[static_cast<std::size_t>(p)], 0.5F, 0.05F);
 }
 
-// The straightforward two-pass letterbox (a whole-image horizontal pass, then the vertical
-// one, each output a loop over its count taps): fill_input must give the same bits, whatever
-// its loop order, ring buffer and vector lanes.
+// The straightforward two-pass letterbox (a whole-image vertical pass, then the horizontal
+// one, each output a loop over its count taps, then / 255 and the clamp): fill_input must give
+// the same bits, whatever its loop order, ring buffer and vector lanes.
 std::vector<float> reference_input(const zopp::core::Image8& rgb,
                                    const zopp::vision::ImageTransform& t) {
     const auto s = static_cast<std::size_t>(t.box.size);
@@ -64,29 +64,29 @@ std::vector<float> reference_input(const zopp::core::Image8& rgb,
     const auto h = static_cast<std::size_t>(t.box.height_px);
     const auto ch = static_cast<std::size_t>(rgb.channels);
     const auto in_w = static_cast<std::size_t>(rgb.width_px);
-    std::vector<float> mid(static_cast<std::size_t>(rgb.height_px) * w * 3);
-    for (std::size_t r = 0; r < static_cast<std::size_t>(rgb.height_px); ++r)
-        for (std::size_t o = 0; o < w; ++o)
-            for (std::size_t c = 0; c < 3; ++c) {
-                float acc = 0.0F;
-                for (int k = 0; k < t.x.count[o]; ++k) {
-                    const auto src = static_cast<std::size_t>(t.x.first[o] + k);
-                    acc += t.x.weights[o * static_cast<std::size_t>(t.x.max_taps) +
-                                       static_cast<std::size_t>(k)] *
-                           rgb.pixels[(r * in_w + src) * ch + (ch == 1 ? 0 : c)];
-                }
-                mid[(r * w + o) * 3 + c] = acc;
-            }
-    std::vector<float> out(3 * s * s, 0.0F);
+    std::vector<float> mid(h * in_w * 3);
     for (std::size_t o = 0; o < h; ++o)
-        for (std::size_t x = 0; x < w; ++x)
+        for (std::size_t x = 0; x < in_w; ++x)
             for (std::size_t c = 0; c < 3; ++c) {
                 float acc = 0.0F;
                 for (int k = 0; k < t.y.count[o]; ++k) {
                     const auto src = static_cast<std::size_t>(t.y.first[o] + k);
                     acc += t.y.weights[o * static_cast<std::size_t>(t.y.max_taps) +
                                        static_cast<std::size_t>(k)] *
-                           mid[(src * w + x) * 3 + c];
+                           rgb.pixels[(src * in_w + x) * ch + (ch == 1 ? 0 : c)];
+                }
+                mid[(o * in_w + x) * 3 + c] = acc;
+            }
+    std::vector<float> out(3 * s * s, 0.0F);
+    for (std::size_t o = 0; o < h; ++o)
+        for (std::size_t x = 0; x < w; ++x)
+            for (std::size_t c = 0; c < 3; ++c) {
+                float acc = 0.0F;
+                for (int k = 0; k < t.x.count[x]; ++k) {
+                    const auto src = static_cast<std::size_t>(t.x.first[x] + k);
+                    acc += t.x.weights[x * static_cast<std::size_t>(t.x.max_taps) +
+                                       static_cast<std::size_t>(k)] *
+                           mid[(o * in_w + src) * 3 + c];
                 }
                 out[c * s * s + o * s + x] = std::clamp(acc / 255.0F, 0.0F, 1.0F);
             }
@@ -98,8 +98,8 @@ TEST(Letterbox, FastPathGivesTheReferenceBits) {
         int width, height, channels, size;
     };
     // Shrinks (1920 -> 1024 as SAM's input, odd factors), an enlargement, grey, a tall image;
-    // their tap counts are 5, 5, 3, 7 and 7 (fill_input's unrolled cases), and the last one's 11
-    // (its general loop).
+    // their tap counts (non-zero weights only) are 4, 4, 2, 6 and 5 (fill_input's unrolled
+    // cases), and the last one's 9 (its general loop).
     for (const Case c : {Case{192, 128, 3, 102}, Case{97, 61, 3, 64}, Case{40, 30, 3, 64},
                          Case{83, 50, 1, 32}, Case{45, 90, 3, 37}, Case{200, 120, 3, 40}}) {
         zopp::core::Image8 image{c.width, c.height, c.channels, {}};
@@ -110,6 +110,12 @@ TEST(Letterbox, FastPathGivesTheReferenceBits) {
             v = static_cast<std::uint8_t>(state >> 24);
         }
         const auto t = zopp::vision::make_image_transform(c.width, c.height, c.size);
+        for (const zopp::vision::ResampleAxis* axis : {&t.x, &t.y})  // zero taps are dropped
+            for (std::size_t o = 0; o < axis->first.size(); ++o)
+                for (int k = 0; k < axis->count[o]; ++k)
+                    ASSERT_GT(axis->weights[o * static_cast<std::size_t>(axis->max_taps) +
+                                            static_cast<std::size_t>(k)],
+                              0.0F);
         const std::vector<float> expected = reference_input(image, t);
         // A dirty output and scratch: every value must be written, padding included.
         std::vector<float> out(expected.size(), 7.0F);

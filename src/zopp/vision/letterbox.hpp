@@ -26,9 +26,10 @@ struct Letterbox {
 /// support widens with the shrink factor, as PIL's bilinear resize does (what SAM's and
 /// Grounding DINO's own preprocessing use), so a 1600 px image shrunk to 256 does not alias.
 struct ResampleAxis {
-    std::vector<int> first;      ///< per output pixel, the first source pixel
-    std::vector<int> count;      ///< per output pixel, the number of taps
-    std::vector<float> weights;  ///< taps, max_taps per output pixel
+    std::vector<int> first;  ///< per output pixel, the first source pixel
+    std::vector<int> count;  ///< per output pixel, the number of taps
+    /// taps, max_taps per output pixel: the count[o] of non-zero weight, then zeros
+    std::vector<float> weights;
     /// The same weights, each repeated 4 times: one vector register per tap, loaded instead of
     /// broadcast per tap in the horizontal pass (the broadcasts were a sixth of its work).
     std::vector<float> weights4;
@@ -48,7 +49,10 @@ struct ImageTransform {
                                                   int size);
 
 /// Writes the letterboxed image into out (3 x S x S floats, planar RGB in [0, 1]). rgb is
-/// 3-channel RGB or 1-channel grey of the transform's camera size. scratch is reused.
+/// 3-channel RGB or 1-channel grey of the transform's camera size. scratch is reused. Each
+/// value is the vertical pass (the taps in order over source rows), then the horizontal one,
+/// then / 255 and the clamp, in float: the same bits as that plain two-pass loop
+/// (tests/vision/vision_prep_test.cpp).
 void fill_input(const core::Image8& rgb,
                 const ImageTransform& transform,
                 std::span<float> out,

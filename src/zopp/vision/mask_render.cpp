@@ -3,6 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace zopp::vision {
 namespace {
@@ -25,6 +30,48 @@ Tap tap(double g, int m) {
     return t;
 }
 
+// Pixels [x, end) of one camera row of a track: v = upper + row_frac * (lower - upper) (the
+// bilinear sample, the row's two cells already interpolated across the columns), and the pixel
+// taken where v beats the current owner's logit (or 0 where it has none). Four pixels a step
+// with SSE2; the same float operations, so the same bits as the scalar loop.
+void blend_row(const float* upper,
+               const float* lower,
+               float row_frac,
+               std::uint16_t id,
+               std::size_t count,
+               std::uint16_t* owner,
+               float* best) {
+    std::size_t x = 0;
+#if defined(__SSE2__)
+    const __m128 frac = _mm_set1_ps(row_frac);
+    const __m128i zero = _mm_setzero_si128();
+    const __m128i ids = _mm_set1_epi16(static_cast<short>(id));
+    for (; x + 4 <= count; x += 4) {
+        const __m128 up = _mm_loadu_ps(upper + x);
+        const __m128 v = _mm_add_ps(up, _mm_mul_ps(frac, _mm_sub_ps(_mm_loadu_ps(lower + x), up)));
+        __m128i who;
+        std::memcpy(&who, owner + x, 8);  // four ids in the low half
+        const __m128i nobody = _mm_cmpeq_epi32(_mm_unpacklo_epi16(who, zero), zero);
+        const __m128 held = _mm_loadu_ps(best + x);  // garbage where nobody owns: masked
+        const __m128 bar = _mm_andnot_ps(_mm_castsi128_ps(nobody), held);
+        const __m128 wins = _mm_cmpgt_ps(v, bar);
+        if (!_mm_movemask_ps(wins)) continue;
+        _mm_storeu_ps(best + x, _mm_or_ps(_mm_and_ps(wins, v), _mm_andnot_ps(wins, held)));
+        const __m128i wins32 = _mm_castps_si128(wins);
+        const __m128i wins16 = _mm_packs_epi32(wins32, wins32);
+        const __m128i now = _mm_or_si128(_mm_and_si128(wins16, ids), _mm_andnot_si128(wins16, who));
+        std::memcpy(owner + x, &now, 8);
+    }
+#endif
+    for (; x < count; ++x) {
+        const float v = upper[x] + row_frac * (lower[x] - upper[x]);
+        if (v > (owner[x] ? best[x] : 0.0F)) {
+            best[x] = v;
+            owner[x] = id;
+        }
+    }
+}
+
 }  // namespace
 
 void render_instances(const std::vector<TrackMask>& tracks,
@@ -36,8 +83,11 @@ void render_instances(const std::vector<TrackMask>& tracks,
     const std::size_t n = width * static_cast<std::size_t>(out.height_px);
     out.pixels.assign(n, 0);
     // best[p] is the owner's logit, read only where out has an owner (elsewhere the bar is 0),
-    // so it needs no clearing from one frame to the next.
-    best.resize(n);
+    // so it needs no clearing from one frame to the next. Past its n pixels, two rows of
+    // scratch: a grid row pair interpolated across the camera columns.
+    best.resize(n + 2 * width);
+    float* upper = best.data() + n;
+    float* lower = upper + width;
     std::vector<Tap> columns(width);
     for (std::size_t x = 0; x < width; ++x)
         columns[x] = tap((static_cast<double>(x) + 0.5) * grid_per_px - 0.5, mask_size);
@@ -50,24 +100,29 @@ void render_instances(const std::vector<TrackMask>& tracks,
             std::min(out.width_px, static_cast<int>(std::ceil((t.box.x1 + 1) / grid_per_px)));
         const int y1 =
             std::min(out.height_px, static_cast<int>(std::ceil((t.box.y1 + 1) / grid_per_px)));
+        if (x0 >= x1) continue;
+        const auto begin = static_cast<std::size_t>(x0);
+        const auto count = static_cast<std::size_t>(x1 - x0);
+        Tap rows{-1, -1, 0.0F};  // the grid rows upper and lower hold
         for (int y = y0; y < y1; ++y) {
             const Tap r = tap((y + 0.5) * grid_per_px - 0.5, mask_size);
-            const float* top = t.logits.data() + static_cast<std::size_t>(r.lo) * m;
-            const float* bottom = t.logits.data() + static_cast<std::size_t>(r.hi) * m;
-            const std::size_t row = static_cast<std::size_t>(y) * width;
-            for (auto x = static_cast<std::size_t>(x0); x < static_cast<std::size_t>(x1); ++x) {
-                const Tap& c = columns[x];
-                const auto lo = static_cast<std::size_t>(c.lo);
-                const auto hi = static_cast<std::size_t>(c.hi);
-                const float upper = top[lo] + c.frac * (top[hi] - top[lo]);
-                const float lower = bottom[lo] + c.frac * (bottom[hi] - bottom[lo]);
-                const float v = upper + r.frac * (lower - upper);
-                const std::size_t p = row + x;
-                if (v > (out.pixels[p] ? best[p] : 0.0F)) {
-                    best[p] = v;
-                    out.pixels[p] = t.id;
+            if (r.lo != rows.lo || r.hi != rows.hi) {
+                // The camera rows between two grid rows share these (a camera row per 0.13
+                // cells at 1920 -> 256): interpolated across the columns once, not per row.
+                const float* top = t.logits.data() + static_cast<std::size_t>(r.lo) * m;
+                const float* bottom = t.logits.data() + static_cast<std::size_t>(r.hi) * m;
+                for (std::size_t i = 0; i < count; ++i) {
+                    const Tap& c = columns[begin + i];
+                    const auto lo = static_cast<std::size_t>(c.lo);
+                    const auto hi = static_cast<std::size_t>(c.hi);
+                    upper[i] = top[lo] + c.frac * (top[hi] - top[lo]);
+                    lower[i] = bottom[lo] + c.frac * (bottom[hi] - bottom[lo]);
                 }
+                rows = r;
             }
+            const std::size_t row = static_cast<std::size_t>(y) * width + begin;
+            blend_row(upper, lower, r.frac, t.id, count, out.pixels.data() + row,
+                      best.data() + row);
         }
     }
 }
@@ -88,6 +143,14 @@ std::vector<float> pooled_feature(std::span<const float> embedding,
         const std::uint8_t* row = mask.data() + static_cast<std::size_t>(y * mask_size);
         const auto ey = static_cast<std::size_t>(y * height / mask_size);
         for (int x = 0; x < mask_size; ++x) {
+            if (x + 8 <= mask_size) {  // eight empty cells at once (most of the grid)
+                std::uint64_t word = 0;
+                std::memcpy(&word, row + x, sizeof word);
+                if (!word) {
+                    x += 7;
+                    continue;
+                }
+            }
             if (!row[x]) continue;
             ++hits[ey * static_cast<std::size_t>(width) +
                    static_cast<std::size_t>(x * width / mask_size)];

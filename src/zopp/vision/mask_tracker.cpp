@@ -4,6 +4,10 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <xmmintrin.h>
+#endif
+
 #include "zopp/core/assignment.hpp"
 
 namespace zopp::vision {
@@ -360,11 +364,26 @@ std::vector<std::uint16_t> owner_map(const std::vector<const std::vector<float>*
     std::vector<std::uint16_t> owner(cells, 0);
     std::vector<float> best(cells, 0.0F);
     for (std::size_t k = 0; k < masks.size(); ++k) {
-        const std::vector<float>& m = *masks[k];
-        for (std::size_t c = 0; c < cells; ++c) {
+        const float* m = masks[k]->data();
+        const auto who = static_cast<std::uint16_t>(k + 1);
+        std::size_t c = 0;
+#if defined(__SSE2__)
+        // Four cells tested at once: a mask's logits beat the best so far on its object only,
+        // so most steps take nothing (the same comparisons, so the same map).
+        for (; c + 4 <= cells; c += 4) {
+            if (!_mm_movemask_ps(_mm_cmpgt_ps(_mm_loadu_ps(m + c), _mm_loadu_ps(best.data() + c))))
+                continue;
+            for (std::size_t i = c; i < c + 4; ++i)
+                if (m[i] > best[i]) {
+                    best[i] = m[i];
+                    owner[i] = who;
+                }
+        }
+#endif
+        for (; c < cells; ++c) {
             if (m[c] > best[c]) {
                 best[c] = m[c];
-                owner[c] = static_cast<std::uint16_t>(k + 1);
+                owner[c] = who;
             }
         }
     }
