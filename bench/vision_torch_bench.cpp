@@ -150,6 +150,14 @@ void BM_Letterbox(benchmark::State& state) {
 }
 BENCHMARK(BM_Letterbox)->Unit(benchmark::kMillisecond);
 
+// The same with the baseline SSE2 kernels only (what a CPU without AVX2 runs; the same bits).
+void BM_LetterboxSSE2(benchmark::State& state) {
+    zopp::vision::set_letterbox_avx2(false);
+    BM_Letterbox(state);
+    zopp::vision::set_letterbox_avx2(true);
+}
+BENCHMARK(BM_LetterboxSSE2)->Unit(benchmark::kMillisecond);
+
 // A detector's raw output: 900 boxes (pixels), scores and labels, spread over the image.
 struct RawDetections {
     std::vector<float> boxes;

@@ -117,12 +117,18 @@ TEST(Letterbox, FastPathGivesTheReferenceBits) {
                                             static_cast<std::size_t>(k)],
                               0.0F);
         const std::vector<float> expected = reference_input(image, t);
-        // A dirty output and scratch: every value must be written, padding included.
-        std::vector<float> out(expected.size(), 7.0F);
-        std::vector<float> scratch(5, -3.0F);
-        zopp::vision::fill_input(image, t, out, scratch);
-        ASSERT_EQ(std::memcmp(out.data(), expected.data(), out.size() * sizeof(float)), 0)
-            << c.width << "x" << c.height << "x" << c.channels << " -> " << c.size;
+        // Both kernels where the CPU has AVX2 (the baseline SSE2 one alone elsewhere).
+        for (const bool avx2 : {true, false}) {
+            if (zopp::vision::set_letterbox_avx2(avx2) != avx2) continue;
+            // A dirty output and scratch: every value must be written, padding included.
+            std::vector<float> out(expected.size(), 7.0F);
+            std::vector<float> scratch(5, -3.0F);
+            zopp::vision::fill_input(image, t, out, scratch);
+            ASSERT_EQ(std::memcmp(out.data(), expected.data(), out.size() * sizeof(float)), 0)
+                << c.width << "x" << c.height << "x" << c.channels << " -> " << c.size
+                << (avx2 ? " (AVX2)" : " (SSE2)");
+        }
+        zopp::vision::set_letterbox_avx2(true);
     }
 }
 

@@ -58,4 +58,9 @@ void fill_input(const core::Image8& rgb,
                 std::span<float> out,
                 std::vector<float>& scratch);
 
+/// Whether fill_input may use its AVX2 kernels (the vertical pass, the byte conversion), which
+/// it does by default where the CPU has AVX2; they give the same bits as the baseline SSE2 ones.
+/// Returns whether AVX2 is now in use. For tests and benchmarks that compare the two.
+bool set_letterbox_avx2(bool allowed);
+
 }  // namespace zopp::vision
