@@ -469,7 +469,7 @@ TEST(Interpret, TopCutOffByTheLidarTakesThePriorHeight) {
         frames, [](double time) { return Eigen::Vector2d(20.0 + 8.0 * time, -6.0); }, 7.6, 2.4, 2.4,
         core::ClassId::kTruck, 3);
     for (FrameContext& f : frames)  // beams from -20 to +2.4 degrees: none above 2.4 m at 6 m
-        f.lidars.push_back({core::SE3(), {-0.35, -0.2, -0.1, 0.0, 0.0419}});
+        f.lidars.push_back({core::SE3(), {-0.35, -0.2, -0.1, 0.0, 0.0419}, {}});
     const auto completer = completion::make_completer({});
     const std::vector<TrackPoints> tracks{t};
     BoxesConfig config;

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "zopp/boxes/beams.hpp"
@@ -86,10 +87,22 @@ std::optional<double> hit_car(const Eigen::Vector3d& o, const Eigen::Vector3d& d
     return hit_box(oc, dc, -half, half + Eigen::Vector3d(0.0, 0.0, c.size.z()));
 }
 
+// What surrounds the car and how its surfaces return: by default buildings 60 m away, 30 m
+// tall, every ray returns within 120 m, and the whole car returns.
+struct Surroundings {
+    bool buildings = true;
+    double max_range_m = 120.0;                                           ///< beyond: no return
+    double car_silent_above_m = std::numeric_limits<double>::infinity();  ///< glass, no return
+};
+
 // One revolution (azimuth step az_step_deg) of the sensor at (0, 0, 1.84) over a flat road, a
-// car, unlabelled blocks (walls) and buildings 60 m away, 30 m tall. Only the faces the sensor
-// sees return (the first hit along each ray).
-Scan scan(const Car& car, const std::vector<Block>& blocks = {}, double az_step_deg = 0.2) {
+// car, unlabelled blocks (walls) and the surroundings. Only the faces the sensor sees return
+// (the first hit along each ray); a ray that hits the car above car_silent_above_m ends there
+// without a return.
+Scan scan(const Car& car,
+          const std::vector<Block>& blocks = {},
+          double az_step_deg = 0.2,
+          const Surroundings& around = {}) {
     Scan s;
     const Eigen::Vector3d o(0.0, 0.0, kSensorZ);
     const int steps = static_cast<int>(std::lround(360.0 / az_step_deg));
@@ -98,7 +111,8 @@ Scan scan(const Car& car, const std::vector<Block>& blocks = {}, double az_step_
             const double az = k * az_step_deg * kPi / 180.0;
             const Eigen::Vector3d d(std::cos(e) * std::cos(az), std::cos(e) * std::sin(az),
                                     std::sin(e));
-            double t = 60.0 / std::cos(e);  // the buildings' wall
+            double t = around.buildings ? 60.0 / std::cos(e)  // the buildings' wall
+                                        : std::numeric_limits<double>::infinity();
             bool is_car = false;
             if (d.z() < 0.0) t = std::min(t, -kSensorZ / d.z());  // the road
             if (const auto tc = hit_car(o, d, car); tc && *tc < t) {
@@ -112,7 +126,8 @@ Scan scan(const Car& car, const std::vector<Block>& blocks = {}, double az_step_
                 }
             }
             const Eigen::Vector3d p = o + t * d;
-            if (p.z() > 30.0) continue;
+            if (p.z() > 30.0 || !(t <= around.max_range_m)) continue;
+            if (is_car && p.z() > around.car_silent_above_m) continue;
             s.cloud.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()),
                                static_cast<float>(p.z()), 0.0F});
             core::PointLabel l;
@@ -131,6 +146,36 @@ Scan scan(const Eigen::Vector3d& lo,
           const Eigen::Vector3d& hi,
           const std::vector<Block>& blocks = {}) {
     return scan(car_from_corners(lo, hi), blocks);
+}
+
+// The single-frame box of a car from a scan.
+// The beams above the car read (boxes.read_beams_above) or not.
+core::Box3 box_of(const Scan& s, core::ClassId class_id, bool read_above) {
+    BoxesConfig config;
+    config.beams.read_above = read_above;
+    FrameContext f;
+    f.sensor_vehicle = {0.0, 0.0, kSensorZ};
+    f.ground = ground::build_ground_model(s.cloud, s.labels, {});
+    const core::SE3 T_vehicle_lidar = core::SE3::from_yaw(0.0, {0.0, 0.0, kSensorZ});
+    f.lidars.push_back(lidar_beams(s.cloud, T_vehicle_lidar, config.beams));
+    TrackPoints t;
+    t.id = 1;
+    t.class_id = class_id;
+    t.frames.push_back({0, s.car});
+    const auto completer = completion::make_completer({});
+    const BoxesResult r = interpret_boxes(std::vector<TrackPoints>{t}, std::vector<FrameContext>{f},
+                                          config, *completer);
+    EXPECT_EQ(r.tracks.size(), 1U);
+    return r.tracks.at(0).boxes.at(0).box;
+}
+
+// The vehicle-frame height at which the lowest beam of the 32 above z passes at range x.
+double beam_above(double x, double z) {
+    for (const double e : hdl32_elevations()) {
+        const double at = kSensorZ + x * std::tan(e);
+        if (at > z + 0.01) return at;
+    }
+    return std::numeric_limits<double>::infinity();
 }
 
 TEST(Beams, ElevationsOfASimulated32BeamSensorAreRecovered) {
@@ -174,7 +219,7 @@ TEST(SparseBeams, CarSeenEndOnFrom30mGetsItsYawAndHeight) {
     f.sensor_vehicle = {0.0, 0.0, kSensorZ};
     f.ground = ground::build_ground_model(s.cloud, s.labels, {});
     const core::SE3 T_vehicle_lidar = core::SE3::from_yaw(0.0, {0.0, 0.0, kSensorZ});
-    f.lidars.push_back({T_vehicle_lidar, estimate_beam_elevations(s.cloud, T_vehicle_lidar, {})});
+    f.lidars.push_back(lidar_beams(s.cloud, T_vehicle_lidar, {}));
     TrackPoints t;
     t.id = 1;
     t.class_id = core::ClassId::kCar;
@@ -233,7 +278,7 @@ FrameContext frame_context(const Scan& s, double ego_x) {
     f.sensor_vehicle = {0.0, 0.0, kSensorZ};
     f.ground = ground::build_ground_model(s.cloud, s.labels, {});
     const core::SE3 T_vehicle_lidar = core::SE3::from_yaw(0.0, {0.0, 0.0, kSensorZ});
-    f.lidars.push_back({T_vehicle_lidar, estimate_beam_elevations(s.cloud, T_vehicle_lidar, {})});
+    f.lidars.push_back(lidar_beams(s.cloud, T_vehicle_lidar, {}));
     return f;
 }
 
@@ -322,7 +367,7 @@ TEST(SparseBeams, BoxBesideAWallSitsOnTheRoad) {
     f.sensor_vehicle = {0.0, 0.0, kSensorZ};
     f.ground = ground::build_ground_model(s.cloud, s.labels, {});
     const core::SE3 T_vehicle_lidar = core::SE3::from_yaw(0.0, {0.0, 0.0, kSensorZ});
-    f.lidars.push_back({T_vehicle_lidar, estimate_beam_elevations(s.cloud, T_vehicle_lidar, {})});
+    f.lidars.push_back(lidar_beams(s.cloud, T_vehicle_lidar, {}));
     TrackPoints t;
     t.id = 1;
     t.class_id = core::ClassId::kCar;
@@ -336,6 +381,68 @@ TEST(SparseBeams, BoxBesideAWallSitsOnTheRoad) {
     // The roof falls between two beams 0.35 m apart at 15 m; the class prior (1.71 m) pulls the
     // height into the upper part of that gap.
     EXPECT_NEAR(b.size.z(), 1.5, 0.2);
+}
+
+// A 4.6 x 1.8 x 1.6 m car 15 m ahead, driving away, whose upper 0.45 m (the rear window and
+// the roof) send nothing back, in front of buildings. The beam above the highest return hits
+// the glass below the roof; it is silent where the same beam returns from the buildings just
+// beside the car, so it is no ceiling, and the height comes from the class prior and the next
+// beams above, which go on to the buildings.
+TEST(SparseBeams, CarUnderABeamThatHitsGlassGetsItsHeight) {
+    const Eigen::Vector3d lo(15.0, -0.9, 0.0), hi(19.6, 0.9, 1.6);
+    const Scan s = scan(car_from_corners(lo, hi), {}, 0.2, {true, 120.0, 1.15});
+    ASSERT_GT(s.car.size(), 30U);
+    double top = 0.0;
+    for (const Eigen::Vector3d& p : s.car)
+        top = std::max(top, p.z());
+    // The beam above the highest return meets the car below its roof: it hit the glass.
+    ASSERT_LT(beam_above(15.0, top), 1.6);
+    EXPECT_NEAR(box_of(s, core::ClassId::kCar, true).size.z(), 1.6, 0.15);
+    // Without reading the beams above, the silent beam over the glass cuts the height.
+    EXPECT_LT(box_of(s, core::ClassId::kCar, false).size.z(), beam_above(15.0, top));
+}
+
+// A LiDAR mounted upside down (Argoverse 2's lower one) 1.5 m up, beams at -4, -2, 0, +2 and +4
+// degrees in its own frame, and a return 20 m ahead at 1.0 m: in its frame the return lies at
+// +1.43 degrees, and the beam above it in the vehicle frame is its 0-degree beam (1.5 m up at
+// 20 m), not its +2-degree one (0.80 m, below the return). Every beam returns from 100 m.
+TEST(Beams, AboveIsUpInTheVehicleFrameOnAnUpsideDownLidar) {
+    LidarBeams l;
+    l.T_vehicle_lidar =
+        core::SE3(Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX()).toRotationMatrix(),
+                  Eigen::Vector3d(0.0, 0.0, 1.5));
+    for (const double deg : {-4.0, -2.0, 0.0, 2.0, 4.0})
+        l.elevations_rad.push_back(deg * kPi / 180.0);
+    l.farthest_m.assign(l.elevations_rad.size() * kAzimuthBins, 100.0F);
+    const Eigen::Vector3d p(20.0, 0.0, 1.0);
+    const std::vector<Eigen::Vector3d> object{p};
+    BeamConfig config;
+    config.read_above = true;
+    const BeamCeiling c = beam_ceiling(p, object, std::vector<LidarBeams>{l}, config);
+    EXPECT_NEAR(c.passed_z, 1.5, 1e-6);
+    l.T_vehicle_lidar = core::SE3::from_yaw(0.0, {0.0, 0.0, 0.5});  // upright, 0.5 m up
+    // Upright: p at +1.43 degrees again, the beam above is +2 degrees: 0.5 + 20 tan 2 = 1.198.
+    EXPECT_NEAR(beam_ceiling(p, object, std::vector<LidarBeams>{l}, config).passed_z,
+                0.5 + 20.0 * std::tan(2.0 * kPi / 180.0), 1e-6);
+    // The flip holds whether or not the beams above are read.
+    l.T_vehicle_lidar =
+        core::SE3(Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX()).toRotationMatrix(),
+                  Eigen::Vector3d(0.0, 0.0, 1.5));
+    EXPECT_NEAR(beam_ceiling(p, object, std::vector<LidarBeams>{l}, BeamConfig{}).passed_z, 1.5,
+                1e-6);
+}
+
+// The height likelihood's steps: a factor of 1 changes nothing, 0 is a hard ceiling, and one
+// in between lands between the two.
+TEST(Height, StepsBetweenNoBoundAndAHardOne) {
+    const HeightPrior prior{1.7, 0.17};
+    const double inf = std::numeric_limits<double>::infinity();
+    const std::vector<HeightStep> none{{1.7, 1.0}}, hard{{1.7, 0.0}}, half{{1.7, 0.5}};
+    EXPECT_NEAR(expected_height(1.2, inf, none, prior), expected_height(1.2, inf, prior), 1e-9);
+    EXPECT_NEAR(expected_height(1.2, inf, hard, prior), expected_height(1.2, 1.7, prior), 1e-9);
+    // Half the weight above the prior's mean: (0.5 (1.7 - 0.136) + 0.5 x 0.5 (1.7 + 0.136))
+    // / 0.75 = 1.655 (the half-normal means are 1.7 -+ 0.17 sqrt(2 / pi)).
+    EXPECT_NEAR(expected_height(1.2, inf, half, prior), 1.655, 0.005);
 }
 
 }  // namespace

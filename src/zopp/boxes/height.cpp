@@ -33,6 +33,35 @@ double expected_height(double lo_m, double hi_m, const HeightPrior& prior) {
     return std::clamp(mean, lo_m, std::isfinite(hi_m) ? hi_m : mean);
 }
 
+double expected_height(double lo_m,
+                       double hi_m,
+                       std::span<const HeightStep> steps,
+                       const HeightPrior& prior) {
+    if (!(hi_m > lo_m) || !(prior.sd_m > 0.0) || steps.empty())
+        return expected_height(lo_m, hi_m, prior);
+    // Segments between the steps inside (lo, hi): each has the prior's mass there times the
+    // factors of the steps below it, and the prior's mean there.
+    std::vector<double> cuts{lo_m, hi_m};
+    for (const HeightStep& s : steps)
+        if (s.at_m > lo_m && s.at_m < hi_m) cuts.push_back(s.at_m);
+    std::sort(cuts.begin(), cuts.end());
+    const auto cdf = [&](double x) {
+        return std::isfinite(x) ? normal_cdf((x - prior.mean_m) / prior.sd_m) : 1.0;
+    };
+    double mass = 0.0, moment = 0.0;
+    for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
+        double w = 1.0;
+        for (const HeightStep& s : steps)
+            if (s.at_m <= cuts[k]) w *= s.factor;
+        const double m = w * (cdf(cuts[k + 1]) - cdf(cuts[k]));
+        mass += m;
+        moment += m * expected_height(cuts[k], cuts[k + 1], prior);
+    }
+    // All the mass underflows far in a tail: the plain truncated mean's fallback.
+    if (!(mass > 1e-12)) return expected_height(lo_m, hi_m, prior);
+    return std::clamp(moment / mass, lo_m, std::isfinite(hi_m) ? hi_m : moment / mass);
+}
+
 HeightInterval combine_intervals(std::span<const HeightInterval> views, double q) {
     HeightInterval out;
     if (views.empty()) return out;

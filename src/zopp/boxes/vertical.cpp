@@ -39,8 +39,16 @@ HeightInterval view_height(std::span<const Eigen::Vector3d> points_vehicle,
     const bool beams = std::any_of(frame.lidars.begin(), frame.lidars.end(),
                                    [](const LidarBeams& l) { return !l.elevations_rad.empty(); });
     if (beams) {
-        const double ceiling = beam_ceiling_z(*top, frame.lidars, config.beams.gap_rad);
-        if (std::isfinite(ceiling)) h.at_most_m = std::max(h.at_least_m, ceiling - bottom_z);
+        const double gap = config.beams.gap_rad;
+        const BeamCeiling c = beam_ceiling(*top, points_vehicle, frame.lidars, config.beams);
+        if (std::isfinite(c.passed_z)) h.at_most_m = std::max(h.at_least_m, c.passed_z - bottom_z);
+        if (std::isfinite(c.silent_z)) {
+            h.silent_at_most_m = std::max(h.at_least_m, c.silent_z - bottom_z);
+            // The likelihood ratio of "silent" above the beam (hit, sent nothing back) to below
+            // it (passed over, nothing behind): heights above are no likelier than below.
+            h.silent_weight =
+                std::min(1.0, silent_share(points_vehicle, frame.lidars, gap) / c.beside_silent);
+        }
     } else if (points_vehicle.size() >= config.min_fit_points) {
         h.at_most_m = h.at_least_m;
     }
@@ -57,7 +65,15 @@ double object_height(std::span<const HeightInterval> views,
     const HeightPrior prior =
         raw.height_m > 0.0 ? HeightPrior{p.height_m, p.height_sd_m} : HeightPrior{};
     if (!std::isfinite(i.at_most_m) && prior.mean_m > i.at_least_m) ++counts.clipped_top_fits;
-    return std::max(config.min_size_m, expected_height(i.at_least_m, i.at_most_m, prior));
+    // Each view's silent beam (height.hpp). The views of one object are not independent (a
+    // dark car sends nothing back in every frame): together they weigh as much as one view.
+    std::vector<HeightStep> steps;
+    for (const HeightInterval& v : views)
+        if (std::isfinite(v.silent_at_most_m))
+            steps.push_back({v.silent_at_most_m, v.silent_weight});
+    for (HeightStep& s : steps)
+        s.factor = std::pow(s.factor, 1.0 / static_cast<double>(steps.size()));
+    return std::max(config.min_size_m, expected_height(i.at_least_m, i.at_most_m, steps, prior));
 }
 
 StaticVertical static_vertical(const TrackPoints& track,

@@ -178,9 +178,9 @@ void BoxesStage::run(StageContext& context) const {
         for (std::size_t l = 0; l < info.lidars.size(); ++l) {
             const core::PointCloud c = sequence.read_lidar(i, l);
             cloud.insert(cloud.end(), c.points.begin(), c.points.end());
-            // Each LiDAR's beam elevations from its own returns (boxes/beams.hpp).
+            // Each LiDAR's beams from its own returns (boxes/beams.hpp).
             const core::SE3& T = info.lidars[l].T_vehicle_lidar;
-            f.lidars.push_back({T, boxes::estimate_beam_elevations(c.points, T, config.beams)});
+            f.lidars.push_back(boxes::lidar_beams(c.points, T, config.beams));
         }
         const std::filesystem::path label_file = points_dir / (io::frame_stem(i) + ".bin");
         if (!std::filesystem::exists(label_file))

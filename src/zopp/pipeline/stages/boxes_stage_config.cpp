@@ -70,6 +70,7 @@ Json boxes_config_json(const boxes::BoxesConfig& c) {
         {"cluster_gap_m", c.cluster_gap_m},
         {"anchor_quantile", c.anchor_quantile},
         {"min_fit_points", c.min_fit_points},
+        {"read_beams_above", c.beams.read_above},
         {"min_size_m", c.min_size_m},
         {"ground_snap_m", c.ground_snap_m},
         {"ground_cell_m", c.ground.cell_m},
@@ -156,6 +157,7 @@ boxes::BoxesConfig boxes_config_from(const Json& config) {
     if (!(c.anchor_quantile >= 0.0 && c.anchor_quantile <= 1.0))
         bad("boxes.anchor_quantile", "must be in [0, 1]");
     read(s, "min_fit_points", c.min_fit_points);
+    read(s, "read_beams_above", c.beams.read_above);
     read(s, "min_size_m", c.min_size_m);
     if (!(c.min_size_m > 0.0)) bad("boxes.min_size_m", "must be positive");
     read(s, "ground_snap_m", c.ground_snap_m);
