@@ -77,6 +77,9 @@ void for_each_key(BoxesSection& s, Visit&& visit) {
     visit("cluster_gap_m", c.cluster_gap_m, "per-frame largest-cluster cell size");
     visit("anchor_quantile", c.anchor_quantile, "anchor size quantile of the initial boxes");
     visit("min_fit_points", c.min_fit_points, "fewer: few-point fallback");
+    visit("read_beams_above", c.beams.read_above,
+          "read what the beams above an object's highest return sent back in its direction "
+          "(\"Height (session 7)\"); off: the next beam above is the ceiling");
     visit("min_size_m", c.min_size_m, "floor of every dimension");
     visit("ground_snap_m", c.ground_snap_m, "bottom snaps to ground within this");
     visit("ground_cell_m", c.ground.cell_m,
