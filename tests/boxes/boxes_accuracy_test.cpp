@@ -163,7 +163,7 @@ TEST(BoxesReal, NuScenesSeq11TruthLabels) {
 }
 
 TEST(BoxesReal, Argoverse2TruthLabels) {
-    check_real("av2", kData / "argoverse2" / "sensor_val_7fab2350", {0.13, 0.36, 0.15, 0.36, 0.21});
+    check_real("av2", kData / "argoverse2" / "sensor_val_7fab2350", {0.13, 0.37, 0.15, 0.36, 0.11});
 }
 
 }  // namespace

@@ -6,7 +6,9 @@
 // a height within 0.15 m although its roof falls between two beams; the same car end-on, in the
 // next lane, turned 15 degrees and broadside (cross traffic), at 10 and 20 Hz azimuth steps, from
 // one frame and from a short static track, gets its heading within 5 degrees (mod 180) and its
-// height within 0.15 m.
+// height within 0.15 m; far single-face views (10-30 returns on one ring: end-on at 60 and 75 m,
+// broadside at 70 m with part of its side hidden by a nearer wall) get their heading and are
+// pushed away from the sensor behind the visible face.
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -87,9 +89,12 @@ std::optional<double> hit_car(const Eigen::Vector3d& o, const Eigen::Vector3d& d
 }
 
 // One revolution (azimuth step az_step_deg) of the sensor at (0, 0, 1.84) over a flat road, a
-// car, unlabelled blocks (walls) and buildings 60 m away, 30 m tall. Only the faces the sensor
-// sees return (the first hit along each ray).
-Scan scan(const Car& car, const std::vector<Block>& blocks = {}, double az_step_deg = 0.2) {
+// car, unlabelled blocks (walls) and buildings wall_m away (60 m), 30 m tall. Only the faces the
+// sensor sees return (the first hit along each ray).
+Scan scan(const Car& car,
+          const std::vector<Block>& blocks = {},
+          double az_step_deg = 0.2,
+          double wall_m = 60.0) {
     Scan s;
     const Eigen::Vector3d o(0.0, 0.0, kSensorZ);
     const int steps = static_cast<int>(std::lround(360.0 / az_step_deg));
@@ -98,7 +103,7 @@ Scan scan(const Car& car, const std::vector<Block>& blocks = {}, double az_step_
             const double az = k * az_step_deg * kPi / 180.0;
             const Eigen::Vector3d d(std::cos(e) * std::cos(az), std::cos(e) * std::sin(az),
                                     std::sin(e));
-            double t = 60.0 / std::cos(e);  // the buildings' wall
+            double t = wall_m / std::cos(e);  // the buildings' wall
             bool is_car = false;
             if (d.z() < 0.0) t = std::min(t, -kSensorZ / d.z());  // the road
             if (const auto tc = hit_car(o, d, car); tc && *tc < t) {
@@ -286,6 +291,70 @@ INSTANTIATE_TEST_SUITE_P(Car30m,
                              return std::string(p.param.name) +
                                     (p.param.az_step_deg < 0.2 ? "_10Hz" : "_20Hz");
                          });
+
+// Far, sparse single-face views (10-30 returns on one ring at 50-80 m, one frame, the ego heading
+// along +x: the road's direction says "along x"). Known answers: the heading (mod 180 degrees)
+// within 5 degrees (the face's returns lie on one ring: its direction is known to the range
+// noise over metres), the length along it, and the box pushed away from the sensor behind the
+// visible face (its centre within 0.3 m of the truth along the line of sight: the unseen part
+// lies beyond the face).
+struct FarCase {
+    const char* name;
+    Car car;
+    std::vector<Block> occluders;
+    std::size_t min_returns, max_returns;
+};
+
+std::ostream& operator<<(std::ostream& os, const FarCase& c) {
+    return os << c.name;
+}
+
+std::vector<FarCase> far_cases() {
+    std::vector<FarCase> cases;
+    // Driving away 60 m ahead: only its 1.8 m rear face returns, on one ring.
+    cases.push_back({"end_on_60m", {{62.25, 0.0}, kCarSize, 0.0}, {}, 8, 30});
+    // The same 75 m ahead in the next lane.
+    cases.push_back({"end_on_75m_next_lane", {{77.25, 3.5}, kCarSize, 0.0}, {}, 5, 30});
+    // Broadside 70 m ahead (parked across a side street), a wall 30 m nearer hiding 1.5 m of its
+    // side: 3 m of side face returns, less than a car's length but no car is that wide, so it
+    // is the length; the road's direction (x) is wrong here.
+    cases.push_back({"broadside_70m_partly_hidden",
+                     {{70.0, 0.0}, kCarSize, 90.0 * kDeg},
+                     {{{40.0, -3.0, 0.0}, {41.0, -0.44, 3.0}}},
+                     10,
+                     30});
+    return cases;
+}
+
+class FarSparseView : public ::testing::TestWithParam<FarCase> {};
+
+TEST_P(FarSparseView, OneFaceGetsTheYawAndIsPushedAwayFromTheSensor) {
+    const FarCase& c = GetParam();
+    const Scan s = scan(c.car, c.occluders, 0.16, 120.0);
+    ASSERT_GE(s.car.size(), c.min_returns);
+    ASSERT_LE(s.car.size(), c.max_returns);
+    TrackPoints t;
+    t.id = 1;
+    t.class_id = core::ClassId::kCar;
+    t.frames.push_back({0, s.car});
+    const auto completer = completion::make_completer({});
+    const BoxesResult r =
+        interpret_boxes(std::vector<TrackPoints>{t},
+                        std::vector<FrameContext>{frame_context(s, 0.0)}, {}, *completer);
+    ASSERT_EQ(r.tracks.size(), 1U);
+    const core::Box3& b = r.tracks[0].boxes.at(0).box;
+    const double yaw_gap = std::abs(std::remainder(b.heading_rad - c.car.yaw_rad, kPi));
+    EXPECT_LT(yaw_gap, 5.0 * kDeg) << "heading " << b.heading_rad / kDeg << " deg";
+    EXPECT_GT(b.size.x(), b.size.y());
+    const Eigen::Vector2d los = c.car.center.normalized();
+    EXPECT_NEAR((b.center.head<2>() - c.car.center).dot(los), 0.0, 0.3)
+        << "centre " << b.center.transpose();
+}
+
+INSTANTIATE_TEST_SUITE_P(SparseFar,
+                         FarSparseView,
+                         ::testing::ValuesIn(far_cases()),
+                         [](const ::testing::TestParamInfo<FarCase>& p) { return p.param.name; });
 
 // A car 100 m ahead seen by 3 returns of its rear face, the ego heading 40 degrees in the world
 // frame: under min_fit_points returns have no shape, and the world's x axis says nothing of the

@@ -11,11 +11,12 @@ namespace {
 
 // Cost of an observed extent against the size a hypothesis expects along it. squareness: how
 // squarely the face that spans this extent was seen (cos^2 of the angle between its normal and
-// the line of sight, averaged over the views).
+// the line of sight, averaged over the views). A shortfall counts at most kMaxShortfallCost
+// (axis_choice.hpp): past it, part of the face was hidden or returned nothing.
 double extent_cost(double extent_m, double size_m, double sd_m, double squareness) {
     const double over = std::max(0.0, extent_m - size_m) / sd_m;
     const double under = std::max(0.0, size_m - extent_m) / sd_m;
-    return over * over + squareness * under * under;
+    return over * over + squareness * std::min(under * under, kMaxShortfallCost);
 }
 
 }  // namespace

@@ -1,14 +1,15 @@
 // SPDX-License-Identifier: MIT
 // Which side of a fitted rectangle is an elongated object's length, from the viewpoint and the
 // class's size distribution (docs/boxes.md, "Long axis"). A face the sensor sees squarely shows
-// its whole extent (the face is its own silhouette); the extent that runs away from the sensor
-// is hidden behind that face. So a 1.8 m face seen from behind is a width: a car's length is
-// never 1.8 m, and a face seen squarely is not a part of a longer one. Each hypothesis ("axis 1
-// is the length", "axis 2 is the length") is scored by how far the extents fall from the sizes
-// it expects, in class standard deviations: an extent above the size always counts (no view
-// shows more than the object), an extent below it counts in proportion to how squarely its face
-// was seen. Where the road's direction is known (static vehicles park along the street) it adds
-// a small term that only decides between hypotheses the extents cannot tell apart. Pure.
+// its whole extent (the face is its own silhouette) unless something hides part of it; the
+// extent that runs away from the sensor is hidden behind that face. So a 1.8 m face seen from
+// behind is a width: a car's length is never 1.8 m. Each hypothesis ("axis 1 is the length",
+// "axis 2 is the length") is scored by how far the extents fall from the sizes it expects, in
+// class standard deviations: an extent above the size always counts (no view shows more than
+// the object), an extent below it counts in proportion to how squarely its face was seen, and at
+// most three standard deviations' worth (kMaxShortfallCost: a face can be partly hidden). Where
+// the road's direction is known (static vehicles park along the street) it adds a small term
+// that only decides between hypotheses the extents cannot tell apart. Pure.
 #pragma once
 
 #include <optional>
@@ -36,6 +37,15 @@ struct AxisChoice {
 /// The road's term, at a right angle to the road: worth half a standard deviation squared, so
 /// that it never outweighs an extent that is a standard deviation off.
 inline constexpr double kRoadAxisCost = 0.5;
+
+/// The most a face's shortfall (its extent below the size a hypothesis expects) costs: 9, three
+/// standard deviations squared. A face seen squarely shows its whole extent only when nothing
+/// hides it and every part of it returns: a parked car behind another, or a far car's dark
+/// paint and glass (no return at 100 m and more), shows a fraction of its side. An object three
+/// spreads smaller than its class is rarer (0.13% of a normal class) than a partly seen face, so
+/// past that point a short face is no evidence against the hypothesis. An extent above the size
+/// is not capped: no view shows more than the object.
+inline constexpr double kMaxShortfallCost = 9.0;
 
 /// viewpoints: sensor positions (same frame as rect) that saw the points.
 [[nodiscard]] AxisChoice choose_length_axis(const Rect2& rect,
