@@ -7,8 +7,9 @@
 // next lane, turned 15 degrees and broadside (cross traffic), at 10 and 20 Hz azimuth steps, from
 // one frame and from a short static track, gets its heading within 5 degrees (mod 180) and its
 // height within 0.15 m; far single-face views (10-30 returns on one ring: end-on at 60 and 75 m,
-// broadside at 70 m with part of its side hidden by a nearer wall) get their heading and are
-// pushed away from the sensor behind the visible face.
+// broadside at 70 m with part of its side hidden by a nearer wall, a 0.6 m corner patch of the
+// rear face of a car parked across the road at 33 m) get their heading and are pushed away from
+// the sensor behind the visible face.
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -323,6 +324,18 @@ std::vector<FarCase> far_cases() {
                      {{{40.0, -3.0, 0.0}, {41.0, -0.44, 3.0}}},
                      10,
                      30});
+    // Parked nose-in across the road, 33 m to the left (its length along the line of sight),
+    // seen through a 0.4 m gap between two vans 20 m away: only a patch of its rear face by
+    // its corner returns (0.3 m wide in the fit). Both hypotheses' faces fall short past the
+    // cap, so the flat cap costs them alike and the road's term (x) would turn it across (fails
+    // so); a 1.8 m face is likelier to show 0.3 m than a 4.5 m one (axis_choice.hpp, the
+    // partial-view tie-break), so the squarely seen patch is the width.
+    cases.push_back(
+        {"corner_patch_across_the_road_33m",
+         {{5.0, 35.25}, kCarSize, 90.0 * kDeg},
+         {{{-3.0, 19.5, 0.0}, {2.44, 20.5, 3.0}}, {{2.85, 19.5, 0.0}, {9.0, 20.5, 3.0}}},
+         8,
+         40});
     return cases;
 }
 

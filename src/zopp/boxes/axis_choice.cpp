@@ -13,10 +13,18 @@ namespace {
 // squarely the face that spans this extent was seen (cos^2 of the angle between its normal and
 // the line of sight, averaged over the views). A shortfall counts at most kMaxShortfallCost
 // (axis_choice.hpp): past it, part of the face was hidden or returned nothing.
-double extent_cost(double extent_m, double size_m, double sd_m, double squareness) {
+struct ExtentCost {
+    double cost = 0.0;
+    bool capped = false;  ///< a shortfall past the cap
+};
+
+ExtentCost extent_cost(double extent_m, double size_m, double sd_m, double squareness) {
     const double over = std::max(0.0, extent_m - size_m) / sd_m;
     const double under = std::max(0.0, size_m - extent_m) / sd_m;
-    return over * over + squareness * std::min(under * under, kMaxShortfallCost);
+    ExtentCost c;
+    c.capped = under * under > kMaxShortfallCost;
+    c.cost = over * over + squareness * std::min(under * under, kMaxShortfallCost);
+    return c;
 }
 
 }  // namespace
@@ -44,11 +52,22 @@ AxisChoice choose_length_axis(const Rect2& rect,
         square2 /= static_cast<double>(n);
     }
     const double sl = std::max(0.05, prior.length_sd_m), sw = std::max(0.05, prior.width_sd_m);
+    const ExtentCost l1 = extent_cost(rect.extent1_m, prior.length_m, sl, square1);
+    const ExtentCost w2 = extent_cost(rect.extent2_m, prior.width_m, sw, square2);
+    const ExtentCost l2 = extent_cost(rect.extent2_m, prior.length_m, sl, square2);
+    const ExtentCost w1 = extent_cost(rect.extent1_m, prior.width_m, sw, square1);
     AxisChoice c;
-    c.cost_axis1 = extent_cost(rect.extent1_m, prior.length_m, sl, square1) +
-                   extent_cost(rect.extent2_m, prior.width_m, sw, square2);
-    c.cost_axis2 = extent_cost(rect.extent2_m, prior.length_m, sl, square2) +
-                   extent_cost(rect.extent1_m, prior.width_m, sw, square1);
+    c.cost_axis1 = l1.cost + w2.cost;
+    c.cost_axis2 = l2.cost + w1.cost;
+    // Every face short past the cap under both hypotheses (a corner patch, a short stretch of
+    // one face): the extents alone cannot tell them apart, so the squarer face is taken for the
+    // shorter side (axis_choice.hpp, "partial-view tie-break"), ahead of the road's term.
+    c.hidden_tie_break = l1.capped && w2.capped && l2.capped && w1.capped;
+    if (c.hidden_tie_break && prior.length_m > prior.width_m && prior.width_m > 0.0) {
+        const double log_ratio = 2.0 * std::log(prior.length_m / prior.width_m);
+        c.cost_axis1 += square1 * log_ratio;
+        c.cost_axis2 += square2 * log_ratio;
+    }
     if (road_axis_rad) {
         const double s = std::sin(rect.yaw_rad - *road_axis_rad);
         c.cost_axis1 += kRoadAxisCost * s * s;
