@@ -3,6 +3,7 @@
 #include "zopp/ground/ground_model.hpp"
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -137,6 +138,40 @@ TEST(SurfaceFit, PlaneFillIsExactOnAPlane) {
     // Exact but for the ridge that levels one-line windows (0.1 % of the grade's pull).
     for (std::size_t k = 0; k < z.size(); ++k)
         EXPECT_NEAR(f[k], z[k], 2e-3) << k;
+}
+
+TEST(SurfaceFit, FillRadiusIsHowFarTheEvidenceLies) {
+    // Same plane, only the corner i, j < 4 observed: a cell in it finds its 6 cells within a
+    // half-width of 1-2 cells; from the far corner (11, 8) a half-width of 8 reaches only the
+    // 4 kept cells of column 3, so 16 it is.
+    const std::size_t nx = 12;
+    const std::size_t ny = 9;
+    std::vector<float> z(nx * ny, 0.0F);
+    std::vector<std::uint8_t> keep(nx * ny, 0U);
+    for (std::size_t j = 0; j < 4; ++j)
+        for (std::size_t i = 0; i < 4; ++i)
+            keep[j * nx + i] = 1;
+    std::vector<std::uint8_t> radius(nx * ny, 0U);
+    const std::vector<float> f = fill_planes(z, keep, nx, ny, 6, 0.15, radius);
+    EXPECT_LE(radius[1 * nx + 1], 2U);
+    EXPECT_EQ(radius[8 * nx + 11], 16U);
+    EXPECT_NEAR(f[8 * nx + 11], 0.0, 1e-6);
+}
+
+TEST(GroundModel, EvidenceRadiusGrowsPastTheLastReturns) {
+    // A flat road seen out to 20 m (a return every 0.25 m), nothing beyond: at 5 m the height
+    // comes from the cell's neighbours; at 60 m from a plane carried over 40 m.
+    std::vector<core::PointXYZI> pts;
+    for (double x = -20.0; x <= 20.0; x += 0.25)
+        for (double y = -20.0; y <= 20.0; y += 0.25)
+            if (std::hypot(x, y) <= 20.0)
+                pts.push_back({static_cast<float>(x), static_cast<float>(y), -1.8F, 0.F});
+    pts.push_back({60.0F, 0.0F, 5.0F, 0.F});  // a lone return far out: a wall, not ground
+    const GroundModel g = build_ground_model(pts, GroundConfig{});
+    EXPECT_LE(g.evidence_radius_m(5.0, 0.0), 2.0);
+    EXPECT_GE(g.evidence_radius_m(60.0, 0.0), 32.0);
+    EXPECT_NEAR(g.ground_height_m(60.0, 0.0), -1.8, 0.01);
+    EXPECT_EQ(GroundModel{}.evidence_radius_m(0.0, 0.0), std::numeric_limits<double>::infinity());
 }
 
 }  // namespace

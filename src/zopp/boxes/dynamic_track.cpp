@@ -102,8 +102,8 @@ Refits refit_with_anchor(const TrackPoints& track,
         const Eigen::Vector3d c_w = f.T_world_vehicle * Eigen::Vector3d(c_v.x(), c_v.y(), 0.0);
         r.centers[j] = c_w.head<2>();
         r.yaw_world[j] = fit.yaw_rad + f.T_world_vehicle.yaw_rad();
-        const std::optional<double> g = ground_near(f, c_v);
-        r.has_ground[j] = g.has_value();
+        const GroundEvidence g = ground_near(f, c_v, track.frames[j].points, config);
+        r.has_ground[j] = g.ground.has_value();
         r.bottoms[j] = box_bottom(fit.z_min, fit.z_max, g, prior_height_m, config);
         r.views.push_back(view_height(track.frames[j].points, r.bottoms[j], f, config));
     }

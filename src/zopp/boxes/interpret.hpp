@@ -42,6 +42,16 @@ struct BoxesConfig {
     SmoothingConfig smoothing;
     ground::GroundConfig ground;  ///< the ground model under the boxes (zopp::ground)
     BeamConfig beams;
+    /// Where the ground under a box was not seen (ground.seen_radius_m), its bottom is the
+    /// middle of the interval its lowest return and the beam below leave (box_bottom,
+    /// vertical.hpp). Off by default: on both real samples it brings the far bottoms down onto
+    /// the road, but synthetic seeds 1-10, whose roads are planar so that the carried plane is
+    /// right, lose 0.4 vehicle AP3D@0.7 on average (docs/boxes.md, "The bottom far out").
+    bool bottom_beam_interval = false;
+    /// Height of a body's lowest edge (sill, bumper) above the road: the beam below an object's
+    /// lowest return may pass under it. Passenger cars 0.13-0.25 m, SUVs, vans and trucks up to
+    /// about 0.3 m; the largest is taken, so that the floor (beam_floor.hpp) stays below the road.
+    double body_clearance_m = 0.3;
     LearnedPriorConfig learning;
     std::size_t fps_points = 256;               ///< FPS sample size per fit (paper silent)
     std::size_t initial_fit_max_points = 4096;  ///< stride-subsample for the initial static fit

@@ -5,24 +5,44 @@
 #include <cmath>
 #include <limits>
 
+#include "zopp/boxes/beam_floor.hpp"
 #include "zopp/boxes/beams.hpp"
 
 namespace zopp::boxes::detail {
 
-std::optional<double> ground_near(const FrameContext& frame,
-                                  const Eigen::Vector2d& center_vehicle) {
-    if (frame.ground.empty()) return std::nullopt;
-    return frame.ground.ground_height_m(center_vehicle.x(), center_vehicle.y());
+GroundEvidence ground_near(const FrameContext& frame,
+                           const Eigen::Vector2d& center_vehicle,
+                           std::span<const Eigen::Vector3d> points_vehicle,
+                           const BoxesConfig& config) {
+    GroundEvidence e;
+    if (frame.ground.empty()) return e;
+    e.ground = frame.ground.ground_height_m(center_vehicle.x(), center_vehicle.y());
+    e.evidence_radius_m = frame.ground.evidence_radius_m(center_vehicle.x(), center_vehicle.y());
+    if (points_vehicle.empty()) return e;
+    const Eigen::Vector3d* low = &points_vehicle[0];
+    for (const Eigen::Vector3d& p : points_vehicle)
+        if (p.z() < low->z()) low = &p;
+    e.beam_floor_z = beam_floor_z(*low, frame.lidars, config.beams.gap_rad);
+    return e;
 }
 
 double box_bottom(double z_min,
                   double z_max,
-                  std::optional<double> ground,
+                  const GroundEvidence& evidence,
                   double prior_height_m,
                   const BoxesConfig& config) {
-    if (!ground) return z_min;
-    if (z_min - *ground <= config.ground_snap_m) return std::min(z_min, *ground);
-    if (prior_height_m > 0.0 && z_max - *ground <= 1.5 * prior_height_m) return *ground;
+    if (!evidence.ground) return z_min;
+    const double ground = *evidence.ground;
+    const double floor = evidence.beam_floor_z - config.body_clearance_m;
+    // A ground below the floor would have let the beam below reach the object's body: something
+    // nearer (another object, a crest) stopped that beam, hiding the lower part; the floor then
+    // says nothing and the ground decides, as where it was seen.
+    const bool unseen = evidence.evidence_radius_m > config.ground.seen_radius_m;
+    if (config.bottom_beam_interval && unseen && std::isfinite(floor) && floor < z_min &&
+        ground >= floor)
+        return 0.5 * (floor + z_min);
+    if (z_min - ground <= config.ground_snap_m) return std::min(z_min, ground);
+    if (prior_height_m > 0.0 && z_max - ground <= 1.5 * prior_height_m) return ground;
     return z_min;
 }
 
@@ -78,10 +98,10 @@ StaticVertical static_vertical(const TrackPoints& track,
             z_min = std::min(z_min, p.z());
             z_max = std::max(z_max, p.z());
         }
-        const std::optional<double> g = ground_near(f, c_v.head<2>());
+        const GroundEvidence g = ground_near(f, c_v.head<2>(), of.points, config);
         const double bottom = box_bottom(z_min, z_max, g, prior_height_m, config);
         v.bottom_vehicle.push_back(bottom);
-        v.grounded.push_back(g.has_value() ? 1 : 0);
+        v.grounded.push_back(g.ground.has_value() ? 1 : 0);
         views.push_back(view_height(of.points, bottom, f, config));
         world_bottoms.push_back(
             (f.T_world_vehicle * Eigen::Vector3d(c_v.x(), c_v.y(), bottom)).z());

@@ -5,6 +5,7 @@
 // clipped or unseen. Pure.
 #pragma once
 
+#include <limits>
 #include <optional>
 #include <span>
 #include <vector>
@@ -17,17 +18,32 @@
 
 namespace zopp::boxes::detail {
 
-/// Ground height (vehicle frame of `frame`) under a footprint's centre, if the frame has a
-/// ground model. The model (zopp::ground) is valid at every range: cells the object shadows, or
-/// that hold walls and hedges, take the plane of the road around them.
-std::optional<double> ground_near(const FrameContext& frame, const Eigen::Vector2d& center_vehicle);
+/// What one frame says of the ground under an object (vehicle frame of `frame`): the ground
+/// model's height under the footprint's centre (none without a model; the model is valid at
+/// every range: cells the object shadows, or that hold walls and hedges, take the plane of the
+/// road around them), how far from there its evidence lies, and the floor the beam below the
+/// object's lowest return puts under it (beam_floor.hpp; -infinity without beams).
+struct GroundEvidence {
+    std::optional<double> ground;
+    double evidence_radius_m = std::numeric_limits<double>::infinity();
+    double beam_floor_z = -std::numeric_limits<double>::infinity();
+};
+GroundEvidence ground_near(const FrameContext& frame,
+                           const Eigen::Vector2d& center_vehicle,
+                           std::span<const Eigen::Vector3d> points_vehicle,
+                           const BoxesConfig& config);
 
-// The bottom goes down to the ground when the lowest point is near it, or when the object is
-// of a class that stands on the ground and its top is within 1.5 typical heights of it (only
-// the roof of a car behind another car is seen).
+// The bottom goes down to the ground when the lowest point is near it, or when the object is of
+// a class that stands on the ground and its top is within 1.5 typical heights of it (only the
+// roof of a car behind another car is seen). With bottom_beam_interval, where the ground under
+// the object was not seen (a plane carried from farther than ground.seen_radius_m), the
+// object's own returns and beams bound its bottom instead: it lies between the beam floor less
+// the body's clearance and the lowest return, and the middle of that interval is taken (the
+// lowest return falls anywhere on the lower body between two beams), unless that ground lies
+// below the floor (the beam below was stopped before the object: its lower part is hidden).
 double box_bottom(double z_min,
                   double z_max,
-                  std::optional<double> ground,
+                  const GroundEvidence& evidence,
                   double prior_height_m,
                   const BoxesConfig& config);
 

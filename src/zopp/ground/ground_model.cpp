@@ -31,6 +31,16 @@ double GroundModel::ground_height_m(double x_m, double y_m) const {
            ty * ((1.0 - tx) * h(i, j1) + tx * h(i1, j1));
 }
 
+double GroundModel::evidence_radius_m(double x_m, double y_m) const {
+    if (empty() || fill_radius_cells.size() != height_m.size())
+        return std::numeric_limits<double>::infinity();
+    const double fx = std::clamp((x_m - x0_m) / cell_m, 0.0, static_cast<double>(nx - 1));
+    const double fy = std::clamp((y_m - y0_m) / cell_m, 0.0, static_cast<double>(ny - 1));
+    const std::uint8_t r =
+        fill_radius_cells[static_cast<std::size_t>(fy) * nx + static_cast<std::size_t>(fx)];
+    return r == 0 ? std::numeric_limits<double>::infinity() : static_cast<double>(r) * cell_m;
+}
+
 std::size_t GroundModel::kept_cells() const {
     return static_cast<std::size_t>(std::count(kept.begin(), kept.end(), std::uint8_t{1}));
 }
@@ -117,8 +127,13 @@ GroundModel build_ground_model(std::span<const core::PointXYZI> points,
     const std::vector<std::uint8_t> refit = within(z, planes, config.inlier_tol_m);
     for (std::size_t k = 0; k < keep.size(); ++k)
         keep[k] = keep[k] != 0 && refit[k] != 0 ? 1 : 0;
-    g.height_m = fill_planes(z, keep, g.nx, g.ny, config.fit_min_cells, rise_per_cell);
-    if (std::count(keep.begin(), keep.end(), std::uint8_t{1}) == 0) g.height_m.clear();
+    g.fill_radius_cells.assign(keep.size(), 0U);
+    g.height_m =
+        fill_planes(z, keep, g.nx, g.ny, config.fit_min_cells, rise_per_cell, g.fill_radius_cells);
+    if (std::count(keep.begin(), keep.end(), std::uint8_t{1}) == 0) {
+        g.height_m.clear();
+        g.fill_radius_cells.clear();
+    }
     g.kept = std::move(keep);
     return g;
 }

@@ -43,6 +43,11 @@ struct GroundConfig {
     double inlier_tol_m = 0.15;
     /// Kept cells a window needs to fit a plane (3 fix a plane; 6 tolerate one bad cell).
     std::size_t fit_min_cells = 6;
+    /// The ground at a place counts as seen when the plane there came from kept cells within
+    /// this (the fill window's half-width): a car's footprint and its shadow span a few metres;
+    /// a plane carried farther (past a 32-beam sensor's last road ring, 40 m and more out) is
+    /// an extrapolation: a grade change of 2 % over 16 m misses the road by 0.3 m.
+    double seen_radius_m = 8.0;
 };
 
 struct GroundModel {
@@ -54,6 +59,10 @@ struct GroundModel {
     std::vector<float> height_m;     ///< nx * ny (row y-major), finite wherever a cell exists
     std::vector<std::uint8_t> kept;  ///< 1 where the cell held an accepted ground return
     std::vector<float> candidate_m;  ///< the cell's lowest return (NaN where none)
+    /// Half-width (cells) of the window whose kept cells gave the cell's height (step 4): 1-2
+    /// where the ground was seen around the cell, 16 and more where its height is a plane
+    /// extrapolated from far away (past the last ring, into a wide shadow).
+    std::vector<std::uint8_t> fill_radius_cells;
 
     [[nodiscard]] bool empty() const { return height_m.empty(); }
     /// The ground height under (x, y), bilinear between cell centres; outside the grid, the
@@ -63,6 +72,10 @@ struct GroundModel {
     [[nodiscard]] double height_above_ground_m(double x_m, double y_m, double z_m) const {
         return z_m - ground_height_m(x_m, y_m);
     }
+    /// How far (m) from (x, y) the ground evidence of its height lies: the fill window's
+    /// half-width at the cell holding (x, y) (the nearest edge cell outside the grid); +infinity
+    /// when the model is empty.
+    [[nodiscard]] double evidence_radius_m(double x_m, double y_m) const;
     /// Number of cells that held accepted ground returns.
     [[nodiscard]] std::size_t kept_cells() const;
 };

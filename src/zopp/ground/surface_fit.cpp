@@ -159,7 +159,8 @@ std::vector<float> fill_planes(std::span<const float> z,
                                std::size_t nx,
                                std::size_t ny,
                                std::size_t min_cells,
-                               double max_grade) {
+                               double max_grade,
+                               std::span<std::uint8_t> radius_cells) {
     std::vector<float> out(nx * ny, std::numeric_limits<float>::quiet_NaN());
     const std::vector<double> s = moment_tables(z, keep, nx, ny);
     const std::size_t total = static_cast<std::size_t>(s[((ny) * (nx + 1) + nx) * kMoments]);
@@ -170,9 +171,12 @@ std::vector<float> fill_planes(std::span<const float> z,
         for (std::size_t j = rows.begin(); j < rows.end(); ++j) {
             for (std::size_t i = 0; i < nx; ++i) {
                 for (std::size_t r = 1;; r *= 2) {
-                    if (window_plane(s, nx, ny, i, j, r, need, max_grade, out[j * nx + i]) ||
-                        r > r_max)
-                        break;
+                    const bool fitted =
+                        window_plane(s, nx, ny, i, j, r, need, max_grade, out[j * nx + i]);
+                    if (fitted && !radius_cells.empty())
+                        radius_cells[j * nx + i] =
+                            static_cast<std::uint8_t>(std::min<std::size_t>(r, 255));
+                    if (fitted || r > r_max) break;
                 }
             }
         }

@@ -25,12 +25,15 @@ void drop_pits(std::vector<float>& z, std::size_t nx, std::size_t ny, double dep
 /// Fills every cell from the least-squares plane z = a + b x + c y of the kept cells (z finite
 /// where keep is 1) in the smallest square window (half-width 1, 2, 4, ... cells) holding at
 /// least min_cells of them; the plane's grade is clamped to max_grade (rise per cell). Cells no
-/// window reaches stay NaN only when no cell is kept.
+/// window reaches stay NaN only when no cell is kept. radius_cells (empty, or one per cell)
+/// receives each cell's window half-width in cells, capped at 255 (0 where none fits): how far
+/// from the cell the evidence of its height lies.
 [[nodiscard]] std::vector<float> fill_planes(std::span<const float> z,
                                              std::span<const std::uint8_t> keep,
                                              std::size_t nx,
                                              std::size_t ny,
                                              std::size_t min_cells,
-                                             double max_grade);
+                                             double max_grade,
+                                             std::span<std::uint8_t> radius_cells = {});
 
 }  // namespace zopp::ground

@@ -72,6 +72,9 @@ Json boxes_config_json(const boxes::BoxesConfig& c) {
         {"min_fit_points", c.min_fit_points},
         {"min_size_m", c.min_size_m},
         {"ground_snap_m", c.ground_snap_m},
+        {"ground_seen_radius_m", c.ground.seen_radius_m},
+        {"body_clearance_m", c.body_clearance_m},
+        {"bottom_beam_interval", c.bottom_beam_interval},
         {"ground_cell_m", c.ground.cell_m},
         {"ground_max_slope", c.ground.max_slope},
         {"ground_inlier_tol_m", c.ground.inlier_tol_m},
@@ -159,6 +162,10 @@ boxes::BoxesConfig boxes_config_from(const Json& config) {
     read(s, "min_size_m", c.min_size_m);
     if (!(c.min_size_m > 0.0)) bad("boxes.min_size_m", "must be positive");
     read(s, "ground_snap_m", c.ground_snap_m);
+    read(s, "ground_seen_radius_m", c.ground.seen_radius_m);
+    read(s, "body_clearance_m", c.body_clearance_m);
+    read(s, "bottom_beam_interval", c.bottom_beam_interval);
+    if (!(c.body_clearance_m >= 0.0)) bad("boxes.body_clearance_m", "must be >= 0");
     read(s, "ground_cell_m", c.ground.cell_m);
     if (!(c.ground.cell_m >= 0.1)) bad("boxes.ground_cell_m", "must be at least 0.1");
     read(s, "ground_max_slope", c.ground.max_slope);
