@@ -82,6 +82,15 @@ void for_each_key(BoxesSection& s, Visit&& visit) {
           "(\"Height (session 7)\"); off: the next beam above is the ceiling");
     visit("min_size_m", c.min_size_m, "floor of every dimension");
     visit("ground_snap_m", c.ground_snap_m, "bottom snaps to ground within this");
+    visit("bottom_beam_interval", c.bottom_beam_interval,
+          "where the ground under a box was not seen, the bottom is the middle of the beam "
+          "interval (\"The bottom far out\")");
+    visit("ground_seen_radius_m", c.ground.seen_radius_m,
+          "the ground counts as seen when the model's plane came from kept cells this close "
+          "(`ground::GroundConfig::seen_radius_m`)");
+    visit("body_clearance_m", c.body_clearance_m,
+          "a body's lowest edge above the road: the beam below the lowest return may pass under "
+          "it");
     visit("ground_cell_m", c.ground.cell_m,
           "the ground model under the boxes (zopp::ground, docs/lift.md): cell side, >= 0.1");
     visit("ground_max_slope", c.ground.max_slope, "its steepest grade, rise over run");
@@ -149,6 +158,7 @@ void check_ranges(const boxes::BoxesConfig& c) {
     require(c.anchor_quantile >= 0.0 && c.anchor_quantile <= 1.0, "anchor_quantile",
             "must be in [0, 1]");
     require(c.min_size_m > 0.0, "min_size_m", "must be positive");
+    require(c.body_clearance_m >= 0.0, "body_clearance_m", "must be >= 0");
     require(c.ground.cell_m >= 0.1, "ground_cell_m", "must be at least 0.1");
     require(c.ground.max_slope >= 0.0 && c.ground.inlier_tol_m >= 0.0, "ground_max_slope",
             "ground slope and tolerance must be >= 0");
