@@ -5,6 +5,8 @@
 // the first quarter of the frames (the 2D stage missed them), where the static extension finds
 // them in each frame's LiDAR returns (an obstacle index of every object's points). Algorithm
 // only: reading the run folder is io's (io_bench); the indexes are built outside the timing.
+// BM_InterpretBoxesTwoPass is the same in the boxes stage's two passes (BoxesInterpretation):
+// the tracks boxed, then the frames' indexes handed over one at a time for the extensions.
 #include <cmath>
 #include <vector>
 
@@ -18,6 +20,7 @@ namespace {
 struct Scene {
     std::vector<boxes::FrameContext> frames;
     std::vector<boxes::TrackPoints> tracks;
+    std::vector<boxes::ObstacleIndex> indexes;  // frames[i].obstacles, for the second pass
 };
 
 Scene make_scene(std::size_t n_frames, std::size_t n_tracks) {
@@ -59,8 +62,10 @@ Scene make_scene(std::size_t n_frames, std::size_t n_tracks) {
         }
         s.tracks.push_back(std::move(t));
     }
-    for (std::size_t i = 0; i < n_frames; ++i)
+    for (std::size_t i = 0; i < n_frames; ++i) {
         s.frames[i].obstacles = boxes::ObstacleIndex(clouds[i], {});
+        s.indexes.push_back(s.frames[i].obstacles);
+    }
     return s;
 }
 
@@ -78,6 +83,36 @@ void BM_InterpretBoxes(benchmark::State& state) {
         boxes::interpret_boxes(scene.tracks, scene.frames, config, *completer).counts.boxes);
 }
 BENCHMARK(BM_InterpretBoxes)
+    ->Args({10, 5})
+    ->Args({200, 50})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_InterpretBoxesTwoPass(benchmark::State& state) {
+    Scene scene = make_scene(static_cast<std::size_t>(state.range(0)),
+                             static_cast<std::size_t>(state.range(1)));
+    std::vector<boxes::FrameContext> bare = scene.frames;  // as the stage's: no indexes
+    for (boxes::FrameContext& f : bare)
+        f.obstacles = boxes::ObstacleIndex();
+    const auto completer = completion::make_completer({});
+    const boxes::BoxesConfig config;
+    std::size_t boxes = 0, held = 0;
+    for (auto _ : state) {
+        state.PauseTiming();
+        std::vector<boxes::ObstacleIndex> indexes = scene.indexes;
+        state.ResumeTiming();
+        boxes::BoxesInterpretation b(scene.tracks, bare, config, *completer);
+        for (std::size_t i = 0; i < indexes.size(); ++i)
+            b.add_returns(i, std::move(indexes[i]));
+        held = b.max_held_frames();
+        const boxes::BoxesResult r = b.finish();
+        boxes = r.counts.boxes;
+        benchmark::DoNotOptimize(r.tracks.data());
+    }
+    state.counters["boxes"] = static_cast<double>(boxes);
+    state.counters["held_frames"] = static_cast<double>(held);
+}
+BENCHMARK(BM_InterpretBoxesTwoPass)
     ->Args({10, 5})
     ->Args({200, 50})
     ->Unit(benchmark::kMillisecond)

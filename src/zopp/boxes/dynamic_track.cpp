@@ -207,8 +207,7 @@ void process_dynamic(const TrackPoints& track,
                        score_of(track.frames[j].points.size(), n, config));
         world_boxes.push_back(box);
     }
-    if (config.dynamic_extend_frames > 0)
-        extend_dynamic(track, smooth, world_boxes, frames, config, s, out);
+    plan_dynamic_extension(track, smooth, world_boxes, frames, config, out);
 }
 
 }  // namespace zopp::boxes::detail

@@ -1,13 +1,19 @@
 // SPDX-License-Identifier: MIT
 // Box interpretation (paper 3.3.2), the driver: the per-frame cluster filter (clusters.cpp), the
 // log's own size priors (learned_priors.cpp), then per track its motion state (motion.cpp) and
-// the static (static_track.cpp) or the dynamic path (dynamic_track.cpp).
+// the static (static_track.cpp) or the dynamic path (dynamic_track.cpp); then the extensions
+// into the frames without the track's labels (extension.cpp), as the frames' returns arrive.
 #include "zopp/boxes/interpret.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
 
 #include <tbb/parallel_for.h>
 
 #include "zopp/boxes/clusters.hpp"
 #include "zopp/boxes/dynamic_track.hpp"
+#include "zopp/boxes/extension.hpp"
 #include "zopp/boxes/static_track.hpp"
 #include "zopp/boxes/track_out.hpp"
 
@@ -47,7 +53,6 @@ void interpret_track(const TrackPoints& kept,
         out.counts.dynamic_tracks = 1;
         detail::process_dynamic(kept, motion, world, frames, config, completer, s, out);
     }
-    out.counts.boxes = out.track.boxes.size();
 }
 
 // The counts of a track that got boxes (the outlier points are counted for every track).
@@ -71,32 +76,115 @@ void add_counts(const BoxesCounts& d, BoxesCounts& c) {
 
 }  // namespace
 
+BoxesInterpretation::BoxesInterpretation(std::span<const TrackPoints> tracks,
+                                         std::span<const FrameContext> frames,
+                                         const BoxesConfig& config,
+                                         const completion::PointCompleter& completer)
+    : frames_(frames), config_(config), outs_(tracks.size()) {
+    std::vector<TrackPoints> kept(tracks.size());
+    tbb::parallel_for(std::size_t{0}, tracks.size(), [&](std::size_t t) {
+        kept[t] = detail::clustered(tracks[t], frames, config, outs_[t].counts);
+    });
+    interpret(std::move(kept), completer);
+}
+
+BoxesInterpretation::BoxesInterpretation(std::vector<TrackPoints>&& tracks,
+                                         std::span<const FrameContext> frames,
+                                         const BoxesConfig& config,
+                                         const completion::PointCompleter& completer)
+    : frames_(frames), config_(config), outs_(tracks.size()) {
+    // Each track's points freed once clustered: one copy of the points is held, not two.
+    std::vector<TrackPoints> kept(tracks.size());
+    tbb::parallel_for(std::size_t{0}, tracks.size(), [&](std::size_t t) {
+        kept[t] = detail::clustered(tracks[t], frames, config, outs_[t].counts);
+        tracks[t] = TrackPoints();
+    });
+    tracks = std::vector<TrackPoints>();
+    interpret(std::move(kept), completer);
+}
+
+void BoxesInterpretation::interpret(std::vector<TrackPoints> kept,
+                                    const completion::PointCompleter& completer) {
+    // The log's own size priors (learned_priors.hpp), the table where it has too few objects.
+    priors_ = learn_size_priors(kept, frames_, config_.priors, config_.learning);
+    for (std::size_t c = 0; c < core::kNumClasses; ++c)
+        if (config_.priors[c].valid()) config_.priors[c] = priors_[c].prior;
+    tbb::parallel_for(std::size_t{0}, kept.size(), [&](std::size_t t) {
+        interpret_track(kept[t], frames_, config_, completer, outs_[t]);
+    });
+}
+
+BoxesInterpretation::~BoxesInterpretation() = default;
+
+bool BoxesInterpretation::needs_returns() const {
+    return std::any_of(outs_.begin(), outs_.end(), [](const TrackOut& o) {
+        return o.extension.kind != detail::ExtensionPlan::Kind::kNone;
+    });
+}
+
+void BoxesInterpretation::add_returns(std::size_t frame, ObstacleIndex returns) {
+    if (frame != next_frame_ || frame >= frames_.size())
+        throw std::logic_error("boxes: returns of frame " + std::to_string(frame) +
+                               " added out of order (expected frame " +
+                               std::to_string(next_frame_) + ")");
+    held_.push_back(std::move(returns));
+    ++next_frame_;
+    max_held_ = std::max(max_held_, held_.size());
+    if (next_frame_ - extended_to_ < kBlockFrames && next_frame_ < frames_.size()) return;
+    std::vector<const ObstacleIndex*> window;
+    for (const ObstacleIndex& r : held_)
+        window.push_back(&r);
+    extend(window, held_first_, next_frame_);
+    // Kept for the next block: the frames its backward chains may reach.
+    const std::size_t keep = std::min(held_.size(), detail::extension_window_frames(config_));
+    held_.erase(held_.begin(), held_.end() - static_cast<std::ptrdiff_t>(keep));
+    held_first_ = next_frame_ - keep;
+}
+
+void BoxesInterpretation::extend(std::span<const ObstacleIndex* const> window,
+                                 std::size_t window_first,
+                                 std::size_t last) {
+    const detail::ReturnsWindow w{window_first, window};
+    tbb::parallel_for(std::size_t{0}, outs_.size(), [&](std::size_t t) {
+        if (outs_[t].extension.kind == detail::ExtensionPlan::Kind::kNone) return;
+        detail::Scratch s;
+        detail::extend_into(frames_, w, extended_to_, last, config_, s, outs_[t]);
+    });
+    extended_to_ = last;
+}
+
+BoxesResult BoxesInterpretation::finish() {
+    if (next_frame_ != 0 && next_frame_ != frames_.size())
+        throw std::logic_error("boxes: returns of " + std::to_string(next_frame_) + " of " +
+                               std::to_string(frames_.size()) + " frames added");
+    BoxesResult result;
+    for (TrackOut& o : outs_) {
+        result.counts.outlier_points += o.counts.outlier_points;
+        if (o.track.boxes.empty()) continue;
+        detail::sort_boxes(o);
+        o.counts.boxes = o.track.boxes.size();
+        add_counts(o.counts, result.counts);
+        result.tracks.push_back(std::move(o.track));
+    }
+    result.priors = priors_;
+    outs_.clear();
+    return result;
+}
+
 BoxesResult interpret_boxes(std::span<const TrackPoints> tracks,
                             std::span<const FrameContext> frames,
                             const BoxesConfig& config,
                             const completion::PointCompleter& completer) {
-    std::vector<TrackOut> outs(tracks.size());
-    std::vector<TrackPoints> kept(tracks.size());
-    tbb::parallel_for(std::size_t{0}, tracks.size(), [&](std::size_t t) {
-        kept[t] = detail::clustered(tracks[t], frames, config, outs[t].counts);
-    });
-    // The log's own size priors (learned_priors.hpp), the table where it has too few objects.
-    const LearnedPriors learned = learn_size_priors(kept, frames, config.priors, config.learning);
-    BoxesConfig local = config;
-    for (std::size_t c = 0; c < core::kNumClasses; ++c)
-        if (config.priors[c].valid()) local.priors[c] = learned[c].prior;
-    tbb::parallel_for(std::size_t{0}, tracks.size(), [&](std::size_t t) {
-        interpret_track(kept[t], frames, local, completer, outs[t]);
-    });
-    BoxesResult result;
-    for (TrackOut& o : outs) {
-        result.counts.outlier_points += o.counts.outlier_points;
-        if (o.track.boxes.empty()) continue;
-        add_counts(o.counts, result.counts);
-        result.tracks.push_back(std::move(o.track));
+    BoxesInterpretation b(tracks, frames, config, completer);
+    // Every frame's index is at hand: one block over the whole sequence.
+    if (b.needs_returns()) {
+        std::vector<const ObstacleIndex*> window;
+        for (const FrameContext& f : frames)
+            window.push_back(&f.obstacles);
+        b.extend(window, 0, frames.size());
+        b.next_frame_ = frames.size();
     }
-    result.priors = learned;
-    return result;
+    return b.finish();
 }
 
 }  // namespace zopp::boxes

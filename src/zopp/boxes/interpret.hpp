@@ -149,11 +149,70 @@ struct BoxesResult {
     LearnedPriors priors;  ///< the size priors used, per class (learned from the log or the table)
 };
 
-/// frames: indexed by frame number (every TrackPoints frame must be < frames.size()).
-/// Deterministic and independent of the thread count.
+/// frames: indexed by frame number (every TrackPoints frame must be < frames.size()), each with
+/// its obstacle index for the extensions. Deterministic and independent of the thread count.
 [[nodiscard]] BoxesResult interpret_boxes(std::span<const TrackPoints> tracks,
                                           std::span<const FrameContext> frames,
                                           const BoxesConfig& config,
                                           const completion::PointCompleter& completer);
+
+namespace detail {
+struct TrackOut;
+}
+
+/// interpret_boxes in two passes over the frames, as the boxes stage runs it so that its memory
+/// does not grow with the frames' returns (docs/batch.md). The constructor boxes every track in
+/// its own frames (`frames`, whose obstacle indexes it does not read; the caller keeps them
+/// alive until finish) and plans the extensions (BoxesConfig::static_extend,
+/// dynamic_extend_frames); add_returns then takes each frame's returns in frame order and
+/// extends the tracks into them, a block of kBlockFrames frames at a time, holding at most
+/// dynamic_extend_frames + kBlockFrames frames' indexes (the chain before a track's first
+/// observation runs backwards); finish returns what interpret_boxes returns for the same frames
+/// with those indexes. Without any add_returns call, no box is extended (as with empty indexes).
+class BoxesInterpretation {
+  public:
+    static constexpr std::size_t kBlockFrames = 16;
+    BoxesInterpretation(std::span<const TrackPoints> tracks,
+                        std::span<const FrameContext> frames,
+                        const BoxesConfig& config,
+                        const completion::PointCompleter& completer);
+    /// The same, freeing each track's points once it has a copy of them (the boxes stage's).
+    BoxesInterpretation(std::vector<TrackPoints>&& tracks,
+                        std::span<const FrameContext> frames,
+                        const BoxesConfig& config,
+                        const completion::PointCompleter& completer);
+    BoxesInterpretation(const BoxesInterpretation&) = delete;
+    BoxesInterpretation& operator=(const BoxesInterpretation&) = delete;
+    ~BoxesInterpretation();
+
+    /// Whether any track has an extension to run (otherwise the returns need not be read).
+    [[nodiscard]] bool needs_returns() const;
+    /// Frame `frame`'s returns (vehicle frame; frames 0, 1, ... in turn; std::logic_error
+    /// otherwise).
+    void add_returns(std::size_t frame, ObstacleIndex returns);
+    /// The boxes (every frame's returns added, or none). Call once.
+    [[nodiscard]] BoxesResult finish();
+    /// The most frames' obstacle indexes held at once so far.
+    [[nodiscard]] std::size_t max_held_frames() const { return max_held_; }
+
+  private:
+    friend BoxesResult interpret_boxes(std::span<const TrackPoints>,
+                                       std::span<const FrameContext>,
+                                       const BoxesConfig&,
+                                       const completion::PointCompleter&);
+    void interpret(std::vector<TrackPoints> kept, const completion::PointCompleter& completer);
+    void extend(std::span<const ObstacleIndex* const> window,
+                std::size_t window_first,
+                std::size_t last);
+    std::span<const FrameContext> frames_;
+    BoxesConfig config_;
+    std::vector<detail::TrackOut> outs_;
+    LearnedPriors priors_;
+    std::vector<ObstacleIndex> held_;  // frames [held_first_, next_frame_)
+    std::size_t held_first_ = 0;
+    std::size_t next_frame_ = 0;   // the next frame add_returns takes
+    std::size_t extended_to_ = 0;  // frames before this are extended into
+    std::size_t max_held_ = 0;
+};
 
 }  // namespace zopp::boxes

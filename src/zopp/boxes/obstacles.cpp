@@ -40,7 +40,7 @@ ObstacleIndex::ObstacleIndex(std::span<const core::PointXYZI> points, const Obst
     std::sort(keyed.begin(), keyed.end());
     keyed.erase(std::unique(keyed.begin(), keyed.end()), keyed.end());
     // Only the cells that hold returns are listed (most of the square is empty where the
-    // returns are sparse; every frame's index is kept by the boxes stage: issue 21's memory).
+    // returns are sparse; the boxes stage holds a window of frames' indexes: docs/batch.md).
     row_first_.assign(cells_ + 1, 0U);
     voxels_.reserve(keyed.size());
     for (std::size_t k = 0; k < keyed.size(); ++k) {

@@ -21,8 +21,9 @@ constexpr double kSupportMinLength_m = 1.5;
 // something else.
 constexpr double kMaxSizeRatio = 1.5;
 
-// The static box in every frame: observed frames at their own bottom, the others where the
-// static extension finds the object's returns in it (BoxesConfig::static_extend).
+// The static box in its observed frames, at each frame's own bottom; the static extension
+// (BoxesConfig::static_extend) adds it where a frame's returns fill it, once the frames' returns
+// are read (extension.hpp).
 void emit_static_boxes(const TrackPoints& track,
                        const core::Box3& box,
                        const StaticVertical& v,
@@ -30,25 +31,15 @@ void emit_static_boxes(const TrackPoints& track,
                        std::span<const FrameContext> frames,
                        const BoxesConfig& config,
                        TrackOut& out) {
-    std::size_t j = 0;  // the next observed frame
-    for (std::size_t fi = 0; fi < frames.size(); ++fi) {
-        if (j < track.frames.size() && track.frames[j].frame == fi) {
-            if (!v.grounded[j]) ++out.counts.no_ground_boxes;
-            emit_world_box(out, box, frames[fi], fi, track.frames[j].points.size(), score);
-            // z from the frame's own bottom: a pose's z error (nuScenes poses keep the road's
-            // pitch at z = 0) moves the world box, not the object in the frame.
-            out.track.boxes.back().box.center.z() = v.bottom_vehicle[j] + 0.5 * v.height;
-            ++j;
-            continue;
-        }
-        // The static extension (BoxesConfig::static_extend).
-        if (!config.static_extend || frames[fi].obstacles.empty()) continue;
-        const std::size_t returns = returns_in_box(
-            core::transform_box(frames[fi].T_world_vehicle.inverse(), box), frames[fi], config);
-        if (returns < extension_min_returns(config)) continue;
-        ++out.counts.extended_boxes;
-        emit_world_box(out, box, frames[fi], fi, returns, score);
+    for (std::size_t j = 0; j < track.frames.size(); ++j) {
+        const std::size_t fi = track.frames[j].frame;
+        if (!v.grounded[j]) ++out.counts.no_ground_boxes;
+        emit_world_box(out, box, frames[fi], fi, track.frames[j].points.size(), score);
+        // z from the frame's own bottom: a pose's z error (nuScenes poses keep the road's
+        // pitch at z = 0) moves the world box, not the object in the frame.
+        out.track.boxes.back().box.center.z() = v.bottom_vehicle[j] + 0.5 * v.height;
     }
+    plan_static_extension(track, box, score, config, out);
 }
 
 }  // namespace

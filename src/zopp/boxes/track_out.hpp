@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -12,9 +13,37 @@
 
 namespace zopp::boxes::detail {
 
+// What the extensions (extension.hpp) need of a boxed track until the frames' returns are read
+// again: the boxes stage reads them in a second pass over the frames (BoxesInterpretation) rather
+// than holding every frame's obstacle index. Empty (kind kNone) where no extension applies.
+struct ExtensionPlan {
+    enum class Kind { kNone, kStatic, kDynamic };
+    Kind kind = Kind::kNone;
+    std::vector<std::size_t> observed;  ///< the track's frames, increasing
+    /// static: the world box and its score, tested in every frame it was not observed in.
+    core::Box3 static_box_world;
+    double static_score = 0.0;
+    /// dynamic: the world box per observed frame; the end velocities (smoothed); centred
+    /// placement (body_centred classes).
+    std::vector<core::Box3> world_boxes;
+    Eigen::Vector2d first_velocity_mps = Eigen::Vector2d::Zero();
+    bool centred = false;
+    /// The forward chain after the last observation, advanced one frame at a time as the frames
+    /// arrive in order: the last located box, its time, the misses in a row.
+    struct Chain {
+        core::Box3 last;
+        double t_last_s = 0.0;
+        Eigen::Vector2d velocity_mps = Eigen::Vector2d::Zero();
+        std::size_t misses = 0;
+        bool done = false;
+    };
+    Chain forward;
+};
+
 struct TrackOut {
     core::Track track;
     BoxesCounts counts;
+    ExtensionPlan extension;
 };
 
 /// A world-frame box appended to the track in `frame_index` (its vehicle frame).

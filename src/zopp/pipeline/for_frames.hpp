@@ -17,22 +17,23 @@
 
 namespace zopp::pipeline {
 
-/// Runs job(i) for i in [0, n); progress (may be null) advances once per job. Inside a stage,
-/// each job's wall time is added to frame i of the stage's FrameTimings (frame_timings.hpp).
+/// Runs job(i) for i in [first, first + n) (a block of frames: first > 0); progress (may be
+/// null) advances once per job. Inside a stage, each job's wall time is added to frame i of the
+/// stage's FrameTimings (frame_timings.hpp).
 template <typename Job>
-void for_frames(std::size_t n, ProgressBar* progress, const Job& job) {
+void for_frames(std::size_t n, ProgressBar* progress, const Job& job, std::size_t first = 0) {
     std::vector<std::optional<io::InputError>> errors(n);
     FrameTimings* const timings = active_frame_timings();
-    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+    tbb::parallel_for(first, first + n, [&](std::size_t i) {
         const auto start = std::chrono::steady_clock::now();
         try {
             job(i);
         } catch (const io::InputError& error) {
-            errors[i] = error;
+            errors[i - first] = error;
         }
         if (timings) {
-            timings->add(i, std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-                                .count());
+            timings->add(
+                i, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
         }
         if (progress) progress->advance();
     });

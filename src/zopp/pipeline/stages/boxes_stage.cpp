@@ -147,34 +147,31 @@ class BoxesStage final : public Stage {
     void run(StageContext& context) const override;
 };
 
-void BoxesStage::run(StageContext& context) const {
+// The first pass over the frames: per frame the instance points (vehicle frame), the pose, the
+// ground grid and the beam elevations. Frames are read in parallel into their own slots, then
+// merged in frame order (thread-count independent; so is the error reported when several frames
+// are bad: the lowest one's).
+struct FirstPass {
+    std::vector<boxes::FrameInstances> data;
+    std::vector<boxes::FrameContext> frames;
+    std::vector<ground::GroundModel> level_grounds;  // boxes.level_poses only
+};
+FirstPass read_frames(const StageContext& context,
+                      const std::filesystem::path& points_dir,
+                      const boxes::BoxesConfig& config,
+                      bool levelling) {
     const io::SequenceReader& sequence = context.sequence;
     const core::SequenceInfo& info = sequence.info();
-    const std::filesystem::path points_dir = labels_dir(context);
-    const boxes::BoxesConfig config = boxes_config_from(context.config);
-    const PoseLevelling levelling = pose_levelling_of(context.config);
-    const completion::CompletionConfig completion_config = completion_config_from(context.config);
-    std::unique_ptr<completion::PointCompleter> completer;
-    try {
-        completer = completion::make_completer(completion_config);
-    } catch (const std::invalid_argument& e) {
-        throw io::InputError("config", e.what());
-    }
-
-    // Per frame: the instance points (vehicle frame) and the ground grid. Frames are read in
-    // parallel into their own slots, then merged in frame order (thread-count independent; so
-    // is the error reported when several frames are bad: the lowest one's).
     const std::size_t n = info.frame_count;
-    std::vector<boxes::FrameInstances> data(n);
-    std::vector<boxes::FrameContext> frames(n);
-    std::vector<ground::GroundModel> level_grounds(levelling == PoseLevelling::kOff ? 0 : n);
+    FirstPass r{std::vector<boxes::FrameInstances>(n), std::vector<boxes::FrameContext>(n),
+                std::vector<ground::GroundModel>(levelling ? n : 0)};
     const Eigen::Vector3d sensor = info.lidars.empty()
                                        ? Eigen::Vector3d::Zero()
                                        : info.lidars[0].T_vehicle_lidar.translation();
     ProgressBar progress("boxes: read", n, context.show_progress);
     for_frames(n, &progress, [&](std::size_t i) {
         std::vector<core::PointXYZI> cloud;
-        boxes::FrameContext& f = frames[i];
+        boxes::FrameContext& f = r.frames[i];
         for (std::size_t l = 0; l < info.lidars.size(); ++l) {
             const core::PointCloud c = sequence.read_lidar(i, l);
             cloud.insert(cloud.end(), c.points.begin(), c.points.end());
@@ -188,34 +185,86 @@ void BoxesStage::run(StageContext& context) const {
                                                  std::to_string(i) + " (run the lift stage first)");
         const std::vector<core::PointLabel> labels =
             io::read_point_labels(label_file, cloud.size());
-        data[i] = boxes::group_instances(cloud, labels);
+        r.data[i] = boxes::group_instances(cloud, labels);
         f.T_world_vehicle = sequence.poses()[i].T_world_vehicle;
         f.timestamp_s = sequence.poses()[i].timestamp_s;
         f.sensor_vehicle = sensor;
         f.ground = ground::build_ground_model(cloud, labels, config.ground);
-        if (!level_grounds.empty())
-            level_grounds[i] = ground::build_level_ground(cloud, labels, {});
+        if (levelling) r.level_grounds[i] = ground::build_level_ground(cloud, labels, {});
         // Every frame's context is kept until the tracks are boxed: keep only the heights that
         // boxes reads (ground_height_m), not the model's 5 bytes a cell of build evidence.
         // (Move-assigned: `= {}` would keep the capacity.)
         f.ground.kept = std::vector<std::uint8_t>();
         f.ground.candidate_m = std::vector<float>();
-        // Every return counts, labelled or not: restricted to returns of no instance the
-        // extensions measured worse (ideal 2D: vehicle AP 86.1 against 87.2), the labels of other
-        // tracks being wrong in the very frames the extension fills.
-        if (config.static_extend || config.dynamic_extend_frames > 0)
-            f.obstacles = boxes::ObstacleIndex(cloud, {});
     });
     progress.finish();
+    return r;
+}
+
+// The second pass (boxes::BoxesInterpretation): each frame's returns read again and indexed for
+// the extensions, a block of frames in parallel, handed over in frame order; the interpretation
+// holds a bounded window of them, not every frame's (docs/batch.md "Memory per job"). Every
+// return counts, labelled or not: restricted to returns of no instance the extensions measured
+// worse (ideal 2D: vehicle AP 86.1 against 87.2), the labels of other tracks being wrong in the
+// very frames the extension fills.
+void add_returns(const StageContext& context, boxes::BoxesInterpretation& interpretation) {
+    const io::SequenceReader& sequence = context.sequence;
+    const core::SequenceInfo& info = sequence.info();
+    const std::size_t n = info.frame_count;
+    const std::size_t block = boxes::BoxesInterpretation::kBlockFrames;
+    std::vector<boxes::ObstacleIndex> read(block);
+    ProgressBar progress("boxes: extend", n, context.show_progress);
+    for (std::size_t first = 0; first < n; first += block) {
+        const std::size_t count = std::min(block, n - first);
+        for_frames(
+            count, &progress,
+            [&](std::size_t i) {
+                std::vector<core::PointXYZI> cloud;
+                for (std::size_t l = 0; l < info.lidars.size(); ++l) {
+                    const core::PointCloud c = sequence.read_lidar(i, l);
+                    cloud.insert(cloud.end(), c.points.begin(), c.points.end());
+                }
+                read[i - first] = boxes::ObstacleIndex(cloud, {});
+            },
+            first);
+        for (std::size_t k = 0; k < count; ++k)
+            interpretation.add_returns(first + k, std::move(read[k]));
+    }
+    progress.finish();
+}
+
+void BoxesStage::run(StageContext& context) const {
+    const std::filesystem::path points_dir = labels_dir(context);
+    const boxes::BoxesConfig config = boxes_config_from(context.config);
+    const PoseLevelling levelling = pose_levelling_of(context.config);
+    const completion::CompletionConfig completion_config = completion_config_from(context.config);
+    std::unique_ptr<completion::PointCompleter> completer;
+    try {
+        completer = completion::make_completer(completion_config);
+    } catch (const std::invalid_argument& e) {
+        throw io::InputError("config", e.what());
+    }
+
+    FirstPass pass = read_frames(context, points_dir, config, levelling != PoseLevelling::kOff);
+    std::vector<boxes::FrameContext>& frames = pass.frames;
     std::vector<core::SE3> original_poses;
     if (levelling != PoseLevelling::kOff)
-        original_poses = level_frame_poses(level_grounds, frames, context.counts);
+        original_poses = level_frame_poses(pass.level_grounds, frames, context.counts);
+    pass.level_grounds = std::vector<ground::GroundModel>();
 
     // Tracks: one per instance id, frames in order, class = majority over its points' thing
-    // classes (boxes/track_assembly.hpp).
-    const boxes::AssembledTracks assembled = boxes::assemble_tracks(data);
-    boxes::BoxesResult result =
-        boxes::interpret_boxes(assembled.tracks, frames, config, *completer);
+    // classes (boxes/track_assembly.hpp). Boxed in their own frames, then extended into the
+    // others as the second pass reads them.
+    boxes::AssembledTracks assembled = boxes::assemble_tracks(pass.data);
+    boxes::BoxesInterpretation interpretation(std::move(assembled.tracks), frames, config,
+                                              *completer);
+    // What the second pass does not read: the grounds and the beams.
+    for (boxes::FrameContext& f : frames) {
+        f.ground = ground::GroundModel();
+        f.lidars = std::vector<boxes::LidarBeams>();
+    }
+    if (interpretation.needs_returns()) add_returns(context, interpretation);
+    boxes::BoxesResult result = interpretation.finish();
     if (levelling == PoseLevelling::kFuse && !original_poses.empty()) {
         std::vector<core::SE3> used;
         for (const boxes::FrameContext& f : frames)
