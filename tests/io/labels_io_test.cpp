@@ -97,4 +97,28 @@ TEST(PointsIo, RoundTripAndValidation) {
 }
 
 }  // namespace
+// Writes inside a DeferredSync are whole files at once (temporary + rename) and flush() syncs
+// them; the deferral ends with the object, nested ones included.
+TEST(AtomicFile, DeferredSyncWritesWholeFilesAndFlushes) {
+    const test::TempDir dir;
+    {
+        const DeferredSync outer(dir.path());
+        {
+            const DeferredSync inner(dir.path());
+            EXPECT_TRUE(sync_deferred());
+        }
+        EXPECT_TRUE(sync_deferred());
+        write_text_atomic(dir.path() / "a.txt", "deferred");
+        EXPECT_EQ(read_file_text(dir.path() / "a.txt"), "deferred");
+        EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()),
+                                std::filesystem::directory_iterator()),
+                  1);  // no temporary left beside it
+        EXPECT_NO_THROW(outer.flush());
+    }
+    EXPECT_FALSE(sync_deferred());
+    const DeferredSync missing(dir.path() / "nope");
+    EXPECT_THAT([&] { missing.flush(); },
+                ThrowsMessage<std::runtime_error>(HasSubstr("nope: cannot flush to disk")));
+}
+
 }  // namespace zopp::io

@@ -29,6 +29,7 @@ class RecordingStage : public Stage {
     }
     void run(StageContext& context) const override {
         ++runs;
+        sync_was_deferred = io::sync_deferred();
         if (fail) throw io::InputError(context.run_dir / (name_ + ".txt"), "simulated failure");
         std::string text = context.config[name_].dump();
         if (!upstream_.empty()) text += io::read_file_text(context.run_dir / (upstream_ + ".txt"));
@@ -36,6 +37,7 @@ class RecordingStage : public Stage {
         context.counts["frames"] = static_cast<double>(context.sequence.frame_count());
     }
     mutable int runs = 0;
+    mutable bool sync_was_deferred = false;
     bool fail = false;
 
   private:
@@ -79,6 +81,25 @@ TEST_F(RunnerTest, SecondRunReusesEverything) {
     EXPECT_EQ(record->config, options_.config);
     EXPECT_GE(record->stages.at("b").seconds, 0.0);
     EXPECT_EQ(record->stages.at("b").counts.at("frames"), 2.0);
+}
+
+// A stage's files skip the per-file fsync; the runner syncs them once before run.json calls the
+// stage done, and run.json itself is written with its fsync.
+TEST_F(RunnerTest, StageFilesAreSyncedOnceWhenTheStageEnds) {
+    EXPECT_FALSE(io::sync_deferred());
+    (void)run();
+    EXPECT_TRUE(a_.sync_was_deferred);
+    EXPECT_TRUE(c_.sync_was_deferred);
+    EXPECT_FALSE(io::sync_deferred());
+    b_.fail = true;
+    EXPECT_THROW((void)run_pipeline(stages_,
+                                    [&] {
+                                        RunOptions o = options_;
+                                        o.from = "b";
+                                        return o;
+                                    }()),
+                 io::InputError);
+    EXPECT_FALSE(io::sync_deferred());  // a failed stage ends the deferral too
 }
 
 TEST_F(RunnerTest, ConfigChangeRerunsThatStageAndDownstream) {

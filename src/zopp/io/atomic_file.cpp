@@ -50,7 +50,28 @@ class FileDescriptor {
     int fd_;
 };
 
+std::atomic<int> g_deferred_syncs{0};
+
 }  // namespace
+
+DeferredSync::DeferredSync(std::filesystem::path folder) : folder_(std::move(folder)) {
+    g_deferred_syncs.fetch_add(1, std::memory_order_acq_rel);
+}
+
+DeferredSync::~DeferredSync() {
+    g_deferred_syncs.fetch_sub(1, std::memory_order_acq_rel);
+}
+
+void DeferredSync::flush() const {
+    const FileDescriptor fd(::open(folder_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
+    if (fd.get() < 0 || ::syncfs(fd.get()) != 0) {
+        throw std::runtime_error(folder_.string() + ": cannot flush to disk: " + system_reason());
+    }
+}
+
+bool sync_deferred() {
+    return g_deferred_syncs.load(std::memory_order_acquire) > 0;
+}
 
 void write_file_atomic(const std::filesystem::path& path, std::span<const std::uint8_t> bytes) {
     if (path.has_parent_path()) {
@@ -78,7 +99,7 @@ void write_file_atomic(const std::filesystem::path& path, std::span<const std::u
         }
         written += static_cast<std::size_t>(n);
     }
-    if (::fsync(fd.get()) != 0) fail("cannot flush");
+    if (!sync_deferred() && ::fsync(fd.get()) != 0) fail("cannot flush");
     if (::close(fd.release()) != 0) fail("cannot close");
     if (::rename(temporary.c_str(), path.c_str()) != 0) fail("cannot rename into place");
 }

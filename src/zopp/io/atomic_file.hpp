@@ -18,6 +18,30 @@ namespace zopp::io {
 void write_file_atomic(const std::filesystem::path& path, std::span<const std::uint8_t> bytes);
 void write_text_atomic(const std::filesystem::path& path, std::string_view text);
 
+/// While one is alive (in any thread of the process), write_file_atomic leaves out its per-file
+/// fsync. The file still goes to a temporary sibling renamed into place, so a killed process
+/// never leaves a partial file; only a crash of the machine before flush() can lose what was
+/// written. flush() makes every write on the folder's file system durable at once (syncfs).
+/// The pipeline runner holds one around each stage and flushes it before run.json records the
+/// stage done: one sync per stage instead of one per file (a 200-frame run writes 2,400 files;
+/// an fsync costs 3-12 ms of wall time each on the project's VM, docs/benchmarks.md).
+class DeferredSync {
+  public:
+    explicit DeferredSync(std::filesystem::path folder);
+    DeferredSync(const DeferredSync&) = delete;
+    DeferredSync& operator=(const DeferredSync&) = delete;
+    ~DeferredSync();  ///< ends the deferral; does not flush (an unfinished stage is not trusted)
+    /// Syncs the file system that holds the folder. Throws std::runtime_error (with the folder
+    /// and the system's reason) if it cannot.
+    void flush() const;
+
+  private:
+    std::filesystem::path folder_;
+};
+
+/// Whether a DeferredSync is alive (write_file_atomic skips its fsync).
+[[nodiscard]] bool sync_deferred();
+
 /// The size of a file in bytes. Throws InputError if it is missing or not a regular file.
 [[nodiscard]] std::size_t file_size_bytes(const std::filesystem::path& path);
 

@@ -36,8 +36,8 @@ struct FrameInput {
 struct StreamCallbacks {
     /// Frame f's input; labels only when with_labels. May throw (the error propagates).
     std::function<FrameInput(std::size_t frame, bool with_labels)> read;
-    /// Frame f's grid; frames come in order.
-    std::function<void(std::size_t frame, const core::OccupancyGrid& grid)> write;
+    /// Frame f's grid, handed over (the callee may keep it); frames come in order.
+    std::function<void(std::size_t frame, core::OccupancyGrid&& grid)> write;
     /// After each frame of pass 1 (objects) and each decoded frame of pass 2; may be empty.
     std::function<void(int pass, std::size_t frames_done)> progress;
 };

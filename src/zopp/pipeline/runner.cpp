@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "zopp/io/atomic_file.hpp"
 #include "zopp/io/error.hpp"
 #include "zopp/io/sequence_check.hpp"
 #include "zopp/pipeline/fingerprint.hpp"
@@ -138,7 +139,10 @@ void run_stage(const Stage& stage,
     const auto start = std::chrono::steady_clock::now();
     {
         const ScopedFrameTimings timing_scope(frame_timings);
+        // The stage's files are made durable together, before the record calls them done.
+        const io::DeferredSync sync(options.out);
         stage.run(context);
+        sync.flush();
     }
     outcome.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -7,13 +7,16 @@
 #include <string>
 #include <vector>
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "zopp/io/error.hpp"
 #include "zopp/io/lidar_io.hpp"
 #include "zopp/io/mask_tracks_io.hpp"
 #include "zopp/io/points_io.hpp"
 #include "zopp/io/sequence_io.hpp"
+#include "zopp/pipeline/for_frames.hpp"
 #include "zopp/pipeline/progress.hpp"
 
 namespace zopp::pipeline {
@@ -124,6 +127,17 @@ void record_counts(const lift::LiftCounts& total, StageContext& context) {
     count("parallax_rect_single_near", total.parallax.rect_single_near);
 }
 
+// One frame's buffers. Each thread has its own; tbb::this_task_arena::isolate keeps a thread
+// from starting another frame on them while it waits inside a frame's parallel loops.
+struct FrameBuffers {
+    lift::LiftWorkspace workspace;
+    lift::LiftResult result;
+    std::vector<core::PointXYZI> points;
+    std::vector<io::CameraMasks> masks;
+    std::vector<std::exception_ptr> errors;
+    std::vector<lift::LiftCamera> cameras;
+};
+
 void LiftStage::run(StageContext& context) const {
     const lift::LiftConfig config = lift_config_from_json(context.config.at("lift"));
     const io::SequenceReader& sequence = context.sequence;
@@ -133,24 +147,29 @@ void LiftStage::run(StageContext& context) const {
     const std::filesystem::path points_dir = context.run_dir / "points";
     std::filesystem::create_directories(points_dir);
 
-    lift::LiftWorkspace workspace;
-    lift::LiftResult result;
-    lift::LiftCounts total;
-    std::vector<core::PointXYZI> points;
-    std::vector<io::CameraMasks> masks(info.cameras.size());
-    std::vector<std::exception_ptr> errors(info.cameras.size());
-    std::vector<lift::LiftCamera> cameras(info.cameras.size());
+    // Frames in parallel: a frame's lift depends on that frame alone (the workspace only keeps
+    // buffers), and its serial parts (reading, the ground model, writing) overlap other frames'.
+    tbb::enumerable_thread_specific<FrameBuffers> buffers;
+    std::vector<lift::LiftCounts> counts(info.frame_count);
     ProgressBar progress("lift", info.frame_count, context.show_progress);
-    for (std::size_t f = 0; f < info.frame_count; ++f) {
-        read_frame_points(sequence, f, points);
-        read_frame_masks(masks_dir, info, table, f, masks, errors);
-        bind_cameras(info, table, masks, cameras);
-        lift::lift_points(points, cameras, config, result, workspace);
-        io::write_point_labels(points_dir / (io::frame_stem(f) + ".bin"), result.labels);
-        add_counts(result.counts, total);
-        progress.advance();
-    }
+    for_frames(info.frame_count, &progress, [&](std::size_t f) {
+        tbb::this_task_arena::isolate([&] {
+            FrameBuffers& b = buffers.local();
+            b.masks.resize(info.cameras.size());
+            b.errors.resize(info.cameras.size());
+            b.cameras.resize(info.cameras.size());
+            read_frame_points(sequence, f, b.points);
+            read_frame_masks(masks_dir, info, table, f, b.masks, b.errors);
+            bind_cameras(info, table, b.masks, b.cameras);
+            lift::lift_points(b.points, b.cameras, config, b.result, b.workspace);
+            io::write_point_labels(points_dir / (io::frame_stem(f) + ".bin"), b.result.labels);
+            counts[f] = b.result.counts;
+        });
+    });
     progress.finish();
+    lift::LiftCounts total;
+    for (const lift::LiftCounts& c : counts)
+        add_counts(c, total);
     record_counts(total, context);
 }
 

@@ -5,7 +5,10 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include <tbb/task_group.h>
 
 #include "zopp/io/boxes_io.hpp"
 #include "zopp/io/error.hpp"
@@ -70,6 +73,48 @@ std::vector<core::PointLabel> read_labels(const fs::path& points_dir,
     return io::read_point_labels(labels_path, points);
 }
 
+// Writes the grids in the background, one at a time, while the next frames fuse and decode:
+// the npz deflate, its CRC and the file write (about 12 ms a frame) are serial, the decode is
+// parallel. At most one grid waits (7 MB at Occ3D-Waymo's size). Frames come in order and are
+// counted in order, so the files and the counts do not depend on the thread count.
+class GridWriter {
+  public:
+    explicit GridWriter(fs::path dir) : dir_(std::move(dir)) {}
+    GridWriter(const GridWriter&) = delete;
+    GridWriter& operator=(const GridWriter&) = delete;
+    ~GridWriter() = default;  // task_group's destructor waits (a throw unwinds through it)
+
+    void write(std::size_t f, core::OccupancyGrid&& grid) {
+        tasks_.wait();  // the previous grid's write; rethrows its error
+        grid_ = std::move(grid);
+        frame_ = f;
+        tasks_.run([this] {
+            count(grid_);
+            io::write_occupancy(dir_ / (io::frame_stem(frame_) + ".npz"), grid_);
+        });
+    }
+    /// Waits for the last write (rethrows its error).
+    void finish() { tasks_.wait(); }
+    [[nodiscard]] double occupied() const { return occupied_; }
+    [[nodiscard]] double moving() const { return moving_; }
+
+  private:
+    void count(const core::OccupancyGrid& grid) {
+        for (std::size_t v = 0; v < grid.num_voxels(); ++v) {
+            if (grid.semantics[v] == core::kOccFree) continue;
+            occupied_ += 1.0;
+            if (grid.flow[2 * v] != 0.0F || grid.flow[2 * v + 1] != 0.0F) moving_ += 1.0;
+        }
+    }
+
+    fs::path dir_;
+    tbb::task_group tasks_;
+    core::OccupancyGrid grid_;
+    std::size_t frame_ = 0;
+    double occupied_ = 0.0;
+    double moving_ = 0.0;
+};
+
 class OccupancyStage final : public Stage {
   public:
     [[nodiscard]] std::string_view name() const override { return "occupancy"; }
@@ -109,8 +154,7 @@ void OccupancyStage::run(StageContext& context) const {
 
     const fs::path out_dir = context.run_dir / "occupancy";
     fs::create_directories(out_dir);
-    double occupied = 0.0;
-    double moving = 0.0;
+    GridWriter writer(out_dir);
     const std::size_t n = info.frame_count;
     occupancy::StreamCallbacks io;
     io.read = [&](std::size_t f, bool with_labels) {
@@ -124,14 +168,7 @@ void OccupancyStage::run(StageContext& context) const {
         if (with_labels) in.labels = read_labels(points_dir, f, points);
         return in;
     };
-    io.write = [&](std::size_t f, const core::OccupancyGrid& grid) {
-        for (std::size_t v = 0; v < grid.num_voxels(); ++v) {
-            if (grid.semantics[v] == core::kOccFree) continue;
-            occupied += 1.0;
-            if (grid.flow[2 * v] != 0.0F || grid.flow[2 * v + 1] != 0.0F) moving += 1.0;
-        }
-        io::write_occupancy(out_dir / (io::frame_stem(f) + ".npz"), grid);
-    };
+    io.write = [&](std::size_t f, core::OccupancyGrid&& grid) { writer.write(f, std::move(grid)); };
     // Two passes (occupancy/stream.hpp): the moving objects, then the world fused and decoded.
     std::optional<ProgressBar> objects(std::in_place, "occupancy: objects", n,
                                        context.show_progress);
@@ -146,6 +183,7 @@ void OccupancyStage::run(StageContext& context) const {
     };
     const occupancy::StreamStats streamed =
         occupancy::reconstruct_streamed(config, info, sequence.poses(), tracks, io);
+    writer.finish();
     const occupancy::ReconstructionStats& stats = streamed.reconstruction;
     context.counts["frames"] = static_cast<double>(n);
     context.counts["static_points"] = static_cast<double>(stats.static_points);
@@ -154,8 +192,11 @@ void OccupancyStage::run(StageContext& context) const {
     context.counts["static_surfels"] = static_cast<double>(stats.static_surfels);
     context.counts["object_surfels"] = static_cast<double>(stats.object_surfels);
     context.counts["moving_tracks"] = static_cast<double>(stats.dynamic_tracks);
-    context.counts["occupied_voxels_per_frame"] = n > 0 ? occupied / static_cast<double>(n) : 0.0;
-    context.counts["moving_voxels_per_frame"] = n > 0 ? moving / static_cast<double>(n) : 0.0;
+    const auto per_frame = [n](double total) {
+        return n > 0 ? total / static_cast<double>(n) : 0.0;
+    };
+    context.counts["occupied_voxels_per_frame"] = per_frame(writer.occupied());
+    context.counts["moving_voxels_per_frame"] = per_frame(writer.moving());
 }
 
 }  // namespace
