@@ -156,8 +156,7 @@ void accumulate(const Record& r, Accum& a) {
 }
 
 // Each shard applies its records in point order (bucketed by a counting sort first).
-void apply_records(Fusion& fusion, MapsToFuse maps) {
-    const std::vector<Record>& records = fusion.records;
+void apply_records(std::span<const Record> records, MapsToFuse maps, Fusion& fusion) {
     const auto fused = [maps](const Record& r) {
         return r.key != kEmptyKey && (maps == MapsToFuse::kAll || map_of(r.key) != 0);
     };
@@ -247,9 +246,9 @@ PointCounts record_frame(const FusionFrame& frame,
                          std::span<const core::LidarSensor> lidars,
                          std::span<const core::PointCloud> clouds,
                          std::span<const core::PointLabel> labels,
-                         Fusion& fusion) {
-    fusion.records.resize(labels.size());
-    return record_points(frame, lidars, clouds, labels, fusion.records);
+                         std::vector<Record>& records) {
+    records.resize(labels.size());
+    return record_points(frame, lidars, clouds, labels, records);
 }
 
 PointCounts fuse_frame(const FusionFrame& frame,
@@ -257,8 +256,8 @@ PointCounts fuse_frame(const FusionFrame& frame,
                        std::span<const core::PointCloud> clouds,
                        std::span<const core::PointLabel> labels,
                        Fusion& fusion) {
-    const PointCounts counts = record_frame(frame, lidars, clouds, labels, fusion);
-    apply_records(fusion, MapsToFuse::kAll);
+    const PointCounts counts = record_frame(frame, lidars, clouds, labels, fusion.records);
+    apply_records(fusion.records, MapsToFuse::kAll, fusion);
     return counts;
 }
 

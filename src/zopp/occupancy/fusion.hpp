@@ -60,20 +60,21 @@ struct PointCounts {
 };
 
 /// The records of one frame's clouds (vehicle frame, SequenceInfo::lidars order) with their
-/// labels (concatenated in that order; the caller checked the counts), into fusion.records (in
-/// parallel; a point that is not fused keeps kEmptyKey).
+/// labels (concatenated in that order; the caller checked the counts), into records (resized;
+/// in parallel; a point that is not fused keeps kEmptyKey). Reads only the frame: frames can be
+/// recorded concurrently, each into its own records.
 [[nodiscard]] PointCounts record_frame(const FusionFrame& frame,
                                        std::span<const core::LidarSensor> lidars,
                                        std::span<const core::PointCloud> clouds,
                                        std::span<const core::PointLabel> labels,
-                                       Fusion& fusion);
+                                       std::vector<Record>& records);
 
 /// Adds one record to its cell (in point order: the sums then do not depend on the threads).
 void accumulate(const Record& r, Accum& a);
 
-/// Which of fusion.records apply_records adds to the shards.
+/// Which of the records apply_records adds to the shards (records: one frame's, in point order).
 enum class MapsToFuse { kAll, kObjects };
-void apply_records(Fusion& fusion, MapsToFuse maps);
+void apply_records(std::span<const Record> records, MapsToFuse maps, Fusion& fusion);
 
 /// record_frame, then apply_records of every map.
 [[nodiscard]] PointCounts fuse_frame(const FusionFrame& frame,

@@ -12,6 +12,8 @@
 // The live world is what lies within LiDAR range of the frames between a frame and its decode:
 // flat in the drive's length (a drive that comes back to a place keeps what it saw there until
 // then). The frames are read through callbacks, each twice for fusion and once for decoding.
+// Each pass is a pipeline: up to three frames are read and their points recorded ahead of the
+// one being applied (and decoded), so that serial work overlaps parallel work.
 #pragma once
 
 #include <cstddef>
@@ -34,9 +36,12 @@ struct FrameInput {
 };
 
 struct StreamCallbacks {
-    /// Frame f's input; labels only when with_labels. May throw (the error propagates).
+    /// Frame f's input; labels only when with_labels. May throw (the error propagates). Called
+    /// from more than one thread, at most two calls at once (a frame read ahead while another
+    /// is read for its decode): it must be safe to call concurrently.
     std::function<FrameInput(std::size_t frame, bool with_labels)> read;
-    /// Frame f's grid, handed over (the callee may keep it); frames come in order.
+    /// Frame f's grid, handed over (the callee may keep it); frames come in order, one call at a
+    /// time.
     std::function<void(std::size_t frame, core::OccupancyGrid&& grid)> write;
     /// After each frame of pass 1 (objects) and each decoded frame of pass 2; may be empty.
     std::function<void(int pass, std::size_t frames_done)> progress;
