@@ -26,7 +26,7 @@ constexpr double kSensorZ = 1.84;
 
 TEST(BeamFloor, TheNextBeamBelowAtTheReturnsPosition) {
     const core::SE3 up = core::SE3::from_yaw(0.0, {0.0, 0.0, kSensorZ});
-    const std::vector<LidarBeams> rig{{up, {-2.0 * kDeg, -1.0 * kDeg, 0.0}}};
+    const std::vector<LidarBeams> rig{{up, {-2.0 * kDeg, -1.0 * kDeg, 0.0}, {}}};
     const Eigen::Vector3d p(30.0, 40.0, kSensorZ + 50.0 * std::tan(-1.0 * kDeg));
     const double below = kSensorZ + 50.0 * std::tan(-2.0 * kDeg);
     EXPECT_NEAR(beam_floor_z(p, rig, 0.12 * kDeg), below, 1e-9);
@@ -39,7 +39,7 @@ TEST(BeamFloor, TheNextBeamBelowAtTheReturnsPosition) {
     flip(1, 1) = -1.0;
     flip(2, 2) = -1.0;
     const core::SE3 down(flip, Eigen::Vector3d(0.0, 0.0, kSensorZ));
-    const std::vector<LidarBeams> flipped{{down, {0.0, 1.0 * kDeg, 2.0 * kDeg}}};
+    const std::vector<LidarBeams> flipped{{down, {0.0, 1.0 * kDeg, 2.0 * kDeg}, {}}};
     EXPECT_NEAR(beam_floor_z(p, flipped, 0.12 * kDeg), below, 1e-9);
 }
 
@@ -134,7 +134,8 @@ FarCar far_car(double grade, const BoxesConfig& config) {
     f.sensor_vehicle = {0.0, 0.0, kSensorZ};
     f.ground = ground::build_ground_model(s.cloud, s.labels, config.ground);
     const core::SE3 T_vehicle_lidar = core::SE3::from_yaw(0.0, {0.0, 0.0, kSensorZ});
-    f.lidars.push_back({T_vehicle_lidar, estimate_beam_elevations(s.cloud, T_vehicle_lidar, {})});
+    f.lidars.push_back(
+        {T_vehicle_lidar, estimate_beam_elevations(s.cloud, T_vehicle_lidar, {}), {}});
     const Eigen::Vector3d* low = &s.car.at(0);
     for (const Eigen::Vector3d& p : s.car)
         if (p.z() < low->z()) low = &p;
