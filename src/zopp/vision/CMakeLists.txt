@@ -4,6 +4,6 @@
 # only, no I/O and no libtorch (the models are reached through zopp::nn by the pipeline stage).
 zopp_add_library(vision
   SOURCES oracle.cpp oracle_profiles.cpp oracle_track.cpp oracle_render.cpp oracle_table.cpp
-          letterbox.cpp detections.cpp mask_tracker.cpp mask_render.cpp
+          letterbox.cpp letterbox_avx2.cpp detections.cpp mask_tracker.cpp mask_render.cpp
           prompt_synonyms.cpp
   DEPS zopp::core TBB::tbb)

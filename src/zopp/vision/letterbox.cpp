@@ -2,19 +2,14 @@
 #include "zopp/vision/letterbox.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstring>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
-// x86-64 with GCC or Clang: the vertical pass and the byte conversion also have AVX2 versions,
-// chosen at run time where the CPU has AVX2 (the build itself targets baseline x86-64).
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define ZOPP_LETTERBOX_AVX2 1
-#include <immintrin.h>
-#endif
+
+#include "zopp/vision/letterbox_avx2.hpp"
 
 namespace zopp::vision {
 
@@ -251,75 +246,12 @@ void resample_column_taps(const std::vector<const float*>& rows,
     }
 }
 
-#if defined(ZOPP_LETTERBOX_AVX2)
-std::atomic<bool> avx2_allowed{true};  // set_letterbox_avx2
-
-bool has_avx2() {
-    static const bool cpu = __builtin_cpu_supports("avx2");
-    return cpu && avx2_allowed.load(std::memory_order_relaxed);
-}
-
-// row_to_float for RGB rows, eight bytes a step (zero-extended to int32, converted): exact, as
-// the SSE2 version.
-__attribute__((target("avx2"))) void rgb_row_to_float_avx2(const std::uint8_t* src,
-                                                           std::size_t n,
-                                                           float* row) {
-    std::size_t i = 0;
-    for (; i + 8 <= n; i += 8) {
-        __m128i bytes;
-        std::memcpy(&bytes, src + i, 8);
-        _mm256_storeu_ps(row + i, _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(bytes)));
-    }
-    for (; i < n; ++i)
-        row[i] = static_cast<float>(src[i]);
-}
-
-// resample_column_taps with eight lanes: per lane the same operations in the same order, so
-// the same bits. n is a multiple of 8 here (fill_input pads the rows to it).
-template <std::size_t Count>
-__attribute__((target("avx2"))) void resample_column_taps_avx2(
-    const std::vector<const float*>& rows, const float* w, std::size_t n, float* sums) {
-    const std::size_t count = Count != 0 ? Count : rows.size();
-    const float* const* r = rows.data();
-    for (std::size_t i = 0; i < n; i += 8) {
-        __m256 sum = _mm256_setzero_ps();
-#pragma GCC unroll 8
-        for (std::size_t t = 0; t < count; ++t)
-            sum =
-                _mm256_add_ps(sum, _mm256_mul_ps(_mm256_set1_ps(w[t]), _mm256_loadu_ps(r[t] + i)));
-        _mm256_storeu_ps(sums + i, sum);
-    }
-}
-
-void resample_column_avx2(const std::vector<const float*>& rows,
-                          const float* w,
-                          std::size_t n,
-                          float* sums) {
-    switch (rows.size()) {
-        case 1:
-            return resample_column_taps_avx2<1>(rows, w, n, sums);
-        case 2:
-            return resample_column_taps_avx2<2>(rows, w, n, sums);
-        case 3:
-            return resample_column_taps_avx2<3>(rows, w, n, sums);
-        case 4:
-            return resample_column_taps_avx2<4>(rows, w, n, sums);
-        case 5:
-            return resample_column_taps_avx2<5>(rows, w, n, sums);
-        case 6:
-            return resample_column_taps_avx2<6>(rows, w, n, sums);
-        default:
-            return resample_column_taps_avx2<0>(rows, w, n, sums);
-    }
-}
-#endif
-
 void resample_column(const std::vector<const float*>& rows,
                      const float* w,
                      std::size_t n,
                      float* sums) {
 #if defined(ZOPP_LETTERBOX_AVX2)
-    if (has_avx2()) return resample_column_avx2(rows, w, n, sums);
+    if (detail::has_avx2()) return detail::resample_column_avx2(rows, w, n, sums);
 #endif
     switch (rows.size()) {
         case 1:
@@ -344,7 +276,8 @@ void resample_column(const std::vector<const float*>& rows,
 // A source row as floats: the AVX2 conversion where the CPU has it (RGB), else row_to_float.
 void convert_row(const std::uint8_t* src, std::size_t width, std::size_t channels, float* row) {
 #if defined(ZOPP_LETTERBOX_AVX2)
-    if (channels == 3 && has_avx2()) return rgb_row_to_float_avx2(src, width * 3, row);
+    if (channels == 3 && detail::has_avx2())
+        return detail::rgb_row_to_float_avx2(src, width * 3, row);
 #endif
     row_to_float(src, width, channels, row);
 }
@@ -401,16 +334,6 @@ void fill_input(const core::Image8& rgb,
     for (std::size_t c = 0; c < 3; ++c)  // the padding rows
         std::fill(out.begin() + static_cast<std::ptrdiff_t>(c * plane + out_h * s),
                   out.begin() + static_cast<std::ptrdiff_t>((c + 1) * plane), 0.0F);
-}
-
-bool set_letterbox_avx2(bool allowed) {
-#if defined(ZOPP_LETTERBOX_AVX2)
-    avx2_allowed.store(allowed, std::memory_order_relaxed);
-    return has_avx2();
-#else
-    (void)allowed;
-    return false;
-#endif
 }
 
 }  // namespace zopp::vision
