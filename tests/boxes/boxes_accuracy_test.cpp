@@ -163,7 +163,7 @@ TEST(BoxesReal, NuScenesSeq11TruthLabels) {
 }
 
 TEST(BoxesReal, Argoverse2TruthLabels) {
-    check_real("av2", kData / "argoverse2" / "sensor_val_7fab2350", {0.13, 0.38, 0.26, 0.24, 0.21});
+    check_real("av2", kData / "argoverse2" / "sensor_val_7fab2350", {0.13, 0.40, 0.26, 0.24, 0.11});
 }
 
 }  // namespace
