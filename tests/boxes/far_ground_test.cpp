@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "support/ray_box.hpp"
 #include "zopp/boxes/beam_floor.hpp"
 #include "zopp/boxes/interpret.hpp"
 #include "zopp/completion/completion.hpp"
@@ -47,23 +48,6 @@ struct Block {
     Eigen::Vector3d lo, hi;
 };
 
-// Ray against an upright box: the entry distance, if it hits.
-std::optional<double> hit_box(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Block& b) {
-    double t0 = 0.0, t1 = std::numeric_limits<double>::infinity();
-    for (int a = 0; a < 3; ++a) {
-        if (std::abs(d[a]) < 1e-12) {
-            if (o[a] < b.lo[a] || o[a] > b.hi[a]) return std::nullopt;
-            continue;
-        }
-        double ta = (b.lo[a] - o[a]) / d[a], tb = (b.hi[a] - o[a]) / d[a];
-        if (ta > tb) std::swap(ta, tb);
-        t0 = std::max(t0, ta);
-        t1 = std::min(t1, tb);
-    }
-    if (t0 > t1 || t0 <= 0.0) return std::nullopt;
-    return t0;
-}
-
 struct Scene {
     std::vector<core::PointXYZI> cloud;
     std::vector<core::PointLabel> labels;
@@ -84,12 +68,12 @@ Scene scan(double grade, const Block& car, const std::vector<Block>& hedge) {
             double t = std::numeric_limits<double>::infinity();
             if (grade * d.x() - d.z() > 0.0) t = kSensorZ / (grade * d.x() - d.z());  // the road
             bool is_car = false;
-            if (const auto tc = hit_box(o, d, car); tc && *tc < t) {
+            if (const auto tc = test::hit_box(o, d, car.lo, car.hi); tc && *tc < t) {
                 t = *tc;
                 is_car = true;
             }
             for (const Block& b : hedge) {
-                if (const auto tb = hit_box(o, d, b); tb && *tb < t) {
+                if (const auto tb = test::hit_box(o, d, b.lo, b.hi); tb && *tb < t) {
                     t = *tb;
                     is_car = false;
                 }

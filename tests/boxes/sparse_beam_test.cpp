@@ -21,6 +21,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "support/ray_box.hpp"
 #include "zopp/boxes/beams.hpp"
 #include "zopp/boxes/height.hpp"
 #include "zopp/boxes/interpret.hpp"
@@ -37,26 +38,6 @@ std::vector<double> hdl32_elevations() {
     for (int k = 0; k < 32; ++k)
         e.push_back((-30.67 + 1.3333 * k) * kPi / 180.0);
     return e;
-}
-
-// Ray (from the sensor) against an upright box: the entry distance, if it hits.
-std::optional<double> hit_box(const Eigen::Vector3d& o,
-                              const Eigen::Vector3d& d,
-                              const Eigen::Vector3d& lo,
-                              const Eigen::Vector3d& hi) {
-    double t0 = 0.0, t1 = std::numeric_limits<double>::infinity();
-    for (int a = 0; a < 3; ++a) {
-        if (std::abs(d[a]) < 1e-12) {
-            if (o[a] < lo[a] || o[a] > hi[a]) return std::nullopt;
-            continue;
-        }
-        double ta = (lo[a] - o[a]) / d[a], tb = (hi[a] - o[a]) / d[a];
-        if (ta > tb) std::swap(ta, tb);
-        t0 = std::max(t0, ta);
-        t1 = std::min(t1, tb);
-    }
-    if (t0 > t1 || t0 <= 0.0) return std::nullopt;
-    return t0;
 }
 
 struct Scan {
@@ -87,7 +68,7 @@ std::optional<double> hit_car(const Eigen::Vector3d& o, const Eigen::Vector3d& d
     const Eigen::Vector3d oc(cs * q.x() + sn * q.y(), -sn * q.x() + cs * q.y(), q.z());
     const Eigen::Vector3d dc(cs * d.x() + sn * d.y(), -sn * d.x() + cs * d.y(), d.z());
     const Eigen::Vector3d half(0.5 * c.size.x(), 0.5 * c.size.y(), 0.0);
-    return hit_box(oc, dc, -half, half + Eigen::Vector3d(0.0, 0.0, c.size.z()));
+    return test::hit_box(oc, dc, -half, half + Eigen::Vector3d(0.0, 0.0, c.size.z()));
 }
 
 // What surrounds the car and how its surfaces return: by default buildings wall_m = 60 m away,
@@ -124,7 +105,7 @@ Scan scan(const Car& car,
                 is_car = true;
             }
             for (const Block& b : blocks) {
-                if (const auto tb = hit_box(o, d, b.lo, b.hi); tb && *tb < t) {
+                if (const auto tb = test::hit_box(o, d, b.lo, b.hi); tb && *tb < t) {
                     t = *tb;
                     is_car = false;
                 }

@@ -80,13 +80,8 @@ BoxesInterpretation::BoxesInterpretation(std::span<const TrackPoints> tracks,
                                          std::span<const FrameContext> frames,
                                          const BoxesConfig& config,
                                          const completion::PointCompleter& completer)
-    : frames_(frames), config_(config), outs_(tracks.size()) {
-    std::vector<TrackPoints> kept(tracks.size());
-    tbb::parallel_for(std::size_t{0}, tracks.size(), [&](std::size_t t) {
-        kept[t] = detail::clustered(tracks[t], frames, config, outs_[t].counts);
-    });
-    interpret(std::move(kept), completer);
-}
+    : BoxesInterpretation(
+          std::vector<TrackPoints>(tracks.begin(), tracks.end()), frames, config, completer) {}
 
 BoxesInterpretation::BoxesInterpretation(std::vector<TrackPoints>&& tracks,
                                          std::span<const FrameContext> frames,
