@@ -278,6 +278,15 @@ core::PointCloud SequenceReader::read_lidar(std::size_t frame, std::size_t lidar
     return read_lidar_file(lidar_file(path_, frame, info_.lidars.at(lidar).name));
 }
 
+std::vector<core::PointXYZI> SequenceReader::read_points(std::size_t frame) const {
+    std::vector<core::PointXYZI> points;
+    for (std::size_t l = 0; l < info_.lidars.size(); ++l) {
+        const core::PointCloud cloud = read_lidar(frame, l);
+        points.insert(points.end(), cloud.points.begin(), cloud.points.end());
+    }
+    return points;
+}
+
 core::Image8 SequenceReader::read_image(std::size_t frame, std::size_t camera) const {
     core::Image8 image;
     read_image(frame, camera, image);

@@ -61,6 +61,9 @@ class SequenceReader {
     [[nodiscard]] std::size_t frame_count() const { return info_.frame_count; }
 
     [[nodiscard]] core::PointCloud read_lidar(std::size_t frame, std::size_t lidar) const;
+    /// Every LiDAR's points of a frame, concatenated in sequence.json's order (the order of the
+    /// frame's per-point labels).
+    [[nodiscard]] std::vector<core::PointXYZI> read_points(std::size_t frame) const;
     /// The image of a camera, checked against the calibrated size.
     [[nodiscard]] core::Image8 read_image(std::size_t frame, std::size_t camera) const;
     /// The same into image, reusing its pixel storage (no per-image allocation).

@@ -190,6 +190,12 @@ template <typename Config, typename Table>
     return section;
 }
 
+/// config[name], or an empty object where config has no such key (a section left out keeps
+/// every default).
+inline nlohmann::json section_of(const nlohmann::json& config, const char* name) {
+    return config.is_object() && config.contains(name) ? config.at(name) : nlohmann::json::object();
+}
+
 /// Reads the section's keys into config (name: for errors, "name.key: ..."; "" for a file's top
 /// level); missing keys keep what config holds. Throws io::InputError naming source on a bad
 /// value.

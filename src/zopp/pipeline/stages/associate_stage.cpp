@@ -108,13 +108,8 @@ std::vector<FrameObservation> observe_frame(const io::SequenceReader& sequence,
                                             std::size_t f,
                                             bool with_points) {
     const core::SequenceInfo& info = sequence.info();
-    std::vector<core::PointXYZI> points;
-    if (with_points) {
-        for (std::size_t l = 0; l < info.lidars.size(); ++l) {
-            const core::PointCloud cloud = sequence.read_lidar(f, l);
-            points.insert(points.end(), cloud.points.begin(), cloud.points.end());
-        }
-    }
+    const std::vector<core::PointXYZI> points =
+        with_points ? sequence.read_points(f) : std::vector<core::PointXYZI>();
     const core::SE3& T_world_vehicle = sequence.poses()[f].T_world_vehicle;
     std::vector<FrameObservation> out;
     for (std::size_t c = 0; c < info.cameras.size(); ++c) {

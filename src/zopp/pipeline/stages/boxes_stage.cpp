@@ -198,12 +198,7 @@ void add_returns(const StageContext& context, boxes::BoxesInterpretation& interp
         for_frames(
             count, &progress,
             [&](std::size_t i) {
-                std::vector<core::PointXYZI> cloud;
-                for (std::size_t l = 0; l < info.lidars.size(); ++l) {
-                    const core::PointCloud c = sequence.read_lidar(i, l);
-                    cloud.insert(cloud.end(), c.points.begin(), c.points.end());
-                }
-                read[i - first] = boxes::ObstacleIndex(cloud, {});
+                read[i - first] = boxes::ObstacleIndex(sequence.read_points(i), {});
             },
             first);
         for (std::size_t k = 0; k < count; ++k)

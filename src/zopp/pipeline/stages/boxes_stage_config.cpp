@@ -5,17 +5,20 @@
 // reading.
 #include <string>
 
+#include "zopp/io/error.hpp"
 #include "zopp/pipeline/config_table.hpp"
 #include "zopp/pipeline/stages/boxes_stage.hpp"
-#include "zopp/pipeline/stages/boxes_stage_detail.hpp"
 
 namespace zopp::pipeline {
 
 namespace {
 
 using Json = nlohmann::json;
-using boxes_stage_detail::bad;
-using boxes_stage_detail::section_of;
+
+// One error line naming the config key: "config: boxes.KEY: PROBLEM".
+[[noreturn]] void bad(const std::string& key, const std::string& problem) {
+    throw io::InputError("config", key + ": " + problem);
+}
 
 // The boxes section: the stage's own keys, then the library's (boxes::BoxesConfig).
 struct BoxesSection {

@@ -94,11 +94,6 @@ void for_each_key(vision::TrackerConfig& c, Visit&& visit) {
 
 constexpr auto kKeys = [](auto& c, auto&& visit) { for_each_key(c, visit); };
 
-// section[name], or an empty object where absent.
-Json subsection(const Json& section, const char* name) {
-    return section.contains(name) ? section[name] : Json::object();
-}
-
 }  // namespace
 
 namespace vision_detail {
@@ -132,8 +127,8 @@ Json torch_vision_defaults() {
 TorchVisionConfig torch_vision_config(const Json& vision) {
     TorchVisionConfig c;
     read_config_keys(vision, "vision", c, kKeys);
-    read_config_keys(subsection(vision, "detection"), "vision.detection", c.detection, kKeys);
-    read_config_keys(subsection(vision, "tracker"), "vision.tracker", c.tracker, kKeys);
+    read_config_keys(section_of(vision, "detection"), "vision.detection", c.detection, kKeys);
+    read_config_keys(section_of(vision, "tracker"), "vision.tracker", c.tracker, kKeys);
     return c;
 }
 
