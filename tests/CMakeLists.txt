@@ -137,8 +137,9 @@ add_dependencies(export_cli_tests zopp)
 zopp_add_test(batch_tests
   SOURCES batch/batch_cli_test.cpp batch/concatenate.cpp batch/batch_unit_test.cpp
   DEPS zopp::batch zopp::io)
-target_compile_definitions(batch_tests PRIVATE ZOPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(batch_tests zopp)
+target_compile_definitions(batch_tests PRIVATE ZOPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ZOPP_FAULT_INJECT="$<TARGET_FILE:zopp_fault_inject>")
+add_dependencies(batch_tests zopp zopp_fault_inject)
 # The torch backend: stand-in models generated at test time by Debian's python3-torch (nothing
 # binary is committed), then the tests that load them through the plugin. Only these tests link
 # zopp::nn (no libtorch: the plugin is opened with dlopen).

@@ -3,14 +3,18 @@
 // names a shell would misread. The local executor finishes the three good ones and fails the
 // bad one with its error line; pooled metrics equal one zopp eval over the joined sequences;
 // kill -9 of the driver then --resume redoes nothing finished; and on a real one-node Slurm
-// (started here from slurm-wlm and munge, skipped where it cannot start) an array task killed
-// with scancel is resumed and the outputs are byte-identical to the local executor's.
+// (started here from slurm-wlm and munge, skipped where it cannot start) an array task frozen
+// inside a stage and killed there with scancel is resumed, and the outputs are byte-identical to
+// the local executor's; a full disk under one sequence fails only that one, and --resume
+// finishes it.
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
+#include <optional>
 #include <signal.h>
 #include <string>
 #include <sys/stat.h>
@@ -27,6 +31,7 @@
 #include "zopp/batch/process.hpp"
 #include "zopp/batch/shell_quote.hpp"
 #include "zopp/io/atomic_file.hpp"
+#include "zopp/pipeline/run_record.hpp"
 
 namespace {
 
@@ -251,6 +256,66 @@ TEST_F(BatchCli, MemoryLimitSerialisesJobsAndRefusesWhatCannotFit) {
     EXPECT_EQ(s.attempts, 0);
 }
 
+TEST_F(BatchCli, AFullDiskFailsOnlyItsSequenceAndResumeFinishesIt) {
+    const fs::path out = *dir_ / "full";
+    // The disk under one sequence's run folder is full (tests/support/fault_inject.cpp).
+    const std::string victim = kNames[1];
+    setenv("LD_PRELOAD", ZOPP_FAULT_INJECT, 1);
+    setenv("ZOPP_FAULT_FULL", (out / "runs" / victim).c_str(), 1);
+    const auto run =
+        run_zopp(*dir_, "batch " + q(manifest()) + " --out " + q(out) + " --jobs 2 --threads 1");
+    unsetenv("ZOPP_FAULT_FULL");
+    unsetenv("LD_PRELOAD");
+    EXPECT_EQ(run.status, 1) << run.err;
+    const auto full = read_job_status(out, victim);
+    EXPECT_EQ(full.state, JobState::failed);
+    EXPECT_THAT(full.error, HasSubstr("No space left on device"));
+    for (std::size_t i = 0; i < kBad; ++i) {
+        if (kNames[i] == victim) continue;
+        EXPECT_EQ(read_job_status(out, kNames[i]).state, JobState::done) << kNames[i];
+    }
+    // Space again: --resume finishes it, touches nothing else, and its files are a clean run's.
+    const auto resumed = run_zopp(*dir_, "batch --resume --out " + q(out) + " --jobs 2");
+    EXPECT_EQ(resumed.status, 1) << resumed.err;  // the bad one fails again
+    for (std::size_t i = 0; i < kBad; ++i) {
+        const auto s = read_job_status(out, kNames[i]);
+        EXPECT_EQ(s.state, JobState::done) << kNames[i] << ": " << s.error;
+        EXPECT_EQ(s.attempts, kNames[i] == victim ? 2 : 1) << kNames[i];
+        EXPECT_THAT(differing_files(out / "runs" / kNames[i], local_out() / "runs" / kNames[i]),
+                    ::testing::IsEmpty())
+            << kNames[i];
+    }
+}
+
+// Whether a run folder's run.json calls a stage done.
+bool stage_done(const fs::path& run, const std::string& stage) {
+    const auto record = zopp::pipeline::read_run_record(run);
+    return record && record->stages.contains(stage);
+}
+
+// A job's process stopped (SIGSTOP) inside a stage its run.json does not call done.
+struct Frozen {
+    std::string name;
+    std::string stage;
+    int pid = 0;
+};
+
+// Stops the job's process if it is running a stage not yet done, and checks again once stopped
+// (the stage could have ended between the reads and the signal); else lets it go on.
+std::optional<Frozen> freeze_mid_stage(const fs::path& out, const std::string& name) {
+    const auto s = read_job_status(out, name);
+    const fs::path run = out / "runs" / name;
+    if (s.state != JobState::running || s.stage.empty() || s.pid <= 0 || stage_done(run, s.stage))
+        return std::nullopt;
+    if (kill(s.pid, SIGSTOP) != 0) return std::nullopt;
+    const auto again = read_job_status(out, name);
+    if (again.state == JobState::running && again.pid == s.pid && !again.stage.empty() &&
+        !stage_done(run, again.stage))
+        return Frozen{name, again.stage, s.pid};
+    kill(s.pid, SIGCONT);
+    return std::nullopt;
+}
+
 // A one-node Slurm cluster on localhost for the test's life (tests/batch/slurm_cluster.sh).
 class SlurmCluster {
   public:
@@ -291,35 +356,42 @@ TEST_F(BatchCli, SlurmArrayWithAKilledTaskResumesToTheLocalBytes) {
     std::vector<std::string> argv = {ZOPP_EXE, "batch", manifest().string(), "--out", out.string()};
     argv.insert(argv.end(), slurm.begin(), slurm.end());
     const int driver = zopp::batch::spawn_logged(argv, *dir_ / "slurm.log");
-    // scancel the task of a good sequence while it runs.
-    std::string cancelled;
+    // Freeze a good sequence's task inside a stage (SIGSTOP), then scancel it: the kill lands
+    // mid-run whatever the machine's load (a 2-frame task could otherwise finish first).
+    std::optional<Frozen> frozen;
     wait_for(
         [&] {
-            if (!fs::exists(out / "slurm" / "last_job_id")) return false;
-            for (std::size_t i = 0; i < kBad && cancelled.empty(); ++i) {
-                if (read_job_status(out, kNames[i]).state != JobState::running) continue;
-                std::string id = zopp::io::read_file_text(out / "slurm" / "last_job_id");
-                id.erase(id.find_last_not_of("\n") + 1);
-                (void)zopp::batch::run_command({"scancel", id + "_" + std::to_string(i)});
-                cancelled = kNames[i];
-            }
-            return !cancelled.empty();
+            for (std::size_t i = 0; i < kBad && !frozen; ++i)
+                frozen = freeze_mid_stage(out, kNames[i]);
+            return frozen.has_value();
         },
         300);
+    if (!frozen) kill(driver, SIGKILL);
+    ASSERT_TRUE(frozen) << "no task of a good sequence was caught inside a stage in 300 s:\n"
+                        << zopp::io::read_file_text(*dir_ / "slurm.log");
+    std::cerr << "froze " << frozen->name << " (pid " << frozen->pid << ") in its " << frozen->stage
+              << " stage; scancel\n";
+    std::string id = zopp::io::read_file_text(out / "slurm" / "last_job_id");
+    id.erase(id.find_last_not_of('\n') + 1);
+    const auto task = std::to_string(static_cast<std::size_t>(
+        std::find(kNames.begin(), kNames.end(), frozen->name) - kNames.begin()));
+    const auto scancel = zopp::batch::run_command({"scancel", id + "_" + task});
+    EXPECT_EQ(scancel.exit_status, 0) << scancel.err;
+    // Slurm sends SIGCONT, SIGTERM, then SIGKILL after KillWait (2 s): the task must be gone.
+    const bool gone = wait_for([&] { return kill(frozen->pid, 0) != 0; }, 60);
+    if (!gone) kill(frozen->pid, SIGKILL);
+    EXPECT_TRUE(gone) << "scancel left the frozen task's process " << frozen->pid << " alive";
     const bool ended = wait_for([&] { return zopp::batch::poll_child(driver).has_value(); }, 600);
     if (!ended) kill(driver, SIGKILL);
     ASSERT_TRUE(ended) << zopp::io::read_file_text(*dir_ / "slurm.log");
-    ASSERT_FALSE(cancelled.empty()) << zopp::io::read_file_text(*dir_ / "slurm.log");
+    // It was cancelled mid-run: failed with Slurm's word, the stage it was in not done.
+    const std::string& cancelled = frozen->name;
     const auto killed = read_job_status(out, cancelled);
-    // A 2-frame job can finish between the status read and scancel's arrival (seen once in a
-    // full ctest -j2): then nothing was cancelled and the job must simply be done, once.
-    const bool cancel_landed = killed.state != JobState::done;
-    if (cancel_landed) {
-        EXPECT_EQ(killed.state, JobState::failed);
-        EXPECT_THAT(killed.error, HasSubstr("CANCELLED"));
-    } else {
-        std::cerr << "note: " << cancelled << " finished before scancel reached it\n";
-    }
+    EXPECT_EQ(killed.state, JobState::failed);
+    EXPECT_THAT(killed.error, HasSubstr("CANCELLED"));
+    EXPECT_FALSE(stage_done(out / "runs" / cancelled, frozen->stage))
+        << cancelled << ": run.json calls the stage it was frozen in (" << frozen->stage
+        << ") done";
 
     std::string resume = "batch --resume --out " + q(out);
     for (const std::string& arg : slurm)
@@ -334,7 +406,7 @@ TEST_F(BatchCli, SlurmArrayWithAKilledTaskResumesToTheLocalBytes) {
             continue;
         }
         EXPECT_EQ(s.state, JobState::done) << kNames[i] << ": " << s.error;
-        EXPECT_EQ(s.attempts, kNames[i] == cancelled && cancel_landed ? 2 : 1) << kNames[i];
+        EXPECT_EQ(s.attempts, kNames[i] == cancelled ? 2 : 1) << kNames[i];
         EXPECT_THAT(differing_files(out / "runs" / kNames[i], local_out() / "runs" / kNames[i]),
                     ::testing::IsEmpty())
             << kNames[i] << (kNames[i] == cancelled ? " (the cancelled one)" : "");

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The pure parts of zopp batch: shell quoting (checked through a real bash), the sbatch script,
-// the memory model, sizes, and the manifest's errors.
+// the memory model, sizes, the progress line and its ETA, status.json, and the manifest's errors.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -10,6 +10,7 @@
 #include "zopp/batch/memory_model.hpp"
 #include "zopp/batch/process.hpp"
 #include "zopp/batch/shell_quote.hpp"
+#include "zopp/batch/status.hpp"
 #include "zopp/io/atomic_file.hpp"
 #include "zopp/io/error.hpp"
 
@@ -67,6 +68,59 @@ TEST(MemoryModel, FitsPeakAgainstFramesAndKeepsAMargin) {
     EXPECT_EQ(estimate_job_bytes(m, 0, 0), 4000u);  // never below a peak seen
     const std::vector<MemorySample> shrinking = {{100, 3000}, {200, 2000}};
     EXPECT_EQ(fit_memory_model(shrinking).per_frame_bytes, 0.0);
+}
+
+TEST(Progress, BarCountsAndEtaAtThisSessionsPace) {
+    const StateCounts c{.pending = 10, .running = 2, .done = 6, .failed = 2};
+    // 8 finished, 3 of them before this session: 5 in 100 s, 12 left -> 240 s.
+    EXPECT_DOUBLE_EQ(eta_seconds(c, 3, 100.0), 240.0);
+    EXPECT_EQ(eta_seconds(c, 8, 100.0), -1.0);  // none finished yet this session: unknown
+    EXPECT_EQ(progress_line(c, 20, 240.0),
+              "batch [#########...............] 8/20  done 6  failed 2  running 2  ETA 4m00s");
+    EXPECT_THAT(progress_line(c, 20, -1.0), HasSubstr("ETA ?"));
+    EXPECT_THAT(progress_line(c, 20, 3725.0), HasSubstr("ETA 1h02m"));
+    EXPECT_THAT(progress_line(StateCounts{.done = 4}, 4, 0.0),
+                HasSubstr("[########################] 4/4"));
+}
+
+TEST(BatchStatus, JsonHoldsEveryFieldOfEachSequenceAndTheCounts) {
+    const zopp::test::TempDir dir;
+    JobStatus failed;
+    failed.state = JobState::failed;
+    failed.stage = "lift";
+    failed.attempts = 2;
+    failed.host = "node7";
+    failed.started_unix_s = 100.0;
+    failed.finished_unix_s = 130.5;
+    failed.seconds = 30.5;
+    failed.stage_seconds = {{"vision", 12.0}, {"associate", 3.0}};
+    failed.stage_peak_rss_bytes = {{"vision", 80u << 20}, {"associate", 90u << 20}};
+    failed.peak_rss_bytes = 95u << 20;
+    failed.frames = 200;
+    failed.error = "frames/000001/lidar_TOP.bin: truncated";
+    const std::vector<NamedStatus> statuses = {{"a", failed}, {"b", JobStatus{}}};
+    write_batch_status(dir.path(), statuses);
+    const auto json = nlohmann::json::parse(zopp::io::read_file_text(dir.path() / "status.json"));
+    EXPECT_EQ(json["format"], "zopp-batch-status/1");
+    EXPECT_EQ(json["counts"],
+              (nlohmann::json{{"pending", 1}, {"running", 0}, {"done", 0}, {"failed", 1}}));
+    const nlohmann::json& a = json["sequences"]["a"];
+    EXPECT_EQ(a["state"], "failed");
+    EXPECT_EQ(a["stage"], "lift");
+    EXPECT_EQ(a["attempts"], 2);
+    EXPECT_EQ(a["host"], "node7");
+    EXPECT_EQ(a["started_unix_s"], 100.0);
+    EXPECT_EQ(a["finished_unix_s"], 130.5);
+    EXPECT_EQ(a["seconds"], 30.5);
+    EXPECT_EQ(a["stage_seconds"]["vision"], 12.0);
+    EXPECT_EQ(a["stage_peak_rss_bytes"]["associate"], 90u << 20);
+    EXPECT_EQ(a["peak_rss_bytes"], 95u << 20);
+    EXPECT_EQ(a["frames"], 200);
+    EXPECT_EQ(a["error"], failed.error);
+    EXPECT_EQ(json["sequences"]["b"]["state"], "pending");
+    const std::string table = format_status_table(statuses);
+    EXPECT_THAT(table, HasSubstr("lift"));
+    EXPECT_THAT(table, HasSubstr("2 sequences: 0 done, 1 failed, 0 running, 1 pending"));
 }
 
 TEST(MemorySize, ReadsBinaryUnitsAndRefusesTheRest) {

@@ -100,6 +100,15 @@ std::string format_status_table(const std::vector<NamedStatus>& statuses) {
     return out + line;
 }
 
+double eta_seconds(const StateCounts& counts, std::size_t finished_at_start, double elapsed_s) {
+    const std::size_t finished = counts.done + counts.failed;
+    const std::size_t finished_now =
+        finished > finished_at_start ? finished - finished_at_start : 0;
+    if (finished_now == 0) return -1.0;
+    const double remaining = static_cast<double>(counts.pending + counts.running);
+    return remaining * elapsed_s / static_cast<double>(finished_now);
+}
+
 std::string progress_line(const StateCounts& counts, std::size_t total, double eta_s) {
     constexpr int kWidth = 24;
     const std::size_t finished = counts.done + counts.failed;

@@ -34,6 +34,13 @@ void write_batch_status(const std::filesystem::path& out, const std::vector<Name
 /// The per-sequence table and a summary line.
 [[nodiscard]] std::string format_status_table(const std::vector<NamedStatus>& statuses);
 
+/// Seconds left at this session's pace: the unfinished jobs (pending and running) times the
+/// elapsed time per job finished since the session started (finished_at_start were finished
+/// before it); -1 (unknown) until one has finished.
+[[nodiscard]] double eta_seconds(const StateCounts& counts,
+                                 std::size_t finished_at_start,
+                                 double elapsed_s);
+
 /// "batch [#####.....] 12/20  done 10  failed 2  running 4  ETA 1m05s": eta_s < 0 prints "?".
 [[nodiscard]] std::string progress_line(const StateCounts& counts, std::size_t total, double eta_s);
 

@@ -37,15 +37,9 @@ const std::vector<NamedStatus>& BatchTracker::update() {
         last_json_ = now;
     }
     const StateCounts c = count_states(statuses_);
-    // ETA from this session's throughput: jobs finished per second so far.
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const std::size_t finished = c.done + c.failed;
-    const std::size_t finished_now =
-        finished > finished_at_start_ ? finished - finished_at_start_ : 0;
-    const double remaining = static_cast<double>(c.pending + c.running);
-    const double eta =
-        finished_now == 0 ? -1.0 : remaining * elapsed / static_cast<double>(finished_now);
+    const double eta = eta_seconds(c, finished_at_start_, elapsed);
     const std::string line = progress_line(c, statuses_.size(), eta);
     if (terminal_) {
         std::fprintf(stderr, "\r%s\x1b[K", line.c_str());
