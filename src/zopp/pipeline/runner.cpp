@@ -4,6 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "zopp/io/atomic_file.hpp"
 #include "zopp/io/error.hpp"
@@ -15,6 +18,16 @@
 
 namespace zopp::pipeline {
 namespace {
+
+// Gives the memory a stage freed back to the system before the next stage starts. glibc keeps
+// freed heap pages mapped (in every thread's arena), and the next stage's allocations of other
+// sizes do not all reuse them: without this, a whole run's peak is above every stage's own
+// (docs/batch.md "Memory per job"). Costs milliseconds once per stage; no output depends on it.
+void return_freed_memory() {
+#if defined(__GLIBC__)
+    (void)malloc_trim(0);
+#endif
+}
 
 // Rounded to 0.1 ms, and empty where the stage timed no frame (no frame-parallel part).
 std::vector<double> frame_seconds_of(const FrameTimings& timings) {
@@ -144,6 +157,7 @@ void run_stage(const Stage& stage,
         stage.run(context);
         sync.flush();
     }
+    return_freed_memory();
     outcome.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     outcome.counts = context.counts;
