@@ -32,6 +32,7 @@
 #include "zopp/batch/shell_quote.hpp"
 #include "zopp/io/atomic_file.hpp"
 #include "zopp/pipeline/run_record.hpp"
+#include "zopp/pipeline/stages.hpp"
 
 namespace {
 
@@ -287,6 +288,17 @@ TEST_F(BatchCli, AFullDiskFailsOnlyItsSequenceAndResumeFinishesIt) {
     }
 }
 
+// Whether a process exists and is not a zombie (one whose parent died first may stay a zombie
+// where the container's init does not reap).
+bool process_alive(int pid) {
+    if (kill(pid, 0) != 0) return false;
+    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+    std::string line;
+    std::getline(stat, line);
+    const auto paren = line.rfind(')');
+    return paren == std::string::npos || paren + 2 >= line.size() || line[paren + 2] != 'Z';
+}
+
 // Whether a run folder's run.json calls a stage done.
 bool stage_done(const fs::path& run, const std::string& stage) {
     const auto record = zopp::pipeline::read_run_record(run);
@@ -300,16 +312,35 @@ struct Frozen {
     int pid = 0;
 };
 
-// Stops the job's process if it is running a stage not yet done, and checks again once stopped
-// (the stage could have ended between the reads and the signal); else lets it go on.
-std::optional<Frozen> freeze_mid_stage(const fs::path& out, const std::string& name) {
+// The pipeline's stages in order (what run.json names).
+std::vector<std::string> stage_names() {
+    std::vector<std::string> names;
+    for (const auto& stage : zopp::pipeline::make_stages())
+        names.emplace_back(stage->name());
+    return names;
+}
+
+// Whether at least two whole stages come after this one. Slurm resumes a stopped task (SIGCONT)
+// a moment before its SIGTERM, and on a loaded machine that moment has been seen to finish the
+// stage the task was stopped in: two whole stages after it cannot also finish in it.
+bool two_stages_follow(const std::string& stage) {
+    const std::vector<std::string> names = stage_names();
+    const auto it = std::find(names.begin(), names.end(), stage);
+    return it != names.end() && names.end() - it > 2;
+}
+
+// Stops the job's process if it is running a stage not yet done with two stages after it, and
+// checks again once stopped (the stage could have ended between the reads and the signal); else
+// lets it go on.
+std::optional<Frozen> freeze_mid_run(const fs::path& out, const std::string& name) {
     const auto s = read_job_status(out, name);
     const fs::path run = out / "runs" / name;
-    if (s.state != JobState::running || s.stage.empty() || s.pid <= 0 || stage_done(run, s.stage))
+    if (s.state != JobState::running || !two_stages_follow(s.stage) || s.pid <= 0 ||
+        stage_done(run, s.stage))
         return std::nullopt;
     if (kill(s.pid, SIGSTOP) != 0) return std::nullopt;
     const auto again = read_job_status(out, name);
-    if (again.state == JobState::running && again.pid == s.pid && !again.stage.empty() &&
+    if (again.state == JobState::running && again.pid == s.pid && two_stages_follow(again.stage) &&
         !stage_done(run, again.stage))
         return Frozen{name, again.stage, s.pid};
     kill(s.pid, SIGCONT);
@@ -362,7 +393,7 @@ TEST_F(BatchCli, SlurmArrayWithAKilledTaskResumesToTheLocalBytes) {
     wait_for(
         [&] {
             for (std::size_t i = 0; i < kBad && !frozen; ++i)
-                frozen = freeze_mid_stage(out, kNames[i]);
+                frozen = freeze_mid_run(out, kNames[i]);
             return frozen.has_value();
         },
         300);
@@ -378,20 +409,24 @@ TEST_F(BatchCli, SlurmArrayWithAKilledTaskResumesToTheLocalBytes) {
     const auto scancel = zopp::batch::run_command({"scancel", id + "_" + task});
     EXPECT_EQ(scancel.exit_status, 0) << scancel.err;
     // Slurm sends SIGCONT, SIGTERM, then SIGKILL after KillWait (2 s): the task must be gone.
-    const bool gone = wait_for([&] { return kill(frozen->pid, 0) != 0; }, 60);
+    const bool gone = wait_for([&] { return !process_alive(frozen->pid); }, 60);
     if (!gone) kill(frozen->pid, SIGKILL);
     EXPECT_TRUE(gone) << "scancel left the frozen task's process " << frozen->pid << " alive";
     const bool ended = wait_for([&] { return zopp::batch::poll_child(driver).has_value(); }, 600);
     if (!ended) kill(driver, SIGKILL);
     ASSERT_TRUE(ended) << zopp::io::read_file_text(*dir_ / "slurm.log");
-    // It was cancelled mid-run: failed with Slurm's word, the stage it was in not done.
+    // It was cancelled mid-run: failed with Slurm's word, and its run not finished (the last
+    // stage not done; the one it was stopped in may have ended in Slurm's SIGCONT-SIGTERM gap).
     const std::string& cancelled = frozen->name;
     const auto killed = read_job_status(out, cancelled);
     EXPECT_EQ(killed.state, JobState::failed);
     EXPECT_THAT(killed.error, HasSubstr("CANCELLED"));
-    EXPECT_FALSE(stage_done(out / "runs" / cancelled, frozen->stage))
-        << cancelled << ": run.json calls the stage it was frozen in (" << frozen->stage
-        << ") done";
+    EXPECT_FALSE(stage_done(out / "runs" / cancelled, stage_names().back()))
+        << cancelled << ": stopped in its " << frozen->stage
+        << " stage and cancelled, yet run.json calls its last stage done";
+    std::cerr << cancelled << " after the cancel: " << frozen->stage
+              << (stage_done(out / "runs" / cancelled, frozen->stage) ? " done" : " not done")
+              << "\n";
 
     std::string resume = "batch --resume --out " + q(out);
     for (const std::string& arg : slurm)
