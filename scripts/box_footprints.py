@@ -3,7 +3,7 @@
 """Vehicle footprints box by box: where a truth-label run's boxes go wrong (docs/boxes.md,
 "Session 7").
 
-Usage: box_footprints.py SEQ RUN [--max-points N] [--min-points N]
+Usage: box_footprints.py SEQ RUN [--max-points N] [--min-points N] [--cluster-gap M]
 
 SEQ: a zopp sequence with gt/boxes.json and gt/points/ (the truth labels); RUN: the boxes stage
 run on those labels (boxes.labels=truth, as scripts/boxes_real_bench.sh runs it), whose track ids
@@ -12,7 +12,11 @@ num_points in [min, max) is listed by range with: its aspect (the angle between 
 the line of sight, 0 = end-on, 90 = broadside); where its labelled returns lie in its own frame
 (x as a fraction of the length, y of the width: +-0.5 are the faces) and where the sensor is
 (which faces it sees); the prediction of the same track and frame (motion, centre offset along
-and across the line of sight, yaw error mod 180, sizes, BEV IoU), or MISSING. Last, the medians.
+and across the line of sight, yaw error mod 180, sizes, BEV IoU), or MISSING; "kept": how many
+of the box's labelled returns the boxes stage's per-frame largest cluster keeps (clusters.cpp,
+re-done here: 8-connected BEV cells of --cluster-gap m, default 1.0, the stage's
+boxes.cluster_gap_m). Last, the medians, and the boxes whose centre is more than 2 m off or that
+have no prediction, each with why (few returns, returns dropped by the cluster, moving).
 Boxes are in each frame's vehicle frame; the sensor is the mean of the LiDARs' origins.
 Standard library and numpy only.
 """
@@ -86,6 +90,36 @@ def bev_iou(g, p):
     return inter / (area(a) + area(b) - inter)
 
 
+def largest_cluster_size(xy, gap_m):
+    """Points kept by clusters.cpp's largest_cluster: all when < 5, else the largest 8-connected
+    group of occupied gap_m cells (ties: the group holding the lowest cell)."""
+    if len(xy) < 5 or gap_m <= 0.0:
+        return len(xy)
+    cells = [(math.floor(x / gap_m), math.floor(y / gap_m)) for x, y in xy]
+    unique = sorted(set(cells))
+    index = {c: i for i, c in enumerate(unique)}
+    parent = list(range(len(unique)))
+
+    def find(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for i, (cx, cy) in enumerate(unique):
+        for dx in (-1, 0, 1):
+            for dy in (-1, 0, 1):
+                j = index.get((cx + dx, cy + dy))
+                if j is not None:
+                    a, b = find(i), find(j)
+                    if a != b:
+                        parent[max(a, b)] = min(a, b)
+    count = [0] * len(unique)
+    for c in cells:
+        count[find(index[c])] += 1
+    return max(count)
+
+
 def frame_points(seq, lidars, frame, cache):
     if frame not in cache:
         try:
@@ -101,16 +135,43 @@ def frame_points(seq, lidars, frame, cache):
     return cache[frame]
 
 
+def print_far(far, gap):
+    """The boxes with no prediction or a centre more than 2 m off, and what they have in common:
+    few returns (under 4, boxes.min_fit_points: the prior around the centroid; a static track's
+    count is its aggregate's, every frame's truth returns), returns the cluster drops, motion."""
+    missing = [f for f in far if f[8] is None]
+    print(f"\n{len(far)} more than 2 m off or missing ({len(missing)} missing, "
+          f"{len(far) - len(missing)} misplaced); cluster cells {gap:g} m:")
+    for tid, frame, cls, n, kept, rng, aspect, total, p in sorted(far, key=lambda f: f[:2]):
+        why = []
+        # A static track is fitted once to its aggregate (every frame's returns), a dynamic one
+        # frame by frame.
+        static = p is not None and p[0] == "static"
+        if (total if static else n) < 4:
+            why.append("few-point fit")
+        elif static:
+            why.append(f"static aggregate of {total}")
+        if kept < n:
+            why.append(f"cluster keeps {kept} of {n}")
+        text = "MISSING" if p is None else (f"{p[0]:<7} along {p[1]:+6.2f} across {p[2]:+6.2f} "
+                                            f"length {p[3]:+5.2f} width {p[4]:+5.2f}")
+        print(f"  {tid:>5} fr {frame:>3} {cls:<13} {n:>3} returns, range {rng:5.1f} m, aspect "
+              f"{aspect:3.0f}: {text}{'; ' + ', '.join(why) if why else ''}")
+
+
 def main(argv):
-    args, lo, hi = [], 0, 50
+    args, lo, hi, gap = [], 0, 50, 1.0
     i = 1
     while i < len(argv):
-        if argv[i] in ("--max-points", "--min-points") and i + 1 < len(argv):
+        if argv[i] in ("--max-points", "--min-points", "--cluster-gap") and i + 1 < len(argv):
             try:
-                v = int(argv[i + 1])
+                v = float(argv[i + 1]) if argv[i] == "--cluster-gap" else int(argv[i + 1])
             except ValueError:
-                fail(f"{argv[i]}: not an integer: {argv[i + 1]}")
-            lo, hi = (lo, v) if argv[i] == "--max-points" else (v, hi)
+                fail(f"{argv[i]}: not a number: {argv[i + 1]}")
+            if argv[i] == "--cluster-gap":
+                gap = v
+            else:
+                lo, hi = (lo, v) if argv[i] == "--max-points" else (v, hi)
             i += 2
         elif argv[i] in ("-h", "--help"):
             print(__doc__)
@@ -119,7 +180,8 @@ def main(argv):
             args.append(argv[i])
             i += 1
     if len(args) != 2:
-        fail("usage: box_footprints.py SEQ RUN [--max-points N] [--min-points N]")
+        fail("usage: box_footprints.py SEQ RUN [--max-points N] [--min-points N] "
+             "[--cluster-gap M]")
     seq, run = args
     info = load_json(f"{seq}/sequence.json")
     lidars = [l["name"] for l in info["lidars"]]
@@ -127,7 +189,7 @@ def main(argv):
     truth = load_json(f"{seq}/gt/boxes.json")
     pred = {(t["id"], b["frame"]): (t.get("motion", "?"), b)
             for t in load_json(f"{run}/boxes.json")["tracks"] for b in t["boxes"]}
-    rows, cache = [], {}
+    rows, far, cache = [], [], {}
     for t in truth["tracks"]:
         if t["class"] not in VEHICLES:
             continue
@@ -147,10 +209,14 @@ def main(argv):
                     f"y/W {np.min(d @ v) / w:+.2f}..{np.max(d @ v) / w:+.2f}"
                     if len(q) else "no labelled returns")
             sl = (sensor - c) @ u, (sensor - c) @ v
-            head = (f"{t['id']:>5} {g['frame']:>3} {t['class'][:6]:>6} {len(q):>4} {rng:6.1f} "
-                    f"{aspect:4.0f} sensor({sl[0]:+5.0f},{sl[1]:+5.0f}) {seen:<32} |")
+            kept = largest_cluster_size(q[:, :2], gap)
+            head = (f"{t['id']:>5} {g['frame']:>3} {t['class'][:6]:>6} {len(q):>4} {kept:>4} "
+                    f"{rng:6.1f} {aspect:4.0f} sensor({sl[0]:+5.0f},{sl[1]:+5.0f}) {seen:<32} |")
+            total = sum(b.get("num_points", 0) for b in t["boxes"])
+            key = (t["id"], g["frame"], t["class"], len(q), kept, rng, aspect, total)
             if (t["id"], g["frame"]) not in pred:
                 rows.append((rng, head + " MISSING", None))
+                far.append(key + (None,))
                 continue
             motion, p = pred[(t["id"], g["frame"])]
             off = np.array(p["center"][:2]) - c
@@ -160,7 +226,9 @@ def main(argv):
             rows.append((rng, head + f" {motion[:7]:>7} {along:+6.2f} {across:+6.2f} {dyaw:+6.1f} "
                          f"{l:5.2f}x{w:4.2f} {p['size'][0]:5.2f}x{p['size'][1]:4.2f} {iou:5.2f}",
                          (along, across, abs(dyaw), p["size"][0] - l, p["size"][1] - w, iou)))
-    print(f"{'track':>5} {'fr':>3} {'class':>6} {'pts':>4} {'range':>6} {'asp':>4} "
+            if math.hypot(along, across) > 2.0:
+                far.append(key + ((motion, along, across, p["size"][0] - l, p["size"][1] - w),))
+    print(f"{'track':>5} {'fr':>3} {'class':>6} {'pts':>4} {'kept':>4} {'range':>6} {'asp':>4} "
           f"{'sensor (box frame)':<18} {'returns in the truth box':<32} | {'motion':>7} "
           f"{'along':>6} {'across':>6} {'dyaw':>6} {'truth LxW':>10} {'pred LxW':>10} {'iou':>5}")
     for _, line, _ in sorted(rows, key=lambda r: r[0]):
@@ -171,6 +239,7 @@ def main(argv):
         print(f"{len(m)} matched of {len(rows)}: median along {med[0]:+.2f} across {med[1]:+.2f} "
               f"length {med[3]:+.2f} width {med[4]:+.2f} m; yaw > 30 deg {np.mean(m[:, 2] > 30):.0%},"
               f" BEV IoU > 0.7 {np.mean(m[:, 5] > 0.7):.0%}, > 0.5 {np.mean(m[:, 5] > 0.5):.0%}")
+    print_far(far, gap)
     return 0
 
 

@@ -68,6 +68,16 @@ struct BoxesConfig {
     /// Per frame only the largest cluster of the track's points is kept (BEV cells of this size,
     /// 8-connected): scattered mislabelled returns are dropped.
     double cluster_gap_m = 1.0;
+    /// ... and along the line of sight the cells grow to where successive beams land on a body
+    /// whose profile rises at this angle to the ray, range x beam step / tan(angle)
+    /// (clusters.hpp): a car's profile from its bumper's top to its roof rises 0.8-0.9 m over
+    /// 2-2.5 m of boot and rear window (or bonnet and windscreen, or a pickup's bed), 20-25
+    /// degrees; the lower end is taken. 0: square cells only.
+    double cluster_face_angle_rad = 20.0 * std::numbers::pi / 180.0;
+    /// ... but never beyond this fraction of the class's prior length: no ring passes over more
+    /// of a body between two of its faces than its boot and rear window, or a pickup's bed, about
+    /// half its length (docs/boxes.md, "Session 8"). 0: no cap.
+    double cluster_hidden_fraction = 0.5;
     /// Static extension: a static track's box is also emitted in the frames where the track has
     /// no points (the 2D stage missed the object: far away, or hidden from the cameras) if the
     /// LiDAR has at least extend_min_points returns (0.1 m voxels) in the box higher than

@@ -106,6 +106,13 @@ void for_each_key(BoxesSection& s, Visit&& visit) {
     visit("score_points_scale", c.score_points_scale,
           "score = (1 - e^(-points/this)) (1 - e^(-frames/score_frames_scale))");
     visit("score_frames_scale", c.score_frames_scale, "see score_points_scale");
+    visit("cluster_face_angle_deg", Degrees{c.cluster_face_angle_rad},
+          "the largest-cluster cells grow along the line of sight to range x beam step / "
+          "tan(this), where successive beams land on a body rising at this angle (\"Session "
+          "8\"; 0: square cells)");
+    visit("cluster_hidden_fraction", c.cluster_hidden_fraction,
+          "... up to this fraction of the class's prior length, the most of a body a ring passes "
+          "over between two faces (0: no cap)");
 }
 
 template <typename Visit>
@@ -172,6 +179,11 @@ void check_ranges(const boxes::BoxesConfig& c) {
     require(c.motion.icp_points >= 1, "motion.icp_points", "must be at least 1");
     require(c.smoothing.measurement_sigma_m > 0.0 && c.smoothing.process_accel_mps2 > 0.0,
             "smoothing", "noise levels must be positive");
+    const double face_deg = c.cluster_face_angle_rad * config_table_detail::kDegPerRad;
+    require(face_deg >= 0.0 && face_deg < 90.0, "cluster_face_angle_deg",
+            "must be in [0, 90) (0: square cells)");
+    require(c.cluster_hidden_fraction >= 0.0 && c.cluster_hidden_fraction <= 1.0,
+            "cluster_hidden_fraction", "must be in [0, 1]");
 }
 
 // completion.priors: {class: [length, width, height]} over the table's defaults.
