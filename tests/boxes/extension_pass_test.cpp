@@ -3,6 +3,7 @@
 // returns one at a time it gives exactly what interpret_boxes gives with every frame's index in
 // memory, while holding at most dynamic_extend_frames + kBlockFrames indexes whatever the
 // sequence length.
+#include <algorithm>
 #include <cstddef>
 #include <stdexcept>
 #include <vector>
@@ -161,6 +162,36 @@ TEST(ExtensionPass, NoReturnsNoExtension) {
     const BoxesResult r = b.finish();
     EXPECT_EQ(r.counts.extended_boxes, 0U);
     expect_same(r, interpret_boxes(s.tracks, s.frames, {}, *completer));
+}
+
+// An observed frame where lift kept 3 of a driving car's returns (session 8, s8-lift): scored on
+// its 3 points it ranked far below the extension boxes that the gap beside it got from the same
+// kind of returns. With observed_score_floor it scores what an extension box on its own returns
+// would, within 1 % of theirs.
+TEST(ExtensionPass, AnObservedFrameScoresNoLowerThanAnExtensionOnItsReturns) {
+    Scene s = make_scene(96, 4);
+    TrackPoints& driving = s.tracks[1];
+    constexpr std::size_t kThin = 40;
+    for (ObjectFrame& of : driving.frames)
+        if (of.frame == kThin) of.points.resize(3);
+    const auto scores = [&](const BoxesConfig& config, double& thin, double& gap_min) {
+        const BoxesResult r = in_memory(s, config);
+        gap_min = 1.0;
+        for (const core::TrackBox& b : r.tracks[1].boxes) {
+            if (b.frame == kThin) thin = b.score;
+            if (b.frame >= 48 && b.frame < 54) gap_min = std::min(gap_min, b.score);
+        }
+    };
+    BoxesConfig config;
+    ASSERT_TRUE(config.observed_score_floor);
+    double thin = 0.0, gap_min = 0.0;
+    scores(config, thin, gap_min);
+    // The gap's boxes are placed on the returns (locate_on_returns), the thin frame's is its own
+    // 3-point fit, so their boxes hold a few returns more: 0.4999 against 0.4991 here.
+    EXPECT_GT(thin, 0.99 * gap_min);
+    config.observed_score_floor = false;
+    scores(config, thin, gap_min);
+    EXPECT_LT(thin, 0.5 * gap_min);
 }
 
 }  // namespace

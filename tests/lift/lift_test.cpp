@@ -345,6 +345,40 @@ TEST(Lift, DbscanRadiusGrowsWithRangeSoFarCarsSurvive) {
     EXPECT_EQ(fixed.counts.dbscan_removed, points.size());
 }
 
+// A car at 40 m gives 4 returns; its mask also holds 2 returns of something 12 m behind it. Every
+// point's 4th neighbour lies across the gap, so the radius (3 x the median k-distance) spans it
+// and DBSCAN makes one cluster of all 6: the depth-gap filter has no second cluster to judge.
+// Split at the car's footprint diagonal (6.4 m) the 2 far returns are a piece of their own, more
+// than that behind the car's 4, and lose the label (session 8: keyframe car 17, pedestrian 40).
+TEST(Lift, SparseInstanceIsSplitAtItsClassDiagonal) {
+    const std::vector<core::PointXYZI> points = {
+        {40.0F, -0.8F, 0.6F, 0.3F}, {40.1F, -0.3F, 0.9F, 0.3F}, {40.0F, 0.2F, 0.7F, 0.3F},
+        {40.1F, 0.7F, 1.0F, 0.3F},  {52.0F, 0.0F, 1.2F, 0.3F},  {52.1F, 0.5F, 1.3F, 0.3F}};
+    const WholeImageMask car(core::ClassId::kCar, 3);
+    const std::vector<LiftCamera> cameras = car.cameras();
+    LiftConfig config;
+    config.parallax_filter = false;
+    config.ground_filter = false;
+    config.split_wide_clusters = true;
+    const LiftResult split = lift_points(points, cameras, config);
+    EXPECT_EQ(split.counts.thing_points, 4U);
+    EXPECT_EQ(split.counts.behind_removed, 2U);
+    for (std::size_t i = 0; i < points.size(); ++i)
+        EXPECT_EQ(split.labels[i].instance_id, i < 4 ? 3U : 0U) << i;
+    config.split_wide_clusters = false;  // the default: one cluster, all 6 keep the car's id
+    const LiftResult whole = lift_points(points, cameras, config);
+    EXPECT_EQ(whole.counts.thing_points, points.size());
+    // Too few for a DBSCAN core (2 + 2 returns): kept as one cluster (dbscan_keep_small), which
+    // the split and the depth-gap filter judge like any other.
+    const std::vector<core::PointXYZI> sparse = {points[0], points[1], points[4], points[5]};
+    config.dbscan_keep_small = true;
+    config.split_wide_clusters = true;
+    const LiftResult small = lift_points(sparse, cameras, config);
+    EXPECT_EQ(small.counts.thing_points, 2U);
+    EXPECT_EQ(small.labels[0].instance_id, 3U);
+    EXPECT_EQ(small.labels[3].instance_id, 0U);
+}
+
 // A far cyclist gives 4 returns, fewer than a DBSCAN core needs: DBSCAN calls all of them noise
 // (the default); with dbscan_keep_small instances that small are kept whole.
 TEST(Lift, InstancesTooSmallForDbscanAreRemovedUnlessKeptWhole) {

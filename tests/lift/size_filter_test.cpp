@@ -49,6 +49,22 @@ void patch(std::vector<Eigen::Vector3f>& pts,
         }
 }
 
+// split_clusters_wider_than: one DBSCAN cluster of three groups, 0.4 m, 1.0 m and 3 m apart;
+// at a 1.5 m link the first two stay one piece and the third is its own, numbered by lowest
+// index; noise stays noise; a cluster that fits is left as it was.
+TEST(SplitWide, ClustersSplitIntoSingleLinkagePiecesAtTheLink) {
+    const std::vector<Eigen::Vector3f> pts = {{10.0F, 0.0F, 1.0F}, {13.4F, 0.0F, 1.0F},
+                                              {10.4F, 0.0F, 1.0F}, {11.4F, 0.0F, 1.0F},
+                                              {20.0F, 0.0F, 1.0F}, {13.5F, 0.0F, 1.0F}};
+    std::vector<std::int32_t> labels = {0, 0, 0, 0, -1, 0};
+    SizeFilterWorkspace ws;
+    EXPECT_EQ(split_clusters_wider_than(pts, labels, 1, 1.5, ws), 2);
+    EXPECT_EQ(labels, (std::vector<std::int32_t>{0, 1, 0, 0, -1, 1}));
+    std::vector<std::int32_t> fits = {0, -1, 0, 0, -1, -1};
+    EXPECT_EQ(split_clusters_wider_than(pts, fits, 1, 1.5, ws), 1);
+    EXPECT_EQ(fits, (std::vector<std::int32_t>{0, -1, 0, 0, -1, -1}));
+}
+
 TEST(SizeFilter, WallBehindAPedestrianIsRejected) {
     std::vector<Eigen::Vector3f> pts;
     std::vector<std::int32_t> labels;

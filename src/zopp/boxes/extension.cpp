@@ -211,6 +211,27 @@ void extend_static(std::size_t fi,
     emit_world_box(out, p.static_box_world, frames[fi], fi, in_box, p.static_score);
 }
 
+// An observed frame of a dynamic track scores at least what an extension box on the same
+// returns would (emit_extended): an observed box stands on the track's own labelled points, an
+// extension's only on the returns near a prediction. Scored on its labelled points alone, a
+// frame where lift kept 3 of a pedestrian's returns ranked below the interpolated box of a
+// frame where lift kept none (docs/lift.md, "Session 8"). Box j of the track is observation j
+// until sort_boxes runs.
+void raise_observed_score(std::size_t j,
+                          std::size_t fi,
+                          std::span<const FrameContext> frames,
+                          const ObstacleIndex& returns,
+                          const BoxesConfig& config,
+                          TrackOut& out) {
+    if (j >= out.track.boxes.size() || out.track.boxes[j].frame != fi || returns.empty()) return;
+    core::TrackBox& tb = out.track.boxes[j];
+    const core::Box3 box_v =
+        core::transform_box(frames[fi].T_world_vehicle.inverse(), out.extension.world_boxes[j]);
+    const std::size_t in_box = returns_in_box(box_v, returns, config);
+    tb.score = std::max(tb.score, config.dynamic_extend_score *
+                                      score_of(in_box, out.extension.observed.size(), config));
+}
+
 }  // namespace
 
 void extend_into(std::span<const FrameContext> frames,
@@ -228,7 +249,12 @@ void extend_into(std::span<const FrameContext> frames,
     for (std::size_t fi = first; fi < last; ++fi) {
         while (next != p.observed.end() && *next < fi)
             ++next;
-        if (next != p.observed.end() && *next == fi) continue;  // observed: boxed already
+        if (next != p.observed.end() && *next == fi) {  // observed: boxed already
+            if (dynamic && config.observed_score_floor)
+                raise_observed_score(static_cast<std::size_t>(next - p.observed.begin()), fi,
+                                     frames, window.at(fi), config, out);
+            continue;
+        }
         if (!dynamic) {
             extend_static(fi, frames, window.at(fi), config, out);
         } else if (next == p.observed.end()) {

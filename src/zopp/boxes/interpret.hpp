@@ -89,6 +89,10 @@ struct BoxesConfig {
     /// scaled by dynamic_extend_score (their positions come from predictions).
     std::size_t dynamic_extend_frames = 30;
     double dynamic_extend_score = 0.5;
+    /// A dynamic track's observed box scores at least dynamic_extend_score x the score of the
+    /// frame's returns in it, what an extension box on those returns would score (extension.cpp,
+    /// raise_observed_score): observed frames never rank below interpolated ones.
+    bool observed_score_floor = true;
     /// The dynamic extension looks for the object's returns this far around its predicted box.
     double dynamic_search_margin_m = 0.5;
     double anchor_quantile = 0.8;        ///< anchor size: this quantile of the initial sizes

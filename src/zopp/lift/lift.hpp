@@ -59,7 +59,8 @@ struct LiftConfig {
     /// 0 (the default): off, the spacing term above adapts to any sensor.
     double dbscan_eps_per_m = 0.0;
     ClusterKeep dbscan_keep = ClusterKeep::kAll;
-    /// Instances with fewer points than dbscan.min_points skip DBSCAN (kept whole) rather than
+    /// Instances with fewer points than dbscan.min_points skip DBSCAN (one cluster, which the
+    /// split at the class diagonal and the size and depth-gap filters then judge) rather than
     /// being all noise. Off by default (DBSCAN's definition: every such instance is removed):
     /// it lifts a far cyclist's 4 returns, but also the few stray returns of a car's mask in the
     /// frames where the car is hidden, and those wrecked the boxes stage (ideal 2D, default
@@ -72,6 +73,10 @@ struct LiftConfig {
     /// The ground model's own tolerance (ground.inlier_tol_m, a kerb's step) plus the LiDAR's
     /// range noise (2-3 cm) rounded up: closer than that a return is not told from the ground.
     double ground_clearance_m = 0.2;
+    /// The ground model is built from the points outside every instance (true), or from all
+    /// points (false: the road and kerb inside a mask count, the model's slope envelope alone
+    /// keeps an object's body out of it).
+    bool ground_exclude_instances = true;
     ground::GroundConfig ground;
     /// Depth-size consistency (size_filter.hpp): after DBSCAN, a cluster of an instance whose
     /// depth would make the object larger than size_margin x its class's largest possible size
@@ -87,6 +92,15 @@ struct LiftConfig {
     /// instance with at least as many points is background seen through the mask (no object of
     /// the class is that deep) and loses the label.
     bool depth_gap_filter = true;
+    /// Where an instance's DBSCAN radius exceeds its class's footprint diagonal (a sparse
+    /// instance: its k-distance spans the gaps between its returns), each cluster is split into
+    /// its single-linkage components at that diagonal before the size and depth-gap filters
+    /// (size_filter.hpp, split_clusters_wider_than): no object holds two returns farther apart
+    /// than its own diagonal with nothing of it between. Off by default: on the nuScenes
+    /// box-hull keyframe it sheds 6 of 161 strays and no object point, but on synthetic seed 8
+    /// the boxes stage then calls a walking pedestrian static (its "motion" had come from two
+    /// background returns 21 m behind it), pedestrian AP 40.9 -> 27.7 (docs/lift.md, Session 8).
+    bool split_wide_clusters = false;
 };
 
 /// One camera's masks for the frame.

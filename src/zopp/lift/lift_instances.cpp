@@ -13,14 +13,17 @@ namespace {
 
 // Instance points less than the clearance above the ground lose their instance label (they fall
 // back to their stuff label). The ground model sees only the points outside every instance, so
-// that a car's lowest returns are not taken for the road. Returns the number removed.
+// that a car's lowest returns are not taken for the road (ground_exclude_instances; false: all
+// points, measured in docs/lift.md "Session 8"). Returns the number removed.
 std::size_t remove_ground(std::span<const core::PointXYZI> points,
                           const LiftConfig& config,
                           LiftWorkspace::Buffers& ws) {
     const std::size_t n = points.size();
     ws.ground_exclude.resize(n);
-    for (std::size_t i = 0; i < n; ++i)
-        ws.ground_exclude[i] = ws.instance[i] != kNone || ws.skip[i] != 0 ? 1 : 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const bool object = config.ground_exclude_instances && ws.instance[i] != kNone;
+        ws.ground_exclude[i] = object || ws.skip[i] != 0 ? 1 : 0;
+    }
     const ground::GroundModel model =
         ground::build_ground_model(points, config.ground, ws.ground_exclude);
     if (model.empty()) return 0;
@@ -40,6 +43,37 @@ std::size_t remove_ground(std::span<const core::PointXYZI> points,
 // median's sampling error near 3 % (1 / sqrt(256) / 2) at 256 x n distance evaluations.
 constexpr std::size_t kKnnSamples = 256;
 
+// The clusters of one instance's points (cl.xyz) in cl.result: DBSCAN with the radius from the
+// points' own spacing; an instance too small for a DBSCAN core is all noise, or, kept
+// (dbscan_keep_small), one cluster that the split and the filters judge like any other. Where
+// the radius exceeds the class's footprint diagonal the clusters are split at it.
+void cluster_instance(const LiftConfig& config,
+                      const ClassExtent& extent,
+                      double mean_range_m,
+                      LiftWorkspace::Buffers::Cluster& cl) {
+    const bool sparse = config.dbscan_keep_small && cl.xyz.size() < config.dbscan.min_points;
+    bool wide = sparse;
+    if (sparse) {
+        cl.result.labels.assign(cl.xyz.size(), 0);
+        cl.result.num_clusters = 1;
+    } else {
+        DbscanConfig dbscan_config = config.dbscan;
+        const double spacing_m =
+            config.dbscan_eps_spacing > 0.0
+                ? k_distance_quantile_m(cl.xyz, config.dbscan.min_points - 1,
+                                        config.dbscan_eps_quantile, kKnnSamples, cl.knn)
+                : 0.0;
+        dbscan_config.eps_m = std::max({dbscan_config.eps_m, config.dbscan_eps_spacing * spacing_m,
+                                        config.dbscan_eps_per_m * mean_range_m});
+        dbscan(cl.xyz, dbscan_config, cl.result, cl.workspace);
+        wide = dbscan_config.eps_m > extent.diagonal_m;
+    }
+    if (config.split_wide_clusters && wide) {
+        cl.result.num_clusters = split_clusters_wider_than(
+            cl.xyz, cl.result.labels, cl.result.num_clusters, extent.diagonal_m, cl.size);
+    }
+}
+
 // DBSCAN of one instance's points (slots [begin, end) of ws.instance_points), then the size
 // filter of its clusters (size_filter.hpp, seen from `viewpoint`); marks the points they drop in
 // ws.dbscan_removed (1: DBSCAN, 2: the size filter).
@@ -58,19 +92,10 @@ void dbscan_instance(std::span<const core::PointXYZI> points,
         range_sum_m += std::sqrt(static_cast<double>(p.x) * p.x +
                                  static_cast<double>(p.y) * p.y);  // hypot is slow
     }
-    DbscanConfig dbscan_config = config.dbscan;
-    const double spacing_m =
-        config.dbscan_eps_spacing > 0.0
-            ? k_distance_quantile_m(cl.xyz, config.dbscan.min_points - 1,
-                                    config.dbscan_eps_quantile, kKnnSamples, cl.knn)
-            : 0.0;
-    dbscan_config.eps_m =
-        std::max({dbscan_config.eps_m, config.dbscan_eps_spacing * spacing_m,
-                  config.dbscan_eps_per_m * range_sum_m / static_cast<double>(end - begin)});
-    dbscan(cl.xyz, dbscan_config, cl.result, cl.workspace);
-    cl.rejected.assign(static_cast<std::size_t>(cl.result.num_clusters), 0U);
     const ClassExtent extent =
         max_class_extent(static_cast<core::ClassId>(ws.instance_class[ws.instance_points[begin]]));
+    cluster_instance(config, extent, range_sum_m / static_cast<double>(end - begin), cl);
+    cl.rejected.assign(static_cast<std::size_t>(cl.result.num_clusters), 0U);
     if (config.size_filter) {
         (void)reject_oversized_clusters(cl.xyz, cl.result.labels, cl.result.num_clusters, viewpoint,
                                         extent, config.size_margin, cl.rejected, cl.size);
@@ -130,9 +155,6 @@ void filter_instances(std::span<const core::PointXYZI> points,
         const std::uint32_t begin = ws.instance_start[k];
         const std::uint32_t end = ws.instance_start[k + 1];
         if (begin == end) return;
-        // An instance with fewer points than a DBSCAN core needs would be all noise: a far
-        // cyclist's 4 returns are the cyclist, so they are kept (nothing to tell apart).
-        if (config.dbscan_keep_small && end - begin < config.dbscan.min_points) return;
         dbscan_instance(points, config, viewpoint, begin, end, ws);
     });
 }

@@ -23,6 +23,8 @@ namespace zopp::lift {
 struct SizeFilterWorkspace {
     std::vector<float> cluster_min_range_m;
     std::vector<std::uint32_t> cluster_points;
+    std::vector<std::uint32_t> parent;  // split_clusters_wider_than's union-find
+    std::vector<std::int32_t> relabel;  // its new label per component root
 };
 
 /// For DBSCAN labels of one instance's points (-1 noise, 0 .. num_clusters - 1), sets
@@ -55,5 +57,23 @@ std::size_t reject_clusters_behind(std::span<const Eigen::Vector3f> points,
                                    const ClassExtent& extent,
                                    std::vector<std::uint8_t>& rejected,
                                    SizeFilterWorkspace& workspace);
+
+/// Where DBSCAN's radius exceeds an object's size (session 8): an instance of a few returns has
+/// a k-distance as large as the gaps between them, so DBSCAN with that radius joins returns
+/// tens of metres apart into one cluster, and the depth-gap test above sees nothing to compare.
+/// No object of the class holds two returns farther apart than `link_m` (its footprint
+/// diagonal) with nothing of it between, so each cluster is split into its single-linkage
+/// components at `link_m`; the size and depth-gap tests then judge the pieces. New labels are
+/// numbered by each piece's lowest point index (deterministic); noise (-1) is untouched.
+/// O(n^2) in the instance's clustered points: it is called only where the radius exceeds
+/// link_m, which takes a median (min_points - 1)-th neighbour distance of link_m / 3 or more,
+/// i.e. a sparse instance; above kMaxSplitPoints points it does nothing. Returns the new
+/// number of clusters.
+inline constexpr std::size_t kMaxSplitPoints = 4096;
+std::int32_t split_clusters_wider_than(std::span<const Eigen::Vector3f> points,
+                                       std::span<std::int32_t> labels,
+                                       std::int32_t num_clusters,
+                                       double link_m,
+                                       SizeFilterWorkspace& workspace);
 
 }  // namespace zopp::lift

@@ -40,8 +40,9 @@ void for_each_key(LiftConfig& c, Visit&& visit) {
     visit("dbscan_keep", c.dbscan_keep, kKeepNames,
           "`all`: drop DBSCAN noise only; `largest`: keep the largest cluster only");
     visit("dbscan_keep_small", c.dbscan_keep_small,
-          "true: an instance with fewer points than `dbscan_min_points` is kept whole (DBSCAN "
-          "calls every point noise); false: removed");
+          "true: an instance with fewer points than `dbscan_min_points` is one cluster (DBSCAN "
+          "calls every point noise), split at its class's diagonal and judged by the size and "
+          "depth-gap filters; false: removed");
     visit("ground_filter", c.ground_filter,
           "instance points within `ground_clearance_m` of the ground model lose the instance "
           "label before DBSCAN");
@@ -61,6 +62,13 @@ void for_each_key(LiftConfig& c, Visit&& visit) {
           "after the size filter, a cluster more than its class's largest footprint diagonal "
           "behind the instance's largest cluster loses the label (see \"Depth-gap "
           "consistency\")");
+    visit("ground_exclude_instances", c.ground_exclude_instances,
+          "the ground filter's model is built from the points outside every instance (false: "
+          "from all points)");
+    visit("split_wide_clusters", c.split_wide_clusters,
+          "where the DBSCAN radius exceeds the class's footprint diagonal (a sparse instance), "
+          "clusters are split at that diagonal before the size and depth-gap filters (see "
+          "\"Session 8\")");
 }
 
 constexpr auto kKeys = [](LiftConfig& c, auto&& visit) { for_each_key(c, visit); };
