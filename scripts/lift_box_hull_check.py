@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: MIT
 """The lift figures of issue 17 on a run fed box-hull masks (scripts/box_hull_masks.py).
 
-Usage: lift_box_hull_check.py SEQ RUN [--json OUT]
+Usage: lift_box_hull_check.py SEQ RUN [--json OUT] [--strays]
 
 SEQ: the zopp sequence with gt/boxes.json; RUN: a `zopp run SEQ --set vision.backend=import
 --set vision.import_path=MASKS` folder (masks/tracks.json, points/, and boxes.json if the boxes
@@ -22,6 +22,10 @@ stage ran). Prints, summed over frames (docs/lift.md "Box-hull input"):
   peds_5_in_mask  truth pedestrians with >= 5 of their points in their own painted hull (a
                   hull painted over by a nearer box leaves lift nothing to box)
   peds_5_in_mask_boxed  of those, the ones with a predicted box of the same global id
+  --strays        also prints one line per stray point (to stderr): frame, its object's truth id
+                  and class, point index, height above that box's bottom, range minus the box
+                  centre's (negative: in front), the truth box it lies in (-1: none) and its
+                  distance from the nearest point the object kept inside its own box
   ap3d_05         vehicle and pedestrian AP3D at IoU 0.5 (upright 3D IoU, all truth boxes with
                   points, greedy matching by score, all-point interpolated AP): an approximation
                   of `zopp eval`'s Waymo AP, which uses 0.7 for vehicles
@@ -148,12 +152,25 @@ def average_precision(truth, preds, threshold):
     return 100.0 * ap
 
 
+def print_strays(frame, tid, classes, pts, stray, own, box, boxes):
+    """One line per stray point of truth object tid (docs/lift.md, "Session 8")."""
+    bottom = box["center"][2] - box["size"][2] / 2
+    centre_range = np.hypot(box["center"][0], box["center"][1])
+    for i in stray:
+        inside = [t for t, b in boxes if t != tid and in_box(pts[i:i + 1], b)[0]]
+        d_own = np.linalg.norm(pts[own] - pts[i], axis=1).min() if len(own) else float("nan")
+        print(frame, tid, classes[tid], int(i), f"{pts[i, 2] - bottom:.2f}",
+              f"{np.hypot(pts[i, 0], pts[i, 1]) - centre_range:.2f}",
+              inside[0] if inside else -1, f"{d_own:.2f}", file=sys.stderr)
+
+
 def main(argv):
     if len(argv) < 3 or argv[1] in ("-h", "--help"):
         print(__doc__, file=sys.stderr)
         return 0 if len(argv) == 2 else 1
     seq, run = argv[1], argv[2]
     out = argv[argv.index("--json") + 1] if "--json" in argv else None
+    show_strays = "--strays" in argv
     info = bh.load_json(os.path.join(seq, "sequence.json"))
     frames = len(bh.load_json(os.path.join(seq, "poses.json"))["frames"])
     by_frame, classes = bh.boxes_by_frame(bh.load_json(os.path.join(seq, "gt", "boxes.json")),
@@ -186,6 +203,8 @@ def main(argv):
             r["kept_above_band"] += int((truth_of[above] == tid).sum())
             labelled = np.nonzero(truth_of == tid)[0]
             stray = labelled[~m[labelled]]
+            if show_strays:
+                print_strays(f, tid, classes, pts, stray, labelled[m[labelled]], box, by_frame[f])
             r["stray"] += len(stray)
             r["stray_ground"] += int((pts[stray, 2] < bottom + GROUND_BAND_M).sum())
             group = "vehicle" if classes[tid] in VEHICLE else classes[tid]
