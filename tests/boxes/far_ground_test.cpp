@@ -95,28 +95,41 @@ Scene scan(double grade, const Block& car, const std::vector<Block>& hedge) {
 }
 
 struct FarCar {
-    double truth = 0.0;    ///< the road under the car's centre
-    double bottom = 0.0;   ///< the box's bottom
-    double z_min = 0.0;    ///< the car's lowest return
-    double floor_z = 0.0;  ///< where the beam below it passes
+    double truth = 0.0;     ///< the road under the car's centre
+    double bottom = 0.0;    ///< the box's bottom
+    double z_min = 0.0;     ///< the car's lowest return
+    double floor_z = 0.0;   ///< where the beam below it passes
+    double plane = 0.0;     ///< the ground model's height under the car's centre
+    double plane_sd = 0.0;  ///< its spread
+    double radius = 0.0;    ///< how far its evidence lies
 };
 
-// The car 60-64.5 m ahead on the road climbing at `grade`, a 1 m hedge along the road's left
-// edge (y 4-5 m, in 2 m steps that follow the grade): past the HDL-32E's last road ring in front
-// (-2.67 degrees meets a flat road at 39 m) and before the next (-1.33 degrees, 79 m).
-FarCar far_car(double grade, const BoxesConfig& config) {
+// A 1 m hedge along the road's left edge (y 4-5 m, in 2 m steps that follow the grade).
+std::vector<Block> hedge(double grade) {
+    std::vector<Block> h;
+    for (double x = 10.0; x < 120.0; x += 2.0)
+        h.push_back({{x, 4.0, grade * x - 0.2}, {x + 2.0, 5.0, grade * x + 1.0}});
+    return h;
+}
+
+// The car 60-64.5 m ahead on the road climbing at `grade`, among `scenery`: past the HDL-32E's
+// last road ring in front (-2.67 degrees meets a flat road at 39 m) and before the next (-1.33
+// degrees, 79 m).
+FarCar far_car(double grade,
+               const std::vector<Block>& scenery,
+               const BoxesConfig& config,
+               const ground::GroundModel* ground_given = nullptr) {
     FarCar out;
     const double x0 = 60.0, x1 = 64.5;
     out.truth = grade * 0.5 * (x0 + x1);
     const Block car{{x0, -0.9, out.truth}, {x1, 0.9, out.truth + 1.5}};
-    std::vector<Block> hedge;
-    for (double x = 10.0; x < 120.0; x += 2.0)
-        hedge.push_back({{x, 4.0, grade * x - 0.2}, {x + 2.0, 5.0, grade * x + 1.0}});
-    const Scene s = scan(grade, car, hedge);
+    const Scene s = scan(grade, car, scenery);
     EXPECT_GE(s.car.size(), 3U);
     FrameContext f;
     f.sensor_vehicle = {0.0, 0.0, kSensorZ};
-    f.ground = ground::build_ground_model(s.cloud, s.labels, config.ground);
+    f.ground = ground_given != nullptr
+                   ? *ground_given
+                   : ground::build_ground_model(s.cloud, s.labels, config.ground);
     const core::SE3 T_vehicle_lidar = core::SE3::from_yaw(0.0, {0.0, 0.0, kSensorZ});
     f.lidars.push_back(
         {T_vehicle_lidar, estimate_beam_elevations(s.cloud, T_vehicle_lidar, {}), {}});
@@ -125,6 +138,9 @@ FarCar far_car(double grade, const BoxesConfig& config) {
         if (p.z() < low->z()) low = &p;
     out.z_min = low->z();
     out.floor_z = beam_floor_z(*low, f.lidars, config.beams.gap_rad);
+    out.plane = f.ground.ground_height_m(0.5 * (x0 + x1), 0.0);
+    out.plane_sd = f.ground.height_sd_m(0.5 * (x0 + x1), 0.0);
+    out.radius = f.ground.evidence_radius_m(0.5 * (x0 + x1), 0.0);
     TrackPoints t;
     t.id = 1;
     t.class_id = core::ClassId::kCar;
@@ -141,10 +157,11 @@ FarCar far_car(double grade, const BoxesConfig& config) {
 
 TEST(FarGround, CarPastTheLastRoadRingSitsInItsBeamInterval) {
     BoxesConfig config;
-    config.bottom_beam_interval = true;
-    const BoxesConfig plane_only;  // the default: the ground model's plane wherever it came from
+    config.ground.grade_sd = 0.02;  // the plane's spread grows 2 cm a metre past its cells
+    BoxesConfig plane_only;         // the ground model's plane wherever it came from
+    plane_only.bottom_beam_interval = false;
     for (const double grade : {0.0, 0.05, -0.05}) {
-        const FarCar c = far_car(grade, config);
+        const FarCar c = far_car(grade, hedge(grade), config);
         const double lo = c.floor_z - config.body_clearance_m;
         // The physics the rule rests on: the road under the car lies between the beam below
         // the lowest return, less the body's clearance, and that return (1.4 m + 0.3 m here).
@@ -155,13 +172,91 @@ TEST(FarGround, CarPastTheLastRoadRingSitsInItsBeamInterval) {
         // way within the interval's half-width of the road.
         EXPECT_NEAR(c.bottom, c.truth, 0.5 * (c.z_min - lo)) << "grade " << grade;
     }
-    // On the flat road the fill plane under the car mixes the road ring at 39 m with the
-    // hedge's returns 1 m up (the failure seen on nuScenes at 40-80 m): 0.38 m high. The bottom
-    // is the interval's middle, which the hedge does not enter.
-    const FarCar flat = far_car(0.0, config);
-    const FarCar plane = far_car(0.0, plane_only);
+    // On the flat road the fill plane under the car is the hedge's face, hit 0.38 m up by the
+    // beam that hits the car (the failure seen on nuScenes at 40-80 m): its cells agree, only
+    // the carry says it may be wrong. With a 2 % grade prior the bottom, that plane's prior
+    // truncated to the interval (session 8), comes down off it; by default (no grade prior:
+    // the cells fit one plane) it stays near it.
+    const FarCar flat = far_car(0.0, hedge(0.0), config);
+    const FarCar plane = far_car(0.0, hedge(0.0), plane_only);
     EXPECT_GT(plane.bottom - plane.truth, 0.3);
-    EXPECT_NEAR(flat.bottom, 0.5 * (flat.floor_z - config.body_clearance_m + flat.z_min), 1e-6);
+    EXPECT_NEAR(flat.bottom,
+                truncated_normal_mean(flat.plane, flat.plane_sd,
+                                      flat.floor_z - config.body_clearance_m, flat.z_min),
+                1e-3);  // read at the fitted box's centre, a few centimetres off the car's
+    EXPECT_LT(flat.bottom, plane.bottom - 0.15) << "sd " << flat.plane_sd;
+    EXPECT_NEAR(far_car(0.0, hedge(0.0), BoxesConfig{}).bottom, plane.bottom, 0.02);
+}
+
+// Session 8: the bottom between the plane and the beams (beam_floor.hpp truncated_normal_mean).
+TEST(BeamFloor, TruncatedNormalMeanKnownAnswers) {
+    const double half_normal = std::sqrt(2.0 / kPi);  // E|Z|, Z ~ N(0, 1)
+    EXPECT_NEAR(truncated_normal_mean(0.0, 1.0, 0.0, 40.0), half_normal, 1e-9);
+    EXPECT_NEAR(truncated_normal_mean(0.0, 1.0, -40.0, 0.0), -half_normal, 1e-9);
+    EXPECT_NEAR(truncated_normal_mean(3.0, 2.0, 1.0, 5.0), 3.0, 1e-12);  // symmetric about it
+    // Inside and narrow: the prior; unknown spread: the middle; far outside: the nearer end,
+    // less sd^2 / distance (the tail's mean excess), never past it.
+    EXPECT_NEAR(truncated_normal_mean(0.2, 0.01, -1.0, 0.5), 0.2, 1e-9);
+    EXPECT_NEAR(truncated_normal_mean(0.2, std::numeric_limits<double>::infinity(), -1.0, 0.5),
+                -0.25, 1e-12);
+    EXPECT_NEAR(truncated_normal_mean(2.5, 0.1, -1.0, 0.5), 0.5 - 0.01 / 2.0, 2e-4);
+    EXPECT_NEAR(truncated_normal_mean(-50.0, 0.1, -1.0, 0.5), -1.0, 1e-3);
+    EXPECT_GE(truncated_normal_mean(-50.0, 0.1, -1.0, 0.5), -1.0);
+}
+
+// A level ground model at `height_m` over x -10..150 m, y -40..40 m, every cell's plane carried
+// `radius_m` with spread `sd_m` (ground::PlaneSpread).
+ground::GroundModel level_model(double height_m, std::uint8_t radius_m, double sd_m) {
+    ground::GroundModel g;
+    g.x0_m = -10.0;
+    g.y0_m = -40.0;
+    g.nx = 160;
+    g.ny = 80;
+    g.height_m.assign(g.nx * g.ny, static_cast<float>(height_m));
+    g.kept.assign(g.nx * g.ny, 0U);
+    g.fill_radius_cells.assign(g.nx * g.ny, radius_m);
+    g.fill_sd_cm.assign(g.nx * g.ny, static_cast<std::uint8_t>(std::lround(100.0 * sd_m)));
+    return g;
+}
+
+// The car 60 m out on a flat road; no ground seen within 16 m of it, and the plane under it
+// stands 1 m up: its window mixed a road ring with a raised verge's cells a metre above it, so
+// one plane fits them badly (residual 0.5 m). The beams bound the bottom to [-1.26, 0.44] m
+// (the lowest return is the -1.33 degree beam's at the front face; the beam below passes
+// 0.96 m under the road there). Without the rule the bottom is the lowest return, 0.44 m up
+// (the snap takes min(z_min, plane)); the interval's middle is 0.41 m under the road; the
+// truncated prior's mean 0.19 m up. Where the verge's cells fit one plane (spread 5 cm) the log
+// shows nothing wrong with it: the bottom stays at the lowest return.
+TEST(FarGround, FarCarUnderAVergesPlaneSitsNearTheRoad) {
+    const BoxesConfig config;
+    const ground::GroundModel verge = level_model(1.0, 32, 0.5);
+    const FarCar c = far_car(0.0, {}, config, &verge);
+    EXPECT_NEAR(c.floor_z - config.body_clearance_m, -1.26, 0.02);
+    EXPECT_NEAR(c.z_min, 0.44, 0.02);
+    EXPECT_NEAR(c.bottom, c.truth, 0.25)
+        << "interval " << c.floor_z - config.body_clearance_m << " .. " << c.z_min;
+    EXPECT_LT(c.bottom, c.z_min - 0.2);  // below the lowest return
+    BoxesConfig plane_only;
+    plane_only.bottom_beam_interval = false;
+    EXPECT_GT(far_car(0.0, {}, plane_only, &verge).bottom - c.truth, 0.4);
+    const ground::GroundModel tight = level_model(1.0, 32, 0.05);
+    EXPECT_NEAR(far_car(0.0, {}, config, &tight).bottom, c.z_min, 0.02);
+}
+
+// The same car with the ground model built from the scan: the road alone, seen by the rings at
+// 39 and 79 m, so the plane is right (within 2 cm) and its cells agree (spread 5 cm), though
+// carried 16 m. The bottom stays on the plane, where the interval's middle alone (session 7's
+// rule) is 0.41 m under the road.
+TEST(FarGround, FarCarOnAPlanarRoadKeepsThePlane) {
+    const BoxesConfig config;
+    const FarCar c = far_car(0.0, {}, config);
+    EXPECT_GT(c.radius, config.ground.seen_radius_m);
+    EXPECT_NEAR(c.plane, c.truth, 0.02);
+    const double middle = 0.5 * (c.floor_z - config.body_clearance_m + c.z_min);
+    EXPECT_GT(std::abs(middle - c.truth), 0.3);
+    EXPECT_NEAR(c.bottom, c.plane, 0.02)
+        << "sd " << c.plane_sd << " interval " << c.floor_z - config.body_clearance_m << " .. "
+        << c.z_min;
 }
 
 }  // namespace

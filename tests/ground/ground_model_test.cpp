@@ -2,6 +2,7 @@
 // The ground model (zopp/ground/ground_model.hpp) on scenes with known answers.
 #include "zopp/ground/ground_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -172,6 +173,33 @@ TEST(GroundModel, EvidenceRadiusGrowsPastTheLastReturns) {
     EXPECT_GE(g.evidence_radius_m(60.0, 0.0), 32.0);
     EXPECT_NEAR(g.ground_height_m(60.0, 0.0), -1.8, 0.01);
     EXPECT_EQ(GroundModel{}.evidence_radius_m(0.0, 0.0), std::numeric_limits<double>::infinity());
+}
+
+TEST(SurfaceFit, HeightSpreadIsTheResidualThePlaneAndTheCarry) {
+    // A level plane seen everywhere: the spread is the plane's own (5 cm). Cells in the window
+    // alternating 0 and 1 m (a road ring and verges a metre up): the residual, 0.5 m. The
+    // corner i, j < 4 alone observed: from the far cell (11, 8) the carry is the distance to the
+    // corner's centroid (1.5, 1.5), sqrt(9.5^2 + 6.5^2) = 11.5 cells of 2 m, 2 % of 23 m.
+    const std::size_t nx = 12;
+    const std::size_t ny = 9;
+    const PlaneSpread spread{2.0, 0.05, 0.02};
+    std::vector<float> z(nx * ny, 0.0F);
+    std::vector<std::uint8_t> keep(nx * ny, 1U);
+    std::vector<std::uint8_t> radius(nx * ny, 0U), sd(nx * ny, 0U);
+    (void)fill_planes(z, keep, nx, ny, 6, 0.15, radius, sd, spread);
+    EXPECT_EQ(sd[4 * nx + 5], 5U);
+    for (std::size_t k = 0; k < z.size(); ++k)
+        z[k] = static_cast<float>((k + k / nx) % 2);
+    (void)fill_planes(z, keep, nx, ny, 6, 0.15, radius, sd, spread);
+    EXPECT_NEAR(sd[4 * nx + 5], 100.0 * std::hypot(0.5, 0.05), 2.0);
+    std::fill(z.begin(), z.end(), 0.0F);
+    std::fill(keep.begin(), keep.end(), std::uint8_t{0});
+    for (std::size_t j = 0; j < 4; ++j)
+        for (std::size_t i = 0; i < 4; ++i)
+            keep[j * nx + i] = 1;
+    (void)fill_planes(z, keep, nx, ny, 6, 0.15, radius, sd, spread);
+    EXPECT_NEAR(sd[8 * nx + 11], 100.0 * std::hypot(0.05, 0.02 * 2.0 * std::hypot(9.5, 6.5)), 1.0);
+    EXPECT_LE(sd[1 * nx + 1], 7U);  // inside the corner: barely carried
 }
 
 }  // namespace

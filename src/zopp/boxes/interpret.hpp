@@ -42,12 +42,11 @@ struct BoxesConfig {
     SmoothingConfig smoothing;
     ground::GroundConfig ground;  ///< the ground model under the boxes (zopp::ground)
     BeamConfig beams;
-    /// Where the ground under a box was not seen (ground.seen_radius_m), its bottom is the
-    /// middle of the interval its lowest return and the beam below leave (box_bottom,
-    /// vertical.hpp). Off by default: on both real samples it brings the far bottoms down onto
-    /// the road, but synthetic seeds 1-10, whose roads are planar so that the carried plane is
-    /// right, lose 0.4 vehicle AP3D@0.7 on average (docs/boxes.md, "The bottom far out").
-    bool bottom_beam_interval = false;
+    /// Where the ground under a box was not seen (ground.seen_radius_m), its bottom is the mean
+    /// of the ground model's height, a normal prior with the model's spread (ground::PlaneSpread),
+    /// truncated to the interval its lowest return and the beam below leave (box_bottom,
+    /// vertical.hpp; docs/boxes.md, "Session 8: the bottom between the plane and the beams").
+    bool bottom_beam_interval = true;
     /// Height of a body's lowest edge (sill, bumper) above the road: the beam below an object's
     /// lowest return may pass under it. Passenger cars 0.13-0.25 m, SUVs, vans and trucks up to
     /// about 0.3 m; the largest is taken, so that the floor (beam_floor.hpp) stays below the road.

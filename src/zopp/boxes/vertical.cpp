@@ -18,6 +18,7 @@ GroundEvidence ground_near(const FrameContext& frame,
     if (frame.ground.empty()) return e;
     e.ground = frame.ground.ground_height_m(center_vehicle.x(), center_vehicle.y());
     e.evidence_radius_m = frame.ground.evidence_radius_m(center_vehicle.x(), center_vehicle.y());
+    e.ground_sd_m = frame.ground.height_sd_m(center_vehicle.x(), center_vehicle.y());
     if (points_vehicle.empty()) return e;
     const Eigen::Vector3d* low = &points_vehicle[0];
     for (const Eigen::Vector3d& p : points_vehicle)
@@ -33,17 +34,22 @@ double box_bottom(double z_min,
                   const BoxesConfig& config) {
     if (!evidence.ground) return z_min;
     const double ground = *evidence.ground;
+    const bool on_ground = z_min - ground <= config.ground_snap_m ||
+                           (prior_height_m > 0.0 && z_max - ground <= 1.5 * prior_height_m);
+    if (!on_ground) return z_min;
     const double floor = evidence.beam_floor_z - config.body_clearance_m;
     // A ground below the floor would have let the beam below reach the object's body: something
     // nearer (another object, a crest) stopped that beam, hiding the lower part; the floor then
-    // says nothing and the ground decides, as where it was seen.
+    // says nothing and the ground decides, as without beams.
     const bool unseen = evidence.evidence_radius_m > config.ground.seen_radius_m;
     if (config.bottom_beam_interval && unseen && std::isfinite(floor) && floor < z_min &&
-        ground >= floor)
-        return 0.5 * (floor + z_min);
-    if (z_min - ground <= config.ground_snap_m) return std::min(z_min, ground);
-    if (prior_height_m > 0.0 && z_max - ground <= 1.5 * prior_height_m) return ground;
-    return z_min;
+        ground >= floor) {
+        // The beams bound the bottom to [floor, z_min], with equal likelihood inside (the lowest
+        // return falls anywhere on the lower body); the ground model's height is a prior whose
+        // spread grows with its fit's residual and the distance it was carried (PlaneSpread).
+        return truncated_normal_mean(ground, evidence.ground_sd_m, floor, z_min);
+    }
+    return std::min(z_min, ground);
 }
 
 HeightInterval view_height(std::span<const Eigen::Vector3d> points_vehicle,

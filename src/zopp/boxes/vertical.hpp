@@ -26,6 +26,7 @@ namespace zopp::boxes::detail {
 struct GroundEvidence {
     std::optional<double> ground;
     double evidence_radius_m = std::numeric_limits<double>::infinity();
+    double ground_sd_m = std::numeric_limits<double>::infinity();  ///< GroundModel::height_sd_m
     double beam_floor_z = -std::numeric_limits<double>::infinity();
 };
 GroundEvidence ground_near(const FrameContext& frame,
@@ -37,10 +38,12 @@ GroundEvidence ground_near(const FrameContext& frame,
 // a class that stands on the ground and its top is within 1.5 typical heights of it (only the
 // roof of a car behind another car is seen). With bottom_beam_interval, where the ground under
 // the object was not seen (a plane carried from farther than ground.seen_radius_m), the
-// object's own returns and beams bound its bottom instead: it lies between the beam floor less
-// the body's clearance and the lowest return, and the middle of that interval is taken (the
-// lowest return falls anywhere on the lower body between two beams), unless that ground lies
-// below the floor (the beam below was stopped before the object: its lower part is hidden).
+// object's own returns and beams bound its bottom: it lies between the beam floor less the
+// body's clearance and the lowest return, equally likely anywhere there (the lowest return falls
+// anywhere on the lower body between two beams); the ground model's height is a normal prior
+// with the model's spread (ground::PlaneSpread), and the bottom is that prior's mean truncated
+// to the interval (beam_floor.hpp). Not where that ground lies below the floor (the beam below
+// was stopped before the object: its lower part is hidden).
 double box_bottom(double z_min,
                   double z_max,
                   const GroundEvidence& evidence,

@@ -41,6 +41,15 @@ double GroundModel::evidence_radius_m(double x_m, double y_m) const {
     return r == 0 ? std::numeric_limits<double>::infinity() : static_cast<double>(r) * cell_m;
 }
 
+double GroundModel::height_sd_m(double x_m, double y_m) const {
+    if (empty() || fill_sd_cm.size() != height_m.size())
+        return std::numeric_limits<double>::infinity();
+    const double fx = std::clamp((x_m - x0_m) / cell_m, 0.0, static_cast<double>(nx - 1));
+    const double fy = std::clamp((y_m - y0_m) / cell_m, 0.0, static_cast<double>(ny - 1));
+    return 0.01 * static_cast<double>(
+                      fill_sd_cm[static_cast<std::size_t>(fy) * nx + static_cast<std::size_t>(fx)]);
+}
+
 std::size_t GroundModel::kept_cells() const {
     return static_cast<std::size_t>(std::count(kept.begin(), kept.end(), std::uint8_t{1}));
 }
@@ -128,11 +137,14 @@ GroundModel build_ground_model(std::span<const core::PointXYZI> points,
     for (std::size_t k = 0; k < keep.size(); ++k)
         keep[k] = keep[k] != 0 && refit[k] != 0 ? 1 : 0;
     g.fill_radius_cells.assign(keep.size(), 0U);
+    g.fill_sd_cm.assign(keep.size(), 0U);
     g.height_m =
-        fill_planes(z, keep, g.nx, g.ny, config.fit_min_cells, rise_per_cell, g.fill_radius_cells);
+        fill_planes(z, keep, g.nx, g.ny, config.fit_min_cells, rise_per_cell, g.fill_radius_cells,
+                    g.fill_sd_cm, {config.cell_m, config.plane_sd_m, config.grade_sd});
     if (std::count(keep.begin(), keep.end(), std::uint8_t{1}) == 0) {
         g.height_m.clear();
         g.fill_radius_cells.clear();
+        g.fill_sd_cm.clear();
     }
     g.kept = std::move(keep);
     return g;

@@ -48,6 +48,14 @@ struct GroundConfig {
     /// a plane carried farther (past a 32-beam sensor's last road ring, 40 m and more out) is
     /// an extrapolation: a grade change of 2 % over 16 m misses the road by 0.3 m.
     double seen_radius_m = 8.0;
+    /// The spread of a filled height (surface_fit.hpp PlaneSpread, session 8): the plane's error
+    /// where it fits its cells (2-3 cm range noise and a few of road roughness), and per metre
+    /// from its cells' centroid an assumed grade change, rise over run. 0 by default: what the
+    /// log shows of the plane is its cells' residual; a 2 % grade prior brings more far bottoms
+    /// down on real logs but costs the planar synthetic roads (docs/boxes.md, "Session 8: the
+    /// bottom between the plane and the beams").
+    double plane_sd_m = 0.05;
+    double grade_sd = 0.0;
 };
 
 struct GroundModel {
@@ -63,6 +71,10 @@ struct GroundModel {
     /// where the ground was seen around the cell, 16 and more where its height is a plane
     /// extrapolated from far away (past the last ring, into a wide shadow).
     std::vector<std::uint8_t> fill_radius_cells;
+    /// The spread of the cell's height (cm, rounded up, capped at 255; surface_fit.hpp
+    /// PlaneSpread): a few where the road was seen around the cell, tens where a road ring and
+    /// verges a metre up were mixed or the plane was carried far past its cells.
+    std::vector<std::uint8_t> fill_sd_cm;
 
     [[nodiscard]] bool empty() const { return height_m.empty(); }
     /// The ground height under (x, y), bilinear between cell centres; outside the grid, the
@@ -76,6 +88,9 @@ struct GroundModel {
     /// half-width at the cell holding (x, y) (the nearest edge cell outside the grid); +infinity
     /// when the model is empty.
     [[nodiscard]] double evidence_radius_m(double x_m, double y_m) const;
+    /// The spread (m) of ground_height_m(x, y) (fill_sd_cm at the cell holding (x, y), or the
+    /// nearest edge cell); +infinity when not kept.
+    [[nodiscard]] double height_sd_m(double x_m, double y_m) const;
     /// Number of cells that held accepted ground returns.
     [[nodiscard]] std::size_t kept_cells() const;
 };

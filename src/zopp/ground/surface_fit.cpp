@@ -75,9 +75,10 @@ std::vector<float> lower_envelope(std::span<const float> z,
 
 namespace {
 
-// Summed-area tables of the plane-fit moments of the kept cells: 1, u, v, uu, uv, vv, z, uz, vz
-// (u, v the cell indices), so that any window's normal equations cost 9 x 4 loads.
-constexpr std::size_t kMoments = 9;
+// Summed-area tables of the plane-fit moments of the kept cells: 1, u, v, uu, uv, vv, z, uz, vz,
+// zz (u, v the cell indices), so that any window's normal equations and residual cost 10 x 4
+// loads.
+constexpr std::size_t kMoments = 10;
 
 std::vector<double> moment_tables(std::span<const float> z,
                                   std::span<const std::uint8_t> keep,
@@ -93,7 +94,7 @@ std::vector<double> moment_tables(std::span<const float> z,
             const double v = static_cast<double>(j);
             const double h = on ? static_cast<double>(z[k]) : 0.0;
             const std::array<double, kMoments> m = {1.0,   u, v,     u * u, u * v,
-                                                    v * v, h, u * h, v * h};
+                                                    v * v, h, u * h, v * h, h * h};
             double* out = &s[((j + 1) * w + i + 1) * kMoments];
             const double* left = &s[((j + 1) * w + i) * kMoments];
             const double* up = &s[(j * w + i + 1) * kMoments];
@@ -105,6 +106,12 @@ std::vector<double> moment_tables(std::span<const float> z,
     return s;
 }
 
+struct WindowPlane {
+    double height_m = 0.0;
+    double rms_m = 0.0;        ///< RMS residual of the window's kept cells about the plane
+    double carry_cells = 0.0;  ///< from the kept cells' centroid to the cell
+};
+
 // The plane of the window's kept cells, evaluated at cell (i0, j0); false if too few cells.
 bool window_plane(const std::vector<double>& s,
                   std::size_t nx,
@@ -114,7 +121,7 @@ bool window_plane(const std::vector<double>& s,
                   std::size_t r,
                   std::size_t min_cells,
                   double max_grade,
-                  float& out) {
+                  WindowPlane& out) {
     const std::size_t w = nx + 1;
     const std::size_t ia = i0 >= r ? i0 - r : 0;
     const std::size_t ja = j0 >= r ? j0 - r : 0;
@@ -147,9 +154,22 @@ bool window_plane(const std::vector<double>& s,
         gu *= max_grade / grade;
         gv *= max_grade / grade;
     }
-    out = static_cast<float>(mz + gu * (static_cast<double>(i0) - mu) +
-                             gv * (static_cast<double>(j0) - mv));
+    const double du = static_cast<double>(i0) - mu, dv = static_cast<double>(j0) - mv;
+    out.height_m = mz + gu * du + gv * dv;
+    out.carry_cells = std::hypot(du, dv);
+    // Sum of (z - mz - gu (u - mu) - gv (v - mv))^2 from the centred moments.
+    const double szz = m[9] - n * mz * mz;
+    const double ss =
+        szz - 2.0 * (gu * suz + gv * svz) + gu * gu * suu + 2.0 * gu * gv * suv + gv * gv * svv;
+    out.rms_m = std::sqrt(std::max(0.0, ss) / n);
     return true;
+}
+
+// The spread of the cell's height (fill_planes): the window's residual, the plane's own error
+// and a grade change over the distance from the cells' centroid, independent.
+std::uint8_t spread_cm(const WindowPlane& p, const PlaneSpread& s) {
+    const double sd = std::hypot(p.rms_m, s.plane_sd_m, s.grade_sd * p.carry_cells * s.cell_m);
+    return static_cast<std::uint8_t>(std::min(255.0, std::ceil(100.0 * sd)));
 }
 
 }  // namespace
@@ -160,7 +180,9 @@ std::vector<float> fill_planes(std::span<const float> z,
                                std::size_t ny,
                                std::size_t min_cells,
                                double max_grade,
-                               std::span<std::uint8_t> radius_cells) {
+                               std::span<std::uint8_t> radius_cells,
+                               std::span<std::uint8_t> sd_cm,
+                               const PlaneSpread& spread) {
     std::vector<float> out(nx * ny, std::numeric_limits<float>::quiet_NaN());
     const std::vector<double> s = moment_tables(z, keep, nx, ny);
     const std::size_t total = static_cast<std::size_t>(s[((ny) * (nx + 1) + nx) * kMoments]);
@@ -171,11 +193,16 @@ std::vector<float> fill_planes(std::span<const float> z,
         for (std::size_t j = rows.begin(); j < rows.end(); ++j) {
             for (std::size_t i = 0; i < nx; ++i) {
                 for (std::size_t r = 1;; r *= 2) {
-                    const bool fitted =
-                        window_plane(s, nx, ny, i, j, r, need, max_grade, out[j * nx + i]);
-                    if (fitted && !radius_cells.empty())
-                        radius_cells[j * nx + i] =
-                            static_cast<std::uint8_t>(std::min<std::size_t>(r, 255));
+                    const std::size_t k = j * nx + i;
+                    WindowPlane p;
+                    const bool fitted = window_plane(s, nx, ny, i, j, r, need, max_grade, p);
+                    if (fitted) {
+                        out[k] = static_cast<float>(p.height_m);
+                        if (!radius_cells.empty())
+                            radius_cells[k] =
+                                static_cast<std::uint8_t>(std::min<std::size_t>(r, 255));
+                        if (!sd_cm.empty()) sd_cm[k] = spread_cm(p, spread);
+                    }
                     if (fitted || r > r_max) break;
                 }
             }

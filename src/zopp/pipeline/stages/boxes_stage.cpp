@@ -173,8 +173,12 @@ FirstPass read_frames(const StageContext& context,
         // (Move-assigned: `= {}` would keep the capacity.)
         f.ground.kept = std::vector<std::uint8_t>();
         f.ground.candidate_m = std::vector<float>();
-        // How far each cell's ground evidence lies is read only by the beam-interval bottom.
-        if (!config.bottom_beam_interval) f.ground.fill_radius_cells = std::vector<std::uint8_t>();
+        // How far each cell's ground evidence lies, and its height's spread, are read only by the
+        // beam-interval bottom.
+        if (!config.bottom_beam_interval) {
+            f.ground.fill_radius_cells = std::vector<std::uint8_t>();
+            f.ground.fill_sd_cm = std::vector<std::uint8_t>();
+        }
     });
     progress.finish();
     return r;

@@ -86,8 +86,9 @@ void for_each_key(BoxesSection& s, Visit&& visit) {
     visit("min_size_m", c.min_size_m, "floor of every dimension");
     visit("ground_snap_m", c.ground_snap_m, "bottom snaps to ground within this");
     visit("bottom_beam_interval", c.bottom_beam_interval,
-          "where the ground under a box was not seen, the bottom is the middle of the beam "
-          "interval (\"The bottom far out\")");
+          "where the ground under a box was not seen, the bottom is the ground height's prior "
+          "truncated to the beam interval (\"Session 8: the bottom between the plane and the "
+          "beams\")");
     visit("ground_seen_radius_m", c.ground.seen_radius_m,
           "the ground counts as seen when the model's plane came from kept cells this close "
           "(`ground::GroundConfig::seen_radius_m`)");
@@ -106,6 +107,12 @@ void for_each_key(BoxesSection& s, Visit&& visit) {
     visit("score_points_scale", c.score_points_scale,
           "score = (1 - e^(-points/this)) (1 - e^(-frames/score_frames_scale))");
     visit("score_frames_scale", c.score_frames_scale, "see score_points_scale");
+    visit("ground_plane_sd_m", c.ground.plane_sd_m,
+          "the ground height's spread where its plane fits its cells (\"Session 8: the bottom "
+          "between the plane and the beams\")");
+    visit("ground_grade_sd", c.ground.grade_sd,
+          "the ground height's spread per metre from its cells' centroid (a grade change, rise "
+          "over run)");
 }
 
 template <typename Visit>
