@@ -110,6 +110,7 @@ zopp_add_test(boxes_tests
   SOURCES boxes/boxes_test.cpp boxes/boxes_stage_test.cpp boxes/motion_accuracy_test.cpp
           boxes/sparse_beam_test.cpp boxes/boxes_accuracy_test.cpp boxes/trim_test.cpp
           boxes/track_assembly_test.cpp boxes/far_ground_test.cpp boxes/extension_pass_test.cpp
+          boxes/beam_table_test.cpp
   DEPS zopp::boxes zopp::pipeline zopp::eval)
 add_dependencies(boxes_tests zopp)
 zopp_add_test(occupancy_tests SOURCES occupancy/occupancy_test.cpp occupancy/stream_test.cpp DEPS zopp::pipeline zopp::occupancy)

@@ -123,6 +123,42 @@ TEST(SequenceIoBadInput, UnknownGtPointLabels) {
               "\"guessed\"");
 }
 
+// beam_elevations_deg: a LiDAR's beam table, written when known and read back exactly; absent
+// reads as empty (sequences written before the field).
+TEST(SequenceIo, BeamTableIsOptionalAndReadBack) {
+    test::TempDir dir;
+    test::write_test_sequence(dir.path(), 2);
+    EXPECT_THAT(read_file_text(dir / "sequence.json"),
+                ::testing::Not(HasSubstr("beam_elevations_deg")));
+    core::SequenceInfo info = SequenceReader(dir.path()).info();
+    EXPECT_TRUE(info.lidars[0].beam_elevations_deg.empty());
+    info.lidars[0].beam_elevations_deg = {-30.667, -1.0 / 3.0, 0.0, 10.667};
+    write_sequence_info(dir.path(), info);
+    EXPECT_EQ(SequenceReader(dir.path()).info().lidars[0].beam_elevations_deg,
+              info.lidars[0].beam_elevations_deg);
+}
+
+std::string beam_table_error(const Json& table) {
+    return error_of([&](const auto& dir) {
+        Json doc = load_json_file(dir / "sequence.json", kSequenceFormat);
+        doc["lidars"][0]["beam_elevations_deg"] = table;
+        write_json_atomic(dir / "sequence.json", doc);
+    });
+}
+
+TEST(SequenceIoBadInput, BeamTable) {
+    EXPECT_EQ(beam_table_error(Json::array()),
+              "sequence.json: lidars[0].beam_elevations_deg: must list at least one beam (leave "
+              "the field out when unknown)");
+    EXPECT_EQ(beam_table_error({-10.0, 2.0, 1.0}),
+              "sequence.json: lidars[0].beam_elevations_deg[2]: not above the previous beam's 2 "
+              "(beams ascending, each once)");
+    EXPECT_EQ(beam_table_error({-10.0, 90.0}),
+              "sequence.json: lidars[0].beam_elevations_deg[1]: must lie strictly between -90 "
+              "and 90 degrees");
+    EXPECT_THAT(beam_table_error("up"), HasSubstr("sequence.json: lidars[0].beam_elevations_deg"));
+}
+
 TEST(SequenceIoBadInput, MissingSequenceJson) {
     EXPECT_EQ(error_of([](const auto& dir) { std::filesystem::remove(dir / "sequence.json"); }),
               "sequence.json: file not found");

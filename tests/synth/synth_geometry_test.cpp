@@ -117,6 +117,21 @@ TEST_F(SynthGeometry, LidarMatchesTheSensorSpec) {
             ASSERT_LE(cloud.points[i].intensity, 1.0F);
         }
     }
+    // The beam table sequence.json carries (docs/formats.md): 64 beams, ascending, from the
+    // scenario's min to max elevation, and every return lies on one of them.
+    const std::vector<double>& table = world_->sensors.lidars[0].beam_elevations_deg;
+    ASSERT_EQ(table.size(), 64U);
+    EXPECT_DOUBLE_EQ(table.front(), -17.6);
+    EXPECT_DOUBLE_EQ(table.back(), 2.4);
+    EXPECT_TRUE(std::is_sorted(table.begin(), table.end()));
+    const Eigen::Vector3d lidar = world_->sensors.lidars[0].T_vehicle_lidar.translation();
+    const zopp::core::PointCloud& cloud = frames_.front().frame.lidar[0];
+    for (std::size_t i = 0; i < cloud.size(); i += 97) {
+        const Eigen::Vector3d d = cloud.xyz(i).cast<double>() - lidar;
+        const double e = std::atan2(d.z(), d.head<2>().norm()) * 180.0 / std::numbers::pi;
+        const auto near = std::lower_bound(table.begin(), table.end(), e - 0.01);
+        ASSERT_TRUE(near != table.end() && std::abs(*near - e) < 0.01) << e << " deg";
+    }
     // The LiDAR is mounted above the cameras: the premise of parallax occlusion.
     for (const zopp::core::CameraSensor& camera : world_->sensors.cameras) {
         EXPECT_GT(world_->sensors.lidars[0].T_vehicle_lidar.translation().z(),

@@ -22,6 +22,11 @@ constexpr double kPassedOver_m = 0.1;
 // How far beside an object's silhouette (azimuth bins of 0.5 degrees: 3 degrees, 1 m at 20 m)
 // the background a beam returns from counts as the background behind the object.
 constexpr int kBesideBins = 6;
+// A table of one beam has no spacing to take half of: an estimated beam within this of it is
+// the same beam (half of the 1.33-degree spacing of the sparsest common pattern, the HDL-32E's).
+// An estimated beam fits the table within this share of the table's spacing there.
+constexpr double kFitShare = 0.25;
+constexpr double kLoneBeamMatch_rad = 0.67 * std::numbers::pi / 180.0;
 
 double median_of(std::vector<double>::const_iterator a, std::vector<double>::const_iterator b) {
     return *(a + (b - a) / 2);  // sorted input
@@ -115,11 +120,50 @@ int bin_offset(int a, int b) {
 
 }  // namespace
 
+std::vector<double> beams_with_table(const std::vector<double>& estimated_rad,
+                                     std::span<const double> table_rad) {
+    if (table_rad.empty()) return estimated_rad;
+    const auto half_gap = [&](std::size_t t) {  // half the spacing to the nearer neighbour
+        double g = std::numeric_limits<double>::infinity();
+        if (t > 0) g = table_rad[t] - table_rad[t - 1];
+        if (t + 1 < table_rad.size()) g = std::min(g, table_rad[t + 1] - table_rad[t]);
+        return std::isfinite(g) ? 0.5 * g : kLoneBeamMatch_rad;
+    };
+    // The table fits when most estimated beams lie within a quarter of the table's spacing of
+    // one of its beams: a unit's offsets from its datasheet (0.1 degree on the nuScenes sample,
+    // 0.07 on AV2's) are well inside, another sensor's pattern is not.
+    const std::vector<double> table(table_rad.begin(), table_rad.end());
+    std::size_t fitting = 0;
+    for (const double e : estimated_rad) {
+        const std::optional<std::size_t> t =
+            beam_of(table, e, std::numeric_limits<double>::infinity());  // the nearest
+        if (t && std::abs(e - table[*t]) <= kFitShare * 2.0 * half_gap(*t)) ++fitting;
+    }
+    if (2 * fitting < estimated_rad.size()) return estimated_rad;  // not this sensor's table
+    std::vector<double> beams = table;
+    for (std::size_t t = 0; t < table.size(); ++t)
+        if (const std::optional<std::size_t> b = beam_of(estimated_rad, table[t], half_gap(t)))
+            beams[t] = estimated_rad[*b];
+    // Two table beams may have taken the same estimate where a frame merged them: one beam.
+    std::sort(beams.begin(), beams.end());
+    beams.erase(std::unique(beams.begin(), beams.end()), beams.end());
+    return beams;
+}
+
 LidarBeams lidar_beams(std::span<const core::PointXYZI> points_vehicle,
                        const core::SE3& T_vehicle_lidar,
                        const BeamConfig& config) {
-    LidarBeams l{
-        T_vehicle_lidar, estimate_beam_elevations(points_vehicle, T_vehicle_lidar, config), {}};
+    return lidar_beams(points_vehicle, T_vehicle_lidar, config, {});
+}
+
+LidarBeams lidar_beams(std::span<const core::PointXYZI> points_vehicle,
+                       const core::SE3& T_vehicle_lidar,
+                       const BeamConfig& config,
+                       std::span<const double> table_rad) {
+    LidarBeams l{T_vehicle_lidar,
+                 beams_with_table(estimate_beam_elevations(points_vehicle, T_vehicle_lidar, config),
+                                  table_rad),
+                 {}};
     if (l.elevations_rad.empty() || !config.read_above) return l;
     l.farthest_m.assign(l.elevations_rad.size() * kAzimuthBins, 0.0F);
     const core::SE3 T_lidar_vehicle = T_vehicle_lidar.inverse();

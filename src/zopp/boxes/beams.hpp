@@ -6,7 +6,9 @@
 // object's highest return lies on one of them; a beam above it that passed over the object went
 // on without a return from it, so the object's top lies between the two (the roof of a car 30 m
 // away falls between beams 0.7 m apart). Whether the beam above passed over is read from what
-// it returned in the object's direction (docs/boxes.md, "Height"). Pure.
+// it returned in the object's direction (docs/boxes.md, "Height"). A beam that only ever sees the
+// sky returns nothing, so the frame cannot show it: the sensor's beam table (sequence.json's
+// beam_elevations_deg) can (beams_with_table; docs/boxes.md, "Session 8"). Pure.
 #pragma once
 
 #include <cstddef>
@@ -68,6 +70,22 @@ struct LidarBeams {
 [[nodiscard]] LidarBeams lidar_beams(std::span<const core::PointXYZI> points_vehicle,
                                      const core::SE3& T_vehicle_lidar,
                                      const BeamConfig& config);
+
+/// The beams of a LiDAR from the frame's estimate and the sensor's beam table (radians,
+/// ascending, in the LiDAR's frame; sequence.json's beam_elevations_deg): the table's beams,
+/// each replaced by the estimated beam within half the table's spacing around it where there is
+/// one (a unit's lasers sit a little off its datasheet), the others as the table says (a beam
+/// that saw only the sky, or too little to count, is still there). The estimate alone where the
+/// table is empty or does not fit (fewer than half of the estimated beams near a table beam: the
+/// table of another sensor, or a frame other than the LiDAR's).
+[[nodiscard]] std::vector<double> beams_with_table(const std::vector<double>& estimated_rad,
+                                                   std::span<const double> table_rad);
+
+/// lidar_beams with the sensor's beam table (beams_with_table); empty table: lidar_beams.
+[[nodiscard]] LidarBeams lidar_beams(std::span<const core::PointXYZI> points_vehicle,
+                                     const core::SE3& T_vehicle_lidar,
+                                     const BeamConfig& config,
+                                     std::span<const double> table_rad);
 
 /// What the beams above an object's highest return say of its top (vehicle-frame heights).
 struct BeamCeiling {

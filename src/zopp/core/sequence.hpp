@@ -17,6 +17,11 @@ namespace zopp::core {
 struct LidarSensor {
     std::string name;
     SE3 T_vehicle_lidar;
+    /// The elevations (degrees, ascending, in the LiDAR's own frame) of its beams where the
+    /// source says or the sensor model is known (docs/formats.md); empty: unknown, the boxes
+    /// stage estimates them from the returns. A beam that only ever sees the sky returns
+    /// nothing, so only a table knows it is there.
+    std::vector<double> beam_elevations_deg = {};
 };
 
 struct CameraSensor {

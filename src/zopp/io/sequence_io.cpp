@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include "zopp/io/sequence_io.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <optional>
 #include <set>
 #include <stdexcept>
+#include <utility>
 
 #include "zopp/io/error.hpp"
 #include "zopp/io/gt_point_labels.hpp"
@@ -121,6 +123,30 @@ std::filesystem::path camera_file(const std::filesystem::path& sequence,
     return folder / (std::string(camera) + ".png");
 }
 
+namespace {
+
+// A LiDAR's optional beam table: elevations in degrees, ascending, each within (-90, 90).
+// Absent (sequences written before it existed, sensors of unknown model): empty.
+std::vector<double> read_beam_elevations(const JsonField& lidar) {
+    const std::optional<JsonField> table = lidar.optional("beam_elevations_deg");
+    std::vector<double> e;
+    if (!table) return e;
+    const std::size_t n = table->array_size();
+    if (n == 0) table->fail("must list at least one beam (leave the field out when unknown)");
+    for (std::size_t i = 0; i < n; ++i) {
+        const JsonField v = table->at(i);
+        const double deg = v.number();
+        if (!(std::abs(deg) < 90.0)) v.fail("must lie strictly between -90 and 90 degrees");
+        if (!e.empty() && !(deg > e.back()))
+            v.fail("not above the previous beam's " + number_text(e.back()) +
+                   " (beams ascending, each once)");
+        e.push_back(deg);
+    }
+    return e;
+}
+
+}  // namespace
+
 core::SequenceInfo read_sequence_info(const std::filesystem::path& sequence) {
     const std::filesystem::path path = sequence / "sequence.json";
     if (!std::filesystem::is_directory(sequence)) {
@@ -139,7 +165,8 @@ core::SequenceInfo read_sequence_info(const std::filesystem::path& sequence) {
         const JsonField lidar = lidars.at(i);
         const std::string name = lidar["name"].nonempty_string();
         check_sensor_name(lidar["name"], name, names);
-        info.lidars.push_back({name, lidar["T_vehicle_lidar"].transform()});
+        info.lidars.push_back(
+            {name, lidar["T_vehicle_lidar"].transform(), read_beam_elevations(lidar)});
     }
     const JsonField cameras = root["cameras"];
     for (std::size_t i = 0; i < cameras.array_size(); ++i) {
@@ -193,8 +220,11 @@ namespace {
 Json sequence_json(const core::SequenceInfo& info) {
     Json lidars = Json::array();
     for (const core::LidarSensor& lidar : info.lidars) {
-        lidars.push_back({{"name", lidar.name},
-                          {"T_vehicle_lidar", matrix_to_json(lidar.T_vehicle_lidar.matrix())}});
+        Json l = {{"name", lidar.name},
+                  {"T_vehicle_lidar", matrix_to_json(lidar.T_vehicle_lidar.matrix())}};
+        if (!lidar.beam_elevations_deg.empty())
+            l["beam_elevations_deg"] = lidar.beam_elevations_deg;
+        lidars.push_back(std::move(l));
     }
     Json cameras = Json::array();
     for (const core::CameraSensor& camera : info.cameras) {

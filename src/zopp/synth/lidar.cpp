@@ -50,6 +50,20 @@ LidarSweep concatenate(const std::vector<LidarSweep>& per_beam) {
 
 }  // namespace
 
+double beam_elevation_deg(const LidarConfig& config, std::size_t b) {
+    const auto beams = static_cast<std::size_t>(config.beams);
+    if (beams == 1) return config.max_elevation_deg;
+    return config.max_elevation_deg - (config.max_elevation_deg - config.min_elevation_deg) *
+                                          static_cast<double>(b) / static_cast<double>(beams - 1);
+}
+
+std::vector<double> beam_elevations_deg(const LidarConfig& config) {
+    std::vector<double> e;
+    for (std::size_t b = static_cast<std::size_t>(config.beams); b-- > 0;)
+        e.push_back(beam_elevation_deg(config, b));
+    return e;
+}
+
 LidarSweep simulate_lidar(const Scene& scene) {
     const World& world = scene.world();
     const LidarConfig& config = world.scenario.lidar;
@@ -65,12 +79,7 @@ LidarSweep simulate_lidar(const Scene& scene) {
     const AzimuthTable azimuths = azimuth_table(steps);
     std::vector<LidarSweep> per_beam(beams);
     parallel::parallel_for_all(beams, [&](std::size_t b) {
-        const double elevation =
-            beams == 1 ? config.max_elevation_deg * kDeg
-                       : (config.max_elevation_deg -
-                          (config.max_elevation_deg - config.min_elevation_deg) *
-                              static_cast<double>(b) / static_cast<double>(beams - 1)) *
-                             kDeg;
+        const double elevation = beam_elevation_deg(config, b) * kDeg;
         const double cos_elevation = std::cos(elevation);
         const double sin_elevation = std::sin(elevation);
         LidarSweep& out = per_beam[b];

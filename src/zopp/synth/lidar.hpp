@@ -5,6 +5,7 @@
 // frozen at the frame's time), i.e. motion-compensated, as datasets deliver their points.
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 #include "zopp/core/labels.hpp"
@@ -18,6 +19,13 @@ struct LidarSweep {
     std::vector<core::PointLabel> labels;  ///< one per point
     std::size_t rays = 0;                  ///< rays cast (returns + misses + dropouts)
 };
+
+/// The elevation (degrees, in the LiDAR's frame) of beam b (0: the highest) of the scenario's
+/// LiDAR: evenly spaced from max_elevation_deg down to min_elevation_deg.
+[[nodiscard]] double beam_elevation_deg(const LidarConfig& config, std::size_t b);
+
+/// Every beam's elevation, ascending: the beam table `zopp synth` writes to sequence.json.
+[[nodiscard]] std::vector<double> beam_elevations_deg(const LidarConfig& config);
 
 /// Casts every ray of the scenario's LiDAR at the scene's frame. Per-ray noise comes from
 /// counter-based hashes of (seed, frame, ray), so the result is the same on any thread count.

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "zopp/synth/generator.hpp"
+#include "zopp/synth/lidar.hpp"
 
 namespace zopp::synth {
 namespace {
@@ -17,8 +18,9 @@ core::SequenceInfo make_sensors(const Scenario& scenario) {
     info.frame_count = static_cast<std::size_t>(scenario.frames);
     info.frame_rate_hz = scenario.frame_rate_hz;
     const LidarConfig& l = scenario.lidar;
-    info.lidars.push_back(
-        {l.name, core::SE3(Eigen::Matrix3d::Identity(), {l.x_m, 0.0, l.height_m})});
+    // The generator knows its beams exactly (synth/lidar.hpp): the sensor's beam table.
+    info.lidars.push_back({l.name, core::SE3(Eigen::Matrix3d::Identity(), {l.x_m, 0.0, l.height_m}),
+                           beam_elevations_deg(l)});
 
     const CameraConfig& c = scenario.cameras;
     core::Distortion distortion;

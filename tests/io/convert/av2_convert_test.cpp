@@ -154,6 +154,12 @@ TEST(Av2Sample, LaserSplitMatchesTheExtrinsics) {
     const io::SequenceReader sequence(dir / "seq");
     ASSERT_EQ(sequence.info().lidars.size(), 2U);
     ASSERT_EQ(sequence.info().lidars[0].name, "up_lidar");
+    // Both are VLP-32C: its manual's 32 vertical angles, -25 to +15 degrees (docs/formats.md).
+    for (const core::LidarSensor& lidar : sequence.info().lidars) {
+        ASSERT_EQ(lidar.beam_elevations_deg.size(), 32U);
+        EXPECT_DOUBLE_EQ(lidar.beam_elevations_deg.front(), -25.0);
+        EXPECT_DOUBLE_EQ(lidar.beam_elevations_deg.back(), 15.0);
+    }
     // The first sweep's raw records (20 bytes: float32 x, y, z; uint8 intensity, laser_number).
     std::filesystem::path sweep;
     for (const auto& entry :

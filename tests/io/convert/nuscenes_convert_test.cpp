@@ -87,6 +87,11 @@ TEST(NuscenesKeyframe, CountsAndPointsInsideBoxes) {
     EXPECT_GE(static_cast<double>(exact), 0.85 * static_cast<double>(tracks.size()));
     // The vehicle frame: the LiDAR sits about 1.8 m up, x forward.
     EXPECT_NEAR(sequence.info().lidars[0].T_vehicle_lidar.translation().z(), 1.84, 0.05);
+    // The HDL-32E's beam table (docs/formats.md): 32 beams, 4/3 degree apart.
+    const std::vector<double>& table = sequence.info().lidars[0].beam_elevations_deg;
+    ASSERT_EQ(table.size(), 32U);
+    EXPECT_DOUBLE_EQ(table.front(), -30.667);
+    EXPECT_DOUBLE_EQ(table.back(), 10.667);
     const std::string status = std::to_string(std::system(
         (std::string(ZOPP_EXE) + " info " + (dir / "seq").string() + " >/dev/null").c_str()));
     EXPECT_EQ(status, "0");

@@ -170,6 +170,13 @@ TEST(WaymoConvert, RangeImagesBecomePointsAtTheirKnownPositions) {
     EXPECT_EQ(sequence.info().lidars[0].name, "TOP");
     EXPECT_EQ(sequence.info().lidars[1].name, "FRONT");
     EXPECT_NEAR(sequence.poses()[1].timestamp_s - sequence.poses()[0].timestamp_s, 0.1, 1e-9);
+    // The beam table: TOP's calibrated inclinations in degrees; FRONT has only a range.
+    const std::vector<double>& table = sequence.info().lidars[0].beam_elevations_deg;
+    ASSERT_EQ(table.size(), 4U);
+    for (std::size_t k = 0; k < 4; ++k)
+        EXPECT_NEAR(table[k], (-0.2 + 0.1 * static_cast<double>(k)) * 180.0 / std::numbers::pi,
+                    1e-9);
+    EXPECT_TRUE(sequence.info().lidars[1].beam_elevations_deg.empty());
 
     const core::PointCloud top = sequence.read_lidar(0, 0);
     ASSERT_EQ(top.size(), 4U);  // 3 first returns, then 1 second return, row-major order

@@ -19,6 +19,7 @@
 #include "zopp/io/gt_point_labels.hpp"
 #include "zopp/io/json_fields.hpp"
 #include "zopp/io/lidar_io.hpp"
+#include "zopp/io/lidar_models.hpp"
 #include "zopp/io/points_io.hpp"
 #include "zopp/io/sequence_io.hpp"
 
@@ -79,7 +80,8 @@ std::vector<core::LidarSensor> read_lidars(const std::filesystem::path& derived)
         bool found = false;
         for (std::size_t r = 0; r < sensors.size(); ++r) {
             if (sensors.text(r, sensors.column("sensor_name")) == lidar) {
-                lidars.push_back({lidar, row_pose(sensors, r)});
+                // Both are Velodyne VLP-32C (the dataset's paper, Wilson et al. 2021, 3.1).
+                lidars.push_back({lidar, row_pose(sensors, r), vlp32c_beam_elevations_deg()});
                 found = true;
             }
         }

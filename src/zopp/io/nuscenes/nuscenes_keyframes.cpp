@@ -18,6 +18,7 @@
 #include "zopp/io/error.hpp"
 #include "zopp/io/gt_point_labels.hpp"
 #include "zopp/io/lidar_io.hpp"
+#include "zopp/io/lidar_models.hpp"
 #include "zopp/io/nuscenes/nuscenes_common.hpp"
 #include "zopp/io/nuscenes/nuscenes_convert.hpp"
 #include "zopp/io/points_io.hpp"
@@ -213,7 +214,7 @@ void convert_keyframes(const std::filesystem::path& input,
         const JsonField frame = frames.at(index);
         const core::SE3 T_vehicle_lidar = read_quaternion_pose(frame["lidar_calibrated_sensor"]);
         if (index == 0) {
-            info.lidars.push_back({kLidarName, T_vehicle_lidar});
+            info.lidars.push_back({kLidarName, T_vehicle_lidar, hdl32e_beam_elevations_deg()});
         } else if (!T_vehicle_lidar.is_approx(info.lidars[0].T_vehicle_lidar, 1e-6)) {
             frame["lidar_calibrated_sensor"].fail(
                 "differs from frame 0's: one sequence, one calibration");

@@ -18,6 +18,7 @@
 #include "zopp/io/error.hpp"
 #include "zopp/io/image_io.hpp"
 #include "zopp/io/lidar_io.hpp"
+#include "zopp/io/lidar_models.hpp"
 #include "zopp/io/nuscenes/nuscenes_common.hpp"
 #include "zopp/io/nuscenes/nuscenes_convert.hpp"
 #include "zopp/io/sequence_fields.hpp"
@@ -43,7 +44,7 @@ void start_sequence(const std::filesystem::path& input,
                     const core::SE3& T_vehicle_lidar,
                     core::SequenceInfo& info) {
     info.name = "nuscenes-" + sample["token"].string();
-    info.lidars.push_back({kLidarName, T_vehicle_lidar});
+    info.lidars.push_back({kLidarName, T_vehicle_lidar, hdl32e_beam_elevations_deg()});
     const JsonField images = sample["images"];
     std::set<std::string> seen;
     std::vector<std::string> camera_names;

@@ -2,7 +2,9 @@
 #include "zopp/io/waymo/waymo_convert.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -51,6 +53,19 @@ struct Segment {
 };
 
 // The first frame fixes the sequence: its name, cameras and LiDARs.
+// sequence.json's beam table of a laser (docs/formats.md): its calibrated beam inclinations
+// (radians, ascending) in degrees. A laser calibrated only by its inclination range (the short-
+// range side lasers) gets none: its rows are a resampled grid, not its beams.
+std::vector<double> beam_table_deg(const std::vector<double>& inclinations_rad) {
+    std::vector<double> e;
+    for (const double rad : inclinations_rad)
+        e.push_back(rad * 180.0 / std::numbers::pi);
+    std::sort(e.begin(), e.end());
+    e.erase(std::unique(e.begin(), e.end()), e.end());
+    if (!e.empty() && !(std::abs(e.front()) < 90.0 && std::abs(e.back()) < 90.0)) e.clear();
+    return e;
+}
+
 void start_segment(const RecordContext& where,
                    const wire::Frame& frame,
                    const std::filesystem::path& tfrecord,
@@ -74,8 +89,9 @@ void start_segment(const RecordContext& where,
     std::sort(segment.laser_ids.begin(), segment.laser_ids.end());
     segment.info.lidars.clear();
     for (const int id : segment.laser_ids) {
+        const LaserCalibration& laser = calibration.lasers.at(id);
         segment.info.lidars.push_back(
-            {calibration.lasers.at(id).name, calibration.lasers.at(id).T_vehicle_laser});
+            {laser.name, laser.T_vehicle_laser, beam_table_deg(laser.beam_inclinations)});
     }
 }
 

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <numbers>
 #include <span>
+#include <vector>
 
 #include "zopp/boxes/reexpress.hpp"
 #include "zopp/boxes/track_assembly.hpp"
@@ -145,6 +147,13 @@ FirstPass read_frames(const StageContext& context,
     const Eigen::Vector3d sensor = info.lidars.empty()
                                        ? Eigen::Vector3d::Zero()
                                        : info.lidars[0].T_vehicle_lidar.translation();
+    // Each LiDAR's beam table where sequence.json has one (radians, as boxes/beams.hpp).
+    std::vector<std::vector<double>> tables_rad;
+    for (const core::LidarSensor& lidar : info.lidars) {
+        tables_rad.emplace_back();
+        for (const double deg : lidar.beam_elevations_deg)
+            tables_rad.back().push_back(deg * std::numbers::pi / 180.0);
+    }
     ProgressBar progress("boxes: read", n, context.show_progress);
     for_frames(n, &progress, [&](std::size_t i) {
         std::vector<core::PointXYZI> cloud;
@@ -152,9 +161,9 @@ FirstPass read_frames(const StageContext& context,
         for (std::size_t l = 0; l < info.lidars.size(); ++l) {
             const core::PointCloud c = sequence.read_lidar(i, l);
             cloud.insert(cloud.end(), c.points.begin(), c.points.end());
-            // Each LiDAR's beams from its own returns (boxes/beams.hpp).
+            // Each LiDAR's beams from its own returns and its table (boxes/beams.hpp).
             const core::SE3& T = info.lidars[l].T_vehicle_lidar;
-            f.lidars.push_back(boxes::lidar_beams(c.points, T, config.beams));
+            f.lidars.push_back(boxes::lidar_beams(c.points, T, config.beams, tables_rad[l]));
         }
         const std::filesystem::path label_file = points_dir / (io::frame_stem(i) + ".bin");
         if (!std::filesystem::exists(label_file))
