@@ -76,8 +76,8 @@ struct LidarBeams {
 /// each replaced by the estimated beam within half the table's spacing around it where there is
 /// one (a unit's lasers sit a little off its datasheet), the others as the table says (a beam
 /// that saw only the sky, or too little to count, is still there). The estimate alone where the
-/// table is empty or does not fit (fewer than half of the estimated beams near a table beam: the
-/// table of another sensor, or a frame other than the LiDAR's).
+/// table is empty or does not fit (fewer than half of the estimated beams within a quarter of
+/// the table's spacing of one of its beams: another sensor's table, or angles in another frame).
 [[nodiscard]] std::vector<double> beams_with_table(const std::vector<double>& estimated_rad,
                                                    std::span<const double> table_rad);
 
