@@ -231,6 +231,30 @@ TrackPoints car_track(const std::vector<FrameContext>& frames, double x0, double
         core::ClassId::kCar, 7);
 }
 
+// A parked car's boxes carry the long-axis choice's scores (boxes.json's "axis"): the chosen
+// hypothesis (its length along the 4.5 m side) costs less than the other; a moving car's boxes
+// follow the motion and carry none.
+TEST(Interpret, StaticBoxesExplainTheirLongAxis) {
+    const auto frames = frames_of(10, 8.0);
+    const std::vector<TrackPoints> parked{car_track(frames, 10.0, -6.0, 0.0)};
+    const auto completer = completion::make_completer({});
+    const BoxesResult r = interpret_boxes(parked, frames, {}, *completer);
+    ASSERT_EQ(r.tracks.size(), 1U);
+    ASSERT_FALSE(r.tracks[0].boxes.empty());
+    for (const core::TrackBox& b : r.tracks[0].boxes) {
+        ASSERT_TRUE(b.axis.has_value()) << b.frame;
+        EXPECT_LT(b.axis->cost_chosen, b.axis->cost_other);
+        EXPECT_TRUE(b.axis->longer_is_length);
+        EXPECT_FALSE(b.axis->hidden_tie_break);
+    }
+    EXPECT_GT(r.tracks[0].boxes[0].box.size.x(), r.tracks[0].boxes[0].box.size.y());
+    const std::vector<TrackPoints> moving{car_track(frames, 12.0, 4.0, 9.0)};
+    const BoxesResult m = interpret_boxes(moving, frames, {}, *completer);
+    ASSERT_EQ(m.tracks.size(), 1U);
+    for (const core::TrackBox& b : m.tracks[0].boxes)
+        EXPECT_FALSE(b.axis.has_value()) << b.frame;
+}
+
 TEST(Interpret, MovingCarIsDynamicWithASmoothTrajectory) {
     const auto frames = frames_of(20, 5.0);
     const std::vector<TrackPoints> tracks{car_track(frames, 12.0, 4.0, 9.0)};

@@ -43,6 +43,26 @@ TEST(BoxesIo, RoundTrip) {
     EXPECT_EQ(read_file_bytes(dir / "boxes.json"), read_file_bytes(dir / "again.json"));
 }
 
+// The long-axis choice's scores (optional per box): written, read back, and absent where not
+// given; a reader of the format before them ignores the key like any unknown one.
+TEST(BoxesIo, AxisScoresRoundTrip) {
+    test::TempDir dir;
+    auto tracks = sample_tracks();
+    tracks[0].boxes[1].axis = core::AxisScores{1.25, 7.5, false, true};
+    write_boxes(dir / "boxes.json", tracks);
+    const std::string text = read_file_text(dir / "boxes.json");
+    EXPECT_EQ(text.find("\"axis\""), text.rfind("\"axis\""));  // one box has it
+    const auto back = read_boxes(dir / "boxes.json", 3);
+    EXPECT_FALSE(back[0].boxes[0].axis.has_value());
+    ASSERT_TRUE(back[0].boxes[1].axis.has_value());
+    EXPECT_EQ(back[0].boxes[1].axis->cost_chosen, 1.25);
+    EXPECT_EQ(back[0].boxes[1].axis->cost_other, 7.5);
+    EXPECT_FALSE(back[0].boxes[1].axis->longer_is_length);
+    EXPECT_TRUE(back[0].boxes[1].axis->hidden_tie_break);
+    write_boxes(dir / "again.json", back);
+    EXPECT_EQ(read_file_bytes(dir / "boxes.json"), read_file_bytes(dir / "again.json"));
+}
+
 void expect_error(const std::function<void(Json&)>& mutate, const std::string& message) {
     test::TempDir dir;
     write_boxes(dir / "boxes.json", sample_tracks());

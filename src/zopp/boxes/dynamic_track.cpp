@@ -205,6 +205,7 @@ void process_dynamic(const TrackPoints& track,
         if (!refit.has_ground[j]) ++out.counts.no_ground_boxes;
         emit_world_box(out, box, f, fi, track.frames[j].points.size(),
                        score_of(track.frames[j].points.size(), n, config));
+        out.track.boxes.back().axis = initial.fits[j].axis;
         world_boxes.push_back(box);
     }
     plan_dynamic_extension(track, smooth, world_boxes, frames, config, out);

@@ -75,6 +75,10 @@ double length_axis_yaw(Rect2& rect,
                 rect, viewpoints, {p.length_m, p.width_m, p.length_sd_m, p.width_sd_m}, road_axis);
             yaw = choice.yaw_rad;
             fit.axis_from_view = !choice.longer_is_length;
+            const bool axis2 = choice.cost_axis2 < choice.cost_axis1;  // the choice's own rule
+            fit.axis = core::AxisScores{axis2 ? choice.cost_axis2 : choice.cost_axis1,
+                                        axis2 ? choice.cost_axis1 : choice.cost_axis2,
+                                        choice.longer_is_length, choice.hidden_tie_break};
         } else if (fit.few_points && road_axis && elongated_class(prior)) {
             // Under min_fit_points returns have no shape, and the frame's x axis (a city or
             // global frame) says nothing of the object: the road's direction is the only

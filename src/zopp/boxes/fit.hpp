@@ -88,6 +88,7 @@ struct Fit {
     bool collinear = false;
     bool completed = false;
     bool axis_from_view = false;  ///< the length is not the longer side: the view said so
+    std::optional<core::AxisScores> axis{};  ///< the view's choice of the length axis, if it chose
 };
 
 /// Buffers a track's fits reuse.

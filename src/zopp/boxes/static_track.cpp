@@ -27,6 +27,7 @@ constexpr double kMaxSizeRatio = 1.5;
 void emit_static_boxes(const TrackPoints& track,
                        const core::Box3& box,
                        const StaticVertical& v,
+                       const std::optional<core::AxisScores>& axis,
                        double score,
                        std::span<const FrameContext> frames,
                        const BoxesConfig& config,
@@ -38,6 +39,7 @@ void emit_static_boxes(const TrackPoints& track,
         // z from the frame's own bottom: a pose's z error (nuScenes poses keep the road's
         // pitch at z = 0) moves the world box, not the object in the frame.
         out.track.boxes.back().box.center.z() = v.bottom_vehicle[j] + 0.5 * v.height;
+        out.track.boxes.back().axis = axis;
     }
     plan_static_extension(track, box, score, config, out);
 }
@@ -132,7 +134,7 @@ void process_static(const TrackPoints& track,
     box.heading_rad =
         static_heading(fit.yaw_rad, fit.center, frames[track.frames[best_frame].frame]);
     const double score = score_of(all.size(), track.frames.size(), config);
-    emit_static_boxes(track, box, v, score, frames, config, out);
+    emit_static_boxes(track, box, v, fit.axis, score, frames, config, out);
 }
 
 }  // namespace zopp::boxes::detail

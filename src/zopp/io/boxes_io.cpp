@@ -29,6 +29,14 @@ core::TrackBox read_box(const JsonField& field, std::optional<std::size_t> frame
         box.difficulty = static_cast<std::uint8_t>(difficulty->unsigned_integer(2));
         if (box.difficulty == 0) difficulty->fail("expected 1 or 2");
     }
+    if (const auto axis = field.optional("axis")) {
+        core::AxisScores a;
+        a.cost_chosen = (*axis)["cost_chosen"].number();
+        a.cost_other = (*axis)["cost_other"].number();
+        a.longer_is_length = (*axis)["longer_is_length"].boolean();
+        a.hidden_tie_break = (*axis)["hidden_tie_break"].boolean();
+        box.axis = a;
+    }
     return box;
 }
 
@@ -90,6 +98,11 @@ void write_boxes(const std::filesystem::path& path, const std::vector<core::Trac
                           {"score", box.score},
                           {"num_points", box.num_points}};
             if (box.difficulty != 0) entry["difficulty"] = box.difficulty;
+            if (box.axis)
+                entry["axis"] = {{"cost_chosen", box.axis->cost_chosen},
+                                 {"cost_other", box.axis->cost_other},
+                                 {"longer_is_length", box.axis->longer_is_length},
+                                 {"hidden_tie_break", box.axis->hidden_tie_break}};
             boxes.push_back(std::move(entry));
         }
         tracks_json.push_back({{"id", track.id},
