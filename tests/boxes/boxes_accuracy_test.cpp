@@ -142,10 +142,10 @@ TEST_F(SynthDrive, BoxesStageOnTruthLabels) {
         "[ measure  ] truth labels: vehicle AP3D@0.7 %.1f recall@1m %.1f height %+.2f m "
         "yaw>30 %.1f%%\n",
         100 * v.ap3d_07, 100 * v.recall_1m, v.median.height_m, 100 * v.yaw_over_30);
-    EXPECT_GE(v.ap3d_07, 0.48);
+    EXPECT_GE(v.ap3d_07, 0.50);
     EXPECT_GE(v.recall_1m, 0.85);
     EXPECT_LE(std::abs(v.median.height_m), 0.1);
-    EXPECT_LE(v.yaw_over_30, 0.155);
+    EXPECT_LE(v.yaw_over_30, 0.066);
 }
 
 TEST_F(SynthDrive, EndToEndWithIdealMasks) {
@@ -153,17 +153,17 @@ TEST_F(SynthDrive, EndToEndWithIdealMasks) {
         run("ideal", "--until boxes --set vision.profile=ideal", "vehicle");
     std::printf("[ measure  ] ideal masks: vehicle AP3D@0.5 %.1f recall@2m %.1f\n", 100 * v.ap3d_05,
                 100 * v.recall_2m);
-    EXPECT_GE(v.ap3d_05, 0.29);
+    EXPECT_GE(v.ap3d_05, 0.35);
     EXPECT_GE(v.recall_2m, 0.37);
 }
 
 TEST(BoxesReal, NuScenesSeq11TruthLabels) {
     check_real("nuscenes", kData / "nuscenes" / "seq11_lidarseg_boxes_surroundocc",
-               {0.24, 0.39, 0.26, 0.32, 0.05});
+               {0.24, 0.42, 0.26, 0.32, 0.09});
 }
 
 TEST(BoxesReal, Argoverse2TruthLabels) {
-    check_real("av2", kData / "argoverse2" / "sensor_val_7fab2350", {0.13, 0.40, 0.26, 0.24, 0.11});
+    check_real("av2", kData / "argoverse2" / "sensor_val_7fab2350", {0.13, 0.44, 0.26, 0.24, 0.11});
 }
 
 }  // namespace
