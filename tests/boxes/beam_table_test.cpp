@@ -10,12 +10,14 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "support/ray_box.hpp"
+#include "support/simulated_return.hpp"
 #include "zopp/boxes/beams.hpp"
 #include "zopp/boxes/interpret.hpp"
 #include "zopp/completion/completion.hpp"
@@ -55,15 +57,10 @@ Scan scan(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
             if (on_vehicle) t = *tv;
             if (!(t <= 120.0)) continue;
             const Eigen::Vector3d p = o + t * d;
-            s.cloud.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()),
-                               static_cast<float>(p.z()), 0.0F});
-            core::PointLabel l;
-            if (on_vehicle) {
-                l.class_id = static_cast<std::uint16_t>(core::ClassId::kOtherVehicle);
-                l.instance_id = 1;
-                s.vehicle.push_back(p);
-            }
-            s.labels.push_back(l);
+            test::add_return(
+                s.cloud, s.labels, p,
+                on_vehicle ? std::optional(core::ClassId::kOtherVehicle) : std::nullopt);
+            if (on_vehicle) s.vehicle.push_back(p);
         }
     }
     return s;

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "support/ray_box.hpp"
+#include "support/simulated_return.hpp"
 #include "zopp/boxes/beam_floor.hpp"
 #include "zopp/boxes/interpret.hpp"
 #include "zopp/completion/completion.hpp"
@@ -80,15 +81,9 @@ Scene scan(double grade, const Block& car, const std::vector<Block>& hedge) {
             }
             if (!std::isfinite(t) || t > 200.0) continue;
             const Eigen::Vector3d p = o + t * d;
-            s.cloud.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()),
-                               static_cast<float>(p.z()), 0.0F});
-            core::PointLabel l;
-            if (is_car) {
-                l.class_id = static_cast<std::uint16_t>(core::ClassId::kCar);
-                l.instance_id = 1;
-                s.car.push_back(p);
-            }
-            s.labels.push_back(l);
+            test::add_return(s.cloud, s.labels, p,
+                             is_car ? std::optional(core::ClassId::kCar) : std::nullopt);
+            if (is_car) s.car.push_back(p);
         }
     }
     return s;

@@ -22,6 +22,7 @@
 #include <gtest/gtest.h>
 
 #include "support/ray_box.hpp"
+#include "support/simulated_return.hpp"
 #include "zopp/boxes/beams.hpp"
 #include "zopp/boxes/height.hpp"
 #include "zopp/boxes/interpret.hpp"
@@ -113,15 +114,9 @@ Scan scan(const Car& car,
             const Eigen::Vector3d p = o + t * d;
             if (p.z() > 30.0 || !(t <= around.max_range_m)) continue;
             if (is_car && p.z() > around.car_silent_above_m) continue;
-            s.cloud.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()),
-                               static_cast<float>(p.z()), 0.0F});
-            core::PointLabel l;
-            if (is_car) {
-                l.class_id = static_cast<std::uint16_t>(core::ClassId::kCar);
-                l.instance_id = 1;
-                s.car.push_back(p);
-            }
-            s.labels.push_back(l);
+            test::add_return(s.cloud, s.labels, p,
+                             is_car ? std::optional(core::ClassId::kCar) : std::nullopt);
+            if (is_car) s.car.push_back(p);
         }
     }
     return s;
