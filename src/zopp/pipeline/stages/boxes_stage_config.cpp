@@ -35,16 +35,10 @@ constexpr EnumNames<boxes::LShapeCriterion, 3> kCriterionNames{
      {"closeness", boxes::LShapeCriterion::kCloseness},
      {"variance", boxes::LShapeCriterion::kVariance}}};
 
+// The fit, extension, trim and cluster keys of boxes::BoxesConfig, in the docs table's order
+// (for_each_key(BoxesSection&) below visits them between the stage's keys and the rest).
 template <typename Visit>
-void for_each_key(BoxesSection& s, Visit&& visit) {
-    visit("labels", s.stage.labels, kLabelNames,
-          "where the per-point labels come from: `run` (RUN/points, the lift stage's) or `truth` "
-          "(SEQ/gt/points)");
-    visit("level_poses", s.stage.level_poses, kLevellingNames,
-          "poses with a poor z (\"Poses with a poor z\"): `off`; `full`, the frames registered "
-          "through their ground for the whole interpretation, boxes written through the levelled "
-          "poses; `fuse`, levelled for the interpretation, boxes written through the log's poses");
-    boxes::BoxesConfig& c = s.boxes;
+void for_each_fit_key(boxes::BoxesConfig& c, Visit&& visit) {
     visit("criterion", c.lshape.criterion, kCriterionNames, "L-shape criterion");
     visit("angle_step_deg", Degrees{c.lshape.angle_step_rad}, "L-shape yaw step, in [0.01, 45]");
     visit("closeness_d0_m", c.lshape.closeness_d0_m, "closeness floor d0");
@@ -80,6 +74,19 @@ void for_each_key(BoxesSection& s, Visit&& visit) {
     visit("cluster_gap_m", c.cluster_gap_m, "per-frame largest-cluster cell size");
     visit("anchor_quantile", c.anchor_quantile, "anchor size quantile of the initial boxes");
     visit("min_fit_points", c.min_fit_points, "fewer: few-point fallback");
+}
+
+template <typename Visit>
+void for_each_key(BoxesSection& s, Visit&& visit) {
+    visit("labels", s.stage.labels, kLabelNames,
+          "where the per-point labels come from: `run` (RUN/points, the lift stage's) or `truth` "
+          "(SEQ/gt/points)");
+    visit("level_poses", s.stage.level_poses, kLevellingNames,
+          "poses with a poor z (\"Poses with a poor z\"): `off`; `full`, the frames registered "
+          "through their ground for the whole interpretation, boxes written through the levelled "
+          "poses; `fuse`, levelled for the interpretation, boxes written through the log's poses");
+    boxes::BoxesConfig& c = s.boxes;
+    for_each_fit_key(c, visit);
     visit("read_beams_above", c.beams.read_above,
           "read what the beams above an object's highest return sent back in its direction "
           "(\"Height (session 7)\"); off: the next beam above is the ceiling");
