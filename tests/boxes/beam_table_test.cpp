@@ -21,6 +21,7 @@
 #include "zopp/boxes/beams.hpp"
 #include "zopp/boxes/interpret.hpp"
 #include "zopp/completion/completion.hpp"
+#include "zopp/io/lidar_models.hpp"
 
 namespace zopp::boxes {
 namespace {
@@ -28,10 +29,11 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kSensorZ = 1.84;
 
+// The HDL-32E table the nuScenes converter writes (io/lidar_models.hpp), in radians.
 std::vector<double> hdl32e_table_rad() {
-    std::vector<double> e;
-    for (int k = 0; k < 32; ++k)
-        e.push_back((-92.0 + 4.0 * k) / 3.0 * kPi / 180.0);
+    std::vector<double> e = io::hdl32e_beam_elevations_deg();
+    for (double& v : e)
+        v *= kPi / 180.0;
     return e;
 }
 
