@@ -22,10 +22,10 @@ constexpr double kPassedOver_m = 0.1;
 // How far beside an object's silhouette (azimuth bins of 0.5 degrees: 3 degrees, 1 m at 20 m)
 // the background a beam returns from counts as the background behind the object.
 constexpr int kBesideBins = 6;
-// A table of one beam has no spacing to take half of: an estimated beam within this of it is
-// the same beam (half of the 1.33-degree spacing of the sparsest common pattern, the HDL-32E's).
 // An estimated beam fits the table within this share of the table's spacing there.
 constexpr double kFitShare = 0.25;
+// A table of one beam has no spacing to take half of: an estimated beam within this of it is
+// the same beam (half of the 1.33-degree spacing of the sparsest common pattern, the HDL-32E's).
 constexpr double kLoneBeamMatch_rad = 0.67 * std::numbers::pi / 180.0;
 
 double median_of(std::vector<double>::const_iterator a, std::vector<double>::const_iterator b) {
@@ -75,7 +75,7 @@ int wrapped(int bin) {
 }
 
 // The beam nearest the elevation el, if within gap_rad.
-std::optional<std::size_t> beam_of(const std::vector<double>& e, double el, double gap_rad) {
+std::optional<std::size_t> beam_of(std::span<const double> e, double el, double gap_rad) {
     if (e.empty()) return std::nullopt;
     const auto it = std::lower_bound(e.begin(), e.end(), el);
     auto b = static_cast<std::size_t>(it - e.begin());
@@ -132,17 +132,16 @@ std::vector<double> beams_with_table(const std::vector<double>& estimated_rad,
     // The table fits when most estimated beams lie within a quarter of the table's spacing of
     // one of its beams: a unit's offsets from its datasheet (0.1 degree on the nuScenes sample,
     // 0.07 on AV2's) are well inside, another sensor's pattern is not.
-    const std::vector<double> table(table_rad.begin(), table_rad.end());
     std::size_t fitting = 0;
     for (const double e : estimated_rad) {
         const std::optional<std::size_t> t =
-            beam_of(table, e, std::numeric_limits<double>::infinity());  // the nearest
-        if (t && std::abs(e - table[*t]) <= kFitShare * 2.0 * half_gap(*t)) ++fitting;
+            beam_of(table_rad, e, std::numeric_limits<double>::infinity());  // the nearest
+        if (t && std::abs(e - table_rad[*t]) <= kFitShare * 2.0 * half_gap(*t)) ++fitting;
     }
     if (2 * fitting < estimated_rad.size()) return estimated_rad;  // not this sensor's table
-    std::vector<double> beams = table;
-    for (std::size_t t = 0; t < table.size(); ++t)
-        if (const std::optional<std::size_t> b = beam_of(estimated_rad, table[t], half_gap(t)))
+    std::vector<double> beams(table_rad.begin(), table_rad.end());
+    for (std::size_t t = 0; t < table_rad.size(); ++t)
+        if (const std::optional<std::size_t> b = beam_of(estimated_rad, table_rad[t], half_gap(t)))
             beams[t] = estimated_rad[*b];
     // Two table beams may have taken the same estimate where a frame merged them: one beam.
     std::sort(beams.begin(), beams.end());
