@@ -6,6 +6,7 @@
 #include <limits>
 #include <utility>
 
+#include "zopp/core/union_find.hpp"
 namespace zopp::boxes::detail {
 
 namespace {
@@ -22,20 +23,15 @@ void keep_largest_group(const std::vector<Eigen::Vector3d>& points,
     std::vector<std::size_t> parent(unique.size());
     for (std::size_t i = 0; i < parent.size(); ++i)
         parent[i] = i;
-    const auto find = [&](std::size_t i) {
-        while (parent[i] != i)
-            i = parent[i] = parent[parent[i]];
-        return i;
-    };
     for (std::size_t i = 0; i < unique.size(); ++i) {
         for (long dx = -1; dx <= 1; ++dx) {
             for (long dy = -1; dy <= 1; ++dy) {
                 const std::pair<long, long> n(unique[i].first + dx, unique[i].second + dy);
                 const auto it = std::lower_bound(unique.begin(), unique.end(), n);
                 if (it == unique.end() || *it != n) continue;
-                const std::size_t a = find(i),
-                                  b = find(static_cast<std::size_t>(it - unique.begin()));
-                if (a != b) parent[std::max(a, b)] = std::min(a, b);
+                core::link_roots(
+                    parent, core::find_root(parent, i),
+                    core::find_root(parent, static_cast<std::size_t>(it - unique.begin())));
             }
         }
     }
@@ -43,7 +39,7 @@ void keep_largest_group(const std::vector<Eigen::Vector3d>& points,
     std::vector<std::size_t> root_of_point(points.size());
     for (std::size_t k = 0; k < points.size(); ++k) {
         const auto it = std::lower_bound(unique.begin(), unique.end(), cells[k]);
-        root_of_point[k] = find(static_cast<std::size_t>(it - unique.begin()));
+        root_of_point[k] = core::find_root(parent, static_cast<std::size_t>(it - unique.begin()));
         ++count[root_of_point[k]];
     }
     std::size_t best = 0;

@@ -4,19 +4,10 @@
 #include <algorithm>
 #include <numeric>
 
+#include "zopp/core/union_find.hpp"
 #include "zopp/eval/hungarian.hpp"
 
 namespace zopp::eval {
-namespace {
-
-std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t x) {
-    while (parent[x] != x)
-        x = parent[x] = parent[parent[x]];
-    return x;
-}
-
-}  // namespace
-
 OverlapGraph build_overlap_graph(
     const FrameBoxes& frame,
     double threshold,
@@ -38,21 +29,20 @@ OverlapGraph build_overlap_graph(
     std::vector<std::uint32_t> parent(num_pred + num_gt);
     std::iota(parent.begin(), parent.end(), 0U);
     for (const Edge& e : edges) {
-        const std::uint32_t a = find_root(parent, e.pred);
-        const std::uint32_t b = find_root(parent, num_pred + e.gt);
-        if (a != b) parent[std::max(a, b)] = std::min(a, b);
+        core::link_roots(parent, core::find_root(parent, e.pred),
+                         core::find_root(parent, num_pred + e.gt));
     }
     OverlapGraph graph;
     std::vector<int> component_of_root(parent.size(), -1);
     for (const Edge& e : edges) {
-        const std::uint32_t root = find_root(parent, e.pred);
+        const std::uint32_t root = core::find_root(parent, e.pred);
         if (component_of_root[root] < 0) {
             component_of_root[root] = static_cast<int>(graph.components.size());
             graph.components.emplace_back();
         }
     }
     for (std::uint32_t node = 0; node < parent.size(); ++node) {
-        const int c = component_of_root[find_root(parent, node)];
+        const int c = component_of_root[core::find_root(parent, node)];
         if (c < 0) continue;
         OverlapComponent& component = graph.components[static_cast<std::size_t>(c)];
         if (node < num_pred) {
@@ -69,9 +59,8 @@ OverlapGraph build_overlap_graph(
         component.iou.assign(component.preds.size() * component.gts.size(), 0.0);
     }
     for (const Edge& e : edges) {
-        OverlapComponent& component =
-            graph
-                .components[static_cast<std::size_t>(component_of_root[find_root(parent, e.pred)])];
+        OverlapComponent& component = graph.components[static_cast<std::size_t>(
+            component_of_root[core::find_root(parent, e.pred)])];
         const auto p = static_cast<std::size_t>(
             std::find(component.preds.begin(), component.preds.end(), e.pred) -
             component.preds.begin());

@@ -9,16 +9,10 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "zopp/core/union_find.hpp"
+
 namespace zopp::lift {
 namespace {
-
-std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t i) {
-    while (parent[i] != i) {
-        parent[i] = parent[parent[i]];  // path halving
-        i = parent[i];
-    }
-    return i;
-}
 
 // Below this many points the core test runs serially: per-instance clouds are small and are
 // themselves clustered in parallel by the caller.
@@ -302,10 +296,10 @@ void union_linked_cells(std::span<const Eigen::Vector3f> points, float eps2, Dbs
         if (!has_core(ws, c)) continue;
         for_each_near_cell(ws, c, [&](std::uint32_t other) {
             if (other <= c || !has_core(ws, other)) return true;
-            const std::uint32_t a = find_root(ws.parent, c);
-            const std::uint32_t b = find_root(ws.parent, other);
+            const std::uint32_t a = core::find_root(ws.parent, c);
+            const std::uint32_t b = core::find_root(ws.parent, other);
             if (a == b || !cells_linked(points, eps2, ws, c, other)) return true;
-            ws.parent[std::max(a, b)] = std::min(a, b);
+            core::link_roots(ws.parent, a, b);
             return true;
         });
     }
@@ -316,7 +310,7 @@ void label_core_points(DbscanResult& result, DbscanWorkspace& ws) {
     ws.root_label.assign(ws.cell_keys.size(), -1);
     for (std::size_t i = 0; i < ws.core.size(); ++i) {
         if (ws.core[i] == 0) continue;
-        const std::uint32_t root = find_root(ws.parent, ws.cell_of[i]);
+        const std::uint32_t root = core::find_root(ws.parent, ws.cell_of[i]);
         if (ws.root_label[root] < 0) ws.root_label[root] = result.num_clusters++;
         result.labels[i] = ws.root_label[root];
     }
@@ -332,7 +326,7 @@ void label_border_points(std::span<const Eigen::Vector3f> points,
         std::int32_t best = -1;
         for_each_near_cell(ws, ws.cell_of[i], [&](std::uint32_t other) {
             if (!has_core(ws, other)) return true;
-            const std::int32_t label = ws.root_label[find_root(ws.parent, other)];
+            const std::int32_t label = ws.root_label[core::find_root(ws.parent, other)];
             if (best >= 0 && label >= best) return true;
             for (std::uint32_t s = ws.core_start[other]; s < ws.core_start[other + 1]; ++s) {
                 if (within(points, eps2, static_cast<std::uint32_t>(i), ws.core_slots[s])) {

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "zopp/core/union_find.hpp"
+
 namespace zopp::lift {
 
 std::size_t reject_oversized_clusters(std::span<const Eigen::Vector3f> points,
@@ -90,16 +92,6 @@ std::size_t reject_clusters_behind(std::span<const Eigen::Vector3f> points,
     return count;
 }
 
-namespace {
-std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t i) {
-    while (parent[i] != i) {
-        parent[i] = parent[parent[i]];
-        i = parent[i];
-    }
-    return i;
-}
-}  // namespace
-
 std::int32_t split_clusters_wider_than(std::span<const Eigen::Vector3f> points,
                                        std::span<std::int32_t> labels,
                                        std::int32_t num_clusters,
@@ -115,16 +107,15 @@ std::int32_t split_clusters_wider_than(std::span<const Eigen::Vector3f> points,
         if (labels[i] < 0) continue;
         for (std::size_t j = i + 1; j < n; ++j) {
             if (labels[j] != labels[i] || (points[i] - points[j]).squaredNorm() > link2) continue;
-            const std::uint32_t a = find_root(ws.parent, static_cast<std::uint32_t>(i));
-            const std::uint32_t b = find_root(ws.parent, static_cast<std::uint32_t>(j));
-            ws.parent[std::max(a, b)] = std::min(a, b);  // the root is the lowest index
+            core::link_roots(ws.parent, core::find_root(ws.parent, static_cast<std::uint32_t>(i)),
+                             core::find_root(ws.parent, static_cast<std::uint32_t>(j)));
         }
     }
     ws.relabel.assign(n, -1);
     std::int32_t next = 0;
     for (std::size_t i = 0; i < n; ++i) {
         if (labels[i] < 0) continue;
-        const std::uint32_t r = find_root(ws.parent, static_cast<std::uint32_t>(i));
+        const std::uint32_t r = core::find_root(ws.parent, static_cast<std::uint32_t>(i));
         if (ws.relabel[r] < 0) ws.relabel[r] = next++;
         labels[i] = ws.relabel[r];
     }
